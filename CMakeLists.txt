@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(booming VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the engine is the product and its speed is a goal.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(BOOMING_BUILD_APP "Build the booming command-line program" ON)
+option(BOOMING_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(BOOMING_BUILD_BENCH "Build the benchmark drivers in bench/" ON)
+# Instruction set the binaries require. x86-64-v3 = AVX2 + FMA + BMI2 (every x86-64 CPU since ~2015);
+# x86-64-v4 adds AVX-512; "native" tunes for the build machine. See docs/build.md for the measurements.
+set(BOOMING_ARCH "x86-64-v3" CACHE STRING "Value of -march for all targets (x86-64, x86-64-v3, x86-64-v4, native)")
+set(BOOMING_SANITIZE "" CACHE STRING "Sanitizers for a checking build, e.g. address,undefined")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(ZLIB REQUIRED)
+
+# Warnings and code-generation flags, attached target by target (no global flags).
+add_library(booming_options INTERFACE)
+target_compile_options(booming_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion-null
+                                                 -march=${BOOMING_ARCH})
+if(BOOMING_SANITIZE)
+  target_compile_options(booming_options INTERFACE -fsanitize=${BOOMING_SANITIZE} -fno-omit-frame-pointer
+                                                   -fno-sanitize-recover=all)
+  target_link_options(booming_options INTERFACE -fsanitize=${BOOMING_SANITIZE})
+endif()
+
+add_subdirectory(src)
+if(BOOMING_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(BOOMING_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,32 @@
+#pragma once
+// A progress bar on stderr: stage, fraction, simulated time, rate and ETA. On a terminal it redraws one
+// line at most 4 times a second; otherwise (logs, CI) it prints a line every 10%.
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+namespace booming::app {
+
+class ProgressBar {
+ public:
+  ProgressBar(std::string stage, std::int64_t totalSteps, std::int64_t grains);
+  // Reports that `done` of the total steps are complete at simulated time `time` (sqrt(d/g)).
+  void update(std::int64_t done, double time);
+  // Prints the final line with the measured throughput.
+  void finish(double time);
+  double elapsedSeconds() const;
+
+ private:
+  void draw(std::int64_t done, double time, bool final);
+
+  std::string m_stage;
+  std::int64_t m_total;
+  std::int64_t m_grains;
+  bool m_terminal;
+  int m_lastDecile = -1;
+  std::chrono::steady_clock::time_point m_start;
+  std::chrono::steady_clock::time_point m_lastDraw;
+};
+
+}  // namespace booming::app

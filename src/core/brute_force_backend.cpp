@@ -1,0 +1,156 @@
+// The reference force backend: every pair tested every step (O(N^2)), minimum-image distances, history in a
+// map keyed by the ordered pair of ids, the contact law written plainly with Eigen vectors. It shares no
+// code with the fast backend, so the two check each other.
+
+#include <cmath>
+#include <map>
+
+#include <Eigen/Geometry>
+
+#include "core/engine.hpp"
+
+namespace booming::core {
+
+namespace {
+
+using Vec = Eigen::Vector3d;
+
+class BruteForceBackend final : public ForceBackend {
+ public:
+  void compute(Particles& p, const Box& box, const ContactParams& k, const Eigen::Vector3d& gravity, double dt,
+               bool updateHistory) override {
+    const std::size_t n = p.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec f = p.mass[i] * gravity;
+      p.fx[i] = f.x();
+      p.fy[i] = f.y();
+      p.fz[i] = f.z();
+      p.tx[i] = p.ty[i] = p.tz[i] = 0.0;
+    }
+    std::map<std::pair<std::int64_t, std::int64_t>, Vec> touching;
+    m_contacts = 0;
+    m_elastic = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = i + 1; j < n; ++j) {
+        if (p.fixed[i] && p.fixed[j]) continue;
+        Vec del(p.x[i] - p.x[j], p.y[i] - p.y[j], p.z[i] - p.z[j]);
+        del.x() -= box.lx * std::round(del.x() / box.lx);
+        del.y() -= box.ly * std::round(del.y() / box.ly);
+        if (box.periodicZ()) del.z() -= box.lz * std::round(del.z() / box.lz);
+        const double radsum = p.radius[i] + p.radius[j];
+        if (del.squaredNorm() >= radsum * radsum) continue;
+        ++m_contacts;
+
+        // History of i relative to j, stored under the ordered id pair.
+        const bool ordered = p.id[i] < p.id[j];
+        const auto key = ordered ? std::make_pair(p.id[i], p.id[j]) : std::make_pair(p.id[j], p.id[i]);
+        const auto found = m_history.find(key);
+        Vec shear = Vec::Zero();
+        if (found != m_history.end()) shear = ordered ? found->second : Vec(-found->second);
+
+        const double r = del.norm();
+        const Vec normal = del / r;  // from j to i
+        const Vec vi(p.vx[i], p.vy[i], p.vz[i]);
+        const Vec vj(p.vx[j], p.vy[j], p.vz[j]);
+        const Vec wi(p.wx[i], p.wy[i], p.wz[i]);
+        const Vec wj(p.wx[j], p.wy[j], p.wz[j]);
+        const double ri = p.radius[i];
+        const double rj = p.radius[j];
+        double meff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+        if (p.fixed[i]) meff = p.mass[j];
+        if (p.fixed[j]) meff = p.mass[i];
+
+        const Vec vr = vi - vj;
+        const double vn = vr.dot(normal);
+        const Vec vt = vr - vn * normal;
+        // Relative velocity of the surfaces at the contact (LAMMPS: lever arms are the radii).
+        const Vec wsum = (ri * wi + rj * wj) / r;
+        const Vec vtr = vt - del.cross(wsum);
+        const double overlap = radsum - r;
+        const double hertz = k.law == NormalLaw::Hertz ? std::sqrt(overlap * ri * rj / radsum) : 1.0;
+        // Signed normal force along +normal (repulsive when positive).
+        const double fnormal = hertz * (k.kn * overlap - meff * k.gammaN * vn);
+
+        if (updateHistory) shear += vtr * dt;
+        const double shearLength = shear.norm();
+        if (updateHistory) shear -= shear.dot(normal) * normal;
+        Vec ft = -hertz * (k.kt * shear + meff * k.gammaT * vtr);
+        const double limit = k.mu * std::fabs(fnormal);
+        const double ftLength = ft.norm();
+        if (ftLength > limit) {
+          if (shearLength != 0.0) {
+            const Vec damping = k.kt > 0.0 ? Vec(meff * k.gammaT * vtr / k.kt) : Vec::Zero();
+            shear = (limit / ftLength) * (shear + damping) - damping;
+            ft *= limit / ftLength;
+          } else {
+            ft.setZero();
+          }
+        }
+        touching[key] = ordered ? shear : Vec(-shear);
+        m_elastic += 0.5 * k.kn * overlap * overlap * (k.law == NormalLaw::Hertz ? 0.8 * hertz : 1.0);
+        if (k.law == NormalLaw::Hooke) m_elastic += 0.5 * k.kt * shear.squaredNorm();
+
+        const Vec force = fnormal * normal + ft;
+        const Vec lever = normal.cross(ft);
+        p.fx[i] += force.x();
+        p.fy[i] += force.y();
+        p.fz[i] += force.z();
+        p.fx[j] -= force.x();
+        p.fy[j] -= force.y();
+        p.fz[j] -= force.z();
+        p.tx[i] -= ri * lever.x();
+        p.ty[i] -= ri * lever.y();
+        p.tz[i] -= ri * lever.z();
+        p.tx[j] -= rj * lever.x();
+        p.ty[j] -= rj * lever.y();
+        p.tz[j] -= rj * lever.z();
+      }
+    }
+    m_history.swap(touching);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (p.fixed[i]) {
+        p.fx[i] = p.fy[i] = p.fz[i] = 0.0;
+        p.tx[i] = p.ty[i] = p.tz[i] = 0.0;
+      }
+    }
+  }
+
+  std::vector<ContactHistory> history(const Particles&) const override {
+    std::vector<ContactHistory> out;
+    for (const auto& [key, shear] : m_history) {
+      out.push_back({key.first, key.second, {shear.x(), shear.y(), shear.z()}});
+    }
+    return out;
+  }
+
+  void setHistory(const Particles&, const std::vector<ContactHistory>& history) override {
+    m_history.clear();
+    for (const auto& h : history) {
+      const Vec shear(h.shear[0], h.shear[1], h.shear[2]);
+      if (h.idA < h.idB) {
+        m_history[{h.idA, h.idB}] = shear;
+      } else {
+        m_history[{h.idB, h.idA}] = -shear;
+      }
+    }
+  }
+
+  double elasticEnergy(const ContactParams&) const override { return m_elastic; }
+
+  EngineStats stats() const override {
+    EngineStats s;
+    s.contacts = m_contacts;
+    return s;
+  }
+
+ private:
+  std::map<std::pair<std::int64_t, std::int64_t>, Vec> m_history;
+  std::size_t m_contacts = 0;
+  double m_elastic = 0.0;
+};
+
+}  // namespace
+
+std::unique_ptr<ForceBackend> makeBruteForceBackend() { return std::make_unique<BruteForceBackend>(); }
+
+}  // namespace booming::core

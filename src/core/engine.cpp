@@ -1,0 +1,225 @@
+#include "core/engine.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "core/units.hpp"
+
+namespace booming::core {
+
+Eigen::Vector3d chuteGravity(double thetaDegrees) {
+  const double theta = thetaDegrees * kPi / 180.0;
+  return {std::sin(theta), 0.0, -std::cos(theta)};
+}
+
+namespace {
+
+void validateSetup(const Particles& particles, const Box& box, const EngineConfig& config) {
+  validate(config.contact);
+  if (!(config.dt > 0.0) || !std::isfinite(config.dt)) {
+    throw ParameterError("the time step dt must be a positive number");
+  }
+  if (!(config.skin >= 0.0) || !std::isfinite(config.skin)) {
+    throw ParameterError("the neighbour skin must be a non-negative number of grain diameters");
+  }
+  if (!(box.lx > 0.0) || !(box.ly > 0.0) || !(box.lz >= 0.0)) {
+    throw ParameterError("the periodic box lengths lx and ly must be positive (and lz >= 0, 0 for an open z)");
+  }
+  if (config.threads < 1) {
+    throw ParameterError("threads must be at least 1");
+  }
+  const std::size_t n = particles.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(particles.radius[i] > 0.0) || !(particles.mass[i] > 0.0)) {
+      std::ostringstream message;
+      message << "grain " << particles.id[i] << " has a non-positive radius or mass";
+      throw ParameterError(message.str());
+    }
+    if (!std::isfinite(particles.x[i]) || !std::isfinite(particles.y[i]) || !std::isfinite(particles.z[i])) {
+      std::ostringstream message;
+      message << "grain " << particles.id[i] << " has a non-finite position";
+      throw ParameterError(message.str());
+    }
+  }
+}
+
+}  // namespace
+
+Engine::Engine(Particles particles, Box box, EngineConfig config)
+    : m_particles(std::move(particles)), m_box(box), m_config(std::move(config)) {
+  validateSetup(m_particles, m_box, m_config);
+  for (std::size_t i = 0; i < m_particles.size(); ++i) {
+    if (m_particles.fixed[i]) {
+      m_particles.vx[i] = m_particles.vy[i] = m_particles.vz[i] = 0.0;
+      m_particles.wx[i] = m_particles.wy[i] = m_particles.wz[i] = 0.0;
+    }
+  }
+  if (m_config.neighbors == NeighborMethod::VerletList) {
+    m_backend = makeVerletBackend(m_config.skin, m_config.threads);
+  } else {
+    m_backend = makeBruteForceBackend();
+  }
+}
+
+Engine::~Engine() = default;
+
+void Engine::setup() {
+  m_backend->compute(m_particles, m_box, m_config.contact, m_config.gravity, m_config.dt, false);
+  m_forcesCurrent = true;
+}
+
+void Engine::run(std::int64_t steps) {
+  if (!m_forcesCurrent) {
+    setup();
+  }
+  for (std::int64_t s = 0; s < steps; ++s) {
+    initialIntegrate();
+    m_backend->compute(m_particles, m_box, m_config.contact, m_config.gravity, m_config.dt, true);
+    finalIntegrate();
+    ++m_step;
+    m_time += m_config.dt;
+  }
+}
+
+// Half kick and drift (LAMMPS fix nve/sphere initial_integrate). Fixed grains never move.
+void Engine::initialIntegrate() {
+  Particles& p = m_particles;
+  const double dtf = 0.5 * m_config.dt;
+  const double dtv = m_config.dt;
+  const double dtfRotate = dtf / kInertiaFactor;
+  const std::int64_t n = static_cast<std::int64_t>(p.size());
+  double* __restrict x = p.x.data();
+  double* __restrict y = p.y.data();
+  double* __restrict z = p.z.data();
+  double* __restrict vx = p.vx.data();
+  double* __restrict vy = p.vy.data();
+  double* __restrict vz = p.vz.data();
+  double* __restrict wx = p.wx.data();
+  double* __restrict wy = p.wy.data();
+  double* __restrict wz = p.wz.data();
+  const double* __restrict fx = p.fx.data();
+  const double* __restrict fy = p.fy.data();
+  const double* __restrict fz = p.fz.data();
+  const double* __restrict tx = p.tx.data();
+  const double* __restrict ty = p.ty.data();
+  const double* __restrict tz = p.tz.data();
+  const double* __restrict mass = p.mass.data();
+  const double* __restrict radius = p.radius.data();
+  const std::uint8_t* __restrict fixed = p.fixed.data();
+#pragma omp parallel for schedule(static) num_threads(m_config.threads)
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (fixed[i]) continue;
+    const double dtfm = dtf / mass[i];
+    vx[i] += dtfm * fx[i];
+    vy[i] += dtfm * fy[i];
+    vz[i] += dtfm * fz[i];
+    x[i] += dtv * vx[i];
+    y[i] += dtv * vy[i];
+    z[i] += dtv * vz[i];
+    const double dtiRotate = dtfRotate / (radius[i] * radius[i] * mass[i]);
+    wx[i] += dtiRotate * tx[i];
+    wy[i] += dtiRotate * ty[i];
+    wz[i] += dtiRotate * tz[i];
+  }
+}
+
+// Second half kick (LAMMPS fix nve/sphere final_integrate).
+void Engine::finalIntegrate() {
+  Particles& p = m_particles;
+  const double dtf = 0.5 * m_config.dt;
+  const double dtfRotate = dtf / kInertiaFactor;
+  const std::int64_t n = static_cast<std::int64_t>(p.size());
+  double* __restrict vx = p.vx.data();
+  double* __restrict vy = p.vy.data();
+  double* __restrict vz = p.vz.data();
+  double* __restrict wx = p.wx.data();
+  double* __restrict wy = p.wy.data();
+  double* __restrict wz = p.wz.data();
+  const double* __restrict fx = p.fx.data();
+  const double* __restrict fy = p.fy.data();
+  const double* __restrict fz = p.fz.data();
+  const double* __restrict tx = p.tx.data();
+  const double* __restrict ty = p.ty.data();
+  const double* __restrict tz = p.tz.data();
+  const double* __restrict mass = p.mass.data();
+  const double* __restrict radius = p.radius.data();
+  const std::uint8_t* __restrict fixed = p.fixed.data();
+#pragma omp parallel for schedule(static) num_threads(m_config.threads)
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (fixed[i]) continue;
+    const double dtfm = dtf / mass[i];
+    vx[i] += dtfm * fx[i];
+    vy[i] += dtfm * fy[i];
+    vz[i] += dtfm * fz[i];
+    const double dtiRotate = dtfRotate / (radius[i] * radius[i] * mass[i]);
+    wx[i] += dtiRotate * tx[i];
+    wy[i] += dtiRotate * ty[i];
+    wz[i] += dtiRotate * tz[i];
+  }
+}
+
+void Engine::setGravity(const Eigen::Vector3d& gravity) {
+  m_config.gravity = gravity;
+  m_forcesCurrent = false;
+}
+
+void Engine::setContact(const ContactParams& contact) {
+  validate(contact);
+  m_config.contact = contact;
+  m_forcesCurrent = false;
+}
+
+void Engine::setTimeStep(double dt) {
+  if (!(dt > 0.0) || !std::isfinite(dt)) {
+    throw ParameterError("the time step dt must be a positive number");
+  }
+  m_config.dt = dt;
+}
+
+Particles& Engine::editParticles() {
+  // Keep the history by grain id across whatever the caller does to the arrays.
+  m_backend->setHistory(m_particles, m_backend->history(m_particles));
+  m_forcesCurrent = false;
+  return m_particles;
+}
+
+std::vector<ContactHistory> Engine::history() const { return m_backend->history(m_particles); }
+
+void Engine::setHistory(const std::vector<ContactHistory>& history) {
+  m_backend->setHistory(m_particles, history);
+  m_forcesCurrent = false;
+}
+
+EngineStats Engine::stats() const { return m_backend->stats(); }
+
+double Engine::elasticEnergy() const { return m_backend->elasticEnergy(m_config.contact); }
+
+double Engine::translationalKineticEnergy() const {
+  const Particles& p = m_particles;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    sum += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
+  }
+  return sum;
+}
+
+double Engine::rotationalKineticEnergy() const {
+  const Particles& p = m_particles;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double inertia = kInertiaFactor * p.mass[i] * p.radius[i] * p.radius[i];
+    sum += 0.5 * inertia * (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]);
+  }
+  return sum;
+}
+
+Eigen::Vector3d Engine::totalMomentum() const {
+  const Particles& p = m_particles;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    sum += p.mass[i] * Eigen::Vector3d(p.vx[i], p.vy[i], p.vz[i]);
+  }
+  return sum;
+}
+
+}  // namespace booming::core

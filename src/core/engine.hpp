@@ -1,0 +1,127 @@
+#pragma once
+// The DEM engine: spheres in a box periodic in x (downslope) and y (across), open in z, under a tilted
+// gravity, with LAMMPS gran/hooke/history (or gran/hertz/history) contacts, integrated by velocity Verlet
+// for spheres (LAMMPS nve/sphere: half kick, drift, forces from the half-step velocities, half kick).
+//
+// Units: d, sqrt(d/g), m (units.hpp).
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/contact_model.hpp"
+#include "core/particles.hpp"
+
+namespace booming::core {
+
+struct Box {
+  double lx = 20.0;  // periodic length down the slope (x), d
+  double ly = 10.0;  // periodic length across the slope (y), d
+  double lz = 0.0;   // periodic length in z, d; 0 (the chute) leaves z open: a floor is a layer of fixed grains
+  bool periodicZ() const { return lz > 0.0; }
+};
+
+// Gravity of magnitude g for a chute tilted by theta: (sin theta, 0, -cos theta), in units of g.
+Eigen::Vector3d chuteGravity(double thetaDegrees);
+
+enum class NeighborMethod {
+  VerletList,  // cell-binned half Verlet list with a skin, rebuilt after half-skin displacements
+  BruteForce,  // O(N^2) reference, every pair checked every step (tests only)
+};
+
+struct EngineConfig {
+  ContactParams contact;
+  Eigen::Vector3d gravity{0.0, 0.0, -1.0};  // acceleration, g
+  double dt = 1e-4;                         // time step, sqrt(d/g)
+  double skin = 0.1;                        // Verlet skin, d
+  int threads = 1;                          // worker threads; results do not depend on it
+  NeighborMethod neighbors = NeighborMethod::VerletList;
+};
+
+// The tangential history of one touching pair: the elastic tangential displacement of grain idA relative
+// to grain idB (d). The same contact seen from idB has the opposite sign.
+struct ContactHistory {
+  std::int64_t idA = 0;
+  std::int64_t idB = 0;
+  std::array<double, 3> shear{0.0, 0.0, 0.0};
+};
+
+struct EngineStats {
+  std::uint64_t rebuilds = 0;  // neighbour-list builds so far
+  std::size_t pairs = 0;       // pairs in the current neighbour list
+  std::size_t contacts = 0;    // pairs touching at the last force computation
+};
+
+// Computes contact forces and torques into the particles' force arrays (contacts plus m g).
+class ForceBackend {
+ public:
+  virtual ~ForceBackend() = default;
+  // updateHistory = false is LAMMPS's setup pass: forces from the stored history, which stays unchanged.
+  virtual void compute(Particles& particles, const Box& box, const ContactParams& contact,
+                       const Eigen::Vector3d& gravity, double dt, bool updateHistory) = 0;
+  virtual std::vector<ContactHistory> history(const Particles& particles) const = 0;
+  // Replaces the history (by grain id); the next compute rebuilds the neighbour list.
+  virtual void setHistory(const Particles& particles, const std::vector<ContactHistory>& history) = 0;
+  virtual EngineStats stats() const = 0;
+  // Elastic energy stored in the contacts of the last force computation (normal springs, and tangential
+  // springs of Hooke contacts), m g d.
+  virtual double elasticEnergy(const ContactParams& contact) const = 0;
+};
+
+class Engine {
+ public:
+  // Throws ParameterError on invalid parameters or a box too small for the neighbour search.
+  Engine(Particles particles, Box box, EngineConfig config);
+  ~Engine();
+  Engine(const Engine&) = delete;
+  Engine& operator=(const Engine&) = delete;
+
+  // Initial force computation (does not advance the tangential history), done by run() if needed.
+  void setup();
+  // Advances `steps` time steps.
+  void run(std::int64_t steps);
+
+  const Particles& particles() const { return m_particles; }
+  const Box& box() const { return m_box; }
+  const EngineConfig& config() const { return m_config; }
+  std::int64_t stepCount() const { return m_step; }
+  double time() const { return m_time; }
+
+  // Edits that keep the run consistent (the next step rebuilds lists where needed).
+  void setGravity(const Eigen::Vector3d& gravity);
+  void setContact(const ContactParams& contact);
+  void setTimeStep(double dt);
+  // Gives direct access to the grains; the neighbour list is rebuilt and forces recomputed before the next
+  // step. Contact history is kept by grain id.
+  Particles& editParticles();
+
+  std::vector<ContactHistory> history() const;
+  void setHistory(const std::vector<ContactHistory>& history);
+  EngineStats stats() const;
+
+  // Sums over all grains (fixed grains have zero velocity), m g d.
+  double translationalKineticEnergy() const;
+  double rotationalKineticEnergy() const;
+  Eigen::Vector3d totalMomentum() const;
+  // Elastic energy stored in the contacts at the current positions, m g d.
+  double elasticEnergy() const;
+
+ private:
+  void initialIntegrate();
+  void finalIntegrate();
+
+  Particles m_particles;
+  Box m_box;
+  EngineConfig m_config;
+  std::unique_ptr<ForceBackend> m_backend;
+  std::int64_t m_step = 0;
+  double m_time = 0.0;
+  bool m_forcesCurrent = false;
+};
+
+std::unique_ptr<ForceBackend> makeVerletBackend(double skin, int threads);
+std::unique_ptr<ForceBackend> makeBruteForceBackend();
+
+}  // namespace booming::core

@@ -1,0 +1,68 @@
+#include "core/particles.hpp"
+
+#include <algorithm>
+
+namespace booming::core {
+
+namespace {
+
+template <typename T, typename Scratch>
+void permuteArray(std::vector<T>& values, const std::vector<std::uint32_t>& order, Scratch& scratch) {
+  static_assert(sizeof(T) <= sizeof(typename Scratch::value_type));
+  const std::size_t n = values.size();
+  scratch.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    scratch[k] = static_cast<typename Scratch::value_type>(values[order[k]]);
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    values[k] = static_cast<T>(scratch[k]);
+  }
+}
+
+}  // namespace
+
+void Particles::add(std::int64_t grainId, double px, double py, double pz, double grainRadius,
+                    double grainMass, bool isFixed, std::uint8_t grainType) {
+  id.push_back(grainId);
+  type.push_back(grainType);
+  fixed.push_back(isFixed ? 1 : 0);
+  x.push_back(px);
+  y.push_back(py);
+  z.push_back(pz);
+  for (auto* v : {&vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz}) {
+    v->push_back(0.0);
+  }
+  radius.push_back(grainRadius);
+  mass.push_back(grainMass);
+}
+
+void Particles::reserve(std::size_t n) {
+  id.reserve(n);
+  type.reserve(n);
+  fixed.reserve(n);
+  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius, &mass}) {
+    v->reserve(n);
+  }
+}
+
+void Particles::clear() {
+  id.clear();
+  type.clear();
+  fixed.clear();
+  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius, &mass}) {
+    v->clear();
+  }
+}
+
+void Particles::permute(const std::vector<std::uint32_t>& order, std::vector<double>& scratch) {
+  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius, &mass}) {
+    permuteArray(*v, order, scratch);
+  }
+  // Integer arrays go through an integer scratch so that 64-bit ids survive exactly.
+  std::vector<std::int64_t> integerScratch;
+  permuteArray(id, order, integerScratch);
+  permuteArray(type, order, integerScratch);
+  permuteArray(fixed, order, integerScratch);
+}
+
+}  // namespace booming::core

@@ -1,0 +1,744 @@
+// The fast force backend: cell-binned half Verlet list, a compact list of the pairs that touch, and a
+// contact kernel that runs over contiguous structure-of-arrays buffers so that the compiler vectorises it
+// (gather -> kernel -> scatter, no hardware gathers in the arithmetic).
+//
+// Work per step, for each of the ~3.5 listed pairs per grain: one distance test; for each of the ~0.5
+// touching pairs per grain: the LAMMPS gran/hooke/history force (about 110 flops, 2 divisions, 2 square
+// roots). Results do not depend on the thread count: every per-grain sum is accumulated in contact order.
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include "core/engine.hpp"
+
+namespace booming::core {
+
+namespace {
+
+// Periodic image of the second grain of a pair: offset = (ix lx, iy ly, iz lz) with ix, iy, iz in
+// {-1, 0, 1}, stored as code = (ix + 1) * 9 + (iy + 1) * 3 + (iz + 1).
+constexpr std::uint8_t imageCode(int ix, int iy, int iz) {
+  return static_cast<std::uint8_t>((ix + 1) * 9 + (iy + 1) * 3 + (iz + 1));
+}
+
+// Splits [0, n) into `parts` contiguous ranges; range t is [bounds[t], bounds[t + 1]).
+std::vector<std::size_t> evenSplit(std::size_t n, int parts) {
+  std::vector<std::size_t> bounds(parts + 1);
+  for (int t = 0; t <= parts; ++t) {
+    bounds[t] = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(parts);
+  }
+  return bounds;
+}
+
+class VerletBackend final : public ForceBackend {
+ public:
+  VerletBackend(double skin, int threads) : m_skin(skin), m_threads(threads) {}
+
+  void compute(Particles& p, const Box& box, const ContactParams& contact, const Eigen::Vector3d& gravity,
+               double dt, bool updateHistory) override {
+    if (!m_valid || needsRebuild(p)) {
+      rebuild(p, box);
+    }
+    findContacts(p, box);
+    gatherContacts(p, box);
+    if (contact.law == NormalLaw::Hooke) {
+      contactKernel<NormalLaw::Hooke>(contact, dt, updateHistory);
+    } else {
+      contactKernel<NormalLaw::Hertz>(contact, dt, updateHistory);
+    }
+    scatterForces(p, gravity);
+  }
+
+  std::vector<ContactHistory> history(const Particles& p) const override {
+    std::vector<ContactHistory> out;
+    if (!m_valid) {
+      for (const auto& h : m_pendingHistory) {
+        out.push_back({h.idA, h.idB, h.shear});
+      }
+      return out;
+    }
+    out.reserve(m_contactSlot.size());
+    for (std::size_t c = 0; c < m_contactSlot.size(); ++c) {
+      const std::uint32_t slot = m_contactSlot[c];
+      out.push_back({p.id[m_pairI[slot]], p.id[m_pairJ[slot]], {m_shearX[c], m_shearY[c], m_shearZ[c]}});
+    }
+    return out;
+  }
+
+  void setHistory(const Particles& p, const std::vector<ContactHistory>& history) override {
+    // Stored by id and attached to list slots at the next rebuild.
+    m_pendingHistory.clear();
+    m_pendingHistory.reserve(history.size());
+    for (const auto& h : history) {
+      m_pendingHistory.push_back({h.idA, h.idB, h.shear});
+    }
+    (void)p;
+    m_valid = false;
+  }
+
+  double elasticEnergy(const ContactParams& k) const override {
+    const std::size_t nc = m_contactSlot.size();
+    double sum = 0.0;
+    for (std::size_t c = 0; c < nc; ++c) {
+      const double r = std::sqrt(m_buf.dx[c] * m_buf.dx[c] + m_buf.dy[c] * m_buf.dy[c] + m_buf.dz[c] * m_buf.dz[c]);
+      const double overlap = m_buf.radsum[c] - r;
+      if (k.law == NormalLaw::Hertz) {
+        sum += 0.4 * k.kn * std::sqrt(overlap * m_buf.reff[c]) * overlap * overlap;
+      } else {
+        sum += 0.5 * k.kn * overlap * overlap +
+               0.5 * k.kt * (m_shearX[c] * m_shearX[c] + m_shearY[c] * m_shearY[c] + m_shearZ[c] * m_shearZ[c]);
+      }
+    }
+    return sum;
+  }
+
+  EngineStats stats() const override {
+    EngineStats s;
+    s.rebuilds = m_rebuilds;
+    s.pairs = m_pairJ.size();
+    s.contacts = m_contactSlot.size();
+    return s;
+  }
+
+ private:
+  struct IdHistory {
+    std::int64_t idA;
+    std::int64_t idB;
+    std::array<double, 3> shear;
+  };
+
+  // ---- neighbour list ------------------------------------------------------------------------------
+
+  bool needsRebuild(const Particles& p) const {
+    const std::size_t n = p.size();
+    if (n != m_holdX.size()) return true;
+    const double limit = 0.25 * m_skin * m_skin;  // (skin / 2)^2
+    const double* __restrict x = p.x.data();
+    const double* __restrict y = p.y.data();
+    const double* __restrict z = p.z.data();
+    const double* __restrict hx = m_holdX.data();
+    const double* __restrict hy = m_holdY.data();
+    const double* __restrict hz = m_holdZ.data();
+    double largest = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : largest) num_threads(m_threads)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double dx = x[i] - hx[i];
+      const double dy = y[i] - hy[i];
+      const double dz = z[i] - hz[i];
+      largest = std::max(largest, dx * dx + dy * dy + dz * dz);
+    }
+    return largest > limit;
+  }
+
+  void rebuild(Particles& p, const Box& box) {
+    captureHistoryById(p);
+    wrapPositions(p, box);
+    sortByCell(p, box);
+    buildPairs(p, box);
+    attachHistory(p);
+    m_holdX = p.x;
+    m_holdY = p.y;
+    m_holdZ = p.z;
+    m_valid = true;
+    ++m_rebuilds;
+  }
+
+  // Contact history keyed by grain id, so that it survives the re-sort of the grains.
+  void captureHistoryById(const Particles& p) {
+    if (!m_valid) {
+      m_historyById = m_pendingHistory;
+      m_pendingHistory.clear();
+      return;
+    }
+    m_historyById.clear();
+    m_historyById.reserve(m_contactSlot.size());
+    for (std::size_t c = 0; c < m_contactSlot.size(); ++c) {
+      const std::uint32_t slot = m_contactSlot[c];
+      m_historyById.push_back({p.id[m_pairI[slot]], p.id[m_pairJ[slot]], {m_shearX[c], m_shearY[c], m_shearZ[c]}});
+    }
+  }
+
+  static void wrapPositions(Particles& p, const Box& box) {
+    const std::size_t n = p.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      double& x = p.x[i];
+      double& y = p.y[i];
+      if (x < 0.0 || x >= box.lx) {
+        x -= std::floor(x / box.lx) * box.lx;
+        if (x >= box.lx) x -= box.lx;
+      }
+      if (y < 0.0 || y >= box.ly) {
+        y -= std::floor(y / box.ly) * box.ly;
+        if (y >= box.ly) y -= box.ly;
+      }
+      if (box.periodicZ()) {
+        double& z = p.z[i];
+        if (z < 0.0 || z >= box.lz) {
+          z -= std::floor(z / box.lz) * box.lz;
+          if (z >= box.lz) z -= box.lz;
+        }
+      }
+    }
+  }
+
+  // Bins grains into cells of edge >= the largest cutoff and re-orders them cell by cell (counting sort,
+  // stable), so that neighbours are near each other in memory.
+  void sortByCell(Particles& p, const Box& box) {
+    const std::size_t n = p.size();
+    double largestRadius = 0.0;
+    double zMin = 0.0;
+    double zMax = 0.0;
+    if (n > 0) {
+      zMin = zMax = p.z[0];
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      largestRadius = std::max(largestRadius, p.radius[i]);
+      zMin = std::min(zMin, p.z[i]);
+      zMax = std::max(zMax, p.z[i]);
+    }
+    const double cutoff = 2.0 * largestRadius + m_skin;
+    m_cellsX = static_cast<int>(std::floor(box.lx / cutoff));
+    m_cellsY = static_cast<int>(std::floor(box.ly / cutoff));
+    if (m_cellsX < 3 || m_cellsY < 3) {
+      std::ostringstream message;
+      message << "the periodic box (" << box.lx << " x " << box.ly
+              << " d) must be at least 3 neighbour cutoffs (3 x " << cutoff
+              << " d) long in x and y: enlarge the box or reduce the skin";
+      throw ParameterError(message.str());
+    }
+    if (box.periodicZ()) {
+      zMin = 0.0;
+      m_cellsZ = static_cast<int>(std::floor(box.lz / cutoff));
+      if (m_cellsZ < 3) {
+        std::ostringstream message;
+        message << "the periodic z length (" << box.lz << " d) must be at least 3 neighbour cutoffs (3 x "
+                << cutoff << " d): enlarge the box or reduce the skin";
+        throw ParameterError(message.str());
+      }
+      m_cellEdgeZ = box.lz / m_cellsZ;
+    } else {
+      m_cellsZ = static_cast<int>(std::floor((zMax - zMin) / cutoff)) + 1;
+      m_cellEdgeZ = cutoff;
+    }
+    m_zMin = zMin;
+    const double invEdgeX = m_cellsX / box.lx;
+    const double invEdgeY = m_cellsY / box.ly;
+    const std::size_t cellCount = static_cast<std::size_t>(m_cellsX) * m_cellsY * m_cellsZ;
+
+    m_cellOf.resize(n);
+    m_cellStart.assign(cellCount + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const int cx = std::min(static_cast<int>(p.x[i] * invEdgeX), m_cellsX - 1);
+      const int cy = std::min(static_cast<int>(p.y[i] * invEdgeY), m_cellsY - 1);
+      const int cz = std::min(static_cast<int>((p.z[i] - zMin) / m_cellEdgeZ), m_cellsZ - 1);
+      const std::uint32_t cell = static_cast<std::uint32_t>((cz * m_cellsY + cy) * m_cellsX + cx);
+      m_cellOf[i] = cell;
+      ++m_cellStart[cell + 1];
+    }
+    std::partial_sum(m_cellStart.begin(), m_cellStart.end(), m_cellStart.begin());
+    std::vector<std::uint32_t> order(n);
+    {
+      std::vector<std::uint32_t> next(m_cellStart.begin(), m_cellStart.end() - 1);
+      for (std::size_t i = 0; i < n; ++i) {
+        order[next[m_cellOf[i]]++] = static_cast<std::uint32_t>(i);
+      }
+    }
+    std::vector<double> scratch;
+    p.permute(order, scratch);
+    for (std::size_t k = 0; k < n; ++k) {
+      m_cellOf[k] = 0;
+    }
+    for (std::size_t c = 0; c < cellCount; ++c) {
+      for (std::uint32_t k = m_cellStart[c]; k < m_cellStart[c + 1]; ++k) {
+        m_cellOf[k] = static_cast<std::uint32_t>(c);
+      }
+    }
+  }
+
+  // Half list: every pair (i, j), i < j, closer than r_i + r_j + skin, except pairs of two fixed grains.
+  void buildPairs(const Particles& p, const Box& box) {
+    const std::size_t n = p.size();
+    m_pairI.clear();
+    m_pairJ.clear();
+    m_pairImage.clear();
+    m_rowStart.assign(n + 1, 0);
+    m_imageX = {};
+    m_imageY = {};
+    m_imageZ = {};
+    for (int ix = -1; ix <= 1; ++ix) {
+      for (int iy = -1; iy <= 1; ++iy) {
+        for (int iz = -1; iz <= 1; ++iz) {
+          m_imageX[imageCode(ix, iy, iz)] = ix * box.lx;
+          m_imageY[imageCode(ix, iy, iz)] = iy * box.ly;
+          m_imageZ[imageCode(ix, iy, iz)] = iz * box.lz;
+        }
+      }
+    }
+    const bool periodicZ = box.periodicZ();
+    const int perLayer = m_cellsX * m_cellsY;
+    for (std::size_t i = 0; i < n; ++i) {
+      m_rowStart[i] = static_cast<std::uint32_t>(m_pairJ.size());
+      const std::uint32_t cell = m_cellOf[i];
+      const int cz = static_cast<int>(cell) / perLayer;
+      const int cy = (static_cast<int>(cell) % perLayer) / m_cellsX;
+      const int cx = static_cast<int>(cell) % m_cellsX;
+      const double xi = p.x[i];
+      const double yi = p.y[i];
+      const double zi = p.z[i];
+      const double ri = p.radius[i];
+      const bool fixedI = p.fixed[i] != 0;
+      for (int dz = -1; dz <= 1; ++dz) {
+        int nz = cz + dz;
+        int iz = 0;
+        if (periodicZ) {
+          if (nz < 0) { nz += m_cellsZ; iz = -1; }
+          if (nz >= m_cellsZ) { nz -= m_cellsZ; iz = 1; }
+        } else if (nz < 0 || nz >= m_cellsZ) {
+          continue;
+        }
+        for (int dy = -1; dy <= 1; ++dy) {
+          int ny = cy + dy;
+          int iy = 0;
+          if (ny < 0) { ny += m_cellsY; iy = -1; }
+          if (ny >= m_cellsY) { ny -= m_cellsY; iy = 1; }
+          for (int dx = -1; dx <= 1; ++dx) {
+            int nx = cx + dx;
+            int ix = 0;
+            if (nx < 0) { nx += m_cellsX; ix = -1; }
+            if (nx >= m_cellsX) { nx -= m_cellsX; ix = 1; }
+            const std::uint32_t other = static_cast<std::uint32_t>((nz * m_cellsY + ny) * m_cellsX + nx);
+            const std::uint32_t end = m_cellStart[other + 1];
+            std::uint32_t j = std::max<std::uint32_t>(m_cellStart[other], static_cast<std::uint32_t>(i + 1));
+            const std::uint8_t code = imageCode(ix, iy, iz);
+            const double ox = m_imageX[code];
+            const double oy = m_imageY[code];
+            const double oz = m_imageZ[code];
+            for (; j < end; ++j) {
+              if (fixedI && p.fixed[j]) continue;
+              const double ddx = xi - p.x[j] - ox;
+              const double ddy = yi - p.y[j] - oy;
+              const double ddz = zi - p.z[j] - oz;
+              const double cut = ri + p.radius[j] + m_skin;
+              if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) {
+                m_pairI.push_back(static_cast<std::uint32_t>(i));
+                m_pairJ.push_back(j);
+                m_pairImage.push_back(code);
+              }
+            }
+          }
+        }
+      }
+    }
+    m_rowStart[n] = static_cast<std::uint32_t>(m_pairJ.size());
+    if (m_pairJ.size() > 0xFFFFFFF0u) {
+      throw ParameterError("too many neighbour pairs for 32-bit slots: reduce the skin or the grain count");
+    }
+  }
+
+  // Finds the list slot of each remembered contact; a pair stored in the other order gets the opposite
+  // shear (the tangential displacement of i relative to j).
+  void attachHistory(const Particles& p) {
+    const std::size_t n = p.size();
+    m_contactSlot.clear();
+    m_shearX.clear();
+    m_shearY.clear();
+    m_shearZ.clear();
+    if (m_historyById.empty()) return;
+    // id -> index. Ids are arbitrary 64-bit values: sort (id, index) pairs and search.
+    std::vector<std::pair<std::int64_t, std::uint32_t>> byId(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      byId[i] = {p.id[i], static_cast<std::uint32_t>(i)};
+    }
+    std::sort(byId.begin(), byId.end());
+    auto indexOf = [&](std::int64_t id) -> std::int64_t {
+      auto it = std::lower_bound(byId.begin(), byId.end(), std::make_pair(id, std::uint32_t{0}));
+      if (it == byId.end() || it->first != id) return -1;
+      return it->second;
+    };
+    std::vector<std::pair<std::uint32_t, std::array<double, 3>>> attached;
+    attached.reserve(m_historyById.size());
+    for (const auto& h : m_historyById) {
+      std::int64_t a = indexOf(h.idA);
+      std::int64_t b = indexOf(h.idB);
+      if (a < 0 || b < 0 || a == b) continue;
+      double sign = 1.0;
+      if (a > b) {
+        std::swap(a, b);
+        sign = -1.0;
+      }
+      for (std::uint32_t s = m_rowStart[a]; s < m_rowStart[a + 1]; ++s) {
+        if (m_pairJ[s] == static_cast<std::uint32_t>(b)) {
+          attached.push_back({s, {sign * h.shear[0], sign * h.shear[1], sign * h.shear[2]}});
+          break;
+        }
+      }
+    }
+    std::sort(attached.begin(), attached.end(),
+              [](const auto& l, const auto& r) { return l.first < r.first; });
+    for (const auto& [slot, shear] : attached) {
+      m_contactSlot.push_back(slot);
+      m_shearX.push_back(shear[0]);
+      m_shearY.push_back(shear[1]);
+      m_shearZ.push_back(shear[2]);
+    }
+    m_historyById.clear();
+  }
+
+  // ---- per step ------------------------------------------------------------------------------------
+
+  // Compacts the slots of the touching pairs (in slot order) and carries the history of the pairs that
+  // were already touching; a pair that separated has lost its history.
+  void findContacts(const Particles& p, const Box& box) {
+    (void)box;
+    const std::size_t n = p.size();
+    const int threads = std::max(1, std::min<int>(m_threads, static_cast<int>(n / 256) + 1));
+    m_threadSlots.resize(threads);
+    // Balance rows by their pair counts.
+    std::vector<std::size_t> rowBounds(threads + 1, n);
+    rowBounds[0] = 0;
+    {
+      const std::size_t totalPairs = m_pairJ.size();
+      std::size_t row = 0;
+      for (int t = 1; t < threads; ++t) {
+        const std::size_t target = totalPairs * t / threads;
+        while (row < n && m_rowStart[row] < target) ++row;
+        rowBounds[t] = row;
+      }
+    }
+    const double* __restrict x = p.x.data();
+    const double* __restrict y = p.y.data();
+    const double* __restrict z = p.z.data();
+    const double* __restrict radius = p.radius.data();
+    const std::uint32_t* __restrict rowStart = m_rowStart.data();
+    const std::uint32_t* __restrict pairJ = m_pairJ.data();
+    const std::uint8_t* __restrict image = m_pairImage.data();
+    const double* imageX = m_imageX.data();
+    const double* imageY = m_imageY.data();
+    const double* imageZ = m_imageZ.data();
+    m_threadCounts.assign(threads, 0);
+#pragma omp parallel num_threads(threads)
+    {
+      const int t = omp_get_thread_num();
+      std::vector<std::uint32_t>& out = m_threadSlots[t];
+      std::size_t count = 0;
+      for (std::size_t i = rowBounds[t]; i < rowBounds[t + 1]; ++i) {
+        const std::uint32_t begin = rowStart[i];
+        const std::uint32_t end = rowStart[i + 1];
+        if (out.size() < count + (end - begin)) {
+          out.resize(std::max<std::size_t>(2 * out.size(), count + (end - begin) + 64));
+        }
+        std::uint32_t* __restrict slots = out.data();
+        const double xi = x[i];
+        const double yi = y[i];
+        const double zi = z[i];
+        const double ri = radius[i];
+        for (std::uint32_t s = begin; s < end; ++s) {
+          const std::uint32_t j = pairJ[s];
+          const double dx = xi - x[j] - imageX[image[s]];
+          const double dy = yi - y[j] - imageY[image[s]];
+          const double dz = zi - z[j] - imageZ[image[s]];
+          const double radsum = ri + radius[j];
+          slots[count] = s;
+          count += (dx * dx + dy * dy + dz * dz < radsum * radsum) ? 1 : 0;
+        }
+      }
+      m_threadCounts[t] = count;
+    }
+    std::size_t total = 0;
+    for (int t = 0; t < threads; ++t) total += m_threadCounts[t];
+    m_newSlot.resize(total);
+    {
+      std::size_t offset = 0;
+      for (int t = 0; t < threads; ++t) {
+        std::copy_n(m_threadSlots[t].data(), m_threadCounts[t], m_newSlot.data() + offset);
+        offset += m_threadCounts[t];
+      }
+    }
+    // Merge history: both slot lists are increasing.
+    m_newShearX.resize(total);
+    m_newShearY.resize(total);
+    m_newShearZ.resize(total);
+    std::size_t old = 0;
+    const std::size_t oldCount = m_contactSlot.size();
+    for (std::size_t c = 0; c < total; ++c) {
+      const std::uint32_t s = m_newSlot[c];
+      while (old < oldCount && m_contactSlot[old] < s) ++old;
+      if (old < oldCount && m_contactSlot[old] == s) {
+        m_newShearX[c] = m_shearX[old];
+        m_newShearY[c] = m_shearY[old];
+        m_newShearZ[c] = m_shearZ[old];
+      } else {
+        m_newShearX[c] = 0.0;
+        m_newShearY[c] = 0.0;
+        m_newShearZ[c] = 0.0;
+      }
+    }
+    m_contactSlot.swap(m_newSlot);
+    m_shearX.swap(m_newShearX);
+    m_shearY.swap(m_newShearY);
+    m_shearZ.swap(m_newShearZ);
+  }
+
+  // Copies what the kernel needs of each touching pair into contiguous buffers.
+  void gatherContacts(const Particles& p, const Box& box) {
+    (void)box;
+    const std::size_t nc = m_contactSlot.size();
+    m_buf.resize(nc);
+    const std::uint32_t* __restrict slot = m_contactSlot.data();
+    const std::uint32_t* __restrict pairI = m_pairI.data();
+    const std::uint32_t* __restrict pairJ = m_pairJ.data();
+    const std::uint8_t* __restrict image = m_pairImage.data();
+    ContactBuffer& b = m_buf;
+#pragma omp parallel for schedule(static) num_threads(m_threads)
+    for (std::size_t c = 0; c < nc; ++c) {
+      const std::uint32_t s = slot[c];
+      const std::uint32_t i = pairI[s];
+      const std::uint32_t j = pairJ[s];
+      b.dx[c] = p.x[i] - p.x[j] - m_imageX[image[s]];
+      b.dy[c] = p.y[i] - p.y[j] - m_imageY[image[s]];
+      b.dz[c] = p.z[i] - p.z[j] - m_imageZ[image[s]];
+      b.vx[c] = p.vx[i] - p.vx[j];
+      b.vy[c] = p.vy[i] - p.vy[j];
+      b.vz[c] = p.vz[i] - p.vz[j];
+      const double ri = p.radius[i];
+      const double rj = p.radius[j];
+      b.wx[c] = ri * p.wx[i] + rj * p.wx[j];
+      b.wy[c] = ri * p.wy[i] + rj * p.wy[j];
+      b.wz[c] = ri * p.wz[i] + rj * p.wz[j];
+      const double mi = p.mass[i];
+      const double mj = p.mass[j];
+      // A fixed partner contributes no mass: m_eff is the mobile grain's mass.
+      double meff = mi * mj / (mi + mj);
+      if (p.fixed[i]) meff = mj;
+      if (p.fixed[j]) meff = mi;
+      b.meff[c] = meff;
+      b.radsum[c] = ri + rj;
+      b.reff[c] = ri * rj / (ri + rj);
+    }
+  }
+
+  // LAMMPS gran/hooke/history (and gran/hertz/history), term by term, over the contact buffers.
+  template <NormalLaw Law>
+  void contactKernel(const ContactParams& k, double dt, bool updateHistory) {
+    const std::size_t nc = m_contactSlot.size();
+    ContactBuffer& b = m_buf;
+    const double kn = k.kn;
+    const double kt = k.kt;
+    const double gammaN = k.gammaN;
+    const double gammaT = k.gammaT;
+    const double mu = k.mu;
+    const double gammaTOverKt = kt > 0.0 ? gammaT / kt : 0.0;
+    const double step = updateHistory ? dt : 0.0;
+    const double project = updateHistory ? 1.0 : 0.0;
+    const double* __restrict dxa = b.dx.data();
+    const double* __restrict dya = b.dy.data();
+    const double* __restrict dza = b.dz.data();
+    const double* __restrict vxa = b.vx.data();
+    const double* __restrict vya = b.vy.data();
+    const double* __restrict vza = b.vz.data();
+    const double* __restrict wxa = b.wx.data();
+    const double* __restrict wya = b.wy.data();
+    const double* __restrict wza = b.wz.data();
+    const double* __restrict meffa = b.meff.data();
+    const double* __restrict radsuma = b.radsum.data();
+    const double* __restrict reffa = b.reff.data();
+    double* __restrict sxa = m_shearX.data();
+    double* __restrict sya = m_shearY.data();
+    double* __restrict sza = m_shearZ.data();
+    double* __restrict fxa = b.fx.data();
+    double* __restrict fya = b.fy.data();
+    double* __restrict fza = b.fz.data();
+    double* __restrict t1a = b.t1.data();
+    double* __restrict t2a = b.t2.data();
+    double* __restrict t3a = b.t3.data();
+#pragma omp parallel for simd schedule(static) num_threads(m_threads)
+    for (std::size_t c = 0; c < nc; ++c) {
+      const double delx = dxa[c];
+      const double dely = dya[c];
+      const double delz = dza[c];
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      const double r = std::sqrt(rsq);
+      const double rinv = 1.0 / r;
+      const double rsqinv = 1.0 / rsq;
+      const double meff = meffa[c];
+      const double radsum = radsuma[c];
+
+      // Relative velocity, its normal and tangential parts.
+      const double vr1 = vxa[c];
+      const double vr2 = vya[c];
+      const double vr3 = vza[c];
+      const double vnnr = vr1 * delx + vr2 * dely + vr3 * delz;
+      const double vt1 = vr1 - delx * vnnr * rsqinv;
+      const double vt2 = vr2 - dely * vnnr * rsqinv;
+      const double vt3 = vr3 - delz * vnnr * rsqinv;
+      const double wr1 = wxa[c] * rinv;
+      const double wr2 = wya[c] * rinv;
+      const double wr3 = wza[c] * rinv;
+
+      // Normal force per unit distance along del: spring plus dashpot; the attractive part is kept.
+      const double damp = meff * gammaN * vnnr * rsqinv;
+      double ccel = kn * (radsum - r) * rinv - damp;
+      double scale = 1.0;
+      if constexpr (Law == NormalLaw::Hertz) {
+        scale = std::sqrt((radsum - r) * reffa[c]);
+        ccel *= scale;
+      }
+
+      // Tangential relative velocity at the contact point, rotations included.
+      const double vtr1 = vt1 - (delz * wr2 - dely * wr3);
+      const double vtr2 = vt2 - (delx * wr3 - delz * wr1);
+      const double vtr3 = vt3 - (dely * wr1 - delx * wr2);
+
+      // Shear history: incremented, then projected onto the tangent plane.
+      double s1 = sxa[c] + vtr1 * step;
+      double s2 = sya[c] + vtr2 * step;
+      double s3 = sza[c] + vtr3 * step;
+      const double shrmag = std::sqrt(s1 * s1 + s2 * s2 + s3 * s3);
+      const double rsht = (s1 * delx + s2 * dely + s3 * delz) * rsqinv * project;
+      s1 -= rsht * delx;
+      s2 -= rsht * dely;
+      s3 -= rsht * delz;
+
+      double fs1 = -scale * (kt * s1 + meff * gammaT * vtr1);
+      double fs2 = -scale * (kt * s2 + meff * gammaT * vtr2);
+      double fs3 = -scale * (kt * s3 + meff * gammaT * vtr3);
+
+      // Coulomb limit on the whole normal force: |f_t| <= mu |f_n|.
+      const double fs = std::sqrt(fs1 * fs1 + fs2 * fs2 + fs3 * fs3);
+      const double fn = mu * std::fabs(ccel * r);
+      const bool slide = fs > fn;
+      const bool rescale = slide && shrmag != 0.0;
+      const double ratio = slide ? (rescale ? fn / fs : 0.0) : 1.0;
+      const double g1 = meff * gammaTOverKt * vtr1;
+      const double g2 = meff * gammaTOverKt * vtr2;
+      const double g3 = meff * gammaTOverKt * vtr3;
+      s1 = rescale ? ratio * (s1 + g1) - g1 : s1;
+      s2 = rescale ? ratio * (s2 + g2) - g2 : s2;
+      s3 = rescale ? ratio * (s3 + g3) - g3 : s3;
+      fs1 *= ratio;
+      fs2 *= ratio;
+      fs3 *= ratio;
+
+      sxa[c] = s1;
+      sya[c] = s2;
+      sza[c] = s3;
+      fxa[c] = delx * ccel + fs1;
+      fya[c] = dely * ccel + fs2;
+      fza[c] = delz * ccel + fs3;
+      // Torque on i is -r_i * t, on j -r_j * t (lever arms are the radii).
+      t1a[c] = rinv * (dely * fs3 - delz * fs2);
+      t2a[c] = rinv * (delz * fs1 - delx * fs3);
+      t3a[c] = rinv * (delx * fs2 - dely * fs1);
+    }
+  }
+
+  // Accumulates forces and torques grain by grain in contact order. Thread t owns the grains of one index
+  // range and adds only to them, so there are no races and the sums do not depend on the thread count.
+  void scatterForces(Particles& p, const Eigen::Vector3d& gravity) {
+    const std::size_t n = p.size();
+    const std::size_t nc = m_contactSlot.size();
+    const int threads = std::max(1, std::min<int>(m_threads, static_cast<int>(n / 256) + 1));
+    const std::vector<std::size_t> grainBounds = evenSplit(n, threads);
+    const std::uint32_t* __restrict slot = m_contactSlot.data();
+    const std::uint32_t* __restrict pairI = m_pairI.data();
+    const std::uint32_t* __restrict pairJ = m_pairJ.data();
+    const ContactBuffer& b = m_buf;
+    const double gx = gravity.x();
+    const double gy = gravity.y();
+    const double gz = gravity.z();
+#pragma omp parallel num_threads(threads)
+    {
+      const int t = omp_get_thread_num();
+      const std::size_t lo = grainBounds[t];
+      const std::size_t hi = grainBounds[t + 1];
+      for (std::size_t i = lo; i < hi; ++i) {
+        const double m = p.mass[i];
+        p.fx[i] = m * gx;
+        p.fy[i] = m * gy;
+        p.fz[i] = m * gz;
+        p.tx[i] = 0.0;
+        p.ty[i] = 0.0;
+        p.tz[i] = 0.0;
+      }
+      for (std::size_t c = 0; c < nc; ++c) {
+        const std::uint32_t s = slot[c];
+        const std::uint32_t i = pairI[s];
+        const std::uint32_t j = pairJ[s];
+        if (i >= lo && i < hi) {
+          const double ri = p.radius[i];
+          p.fx[i] += b.fx[c];
+          p.fy[i] += b.fy[c];
+          p.fz[i] += b.fz[c];
+          p.tx[i] -= ri * b.t1[c];
+          p.ty[i] -= ri * b.t2[c];
+          p.tz[i] -= ri * b.t3[c];
+        }
+        if (j >= lo && j < hi) {
+          const double rj = p.radius[j];
+          p.fx[j] -= b.fx[c];
+          p.fy[j] -= b.fy[c];
+          p.fz[j] -= b.fz[c];
+          p.tx[j] -= rj * b.t1[c];
+          p.ty[j] -= rj * b.t2[c];
+          p.tz[j] -= rj * b.t3[c];
+        }
+      }
+      // Fixed grains get no force (LAMMPS fix freeze); their contact forces are not needed for motion.
+      for (std::size_t i = lo; i < hi; ++i) {
+        if (p.fixed[i]) {
+          p.fx[i] = p.fy[i] = p.fz[i] = 0.0;
+          p.tx[i] = p.ty[i] = p.tz[i] = 0.0;
+        }
+      }
+    }
+  }
+
+  struct ContactBuffer {
+    std::vector<double> dx, dy, dz, vx, vy, vz, wx, wy, wz, meff, radsum, reff, fx, fy, fz, t1, t2, t3;
+    void resize(std::size_t n) {
+      for (auto* v : {&dx, &dy, &dz, &vx, &vy, &vz, &wx, &wy, &wz, &meff, &radsum, &reff, &fx, &fy, &fz, &t1, &t2,
+                      &t3}) {
+        v->resize(n);
+      }
+    }
+  };
+
+  double m_skin;
+  int m_threads;
+  bool m_valid = false;
+  std::uint64_t m_rebuilds = 0;
+
+  // Cells
+  int m_cellsX = 0, m_cellsY = 0, m_cellsZ = 0;
+  double m_zMin = 0.0, m_cellEdgeZ = 1.0;
+  std::vector<std::uint32_t> m_cellOf;
+  std::vector<std::uint32_t> m_cellStart;
+
+  // Half list (CSR by i), with the periodic image of j
+  std::vector<std::uint32_t> m_rowStart, m_pairI, m_pairJ;
+  std::vector<std::uint8_t> m_pairImage;
+  std::array<double, 27> m_imageX{}, m_imageY{}, m_imageZ{};
+  std::vector<double> m_holdX, m_holdY, m_holdZ;
+
+  // Touching pairs (increasing slots) with their tangential history
+  std::vector<std::uint32_t> m_contactSlot, m_newSlot;
+  std::vector<double> m_shearX, m_shearY, m_shearZ, m_newShearX, m_newShearY, m_newShearZ;
+  std::vector<std::vector<std::uint32_t>> m_threadSlots;
+  std::vector<std::size_t> m_threadCounts;
+  ContactBuffer m_buf;
+
+  std::vector<IdHistory> m_historyById;
+  std::vector<IdHistory> m_pendingHistory;
+};
+
+}  // namespace
+
+std::unique_ptr<ForceBackend> makeVerletBackend(double skin, int threads) {
+  return std::make_unique<VerletBackend>(skin, threads);
+}
+
+}  // namespace booming::core
