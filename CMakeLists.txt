@@ -25,8 +25,11 @@ find_package(ZLIB REQUIRED)
 
 # Warnings and code-generation flags, attached target by target (no global flags).
 add_library(booming_options INTERFACE)
+# -fno-math-errno and -fno-trapping-math let sqrt and selects around divisions vectorise (results are
+# unchanged: they only drop errno and FP-exception side effects); no -ffast-math, so
+# results stay bit-reproducible and comparable with LAMMPS to round-off.
 target_compile_options(booming_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion-null
-                                                 -march=${BOOMING_ARCH})
+                                                 -march=${BOOMING_ARCH} -fno-math-errno -fno-trapping-math)
 if(BOOMING_SANITIZE)
   target_compile_options(booming_options INTERFACE -fsanitize=${BOOMING_SANITIZE} -fno-omit-frame-pointer
                                                    -fno-sanitize-recover=all)

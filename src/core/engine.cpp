@@ -81,7 +81,9 @@ void Engine::run(std::int64_t steps) {
   }
 }
 
-// Half kick and drift (LAMMPS fix nve/sphere initial_integrate). Fixed grains never move.
+// Half kick and drift (LAMMPS fix nve/sphere initial_integrate). Fixed grains never move: they carry zero
+// velocity (set in the constructor) and zero force and torque (set by every backend), so the same
+// branch-free update leaves them exactly where they are.
 void Engine::initialIntegrate() {
   Particles& p = m_particles;
   const double dtf = 0.5 * m_config.dt;
@@ -105,10 +107,8 @@ void Engine::initialIntegrate() {
   const double* __restrict tz = p.tz.data();
   const double* __restrict mass = p.mass.data();
   const double* __restrict radius = p.radius.data();
-  const std::uint8_t* __restrict fixed = p.fixed.data();
-#pragma omp parallel for schedule(static) num_threads(m_config.threads)
+#pragma omp parallel for simd schedule(static) num_threads(m_config.threads)
   for (std::int64_t i = 0; i < n; ++i) {
-    if (fixed[i]) continue;
     const double dtfm = dtf / mass[i];
     vx[i] += dtfm * fx[i];
     vy[i] += dtfm * fy[i];
@@ -143,10 +143,8 @@ void Engine::finalIntegrate() {
   const double* __restrict tz = p.tz.data();
   const double* __restrict mass = p.mass.data();
   const double* __restrict radius = p.radius.data();
-  const std::uint8_t* __restrict fixed = p.fixed.data();
-#pragma omp parallel for schedule(static) num_threads(m_config.threads)
+#pragma omp parallel for simd schedule(static) num_threads(m_config.threads)
   for (std::int64_t i = 0; i < n; ++i) {
-    if (fixed[i]) continue;
     const double dtfm = dtf / mass[i];
     vx[i] += dtfm * fx[i];
     vy[i] += dtfm * fy[i];
