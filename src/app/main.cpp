@@ -6,6 +6,7 @@
 #include <fmt/core.h>
 #include <fmt/os.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -76,7 +77,6 @@ struct RunDefaults {
 };
 
 int runDefaultScene(const RunDefaults& o, const fs::path& outDir, int threads, bool force) {
-  prepareOutputFolder(outDir, force);
   core::ChuteBedSpec spec;
   spec.mobile = o.grains;
   spec.seed = o.seed;
@@ -91,6 +91,7 @@ int runDefaultScene(const RunDefaults& o, const fs::path& outDir, int threads, b
   config.threads = threads;
   core::Engine engine(std::move(particles), box, config);
   const double mobile = mobileCount(engine.particles());
+  prepareOutputFolder(outDir, force);  // only once every parameter is known to be valid
 
   const auto totalSteps = static_cast<std::int64_t>(std::ceil(o.time / config.dt));
   const auto sampleSteps = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::round(o.sampleInterval / config.dt)));
@@ -110,8 +111,10 @@ int runDefaultScene(const RunDefaults& o, const fs::path& outDir, int threads, b
   const double wall = progress.elapsedSeconds();
 
   writeAtomically(outDir / "series.txt", series);
-  io::writeLammpsData(outDir / "final.data", engine.particles(), engine.box(), 0.0,
-                      40.0, "booming default chute, final state");
+  const auto& z = engine.particles().z;
+  const double top = z.empty() ? 1.0 : *std::max_element(z.begin(), z.end()) + 1.0;
+  io::writeLammpsData(outDir / "final.data", engine.particles(), engine.box(), 0.0, top,
+                      "booming default chute, final state");
   const double grainSteps = static_cast<double>(totalSteps) * static_cast<double>(engine.particles().size());
   writeAtomically(outDir / "summary.json",
                   fmt::format("{{\n  \"scene\": \"default-chute\",\n  \"grains\": {},\n  \"mobile\": {},\n"

@@ -63,9 +63,9 @@ class BruteForceBackend final : public ForceBackend {
         const Vec vr = vi - vj;
         const double vn = vr.dot(normal);
         const Vec vt = vr - vn * normal;
-        // Relative velocity of the surfaces at the contact (LAMMPS: lever arms are the radii).
-        const Vec wsum = (ri * wi + rj * wj) / r;
-        const Vec vtr = vt - del.cross(wsum);
+        // Relative tangential velocity of the surfaces at the contact point: the surface of i there moves
+        // at v_i + w_i x (-r_i n), that of j at v_j + w_j x (r_j n) (LAMMPS: lever arms are the radii).
+        const Vec vtr = vt + normal.cross(ri * wi + rj * wj);
         const double overlap = radsum - r;
         const double hertz = k.law == NormalLaw::Hertz ? std::sqrt(overlap * ri * rj / radsum) : 1.0;
         // Signed normal force along +normal (repulsive when positive).

@@ -181,6 +181,16 @@ Particles& Engine::editParticles() {
   return m_particles;
 }
 
+void Engine::restoreState(Particles particles, const std::vector<ContactHistory>& history, std::int64_t step,
+                          double time) {
+  validateSetup(particles, m_box, m_config);
+  m_particles = std::move(particles);
+  m_backend->setHistory(m_particles, history);
+  m_step = step;
+  m_time = time;
+  m_forcesCurrent = true;
+}
+
 std::vector<ContactHistory> Engine::history() const { return m_backend->history(m_particles); }
 
 void Engine::setHistory(const std::vector<ContactHistory>& history) {

@@ -97,6 +97,11 @@ class Engine {
   // step. Contact history is kept by grain id.
   Particles& editParticles();
 
+  // Replaces the whole state with a saved one whose force and torque arrays are those of the step it was
+  // saved at (a checkpoint): the run then continues exactly as if never stopped, with no setup pass.
+  void restoreState(Particles particles, const std::vector<ContactHistory>& history, std::int64_t step,
+                    double time);
+
   std::vector<ContactHistory> history() const;
   void setHistory(const std::vector<ContactHistory>& history);
   EngineStats stats() const;

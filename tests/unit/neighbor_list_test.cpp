@@ -1,0 +1,252 @@
+// The fast backend (cell-binned Verlet list, compact contacts, vectorised kernel) against the plain
+// O(N^2) reference on random dense periodic packings: forces, torques and history, step after step,
+// across periodic images and through neighbour rebuilds.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <random>
+
+#include "core/engine.hpp"
+#include "core/packing.hpp"
+
+using namespace booming::core;
+
+namespace {
+
+// A dense periodic packing made polydisperse (sigma = 0.2), with some fixed grains, random spins.
+Particles randomPacking(std::uint64_t seed, Box& box, double fixedFraction) {
+  Particles p = makeDensePeriodicPacking(7, 0.97, 0.12, 0.6, seed, box);
+  std::mt19937_64 rng(seed + 17);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double d = 0.85 + 0.3 * unit(rng);
+    p.radius[i] = d / 2.0;
+    p.mass[i] = d * d * d;
+    if (unit(rng) < fixedFraction) {
+      p.fixed[i] = 1;
+    }
+  }
+  return p;
+}
+
+std::map<std::int64_t, std::size_t> indexById(const Particles& p) {
+  std::map<std::int64_t, std::size_t> out;
+  for (std::size_t i = 0; i < p.size(); ++i) out[p.id[i]] = i;
+  return out;
+}
+
+// Scale of the check for each grain: the sum over its contacts of the normal force magnitudes, spring plus
+// dashpot, kn delta + m_eff gamma_n |v_n| (with the end-of-step velocities), by id, from an O(N^2)
+// minimum-image search written here.
+std::map<std::int64_t, double> contactForceScale(const Particles& p, const Box& box, const ContactParams& k) {
+  std::map<std::int64_t, double> scale;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      if (p.fixed[i] && p.fixed[j]) continue;
+      double d[3] = {p.x[i] - p.x[j], p.y[i] - p.y[j], p.z[i] - p.z[j]};
+      const double l[3] = {box.lx, box.ly, box.lz};
+      for (int k = 0; k < 3; ++k) d[k] -= l[k] * std::round(d[k] / l[k]);
+      const double overlap = p.radius[i] + p.radius[j] - std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      if (overlap > 0) {
+        const double r = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        const double vn = ((p.vx[i] - p.vx[j]) * d[0] + (p.vy[i] - p.vy[j]) * d[1] + (p.vz[i] - p.vz[j]) * d[2]) / r;
+        double meff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+        if (p.fixed[i]) meff = p.mass[j];
+        if (p.fixed[j]) meff = p.mass[i];
+        const double magnitude = k.kn * overlap + meff * k.gammaN * std::fabs(vn);
+        scale[p.id[i]] += magnitude;
+        scale[p.id[j]] += magnitude;
+      }
+    }
+  }
+  return scale;
+}
+
+struct Comparison {
+  double force = 0.0;
+  double torque = 0.0;
+  double velocity = 0.0;
+};
+
+Comparison compare(const Engine& fast, const Engine& reference) {
+  Comparison worst;
+  const auto fastIndex = indexById(fast.particles());
+  const Particles& r = reference.particles();
+  const Particles& f = fast.particles();
+  const auto scales = contactForceScale(r, reference.box(), reference.config().contact);
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const std::size_t k = fastIndex.at(r.id[i]);
+    const auto found = scales.find(r.id[i]);
+    if (found == scales.end()) {
+      // No contact: both must give exactly gravity (or zero for a fixed grain).
+      EXPECT_EQ(f.fx[k], r.fx[i]);
+      EXPECT_EQ(f.fz[k], r.fz[i]);
+      EXPECT_EQ(f.tx[k], r.tx[i]);
+      continue;
+    }
+    const double scale = found->second;
+    const double df = std::hypot(f.fx[k] - r.fx[i], f.fy[k] - r.fy[i], f.fz[k] - r.fz[i]) / scale;
+    const double dt = std::hypot(f.tx[k] - r.tx[i], f.ty[k] - r.ty[i], f.tz[k] - r.tz[i]) / (scale * r.radius[i]);
+    const double dv = std::hypot(f.vx[k] - r.vx[i], f.vy[k] - r.vy[i], f.vz[k] - r.vz[i]);
+    worst.force = std::max(worst.force, df);
+    worst.torque = std::max(worst.torque, dt);
+    worst.velocity = std::max(worst.velocity, dv);
+  }
+  return worst;
+}
+
+EngineConfig frictionalConfig(NeighborMethod method, double skin) {
+  EngineConfig config;
+  config.contact = paperContact(2e4, 0.7, 0.5);
+  config.contact.gammaT = 3.0;  // exercise the tangential dashpot too
+  config.gravity = Eigen::Vector3d(0.3, -0.1, -1.0);
+  config.dt = chooseTimeStep(config.contact, 0.6).dt;
+  config.skin = skin;
+  config.neighbors = method;
+  config.threads = 2;
+  return config;
+}
+
+}  // namespace
+
+TEST(NeighborList, VerletForcesEqualBruteForceAcrossImagesAndRebuildsWithHistory) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    Box box;
+    const Particles start = randomPacking(seed, box, 0.1);
+    Engine fast(start, box, frictionalConfig(NeighborMethod::VerletList, 0.05));
+    Engine reference(start, box, frictionalConfig(NeighborMethod::BruteForce, 0.05));
+    fast.setup();
+    reference.setup();
+    double worstForce = compare(fast, reference).force;
+    std::size_t touching = 0;
+    for (int s = 0; s < 300; ++s) {
+      // Both advance one step from the same state (the reference is re-synchronised to the fast engine,
+      // history included), so round-off cannot accumulate into chaotic divergence.
+      reference.restoreState(fast.particles(), fast.history(), fast.stepCount(), fast.time());
+      fast.run(1);
+      reference.run(1);
+      const Comparison c = compare(fast, reference);
+      worstForce = std::max(worstForce, c.force);
+      EXPECT_LT(c.force, 1e-12) << "seed " << seed << " step " << s;
+      EXPECT_LT(c.torque, 1e-12) << "seed " << seed << " step " << s;
+      EXPECT_LT(c.velocity, 1e-12) << "seed " << seed << " step " << s;
+      touching = std::max(touching, fast.stats().contacts);
+      ASSERT_EQ(fast.stats().contacts, reference.stats().contacts) << "seed " << seed << " step " << s;
+    }
+    // The test is meaningful only if the list was rebuilt (history carried) and grains touched across
+    // the periodic faces.
+    EXPECT_GE(fast.stats().rebuilds, 3u) << "seed " << seed;
+    EXPECT_GT(touching, start.size()) << "seed " << seed;
+    // History agrees pair by pair.
+    std::map<std::pair<std::int64_t, std::int64_t>, std::array<double, 3>> refHistory;
+    for (const auto& h : reference.history()) refHistory[{h.idA, h.idB}] = h.shear;
+    std::size_t nonzero = 0;
+    for (const auto& h : fast.history()) {
+      const bool ordered = h.idA < h.idB;
+      const auto key = ordered ? std::make_pair(h.idA, h.idB) : std::make_pair(h.idB, h.idA);
+      ASSERT_TRUE(refHistory.count(key)) << h.idA << "-" << h.idB;
+      const auto& r = refHistory[key];
+      const double sign = ordered ? 1.0 : -1.0;
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(h.shear[k], sign * r[k], 1e-12);
+      }
+      nonzero += (h.shear[0] != 0.0 || h.shear[1] != 0.0 || h.shear[2] != 0.0);
+    }
+    EXPECT_GT(nonzero, 0u);
+    EXPECT_EQ(fast.history().size(), refHistory.size());
+    EXPECT_LT(worstForce, 1e-12);
+  }
+}
+
+TEST(NeighborList, PeriodicImagesTouchAcrossEveryFace) {
+  // Two grains on opposite faces of the box, overlapping only through the periodic image.
+  for (int axis = 0; axis < 3; ++axis) {
+    Box box{6.0, 6.0, 6.0};
+    Particles p;
+    double a[3] = {3.0, 3.0, 3.0};
+    double b[3] = {3.0, 3.0, 3.0};
+    a[axis] = 0.05;
+    b[axis] = 5.15;  // image distance 0.9 < 1
+    p.add(1, a[0], a[1], a[2], 0.5, 1.0, false);
+    p.add(2, b[0], b[1], b[2], 0.5, 1.0, false);
+    EngineConfig config;
+    config.contact = paperContact(2e4);
+    config.gravity.setZero();
+    config.dt = 1e-4;
+    Engine engine(p, box, config);
+    engine.setup();
+    const Particles& q = engine.particles();
+    const std::size_t first = q.id[0] == 1 ? 0 : 1;
+    const double f[3] = {q.fx[first], q.fy[first], q.fz[first]};
+    // Grain 1 is pushed towards +axis: its partner's image sits just below it, at 5.15 - 6 = -0.85.
+    EXPECT_NEAR(f[axis], 2e4 * 0.1, 1e-8) << "axis " << axis;
+    EXPECT_EQ(engine.stats().contacts, 1u);
+  }
+}
+
+TEST(NeighborList, NoForceOutsideContactAndEqualOppositePairForces) {
+  Box box{5.0, 5.0, 5.0};
+  Particles p;
+  p.add(1, 1.0, 1.0, 1.0, 0.5, 1.0, false);
+  p.add(2, 2.0000001, 1.0, 1.0, 0.5, 1.0, false);  // a gap of 1e-7 d
+  p.vx[0] = 1.0;
+  EngineConfig config;
+  config.contact = paperContact(2e5);
+  config.gravity.setZero();
+  config.dt = 1e-6;
+  Engine engine(p, box, config);
+  engine.setup();
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(engine.particles().fx[i], 0.0);
+  }
+  engine.run(20);  // now overlapping by ~1e-5 d
+  const Particles& q = engine.particles();
+  ASSERT_GT(std::fabs(q.fx[0]), 0.0);
+  EXPECT_EQ(q.fx[0], -q.fx[1]);
+  EXPECT_EQ(q.fy[0], -q.fy[1]);
+  EXPECT_EQ(q.fz[0], -q.fz[1]);
+}
+
+TEST(NeighborList, ResultsAreIdenticalForOneAndTwoThreadsAndRepeatable) {
+  Box box;
+  const Particles start = randomPacking(7, box, 0.05);
+  auto runWith = [&](int threads) {
+    EngineConfig config = frictionalConfig(NeighborMethod::VerletList, 0.1);
+    config.threads = threads;
+    Engine engine(start, box, config);
+    engine.run(400);
+    return engine.particles();
+  };
+  const Particles a = runWith(2);
+  const Particles b = runWith(2);
+  const Particles c = runWith(1);
+  ASSERT_EQ(a.size(), c.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.id[i], b.id[i]);
+    EXPECT_EQ(a.x[i], b.x[i]);
+    EXPECT_EQ(a.vx[i], b.vx[i]);
+    EXPECT_EQ(a.wz[i], b.wz[i]);
+    ASSERT_EQ(a.id[i], c.id[i]);
+    EXPECT_EQ(a.x[i], c.x[i]);
+    EXPECT_EQ(a.vz[i], c.vz[i]);
+    EXPECT_EQ(a.wy[i], c.wy[i]);
+  }
+}
+
+TEST(NeighborList, RejectsABoxSmallerThanThreeCutoffs) {
+  Box box{2.5, 10.0, 0.0};
+  Particles p;
+  p.add(1, 1.0, 1.0, 1.0, 0.5, 1.0, false);
+  EngineConfig config;
+  config.contact = paperContact(2e4);
+  config.dt = 1e-4;
+  Engine engine(p, box, config);
+  try {
+    engine.setup();
+    FAIL() << "a 2.5 d box was accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("enlarge the box"), std::string::npos) << e.what();
+  }
+}
