@@ -1,0 +1,3 @@
+add_executable(chute_bench chute_bench.cpp)
+target_link_libraries(chute_bench PRIVATE booming_core booming_io booming_options)
+set_target_properties(chute_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

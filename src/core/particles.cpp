@@ -7,14 +7,16 @@ namespace booming::core {
 namespace {
 
 template <typename T, typename Scratch>
-void permuteArray(std::vector<T>& values, const std::vector<std::uint32_t>& order, Scratch& scratch) {
+void permuteArray(std::vector<T>& values, const std::vector<std::uint32_t>& order, Scratch& scratch, int threads) {
   static_assert(sizeof(T) <= sizeof(typename Scratch::value_type));
-  const std::size_t n = values.size();
-  scratch.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
+  const std::int64_t n = static_cast<std::int64_t>(values.size());
+  scratch.resize(values.size());
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t k = 0; k < n; ++k) {
     scratch[k] = static_cast<typename Scratch::value_type>(values[order[k]]);
   }
-  for (std::size_t k = 0; k < n; ++k) {
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t k = 0; k < n; ++k) {
     values[k] = static_cast<T>(scratch[k]);
   }
 }
@@ -54,15 +56,15 @@ void Particles::clear() {
   }
 }
 
-void Particles::permute(const std::vector<std::uint32_t>& order, std::vector<double>& scratch) {
+void Particles::permute(const std::vector<std::uint32_t>& order, std::vector<double>& scratch, int threads) {
   for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius, &mass}) {
-    permuteArray(*v, order, scratch);
+    permuteArray(*v, order, scratch, threads);
   }
   // Integer arrays go through an integer scratch so that 64-bit ids survive exactly.
   std::vector<std::int64_t> integerScratch;
-  permuteArray(id, order, integerScratch);
-  permuteArray(type, order, integerScratch);
-  permuteArray(fixed, order, integerScratch);
+  permuteArray(id, order, integerScratch, threads);
+  permuteArray(type, order, integerScratch, threads);
+  permuteArray(fixed, order, integerScratch, threads);
 }
 
 }  // namespace booming::core

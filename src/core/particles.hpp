@@ -31,8 +31,8 @@ struct Particles {
   void reserve(std::size_t n);
   void clear();
 
-  // Applies new[k] = old[order[k]] to every array.
-  void permute(const std::vector<std::uint32_t>& order, std::vector<double>& scratch);
+  // Applies new[k] = old[order[k]] to every array, on `threads` threads.
+  void permute(const std::vector<std::uint32_t>& order, std::vector<double>& scratch, int threads = 1);
 };
 
 }  // namespace booming::core

@@ -110,19 +110,28 @@ class VerletBackend final : public ForceBackend {
     std::int64_t idB;
     std::array<double, 3> shear;
   };
+  struct IndexHistory {
+    std::uint32_t a;
+    std::uint32_t b;
+    std::array<double, 3> shear;
+  };
 
   // ---- neighbour list ------------------------------------------------------------------------------
 
   bool needsRebuild(const Particles& p) const {
     const std::size_t n = p.size();
     if (n != m_holdX.size()) return true;
-    const double limit = 0.25 * m_skin * m_skin;  // (skin / 2)^2
+    // (skin / 2 - margin)^2: the hold positions are floats (rounding <= 3e-6 d for |x| < 64 d), so the
+    // criterion is made stricter by a margin that covers the rounding of all three coordinates.
+    const double margin = 1e-5 + 1e-6 * m_holdScale;
+    const double half = std::max(0.0, 0.5 * m_skin - margin);
+    const double limit = half * half;
     const double* __restrict x = p.x.data();
     const double* __restrict y = p.y.data();
     const double* __restrict z = p.z.data();
-    const double* __restrict hx = m_holdX.data();
-    const double* __restrict hy = m_holdY.data();
-    const double* __restrict hz = m_holdZ.data();
+    const float* __restrict hx = m_holdX.data();
+    const float* __restrict hy = m_holdY.data();
+    const float* __restrict hz = m_holdZ.data();
     double largest = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : largest) num_threads(m_threads)
     for (std::size_t i = 0; i < n; ++i) {
@@ -140,25 +149,35 @@ class VerletBackend final : public ForceBackend {
     sortByCell(p, box);
     buildPairs(p, box);
     attachHistory(p);
-    m_holdX = p.x;
-    m_holdY = p.y;
-    m_holdZ = p.z;
+    const std::size_t n = p.size();
+    m_holdX.resize(n);
+    m_holdY.resize(n);
+    m_holdZ.resize(n);
+    m_holdScale = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      m_holdX[i] = static_cast<float>(p.x[i]);
+      m_holdY[i] = static_cast<float>(p.y[i]);
+      m_holdZ[i] = static_cast<float>(p.z[i]);
+      m_holdScale = std::max({m_holdScale, std::fabs(p.x[i]), std::fabs(p.y[i]), std::fabs(p.z[i])});
+    }
     m_valid = true;
     ++m_rebuilds;
   }
 
-  // Contact history keyed by grain id, so that it survives the re-sort of the grains.
+  // Contact history of the current list as grain-index pairs, to be re-attached after the re-sort; or, after
+  // an external setHistory, keyed by grain id.
   void captureHistoryById(const Particles& p) {
+    (void)p;
+    m_carried.clear();
     if (!m_valid) {
-      m_historyById = m_pendingHistory;
+      m_historyById = std::move(m_pendingHistory);
       m_pendingHistory.clear();
       return;
     }
-    m_historyById.clear();
-    m_historyById.reserve(m_contactSlot.size());
+    m_carried.reserve(m_contactSlot.size());
     for (std::size_t c = 0; c < m_contactSlot.size(); ++c) {
       const std::uint32_t slot = m_contactSlot[c];
-      m_historyById.push_back({p.id[m_pairI[slot]], p.id[m_pairJ[slot]], {m_shearX[c], m_shearY[c], m_shearZ[c]}});
+      m_carried.push_back({m_pairI[slot], m_pairJ[slot], {m_shearX[c], m_shearY[c], m_shearZ[c]}});
     }
   }
 
@@ -240,18 +259,15 @@ class VerletBackend final : public ForceBackend {
       ++m_cellStart[cell + 1];
     }
     std::partial_sum(m_cellStart.begin(), m_cellStart.end(), m_cellStart.begin());
-    std::vector<std::uint32_t> order(n);
+    std::vector<std::uint32_t>& order = m_order;
+    order.resize(n);
     {
       std::vector<std::uint32_t> next(m_cellStart.begin(), m_cellStart.end() - 1);
       for (std::size_t i = 0; i < n; ++i) {
         order[next[m_cellOf[i]]++] = static_cast<std::uint32_t>(i);
       }
     }
-    std::vector<double> scratch;
-    p.permute(order, scratch);
-    for (std::size_t k = 0; k < n; ++k) {
-      m_cellOf[k] = 0;
-    }
+    p.permute(order, m_permuteScratch, m_threads);
     for (std::size_t c = 0; c < cellCount; ++c) {
       for (std::uint32_t k = m_cellStart[c]; k < m_cellStart[c + 1]; ++k) {
         m_cellOf[k] = static_cast<std::uint32_t>(c);
@@ -280,62 +296,101 @@ class VerletBackend final : public ForceBackend {
     }
     const bool periodicZ = box.periodicZ();
     const int perLayer = m_cellsX * m_cellsY;
-    for (std::size_t i = 0; i < n; ++i) {
-      m_rowStart[i] = static_cast<std::uint32_t>(m_pairJ.size());
-      const std::uint32_t cell = m_cellOf[i];
-      const int cz = static_cast<int>(cell) / perLayer;
-      const int cy = (static_cast<int>(cell) % perLayer) / m_cellsX;
-      const int cx = static_cast<int>(cell) % m_cellsX;
-      const double xi = p.x[i];
-      const double yi = p.y[i];
-      const double zi = p.z[i];
-      const double ri = p.radius[i];
-      const bool fixedI = p.fixed[i] != 0;
-      for (int dz = -1; dz <= 1; ++dz) {
-        int nz = cz + dz;
-        int iz = 0;
-        if (periodicZ) {
-          if (nz < 0) { nz += m_cellsZ; iz = -1; }
-          if (nz >= m_cellsZ) { nz -= m_cellsZ; iz = 1; }
-        } else if (nz < 0 || nz >= m_cellsZ) {
-          continue;
-        }
-        for (int dy = -1; dy <= 1; ++dy) {
-          int ny = cy + dy;
-          int iy = 0;
-          if (ny < 0) { ny += m_cellsY; iy = -1; }
-          if (ny >= m_cellsY) { ny -= m_cellsY; iy = 1; }
-          for (int dx = -1; dx <= 1; ++dx) {
-            int nx = cx + dx;
-            int ix = 0;
-            if (nx < 0) { nx += m_cellsX; ix = -1; }
-            if (nx >= m_cellsX) { nx -= m_cellsX; ix = 1; }
-            const std::uint32_t other = static_cast<std::uint32_t>((nz * m_cellsY + ny) * m_cellsX + nx);
-            const std::uint32_t end = m_cellStart[other + 1];
-            std::uint32_t j = std::max<std::uint32_t>(m_cellStart[other], static_cast<std::uint32_t>(i + 1));
-            const std::uint8_t code = imageCode(ix, iy, iz);
-            const double ox = m_imageX[code];
-            const double oy = m_imageY[code];
-            const double oz = m_imageZ[code];
-            for (; j < end; ++j) {
-              if (fixedI && p.fixed[j]) continue;
-              const double ddx = xi - p.x[j] - ox;
-              const double ddy = yi - p.y[j] - oy;
-              const double ddz = zi - p.z[j] - oz;
-              const double cut = ri + p.radius[j] + m_skin;
-              if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) {
-                m_pairI.push_back(static_cast<std::uint32_t>(i));
-                m_pairJ.push_back(j);
-                m_pairImage.push_back(code);
+    // Rows are built in parallel, each thread over a contiguous range of grains into its own buffers,
+    // then concatenated in row order (the list does not depend on the thread count).
+    const int threads = std::max(1, std::min<int>(m_threads, static_cast<int>(n / 1024) + 1));
+    const std::vector<std::size_t> bounds = evenSplit(n, threads);
+    m_threadPairs.resize(threads);
+    m_threadImages.resize(threads);
+#pragma omp parallel num_threads(threads)
+    {
+      const int t = omp_get_thread_num();
+      std::vector<std::uint32_t>& pairJ = m_threadPairs[t];
+      std::vector<std::uint8_t>& pairImage = m_threadImages[t];
+      pairJ.clear();
+      pairImage.clear();
+      for (std::size_t i = bounds[t]; i < bounds[t + 1]; ++i) {
+        m_rowStart[i] = static_cast<std::uint32_t>(pairJ.size());  // local offset for now
+        const std::uint32_t cell = m_cellOf[i];
+        const int cz = static_cast<int>(cell) / perLayer;
+        const int cy = (static_cast<int>(cell) % perLayer) / m_cellsX;
+        const int cx = static_cast<int>(cell) % m_cellsX;
+        const double xi = p.x[i];
+        const double yi = p.y[i];
+        const double zi = p.z[i];
+        const double ri = p.radius[i];
+        const bool fixedI = p.fixed[i] != 0;
+        for (int dz = -1; dz <= 1; ++dz) {
+          int nz = cz + dz;
+          int iz = 0;
+          if (periodicZ) {
+            if (nz < 0) { nz += m_cellsZ; iz = -1; }
+            if (nz >= m_cellsZ) { nz -= m_cellsZ; iz = 1; }
+          } else if (nz < 0 || nz >= m_cellsZ) {
+            continue;
+          }
+          for (int dy = -1; dy <= 1; ++dy) {
+            int ny = cy + dy;
+            int iy = 0;
+            if (ny < 0) { ny += m_cellsY; iy = -1; }
+            if (ny >= m_cellsY) { ny -= m_cellsY; iy = 1; }
+            for (int dx = -1; dx <= 1; ++dx) {
+              int nx = cx + dx;
+              int ix = 0;
+              if (nx < 0) { nx += m_cellsX; ix = -1; }
+              if (nx >= m_cellsX) { nx -= m_cellsX; ix = 1; }
+              const std::uint32_t other = static_cast<std::uint32_t>((nz * m_cellsY + ny) * m_cellsX + nx);
+              const std::uint32_t end = m_cellStart[other + 1];
+              std::uint32_t j = std::max<std::uint32_t>(m_cellStart[other], static_cast<std::uint32_t>(i + 1));
+              const std::uint8_t code = imageCode(ix, iy, iz);
+              const double ox = m_imageX[code];
+              const double oy = m_imageY[code];
+              const double oz = m_imageZ[code];
+              for (; j < end; ++j) {
+                if (fixedI && p.fixed[j]) continue;
+                const double ddx = xi - p.x[j] - ox;
+                const double ddy = yi - p.y[j] - oy;
+                const double ddz = zi - p.z[j] - oz;
+                const double cut = ri + p.radius[j] + m_skin;
+                if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) {
+                  pairJ.push_back(j);
+                  pairImage.push_back(code);
+                }
               }
             }
           }
         }
       }
     }
-    m_rowStart[n] = static_cast<std::uint32_t>(m_pairJ.size());
-    if (m_pairJ.size() > 0xFFFFFFF0u) {
+    std::size_t total = 0;
+    std::vector<std::size_t> offsets(threads + 1, 0);
+    for (int t = 0; t < threads; ++t) {
+      offsets[t] = total;
+      total += m_threadPairs[t].size();
+    }
+    if (total > 0xFFFFFFF0u) {
       throw ParameterError("too many neighbour pairs for 32-bit slots: reduce the skin or the grain count");
+    }
+    m_pairI.resize(total);
+    m_pairJ.resize(total);
+    m_pairImage.resize(total);
+#pragma omp parallel num_threads(threads)
+    {
+      const int t = omp_get_thread_num();
+      const std::size_t offset = offsets[t];
+      std::copy(m_threadPairs[t].begin(), m_threadPairs[t].end(), m_pairJ.begin() + offset);
+      std::copy(m_threadImages[t].begin(), m_threadImages[t].end(), m_pairImage.begin() + offset);
+      // Release the per-thread copies: they would otherwise double the list's memory between rebuilds.
+      std::vector<std::uint32_t>().swap(m_threadPairs[t]);
+      std::vector<std::uint8_t>().swap(m_threadImages[t]);
+      for (std::size_t i = bounds[t]; i < bounds[t + 1]; ++i) {
+        m_rowStart[i] += static_cast<std::uint32_t>(offset);
+      }
+    }
+    m_rowStart[n] = static_cast<std::uint32_t>(total);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::uint32_t s = m_rowStart[i]; s < m_rowStart[i + 1]; ++s) m_pairI[s] = static_cast<std::uint32_t>(i);
     }
   }
 
@@ -347,45 +402,64 @@ class VerletBackend final : public ForceBackend {
     m_shearX.clear();
     m_shearY.clear();
     m_shearZ.clear();
-    if (m_historyById.empty()) return;
-    // id -> index. Ids are arbitrary 64-bit values: sort (id, index) pairs and search.
-    std::vector<std::pair<std::int64_t, std::uint32_t>> byId(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      byId[i] = {p.id[i], static_cast<std::uint32_t>(i)};
-    }
-    std::sort(byId.begin(), byId.end());
-    auto indexOf = [&](std::int64_t id) -> std::int64_t {
-      auto it = std::lower_bound(byId.begin(), byId.end(), std::make_pair(id, std::uint32_t{0}));
-      if (it == byId.end() || it->first != id) return -1;
-      return it->second;
-    };
-    std::vector<std::pair<std::uint32_t, std::array<double, 3>>> attached;
-    attached.reserve(m_historyById.size());
-    for (const auto& h : m_historyById) {
-      std::int64_t a = indexOf(h.idA);
-      std::int64_t b = indexOf(h.idB);
-      if (a < 0 || b < 0 || a == b) continue;
-      double sign = 1.0;
-      if (a > b) {
-        std::swap(a, b);
-        sign = -1.0;
+    std::vector<IndexHistory> remembered;
+    if (!m_historyById.empty()) {
+      // id -> index. Ids are arbitrary 64-bit values: sort (id, index) pairs and search.
+      std::vector<std::pair<std::int64_t, std::uint32_t>> byId(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        byId[i] = {p.id[i], static_cast<std::uint32_t>(i)};
       }
+      std::sort(byId.begin(), byId.end());
+      auto indexOf = [&](std::int64_t id) -> std::int64_t {
+        auto it = std::lower_bound(byId.begin(), byId.end(), std::make_pair(id, std::uint32_t{0}));
+        if (it == byId.end() || it->first != id) return -1;
+        return it->second;
+      };
+      for (const auto& h : m_historyById) {
+        const std::int64_t a = indexOf(h.idA);
+        const std::int64_t b = indexOf(h.idB);
+        if (a < 0 || b < 0 || a == b) continue;
+        remembered.push_back({static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b), h.shear});
+      }
+      m_historyById.clear();
+    } else {
+      // Old indices -> new ones through the inverse of the sort's permutation.
+      std::vector<std::uint32_t>& newIndex = m_cellOf;  // free until the next rebuild's binning
+      newIndex.resize(n);
+      for (std::size_t k = 0; k < n; ++k) newIndex[m_order[k]] = static_cast<std::uint32_t>(k);
+      remembered.swap(m_carried);
+      for (auto& h : remembered) {
+        h.a = newIndex[h.a];
+        h.b = newIndex[h.b];
+      }
+    }
+    // (slot << 32 | entry) keys: sorting them orders the contacts by slot.
+    std::vector<std::uint64_t> keys;
+    keys.reserve(remembered.size());
+    for (std::size_t e = 0; e < remembered.size(); ++e) {
+      std::uint32_t a = remembered[e].a;
+      std::uint32_t b = remembered[e].b;
+      if (a > b) std::swap(a, b);
       for (std::uint32_t s = m_rowStart[a]; s < m_rowStart[a + 1]; ++s) {
-        if (m_pairJ[s] == static_cast<std::uint32_t>(b)) {
-          attached.push_back({s, {sign * h.shear[0], sign * h.shear[1], sign * h.shear[2]}});
+        if (m_pairJ[s] == b) {
+          keys.push_back((static_cast<std::uint64_t>(s) << 32) | e);
           break;
         }
       }
     }
-    std::sort(attached.begin(), attached.end(),
-              [](const auto& l, const auto& r) { return l.first < r.first; });
-    for (const auto& [slot, shear] : attached) {
-      m_contactSlot.push_back(slot);
-      m_shearX.push_back(shear[0]);
-      m_shearY.push_back(shear[1]);
-      m_shearZ.push_back(shear[2]);
+    std::sort(keys.begin(), keys.end());
+    m_contactSlot.resize(keys.size());
+    m_shearX.resize(keys.size());
+    m_shearY.resize(keys.size());
+    m_shearZ.resize(keys.size());
+    for (std::size_t c = 0; c < keys.size(); ++c) {
+      const IndexHistory& h = remembered[keys[c] & 0xFFFFFFFFu];
+      const double sign = h.a < h.b ? 1.0 : -1.0;
+      m_contactSlot[c] = static_cast<std::uint32_t>(keys[c] >> 32);
+      m_shearX[c] = sign * h.shear[0];
+      m_shearY[c] = sign * h.shear[1];
+      m_shearZ[c] = sign * h.shear[2];
     }
-    m_historyById.clear();
   }
 
   // ---- per step ------------------------------------------------------------------------------------
@@ -501,14 +575,14 @@ class VerletBackend final : public ForceBackend {
       b.dx[c] = p.x[i] - p.x[j] - m_imageX[image[s]];
       b.dy[c] = p.y[i] - p.y[j] - m_imageY[image[s]];
       b.dz[c] = p.z[i] - p.z[j] - m_imageZ[image[s]];
-      b.vx[c] = p.vx[i] - p.vx[j];
-      b.vy[c] = p.vy[i] - p.vy[j];
-      b.vz[c] = p.vz[i] - p.vz[j];
+      b.fx[c] = p.vx[i] - p.vx[j];
+      b.fy[c] = p.vy[i] - p.vy[j];
+      b.fz[c] = p.vz[i] - p.vz[j];
       const double ri = p.radius[i];
       const double rj = p.radius[j];
-      b.wx[c] = ri * p.wx[i] + rj * p.wx[j];
-      b.wy[c] = ri * p.wy[i] + rj * p.wy[j];
-      b.wz[c] = ri * p.wz[i] + rj * p.wz[j];
+      b.t1[c] = ri * p.wx[i] + rj * p.wx[j];
+      b.t2[c] = ri * p.wy[i] + rj * p.wy[j];
+      b.t3[c] = ri * p.wz[i] + rj * p.wz[j];
       const double mi = p.mass[i];
       const double mj = p.mass[j];
       // A fixed partner contributes no mass: m_eff is the mobile grain's mass.
@@ -537,24 +611,20 @@ class VerletBackend final : public ForceBackend {
     const double* __restrict dxa = b.dx.data();
     const double* __restrict dya = b.dy.data();
     const double* __restrict dza = b.dz.data();
-    const double* __restrict vxa = b.vx.data();
-    const double* __restrict vya = b.vy.data();
-    const double* __restrict vza = b.vz.data();
-    const double* __restrict wxa = b.wx.data();
-    const double* __restrict wya = b.wy.data();
-    const double* __restrict wza = b.wz.data();
     const double* __restrict meffa = b.meff.data();
     const double* __restrict radsuma = b.radsum.data();
     const double* __restrict reffa = b.reff.data();
     double* __restrict sxa = m_shearX.data();
     double* __restrict sya = m_shearY.data();
     double* __restrict sza = m_shearZ.data();
-    double* __restrict fxa = b.fx.data();
-    double* __restrict fya = b.fy.data();
-    double* __restrict fza = b.fz.data();
-    double* __restrict t1a = b.t1.data();
-    double* __restrict t2a = b.t2.data();
-    double* __restrict t3a = b.t3.data();
+    // In place: fx, fy, fz hold the relative velocity on input and the force on output; t1, t2, t3 hold
+    // r_i w_i + r_j w_j on input and the torque direction on output (omp simd: iterations are independent).
+    double* fxa = b.fx.data();
+    double* fya = b.fy.data();
+    double* fza = b.fz.data();
+    double* t1a = b.t1.data();
+    double* t2a = b.t2.data();
+    double* t3a = b.t3.data();
 #pragma omp parallel for simd schedule(static) num_threads(m_threads)
     for (std::size_t c = 0; c < nc; ++c) {
       const double delx = dxa[c];
@@ -568,16 +638,16 @@ class VerletBackend final : public ForceBackend {
       const double radsum = radsuma[c];
 
       // Relative velocity, its normal and tangential parts.
-      const double vr1 = vxa[c];
-      const double vr2 = vya[c];
-      const double vr3 = vza[c];
+      const double vr1 = fxa[c];
+      const double vr2 = fya[c];
+      const double vr3 = fza[c];
       const double vnnr = vr1 * delx + vr2 * dely + vr3 * delz;
       const double vt1 = vr1 - delx * vnnr * rsqinv;
       const double vt2 = vr2 - dely * vnnr * rsqinv;
       const double vt3 = vr3 - delz * vnnr * rsqinv;
-      const double wr1 = wxa[c] * rinv;
-      const double wr2 = wya[c] * rinv;
-      const double wr3 = wza[c] * rinv;
+      const double wr1 = t1a[c] * rinv;
+      const double wr2 = t2a[c] * rinv;
+      const double wr3 = t3a[c] * rinv;
 
       // Normal force per unit distance along del: spring plus dashpot; the attractive part is kept.
       const double damp = meff * gammaN * vnnr * rsqinv;
@@ -698,10 +768,10 @@ class VerletBackend final : public ForceBackend {
   }
 
   struct ContactBuffer {
-    std::vector<double> dx, dy, dz, vx, vy, vz, wx, wy, wz, meff, radsum, reff, fx, fy, fz, t1, t2, t3;
+    // fx..fz and t1..t3 are both inputs and outputs of the kernel (see contactKernel).
+    std::vector<double> dx, dy, dz, meff, radsum, reff, fx, fy, fz, t1, t2, t3;
     void resize(std::size_t n) {
-      for (auto* v : {&dx, &dy, &dz, &vx, &vy, &vz, &wx, &wy, &wz, &meff, &radsum, &reff, &fx, &fy, &fz, &t1, &t2,
-                      &t3}) {
+      for (auto* v : {&dx, &dy, &dz, &meff, &radsum, &reff, &fx, &fy, &fz, &t1, &t2, &t3}) {
         v->resize(n);
       }
     }
@@ -716,13 +786,17 @@ class VerletBackend final : public ForceBackend {
   int m_cellsX = 0, m_cellsY = 0, m_cellsZ = 0;
   double m_zMin = 0.0, m_cellEdgeZ = 1.0;
   std::vector<std::uint32_t> m_cellOf;
+  std::vector<double> m_permuteScratch;
   std::vector<std::uint32_t> m_cellStart;
 
   // Half list (CSR by i), with the periodic image of j
   std::vector<std::uint32_t> m_rowStart, m_pairI, m_pairJ;
   std::vector<std::uint8_t> m_pairImage;
+  std::vector<std::vector<std::uint32_t>> m_threadPairs;
+  std::vector<std::vector<std::uint8_t>> m_threadImages;
   std::array<double, 27> m_imageX{}, m_imageY{}, m_imageZ{};
-  std::vector<double> m_holdX, m_holdY, m_holdZ;
+  std::vector<float> m_holdX, m_holdY, m_holdZ;  // positions at the last rebuild (floats: 12 B per grain)
+  double m_holdScale = 0.0;                      // largest |coordinate| then, for the rounding margin
 
   // Touching pairs (increasing slots) with their tangential history
   std::vector<std::uint32_t> m_contactSlot, m_newSlot;
@@ -732,6 +806,8 @@ class VerletBackend final : public ForceBackend {
   ContactBuffer m_buf;
 
   std::vector<IdHistory> m_historyById;
+  std::vector<IndexHistory> m_carried;
+  std::vector<std::uint32_t> m_order;  // the last sort: new index k held old index m_order[k]
   std::vector<IdHistory> m_pendingHistory;
 };
 

@@ -169,7 +169,12 @@ LammpsData readLammpsData(const std::filesystem::path& path, const std::vector<i
   data.box.ly = yhi - data.ylo;
   if (!(data.box.lx > 0.0) || !(data.box.ly > 0.0)) reader.fail("box bounds must have xhi > xlo and yhi > ylo");
 
-  std::map<std::int64_t, std::size_t> indexOfId;
+  // id -> index, as one sorted array (built when the Atoms section ends): no per-node heap allocations.
+  std::vector<std::pair<std::int64_t, std::size_t>> indexOfId;
+  auto findId = [&](std::int64_t id) -> std::int64_t {
+    const auto it = std::lower_bound(indexOfId.begin(), indexOfId.end(), std::make_pair(id, std::size_t{0}));
+    return it != indexOfId.end() && it->first == id ? static_cast<std::int64_t>(it->second) : -1;
+  };
   core::Particles& p = data.particles;
   p.reserve(static_cast<std::size_t>(atomCount));
   bool haveAtoms = false;
@@ -199,13 +204,12 @@ LammpsData readLammpsData(const std::filesystem::path& path, const std::vector<i
         if (!(diameter > 0.0)) reader.fail("the diameter must be positive (point particles are not supported)");
         if (!(density > 0.0)) reader.fail("the density must be positive");
         if (type < 1 || type > 255) reader.fail("atom types must be in 1..255");
-        if (indexOfId.count(id)) reader.fail("atom id " + std::to_string(id) + " appears twice");
         const double x = toDouble(reader, t[4], "x") - data.xlo;
         const double y = toDouble(reader, t[5], "y") - data.ylo;
         const double z = toDouble(reader, t[6], "z") - data.zlo;
         const bool fixed = std::find(fixedTypes.begin(), fixedTypes.end(), static_cast<int>(type)) !=
                            fixedTypes.end();
-        indexOfId[id] = p.size();
+        indexOfId.emplace_back(id, p.size());
         p.add(id, x, y, z, diameter / 2.0, core::sphereMass(diameter, density), fixed,
               static_cast<std::uint8_t>(type));
         ++rows;
@@ -215,9 +219,9 @@ LammpsData readLammpsData(const std::filesystem::path& path, const std::vector<i
                       std::to_string(t.size()));
         }
         const std::int64_t id = toInteger(reader, t[0], "the atom id");
-        const auto it = indexOfId.find(id);
-        if (it == indexOfId.end()) reader.fail("velocity for atom id " + std::to_string(id) + " that has no Atoms line");
-        const std::size_t i = it->second;
+        const std::int64_t found = findId(id);
+        if (found < 0) reader.fail("velocity for atom id " + std::to_string(id) + " that has no Atoms line");
+        const auto i = static_cast<std::size_t>(found);
         p.vx[i] = toDouble(reader, t[1], "vx");
         p.vy[i] = toDouble(reader, t[2], "vy");
         p.vz[i] = toDouble(reader, t[3], "vz");
@@ -231,6 +235,13 @@ LammpsData readLammpsData(const std::filesystem::path& path, const std::vector<i
     }
     if (current == "Atoms") {
       haveAtoms = true;
+      std::sort(indexOfId.begin(), indexOfId.end());
+      for (std::size_t k = 1; k < indexOfId.size(); ++k) {
+        if (indexOfId[k].first == indexOfId[k - 1].first) {
+          throw FormatError(reader.path() + ": atom id " + std::to_string(indexOfId[k].first) +
+                            " appears twice in the Atoms section");
+        }
+      }
       if (rows != atomCount) {
         throw FormatError(reader.path() + ":" + std::to_string(sectionLine) + ": the Atoms section has " +
                           std::to_string(rows) + " lines but the header announces " + std::to_string(atomCount) +

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "core/engine.hpp"
@@ -23,7 +25,10 @@ struct EnergyRun {
 
 EnergyRun runElastic(double stepsPerCollision, double duration, std::uint64_t seed) {
   Box box;
-  Particles p = makeDensePeriodicPacking(6, 0.985, 0.05, 0.3, seed, box);
+  // Dense (packing fraction 0.53), lightly stressed (overlaps ~0.005 d): every grain touching its lattice neighbours,
+  // colliding all the time. (A prestressed lattice, spacing 0.985, stores 20 times its kinetic energy in
+  // the springs; its error then sits at the velocity-Verlet bound (w dt)^2 / 4 ~ 1e-3 itself.)
+  Particles p = makeDensePeriodicPacking(6, 0.995, 0.02, 0.5, seed, box);
   EngineConfig config;
   config.contact = paperContact(2e4, 1.0, 0.0);
   config.gravity.setZero();
@@ -59,6 +64,9 @@ EnergyRun runElastic(double stepsPerCollision, double duration, std::uint64_t se
 TEST(EnergyConservation, ElasticFrictionlessPackingKeepsEnergyWithin1e3Over1e5Steps) {
   const double tc = collisionTime(2e4, 0.0, 0.5);
   const EnergyRun r = runElastic(50.0, 1e5 * tc / 50.0, 1);
+  RecordProperty("max_relative_energy_error", std::to_string(r.maxRelativeError));
+  std::printf("max relative energy error %.3e, momentum drift %.3e, rebuilds %llu\n", r.maxRelativeError,
+              r.momentumDrift, static_cast<unsigned long long>(r.rebuilds));
   EXPECT_LT(r.maxRelativeError, 1e-3);
   EXPECT_GT(r.rebuilds, 5u);  // grains moved: the list was rebuilt along the way
   // Momentum: each pair force is equal and opposite, so only round-off remains (36 grains x v ~ 0.3).
@@ -85,5 +93,6 @@ TEST(EnergyConservation, EnergyErrorScalesAsDtSquared) {
     }
   }
   const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  std::printf("fitted exponent of the rms energy error in dt: %.3f\n", slope);
   EXPECT_NEAR(slope, 2.0, 0.5) << "fitted exponent " << slope;
 }

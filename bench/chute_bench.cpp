@@ -1,0 +1,84 @@
+// Engine-only benchmark on the LAMMPS granular chute state: throughput (atom-steps/s) and resident memory.
+//   chute_bench DATA STEPS THREADS [REPLICAS]   (REPLICAS = 2 tiles the state 2 x 2 in x and y)
+// Prints one line of key=value pairs.
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "core/engine.hpp"
+#include "io/lammps_data.hpp"
+
+using namespace booming;
+
+namespace {
+
+// VmRSS and VmHWM of this process, bytes.
+std::pair<long, long> residentMemory() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  long rss = 0, hwm = 0;
+  while (status >> key) {
+    if (key == "VmRSS:") status >> rss;
+    if (key == "VmHWM:") status >> hwm;
+  }
+  return {rss * 1024, hwm * 1024};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 4) {
+    std::fprintf(stderr, "usage: chute_bench DATA STEPS THREADS [REPLICAS]\n");
+    return 2;
+  }
+  const long steps = std::atol(argv[2]);
+  const int threads = std::atoi(argv[3]);
+  const int replicas = argc > 4 ? std::atoi(argv[4]) : 1;
+  io::LammpsData data = io::readLammpsData(argv[1], {2});
+  core::Particles tiled;
+  core::Box box = data.box;
+  if (replicas > 1) {
+    const core::Particles& p = data.particles;
+    std::int64_t id = 1;
+    for (int a = 0; a < replicas; ++a) {
+      for (int b = 0; b < replicas; ++b) {
+        for (std::size_t i = 0; i < p.size(); ++i) {
+          tiled.add(id++, p.x[i] + a * data.box.lx, p.y[i] + b * data.box.ly, p.z[i], p.radius[i], p.mass[i],
+                    p.fixed[i] != 0, p.type[i]);
+          tiled.vx.back() = p.vx[i];
+          tiled.vy.back() = p.vy[i];
+          tiled.vz.back() = p.vz[i];
+          tiled.wx.back() = p.wx[i];
+          tiled.wy.back() = p.wy[i];
+          tiled.wz.back() = p.wz[i];
+        }
+      }
+    }
+    box.lx *= replicas;
+    box.ly *= replicas;
+  } else {
+    tiled = std::move(data.particles);
+  }
+  data = {};
+  core::EngineConfig config;
+  config.contact = {core::NormalLaw::Hooke, 2e5, 2.0 / 7.0 * 2e5, 50.0, 0.0, 0.5};
+  config.dt = 1e-4;
+  config.skin = std::getenv("BOOMING_SKIN") ? std::atof(std::getenv("BOOMING_SKIN")) : 0.1;
+  config.gravity = core::chuteGravity(26.0);
+  config.threads = threads;
+  const std::size_t n = tiled.size();
+  core::Engine engine(std::move(tiled), box, config);
+  engine.setup();
+  const auto start = std::chrono::steady_clock::now();
+  engine.run(steps);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto [rss, hwm] = residentMemory();
+  std::printf("grains=%zu steps=%ld threads=%d wall=%.4f atom_steps_per_s=%.5e rss_bytes=%ld hwm_bytes=%ld "
+              "rebuilds=%llu ke=%.10f\n",
+              n, steps, threads, wall, static_cast<double>(n) * steps / wall, rss, hwm,
+              static_cast<unsigned long long>(engine.stats().rebuilds), engine.translationalKineticEnergy());
+  return 0;
+}
