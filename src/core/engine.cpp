@@ -81,13 +81,15 @@ void Engine::run(std::int64_t steps) {
   }
 }
 
-// Half kick and drift (LAMMPS fix nve/sphere initial_integrate). Fixed grains never move: they carry zero
-// velocity (set in the constructor) and zero force and torque (set by every backend), so the same
-// branch-free update leaves them exactly where they are.
-void Engine::initialIntegrate() {
-  Particles& p = m_particles;
-  const double dtf = 0.5 * m_config.dt;
-  const double dtv = m_config.dt;
+namespace {
+
+// One half kick of velocities and angular velocities, plus the drift when Drift (LAMMPS fix nve/sphere:
+// initial_integrate = half kick + drift, final_integrate = half kick). Fixed grains never move: they carry
+// zero velocity (set in the Engine constructor) and zero force and torque (set by every backend), so the
+// same branch-free update leaves them exactly where they are.
+template <bool Drift>
+void halfKick(Particles& p, double dt, int threads) {
+  const double dtf = 0.5 * dt;
   const double dtfRotate = dtf / kInertiaFactor;
   const std::int64_t n = static_cast<std::int64_t>(p.size());
   double* __restrict x = p.x.data();
@@ -107,15 +109,17 @@ void Engine::initialIntegrate() {
   const double* __restrict tz = p.tz.data();
   const double* __restrict mass = p.mass.data();
   const double* __restrict radius = p.radius.data();
-#pragma omp parallel for simd schedule(static) num_threads(m_config.threads)
+#pragma omp parallel for simd schedule(static) num_threads(threads)
   for (std::int64_t i = 0; i < n; ++i) {
     const double dtfm = dtf / mass[i];
     vx[i] += dtfm * fx[i];
     vy[i] += dtfm * fy[i];
     vz[i] += dtfm * fz[i];
-    x[i] += dtv * vx[i];
-    y[i] += dtv * vy[i];
-    z[i] += dtv * vz[i];
+    if constexpr (Drift) {
+      x[i] += dt * vx[i];
+      y[i] += dt * vy[i];
+      z[i] += dt * vz[i];
+    }
     const double dtiRotate = dtfRotate / (radius[i] * radius[i] * mass[i]);
     wx[i] += dtiRotate * tx[i];
     wy[i] += dtiRotate * ty[i];
@@ -123,38 +127,11 @@ void Engine::initialIntegrate() {
   }
 }
 
-// Second half kick (LAMMPS fix nve/sphere final_integrate).
-void Engine::finalIntegrate() {
-  Particles& p = m_particles;
-  const double dtf = 0.5 * m_config.dt;
-  const double dtfRotate = dtf / kInertiaFactor;
-  const std::int64_t n = static_cast<std::int64_t>(p.size());
-  double* __restrict vx = p.vx.data();
-  double* __restrict vy = p.vy.data();
-  double* __restrict vz = p.vz.data();
-  double* __restrict wx = p.wx.data();
-  double* __restrict wy = p.wy.data();
-  double* __restrict wz = p.wz.data();
-  const double* __restrict fx = p.fx.data();
-  const double* __restrict fy = p.fy.data();
-  const double* __restrict fz = p.fz.data();
-  const double* __restrict tx = p.tx.data();
-  const double* __restrict ty = p.ty.data();
-  const double* __restrict tz = p.tz.data();
-  const double* __restrict mass = p.mass.data();
-  const double* __restrict radius = p.radius.data();
-#pragma omp parallel for simd schedule(static) num_threads(m_config.threads)
-  for (std::int64_t i = 0; i < n; ++i) {
-    const double dtfm = dtf / mass[i];
-    vx[i] += dtfm * fx[i];
-    vy[i] += dtfm * fy[i];
-    vz[i] += dtfm * fz[i];
-    const double dtiRotate = dtfRotate / (radius[i] * radius[i] * mass[i]);
-    wx[i] += dtiRotate * tx[i];
-    wy[i] += dtiRotate * ty[i];
-    wz[i] += dtiRotate * tz[i];
-  }
-}
+}  // namespace
+
+void Engine::initialIntegrate() { halfKick<true>(m_particles, m_config.dt, m_config.threads); }
+
+void Engine::finalIntegrate() { halfKick<false>(m_particles, m_config.dt, m_config.threads); }
 
 void Engine::setGravity(const Eigen::Vector3d& gravity) {
   m_config.gravity = gravity;
