@@ -178,7 +178,6 @@ LammpsData readLammpsData(const std::filesystem::path& path, const std::vector<i
   core::Particles& p = data.particles;
   p.reserve(static_cast<std::size_t>(atomCount));
   bool haveAtoms = false;
-  std::size_t velocityCount = 0;
   while (!section.empty()) {
     std::string nextSection;
     const std::string current = section;
@@ -229,7 +228,6 @@ LammpsData readLammpsData(const std::filesystem::path& path, const std::vector<i
         p.wy[i] = toDouble(reader, t[5], "wy");
         p.wz[i] = toDouble(reader, t[6], "wz");
         ++rows;
-        ++velocityCount;
       }
       // Other sections are skipped.
     }
@@ -255,7 +253,6 @@ LammpsData readLammpsData(const std::filesystem::path& path, const std::vector<i
     section = nextSection;
   }
   if (!haveAtoms) reader.fail("no Atoms section");
-  (void)velocityCount;
   // Wrap positions into the periodic box.
   for (std::size_t i = 0; i < p.size(); ++i) {
     p.x[i] -= std::floor(p.x[i] / data.box.lx) * data.box.lx;
