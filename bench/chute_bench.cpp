@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/engine.hpp"
+#include "core/presets.hpp"
 #include "io/lammps_data.hpp"
 
 using namespace booming;
@@ -63,12 +64,8 @@ int main(int argc, char** argv) {
     tiled = std::move(data.particles);
   }
   data = {};
-  core::EngineConfig config;
-  config.contact = {core::NormalLaw::Hooke, 2e5, 2.0 / 7.0 * 2e5, 50.0, 0.0, 0.5};
-  config.dt = 1e-4;
-  config.skin = std::getenv("BOOMING_SKIN") ? std::atof(std::getenv("BOOMING_SKIN")) : 0.1;
-  config.gravity = core::chuteGravity(26.0);
-  config.threads = threads;
+  core::EngineConfig config = core::lammpsChuteBenchmark(core::NormalLaw::Hooke, threads);
+  if (std::getenv("BOOMING_SKIN")) config.skin = std::atof(std::getenv("BOOMING_SKIN"));
   const std::size_t n = tiled.size();
   core::Engine engine(std::move(tiled), box, config);
   engine.setup();

@@ -43,8 +43,8 @@ class VerletBackend final : public ForceBackend {
     if (!m_valid || needsRebuild(p)) {
       rebuild(p, box);
     }
-    findContacts(p, box);
-    gatherContacts(p, box);
+    findContacts(p);
+    gatherContacts(p);
     if (contact.law == NormalLaw::Hooke) {
       contactKernel<NormalLaw::Hooke>(contact, dt, updateHistory);
     } else {
@@ -69,14 +69,13 @@ class VerletBackend final : public ForceBackend {
     return out;
   }
 
-  void setHistory(const Particles& p, const std::vector<ContactHistory>& history) override {
+  void setHistory(const Particles&, const std::vector<ContactHistory>& history) override {
     // Stored by id and attached to list slots at the next rebuild.
     m_pendingHistory.clear();
     m_pendingHistory.reserve(history.size());
     for (const auto& h : history) {
       m_pendingHistory.push_back({h.idA, h.idB, h.shear});
     }
-    (void)p;
     m_valid = false;
   }
 
@@ -144,7 +143,7 @@ class VerletBackend final : public ForceBackend {
   }
 
   void rebuild(Particles& p, const Box& box) {
-    captureHistoryById(p);
+    captureHistory();
     wrapPositions(p, box);
     sortByCell(p, box);
     buildPairs(p, box);
@@ -166,8 +165,7 @@ class VerletBackend final : public ForceBackend {
 
   // Contact history of the current list as grain-index pairs, to be re-attached after the re-sort; or, after
   // an external setHistory, keyed by grain id.
-  void captureHistoryById(const Particles& p) {
-    (void)p;
+  void captureHistory() {
     m_carried.clear();
     if (!m_valid) {
       m_historyById = std::move(m_pendingHistory);
@@ -243,7 +241,6 @@ class VerletBackend final : public ForceBackend {
       m_cellsZ = static_cast<int>(std::floor((zMax - zMin) / cutoff)) + 1;
       m_cellEdgeZ = cutoff;
     }
-    m_zMin = zMin;
     const double invEdgeX = m_cellsX / box.lx;
     const double invEdgeY = m_cellsY / box.ly;
     const std::size_t cellCount = static_cast<std::size_t>(m_cellsX) * m_cellsY * m_cellsZ;
@@ -466,8 +463,7 @@ class VerletBackend final : public ForceBackend {
 
   // Compacts the slots of the touching pairs (in slot order) and carries the history of the pairs that
   // were already touching; a pair that separated has lost its history.
-  void findContacts(const Particles& p, const Box& box) {
-    (void)box;
+  void findContacts(const Particles& p) {
     const std::size_t n = p.size();
     const int threads = std::max(1, std::min<int>(m_threads, static_cast<int>(n / 256) + 1));
     m_threadSlots.resize(threads);
@@ -558,8 +554,7 @@ class VerletBackend final : public ForceBackend {
   }
 
   // Copies what the kernel needs of each touching pair into contiguous buffers.
-  void gatherContacts(const Particles& p, const Box& box) {
-    (void)box;
+  void gatherContacts(const Particles& p) {
     const std::size_t nc = m_contactSlot.size();
     m_buf.resize(nc);
     const std::uint32_t* __restrict slot = m_contactSlot.data();
@@ -784,7 +779,7 @@ class VerletBackend final : public ForceBackend {
 
   // Cells
   int m_cellsX = 0, m_cellsY = 0, m_cellsZ = 0;
-  double m_zMin = 0.0, m_cellEdgeZ = 1.0;
+  double m_cellEdgeZ = 1.0;
   std::vector<std::uint32_t> m_cellOf;
   std::vector<double> m_permuteScratch;
   std::vector<std::uint32_t> m_cellStart;

@@ -8,6 +8,7 @@
 #include <map>
 
 #include "core/engine.hpp"
+#include "core/presets.hpp"
 #include "io/lammps_data.hpp"
 
 using namespace booming;
@@ -26,18 +27,7 @@ struct Agreement {
 Agreement runAgainstLammps(core::NormalLaw law, const std::string& dumpName, int threads) {
   const fs::path dir = fs::path(BOOMING_TEST_DATA) / "lammps-chute";
   io::LammpsData data = io::readLammpsData(dir / "data.chute.gz", {2});
-  core::EngineConfig config;
-  config.contact.law = law;
-  config.contact.kn = 2e5;
-  config.contact.kt = 2.0 / 7.0 * 2e5;
-  config.contact.gammaN = 50.0;
-  config.contact.gammaT = 0.0;
-  config.contact.mu = 0.5;
-  config.dt = 1e-4;
-  config.skin = 0.1;
-  config.gravity = core::chuteGravity(26.0);
-  config.threads = threads;
-  core::Engine engine(std::move(data.particles), data.box, config);
+  core::Engine engine(std::move(data.particles), data.box, core::lammpsChuteBenchmark(law, threads));
   engine.run(100);
   EXPECT_GE(engine.stats().rebuilds, 2u);  // rebuilds with history happened within the 100 steps
 
@@ -83,12 +73,7 @@ TEST(LammpsCrossCode, HookeTotalsMatchThePublishedLammpsThermoOutput) {
   // LAMMPS printed 784292.08 and 1571.0968 at step 100 (README beside the data).
   const fs::path dir = fs::path(BOOMING_TEST_DATA) / "lammps-chute";
   io::LammpsData data = io::readLammpsData(dir / "data.chute.gz", {2});
-  core::EngineConfig config;
-  config.contact = {core::NormalLaw::Hooke, 2e5, 2.0 / 7.0 * 2e5, 50.0, 0.0, 0.5};
-  config.dt = 1e-4;
-  config.gravity = core::chuteGravity(26.0);
-  config.threads = 1;
-  core::Engine engine(std::move(data.particles), data.box, config);
+  core::Engine engine(std::move(data.particles), data.box, core::lammpsChuteBenchmark(core::NormalLaw::Hooke, 1));
   EXPECT_NEAR(engine.translationalKineticEnergy(), 784139.13, 0.01);
   EXPECT_NEAR(engine.rotationalKineticEnergy(), 1601.1263, 0.0001);
   engine.run(100);
