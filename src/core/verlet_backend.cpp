@@ -302,12 +302,13 @@ class VerletBackend final : public ForceBackend {
 #pragma omp parallel num_threads(threads)
     {
       const int t = omp_get_thread_num();
-      std::vector<std::uint32_t>& pairJ = m_threadPairs[t];
-      std::vector<std::uint8_t>& pairImage = m_threadImages[t];
-      pairJ.clear();
-      pairImage.clear();
+      // Thread-local buffers (vectors owned by one thread, so no false sharing of their end pointers),
+      // sized from the last build and grown cell by cell; appends are branch-free.
+      std::vector<std::uint32_t> pairJ(m_lastPairCount / threads + m_lastPairCount / (8 * threads) + 1024);
+      std::vector<std::uint8_t> pairImage(pairJ.size());
+      std::size_t count = 0;
       for (std::size_t i = bounds[t]; i < bounds[t + 1]; ++i) {
-        m_rowStart[i] = static_cast<std::uint32_t>(pairJ.size());  // local offset for now
+        m_rowStart[i] = static_cast<std::uint32_t>(count);  // local offset for now
         const std::uint32_t cell = m_cellOf[i];
         const int cz = static_cast<int>(cell) / perLayer;
         const int cy = (static_cast<int>(cell) % perLayer) / m_cellsX;
@@ -343,21 +344,29 @@ class VerletBackend final : public ForceBackend {
               const double ox = m_imageX[code];
               const double oy = m_imageY[code];
               const double oz = m_imageZ[code];
+              if (end > j && pairJ.size() < count + (end - j)) {
+                const std::size_t grown = std::max<std::size_t>(2 * pairJ.size(), count + (end - j) + 1024);
+                pairJ.resize(grown);
+                pairImage.resize(grown);
+              }
               for (; j < end; ++j) {
-                if (fixedI && p.fixed[j]) continue;
                 const double ddx = xi - p.x[j] - ox;
                 const double ddy = yi - p.y[j] - oy;
                 const double ddz = zi - p.z[j] - oz;
                 const double cut = ri + p.radius[j] + m_skin;
-                if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) {
-                  pairJ.push_back(j);
-                  pairImage.push_back(code);
-                }
+                const bool near = ddx * ddx + ddy * ddy + ddz * ddz < cut * cut;
+                pairJ[count] = j;
+                pairImage[count] = code;
+                count += (near && !(fixedI && p.fixed[j])) ? 1 : 0;
               }
             }
           }
         }
       }
+      pairJ.resize(count);
+      pairImage.resize(count);
+      m_threadPairs[t] = std::move(pairJ);
+      m_threadImages[t] = std::move(pairImage);
     }
     std::size_t total = 0;
     std::vector<std::size_t> offsets(threads + 1, 0);
@@ -385,6 +394,7 @@ class VerletBackend final : public ForceBackend {
       }
     }
     m_rowStart[n] = static_cast<std::uint32_t>(total);
+    m_lastPairCount = total;
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (std::size_t i = 0; i < n; ++i) {
       for (std::uint32_t s = m_rowStart[i]; s < m_rowStart[i + 1]; ++s) m_pairI[s] = static_cast<std::uint32_t>(i);
@@ -788,6 +798,7 @@ class VerletBackend final : public ForceBackend {
   std::vector<std::uint32_t> m_rowStart, m_pairI, m_pairJ;
   std::vector<std::uint8_t> m_pairImage;
   std::vector<std::vector<std::uint32_t>> m_threadPairs;
+  std::size_t m_lastPairCount = 0;
   std::vector<std::vector<std::uint8_t>> m_threadImages;
   std::array<double, 27> m_imageX{}, m_imageY{}, m_imageZ{};
   std::vector<float> m_holdX, m_holdY, m_holdZ;  // positions at the last rebuild (floats: 12 B per grain)
