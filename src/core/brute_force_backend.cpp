@@ -135,7 +135,7 @@ class BruteForceBackend final : public ForceBackend {
     }
   }
 
-  double elasticEnergy(const ContactParams&) const override { return m_elastic; }
+  double elasticEnergy(const Particles&, const ContactParams&) const override { return m_elastic; }
 
   EngineStats stats() const override {
     EngineStats s;

@@ -177,7 +177,7 @@ void Engine::setHistory(const std::vector<ContactHistory>& history) {
 
 EngineStats Engine::stats() const { return m_backend->stats(); }
 
-double Engine::elasticEnergy() const { return m_backend->elasticEnergy(m_config.contact); }
+double Engine::elasticEnergy() const { return m_backend->elasticEnergy(m_particles, m_config.contact); }
 
 double Engine::translationalKineticEnergy() const {
   const Particles& p = m_particles;

@@ -67,7 +67,7 @@ class ForceBackend {
   virtual EngineStats stats() const = 0;
   // Elastic energy stored in the contacts of the last force computation (normal springs, and tangential
   // springs of Hooke contacts), m g d.
-  virtual double elasticEnergy(const ContactParams& contact) const = 0;
+  virtual double elasticEnergy(const Particles& particles, const ContactParams& contact) const = 0;
 };
 
 class Engine {

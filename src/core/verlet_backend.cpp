@@ -44,11 +44,10 @@ class VerletBackend final : public ForceBackend {
       rebuild(p, box);
     }
     findContacts(p);
-    gatherContacts(p);
     if (contact.law == NormalLaw::Hooke) {
-      contactKernel<NormalLaw::Hooke>(contact, dt, updateHistory);
+      computeContactForces<NormalLaw::Hooke>(p, contact, dt, updateHistory);
     } else {
-      contactKernel<NormalLaw::Hertz>(contact, dt, updateHistory);
+      computeContactForces<NormalLaw::Hertz>(p, contact, dt, updateHistory);
     }
     scatterForces(p, gravity);
   }
@@ -79,14 +78,21 @@ class VerletBackend final : public ForceBackend {
     m_valid = false;
   }
 
-  double elasticEnergy(const ContactParams& k) const override {
+  double elasticEnergy(const Particles& p, const ContactParams& k) const override {
+    if (!m_valid) return 0.0;
     const std::size_t nc = m_contactSlot.size();
     double sum = 0.0;
     for (std::size_t c = 0; c < nc; ++c) {
-      const double r = std::sqrt(m_buf.dx[c] * m_buf.dx[c] + m_buf.dy[c] * m_buf.dy[c] + m_buf.dz[c] * m_buf.dz[c]);
-      const double overlap = m_buf.radsum[c] - r;
+      const std::uint32_t s = m_contactSlot[c];
+      const std::uint32_t i = m_pairI[s];
+      const std::uint32_t j = m_pairJ[s];
+      const double dx = p.x[i] - p.x[j] - m_imageX[m_pairImage[s]];
+      const double dy = p.y[i] - p.y[j] - m_imageY[m_pairImage[s]];
+      const double dz = p.z[i] - p.z[j] - m_imageZ[m_pairImage[s]];
+      const double radsum = p.radius[i] + p.radius[j];
+      const double overlap = radsum - std::sqrt(dx * dx + dy * dy + dz * dz);
       if (k.law == NormalLaw::Hertz) {
-        sum += 0.4 * k.kn * std::sqrt(overlap * m_buf.reff[c]) * overlap * overlap;
+        sum += 0.4 * k.kn * std::sqrt(overlap * p.radius[i] * p.radius[j] / radsum) * overlap * overlap;
       } else {
         sum += 0.5 * k.kn * overlap * overlap +
                0.5 * k.kt * (m_shearX[c] * m_shearX[c] + m_shearY[c] * m_shearY[c] + m_shearZ[c] * m_shearZ[c]);
@@ -563,151 +569,146 @@ class VerletBackend final : public ForceBackend {
     m_shearZ.swap(m_newShearZ);
   }
 
-  // Copies what the kernel needs of each touching pair into contiguous buffers.
-  void gatherContacts(const Particles& p) {
+  // LAMMPS gran/hooke/history (and gran/hertz/history), term by term. Contacts go in chunks of kChunk: the
+  // inputs of a chunk are gathered into small contiguous arrays (they stay in L1), then the kernel runs over
+  // them vectorised (no hardware gathers), writing the shear history in place and the force and torque
+  // direction of each contact for the scatter.
+  template <NormalLaw Law>
+  void computeContactForces(const Particles& p, const ContactParams& contact, double dt, bool updateHistory) {
     const std::size_t nc = m_contactSlot.size();
-    m_buf.resize(nc);
+    m_out.resize(nc);
+    const double kn = contact.kn;
+    const double kt = contact.kt;
+    const double gammaN = contact.gammaN;
+    const double gammaT = contact.gammaT;
+    const double mu = contact.mu;
+    const double gammaTOverKt = kt > 0.0 ? gammaT / kt : 0.0;
+    const double step = updateHistory ? dt : 0.0;
+    const double project = updateHistory ? 1.0 : 0.0;
     const std::uint32_t* __restrict slot = m_contactSlot.data();
     const std::uint32_t* __restrict pairI = m_pairI.data();
     const std::uint32_t* __restrict pairJ = m_pairJ.data();
     const std::uint8_t* __restrict image = m_pairImage.data();
-    ContactBuffer& b = m_buf;
-#pragma omp parallel for schedule(static) num_threads(m_threads)
-    for (std::size_t c = 0; c < nc; ++c) {
-      const std::uint32_t s = slot[c];
-      const std::uint32_t i = pairI[s];
-      const std::uint32_t j = pairJ[s];
-      b.dx[c] = p.x[i] - p.x[j] - m_imageX[image[s]];
-      b.dy[c] = p.y[i] - p.y[j] - m_imageY[image[s]];
-      b.dz[c] = p.z[i] - p.z[j] - m_imageZ[image[s]];
-      b.fx[c] = p.vx[i] - p.vx[j];
-      b.fy[c] = p.vy[i] - p.vy[j];
-      b.fz[c] = p.vz[i] - p.vz[j];
-      const double ri = p.radius[i];
-      const double rj = p.radius[j];
-      b.t1[c] = ri * p.wx[i] + rj * p.wx[j];
-      b.t2[c] = ri * p.wy[i] + rj * p.wy[j];
-      b.t3[c] = ri * p.wz[i] + rj * p.wz[j];
-      const double mi = p.mass[i];
-      const double mj = p.mass[j];
-      // A fixed partner contributes no mass: m_eff is the mobile grain's mass.
-      double meff = mi * mj / (mi + mj);
-      if (p.fixed[i]) meff = mj;
-      if (p.fixed[j]) meff = mi;
-      b.meff[c] = meff;
-      b.radsum[c] = ri + rj;
-      b.reff[c] = ri * rj / (ri + rj);
-    }
-  }
-
-  // LAMMPS gran/hooke/history (and gran/hertz/history), term by term, over the contact buffers.
-  template <NormalLaw Law>
-  void contactKernel(const ContactParams& k, double dt, bool updateHistory) {
-    const std::size_t nc = m_contactSlot.size();
-    ContactBuffer& b = m_buf;
-    const double kn = k.kn;
-    const double kt = k.kt;
-    const double gammaN = k.gammaN;
-    const double gammaT = k.gammaT;
-    const double mu = k.mu;
-    const double gammaTOverKt = kt > 0.0 ? gammaT / kt : 0.0;
-    const double step = updateHistory ? dt : 0.0;
-    const double project = updateHistory ? 1.0 : 0.0;
-    const double* __restrict dxa = b.dx.data();
-    const double* __restrict dya = b.dy.data();
-    const double* __restrict dza = b.dz.data();
-    const double* __restrict meffa = b.meff.data();
-    const double* __restrict radsuma = b.radsum.data();
-    const double* __restrict reffa = b.reff.data();
     double* __restrict sxa = m_shearX.data();
     double* __restrict sya = m_shearY.data();
     double* __restrict sza = m_shearZ.data();
-    // In place: fx, fy, fz hold the relative velocity on input and the force on output; t1, t2, t3 hold
-    // r_i w_i + r_j w_j on input and the torque direction on output (omp simd: iterations are independent).
-    double* fxa = b.fx.data();
-    double* fya = b.fy.data();
-    double* fza = b.fz.data();
-    double* t1a = b.t1.data();
-    double* t2a = b.t2.data();
-    double* t3a = b.t3.data();
-#pragma omp parallel for simd schedule(static) num_threads(m_threads)
-    for (std::size_t c = 0; c < nc; ++c) {
-      const double delx = dxa[c];
-      const double dely = dya[c];
-      const double delz = dza[c];
-      const double rsq = delx * delx + dely * dely + delz * delz;
-      const double r = std::sqrt(rsq);
-      const double rinv = 1.0 / r;
-      const double rsqinv = 1.0 / rsq;
-      const double meff = meffa[c];
-      const double radsum = radsuma[c];
-
-      // Relative velocity, its normal and tangential parts.
-      const double vr1 = fxa[c];
-      const double vr2 = fya[c];
-      const double vr3 = fza[c];
-      const double vnnr = vr1 * delx + vr2 * dely + vr3 * delz;
-      const double vt1 = vr1 - delx * vnnr * rsqinv;
-      const double vt2 = vr2 - dely * vnnr * rsqinv;
-      const double vt3 = vr3 - delz * vnnr * rsqinv;
-      const double wr1 = t1a[c] * rinv;
-      const double wr2 = t2a[c] * rinv;
-      const double wr3 = t3a[c] * rinv;
-
-      // Normal force per unit distance along del: spring plus dashpot; the attractive part is kept.
-      const double damp = meff * gammaN * vnnr * rsqinv;
-      double ccel = kn * (radsum - r) * rinv - damp;
-      double scale = 1.0;
-      if constexpr (Law == NormalLaw::Hertz) {
-        scale = std::sqrt((radsum - r) * reffa[c]);
-        ccel *= scale;
+    double* __restrict fxa = m_out.fx.data();
+    double* __restrict fya = m_out.fy.data();
+    double* __restrict fza = m_out.fz.data();
+    double* __restrict t1a = m_out.t1.data();
+    double* __restrict t2a = m_out.t2.data();
+    double* __restrict t3a = m_out.t3.data();
+    const std::int64_t chunks = static_cast<std::int64_t>((nc + kChunk - 1) / kChunk);
+#pragma omp parallel for schedule(static) num_threads(m_threads)
+    for (std::int64_t chunk = 0; chunk < chunks; ++chunk) {
+      const std::size_t c0 = static_cast<std::size_t>(chunk) * kChunk;
+      const std::size_t m = std::min(kChunk, nc - c0);
+      alignas(64) double dx[kChunk], dy[kChunk], dz[kChunk], vrx[kChunk], vry[kChunk], vrz[kChunk];
+      alignas(64) double wsx[kChunk], wsy[kChunk], wsz[kChunk], meffs[kChunk], radsums[kChunk], reffs[kChunk];
+      for (std::size_t k = 0; k < m; ++k) {
+        const std::uint32_t s = slot[c0 + k];
+        const std::uint32_t i = pairI[s];
+        const std::uint32_t j = pairJ[s];
+        dx[k] = p.x[i] - p.x[j] - m_imageX[image[s]];
+        dy[k] = p.y[i] - p.y[j] - m_imageY[image[s]];
+        dz[k] = p.z[i] - p.z[j] - m_imageZ[image[s]];
+        vrx[k] = p.vx[i] - p.vx[j];
+        vry[k] = p.vy[i] - p.vy[j];
+        vrz[k] = p.vz[i] - p.vz[j];
+        const double ri = p.radius[i];
+        const double rj = p.radius[j];
+        wsx[k] = ri * p.wx[i] + rj * p.wx[j];
+        wsy[k] = ri * p.wy[i] + rj * p.wy[j];
+        wsz[k] = ri * p.wz[i] + rj * p.wz[j];
+        const double mi = p.mass[i];
+        const double mj = p.mass[j];
+        // A fixed partner contributes no mass: m_eff is the mobile grain's mass.
+        double meff = mi * mj / (mi + mj);
+        if (p.fixed[i]) meff = mj;
+        if (p.fixed[j]) meff = mi;
+        meffs[k] = meff;
+        radsums[k] = ri + rj;
+        reffs[k] = ri * rj / (ri + rj);
       }
+#pragma omp simd
+      for (std::size_t k = 0; k < m; ++k) {
+          const double delx = dx[k];
+          const double dely = dy[k];
+          const double delz = dz[k];
+          const double rsq = delx * delx + dely * dely + delz * delz;
+          const double r = std::sqrt(rsq);
+          const double rinv = 1.0 / r;
+          const double rsqinv = 1.0 / rsq;
+          const double meff = meffs[k];
+          const double radsum = radsums[k];
 
-      // Tangential relative velocity at the contact point, rotations included.
-      const double vtr1 = vt1 - (delz * wr2 - dely * wr3);
-      const double vtr2 = vt2 - (delx * wr3 - delz * wr1);
-      const double vtr3 = vt3 - (dely * wr1 - delx * wr2);
+          // Relative velocity, its normal and tangential parts.
+          const double vr1 = vrx[k];
+          const double vr2 = vry[k];
+          const double vr3 = vrz[k];
+          const double vnnr = vr1 * delx + vr2 * dely + vr3 * delz;
+          const double vt1 = vr1 - delx * vnnr * rsqinv;
+          const double vt2 = vr2 - dely * vnnr * rsqinv;
+          const double vt3 = vr3 - delz * vnnr * rsqinv;
+          const double wr1 = wsx[k] * rinv;
+          const double wr2 = wsy[k] * rinv;
+          const double wr3 = wsz[k] * rinv;
 
-      // Shear history: incremented, then projected onto the tangent plane.
-      double s1 = sxa[c] + vtr1 * step;
-      double s2 = sya[c] + vtr2 * step;
-      double s3 = sza[c] + vtr3 * step;
-      const double shrmag = std::sqrt(s1 * s1 + s2 * s2 + s3 * s3);
-      const double rsht = (s1 * delx + s2 * dely + s3 * delz) * rsqinv * project;
-      s1 -= rsht * delx;
-      s2 -= rsht * dely;
-      s3 -= rsht * delz;
+          // Normal force per unit distance along del: spring plus dashpot; the attractive part is kept.
+          const double damp = meff * gammaN * vnnr * rsqinv;
+          double ccel = kn * (radsum - r) * rinv - damp;
+          double scale = 1.0;
+          if constexpr (Law == NormalLaw::Hertz) {
+            scale = std::sqrt((radsum - r) * reffs[k]);
+            ccel *= scale;
+          }
 
-      double fs1 = -scale * (kt * s1 + meff * gammaT * vtr1);
-      double fs2 = -scale * (kt * s2 + meff * gammaT * vtr2);
-      double fs3 = -scale * (kt * s3 + meff * gammaT * vtr3);
+          // Tangential relative velocity at the contact point, rotations included.
+          const double vtr1 = vt1 - (delz * wr2 - dely * wr3);
+          const double vtr2 = vt2 - (delx * wr3 - delz * wr1);
+          const double vtr3 = vt3 - (dely * wr1 - delx * wr2);
 
-      // Coulomb limit on the whole normal force: |f_t| <= mu |f_n|.
-      const double fs = std::sqrt(fs1 * fs1 + fs2 * fs2 + fs3 * fs3);
-      const double fn = mu * std::fabs(ccel * r);
-      const bool slide = fs > fn;
-      const bool rescale = slide && shrmag != 0.0;
-      const double ratio = slide ? (rescale ? fn / fs : 0.0) : 1.0;
-      const double g1 = meff * gammaTOverKt * vtr1;
-      const double g2 = meff * gammaTOverKt * vtr2;
-      const double g3 = meff * gammaTOverKt * vtr3;
-      s1 = rescale ? ratio * (s1 + g1) - g1 : s1;
-      s2 = rescale ? ratio * (s2 + g2) - g2 : s2;
-      s3 = rescale ? ratio * (s3 + g3) - g3 : s3;
-      fs1 *= ratio;
-      fs2 *= ratio;
-      fs3 *= ratio;
+          // Shear history: incremented, then projected onto the tangent plane.
+          double s1 = sxa[c0 + k] + vtr1 * step;
+          double s2 = sya[c0 + k] + vtr2 * step;
+          double s3 = sza[c0 + k] + vtr3 * step;
+          const double shrmag = std::sqrt(s1 * s1 + s2 * s2 + s3 * s3);
+          const double rsht = (s1 * delx + s2 * dely + s3 * delz) * rsqinv * project;
+          s1 -= rsht * delx;
+          s2 -= rsht * dely;
+          s3 -= rsht * delz;
 
-      sxa[c] = s1;
-      sya[c] = s2;
-      sza[c] = s3;
-      fxa[c] = delx * ccel + fs1;
-      fya[c] = dely * ccel + fs2;
-      fza[c] = delz * ccel + fs3;
-      // Torque on i is -r_i * t, on j -r_j * t (lever arms are the radii).
-      t1a[c] = rinv * (dely * fs3 - delz * fs2);
-      t2a[c] = rinv * (delz * fs1 - delx * fs3);
-      t3a[c] = rinv * (delx * fs2 - dely * fs1);
+          double fs1 = -scale * (kt * s1 + meff * gammaT * vtr1);
+          double fs2 = -scale * (kt * s2 + meff * gammaT * vtr2);
+          double fs3 = -scale * (kt * s3 + meff * gammaT * vtr3);
+
+          // Coulomb limit on the whole normal force: |f_t| <= mu |f_n|.
+          const double fs = std::sqrt(fs1 * fs1 + fs2 * fs2 + fs3 * fs3);
+          const double fn = mu * std::fabs(ccel * r);
+          const bool slide = fs > fn;
+          const bool rescale = slide && shrmag != 0.0;
+          const double ratio = slide ? (rescale ? fn / fs : 0.0) : 1.0;
+          const double g1 = meff * gammaTOverKt * vtr1;
+          const double g2 = meff * gammaTOverKt * vtr2;
+          const double g3 = meff * gammaTOverKt * vtr3;
+          s1 = rescale ? ratio * (s1 + g1) - g1 : s1;
+          s2 = rescale ? ratio * (s2 + g2) - g2 : s2;
+          s3 = rescale ? ratio * (s3 + g3) - g3 : s3;
+          fs1 *= ratio;
+          fs2 *= ratio;
+          fs3 *= ratio;
+
+          sxa[c0 + k] = s1;
+          sya[c0 + k] = s2;
+          sza[c0 + k] = s3;
+          fxa[c0 + k] = delx * ccel + fs1;
+          fya[c0 + k] = dely * ccel + fs2;
+          fza[c0 + k] = delz * ccel + fs3;
+          // Torque on i is -r_i * t, on j -r_j * t (lever arms are the radii).
+          t1a[c0 + k] = rinv * (dely * fs3 - delz * fs2);
+          t2a[c0 + k] = rinv * (delz * fs1 - delx * fs3);
+          t3a[c0 + k] = rinv * (delx * fs2 - dely * fs1);
+      }
     }
   }
 
@@ -721,7 +722,7 @@ class VerletBackend final : public ForceBackend {
     const std::uint32_t* __restrict slot = m_contactSlot.data();
     const std::uint32_t* __restrict pairI = m_pairI.data();
     const std::uint32_t* __restrict pairJ = m_pairJ.data();
-    const ContactBuffer& b = m_buf;
+    const ContactOutput& b = m_out;
     const double gx = gravity.x();
     const double gy = gravity.y();
     const double gz = gravity.z();
@@ -772,11 +773,13 @@ class VerletBackend final : public ForceBackend {
     }
   }
 
-  struct ContactBuffer {
-    // fx..fz and t1..t3 are both inputs and outputs of the kernel (see contactKernel).
-    std::vector<double> dx, dy, dz, meff, radsum, reff, fx, fy, fz, t1, t2, t3;
+  static constexpr std::size_t kChunk = 64;
+
+  // Per contact: the force on i and the torque direction t (torque -r_i t on i, -r_j t on j).
+  struct ContactOutput {
+    std::vector<double> fx, fy, fz, t1, t2, t3;
     void resize(std::size_t n) {
-      for (auto* v : {&dx, &dy, &dz, &meff, &radsum, &reff, &fx, &fy, &fz, &t1, &t2, &t3}) {
+      for (auto* v : {&fx, &fy, &fz, &t1, &t2, &t3}) {
         v->resize(n);
       }
     }
@@ -809,7 +812,7 @@ class VerletBackend final : public ForceBackend {
   std::vector<double> m_shearX, m_shearY, m_shearZ, m_newShearX, m_newShearY, m_newShearZ;
   std::vector<std::vector<std::uint32_t>> m_threadSlots;
   std::vector<std::size_t> m_threadCounts;
-  ContactBuffer m_buf;
+  ContactOutput m_out;
 
   std::vector<IdHistory> m_historyById;
   std::vector<IndexHistory> m_carried;
