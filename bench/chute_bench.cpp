@@ -2,6 +2,8 @@
 //   chute_bench DATA STEPS THREADS [REPLICAS]   (REPLICAS = 2 tiles the state 2 x 2 in x and y)
 // Prints one line of key=value pairs.
 
+#include <malloc.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -44,6 +46,7 @@ int main(int argc, char** argv) {
   if (replicas > 1) {
     const core::Particles& p = data.particles;
     std::int64_t id = 1;
+    tiled.reserve(p.size() * replicas * replicas);
     for (int a = 0; a < replicas; ++a) {
       for (int b = 0; b < replicas; ++b) {
         for (std::size_t i = 0; i < p.size(); ++i) {
@@ -73,9 +76,11 @@ int main(int argc, char** argv) {
   engine.run(steps);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const auto [rss, hwm] = residentMemory();
+  const struct mallinfo2 heap = mallinfo2();
+  const long live = static_cast<long>(heap.uordblks + heap.hblkhd);  // bytes in use (brk heap + mmapped)
   std::printf("grains=%zu steps=%ld threads=%d wall=%.4f atom_steps_per_s=%.5e rss_bytes=%ld hwm_bytes=%ld "
-              "rebuilds=%llu ke=%.10f\n",
-              n, steps, threads, wall, static_cast<double>(n) * steps / wall, rss, hwm,
+              "heap_bytes=%ld backend_bytes=%zu pairs=%zu contacts=%zu rebuilds=%llu ke=%.10f\n",
+              n, steps, threads, wall, static_cast<double>(n) * steps / wall, rss, hwm, live, engine.stats().bytes, engine.stats().pairs, engine.stats().contacts,
               static_cast<unsigned long long>(engine.stats().rebuilds), engine.translationalKineticEnergy());
   return 0;
 }

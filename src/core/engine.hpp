@@ -52,6 +52,7 @@ struct EngineStats {
   std::uint64_t rebuilds = 0;  // neighbour-list builds so far
   std::size_t pairs = 0;       // pairs in the current neighbour list
   std::size_t contacts = 0;    // pairs touching at the last force computation
+  std::size_t bytes = 0;       // heap bytes held by the force backend (lists, history, buffers)
 };
 
 // Computes contact forces and torques into the particles' force arrays (contacts plus m g).

@@ -25,6 +25,14 @@ constexpr std::uint8_t imageCode(int ix, int iy, int iz) {
   return static_cast<std::uint8_t>((ix + 1) * 9 + (iy + 1) * 3 + (iz + 1));
 }
 
+// Resizes to n with an eighth of headroom instead of std::vector's doubling: contact counts drift by a few
+// per cent from step to step, and doubling would hold up to twice the memory they need.
+template <typename T>
+void resizeWithHeadroom(std::vector<T>& v, std::size_t n) {
+  if (v.capacity() < n) v.reserve(n + n / 8 + 64);
+  v.resize(n);
+}
+
 // Splits [0, n) into `parts` contiguous ranges; range t is [bounds[t], bounds[t + 1]).
 std::vector<std::size_t> evenSplit(std::size_t n, int parts) {
   std::vector<std::size_t> bounds(parts + 1);
@@ -104,6 +112,7 @@ class VerletBackend final : public ForceBackend {
   EngineStats stats() const override {
     EngineStats s;
     s.rebuilds = m_rebuilds;
+    s.bytes = heldBytes();
     s.pairs = m_pairJ.size();
     s.contacts = m_contactSlot.size();
     return s;
@@ -515,7 +524,7 @@ class VerletBackend final : public ForceBackend {
         const std::uint32_t begin = rowStart[i];
         const std::uint32_t end = rowStart[i + 1];
         if (out.size() < count + (end - begin)) {
-          out.resize(std::max<std::size_t>(2 * out.size(), count + (end - begin) + 64));
+          resizeWithHeadroom(out, count + (end - begin) + 64);
         }
         std::uint32_t* __restrict slots = out.data();
         const double xi = x[i];
@@ -536,7 +545,7 @@ class VerletBackend final : public ForceBackend {
     }
     std::size_t total = 0;
     for (int t = 0; t < threads; ++t) total += m_threadCounts[t];
-    m_newSlot.resize(total);
+    resizeWithHeadroom(m_newSlot, total);
     {
       std::size_t offset = 0;
       for (int t = 0; t < threads; ++t) {
@@ -545,9 +554,9 @@ class VerletBackend final : public ForceBackend {
       }
     }
     // Merge history: both slot lists are increasing.
-    m_newShearX.resize(total);
-    m_newShearY.resize(total);
-    m_newShearZ.resize(total);
+    resizeWithHeadroom(m_newShearX, total);
+    resizeWithHeadroom(m_newShearY, total);
+    resizeWithHeadroom(m_newShearZ, total);
     std::size_t old = 0;
     const std::size_t oldCount = m_contactSlot.size();
     for (std::size_t c = 0; c < total; ++c) {
@@ -775,12 +784,32 @@ class VerletBackend final : public ForceBackend {
 
   static constexpr std::size_t kChunk = 64;
 
+  template <typename T>
+  static std::size_t bytesOf(const std::vector<T>& v) {
+    return v.capacity() * sizeof(T);
+  }
+
+  // Heap bytes held by the backend's arrays (capacities).
+  std::size_t heldBytes() const {
+    std::size_t b = bytesOf(m_cellOf) + bytesOf(m_permuteScratch) + bytesOf(m_cellStart) + bytesOf(m_rowStart) +
+                    bytesOf(m_pairI) + bytesOf(m_pairJ) + bytesOf(m_pairImage) + bytesOf(m_holdX) +
+                    bytesOf(m_holdY) + bytesOf(m_holdZ) + bytesOf(m_contactSlot) + bytesOf(m_newSlot) +
+                    bytesOf(m_shearX) + bytesOf(m_shearY) + bytesOf(m_shearZ) + bytesOf(m_newShearX) +
+                    bytesOf(m_newShearY) + bytesOf(m_newShearZ) + bytesOf(m_historyById) + bytesOf(m_carried) +
+                    bytesOf(m_order) + bytesOf(m_pendingHistory);
+    for (const auto& v : m_threadPairs) b += bytesOf(v);
+    for (const auto& v : m_threadImages) b += bytesOf(v);
+    for (const auto& v : m_threadSlots) b += bytesOf(v);
+    for (const auto* v : {&m_out.fx, &m_out.fy, &m_out.fz, &m_out.t1, &m_out.t2, &m_out.t3}) b += bytesOf(*v);
+    return b;
+  }
+
   // Per contact: the force on i and the torque direction t (torque -r_i t on i, -r_j t on j).
   struct ContactOutput {
     std::vector<double> fx, fy, fz, t1, t2, t3;
     void resize(std::size_t n) {
       for (auto* v : {&fx, &fy, &fz, &t1, &t2, &t3}) {
-        v->resize(n);
+        resizeWithHeadroom(*v, n);
       }
     }
   };

@@ -40,7 +40,7 @@ std::map<std::int64_t, std::size_t> indexById(const Particles& p) {
 // Scale of the check for each grain: the sum over its contacts of the normal force magnitudes, spring plus
 // dashpot, kn delta + m_eff gamma_n |v_n| (with the end-of-step velocities), by id, from an O(N^2)
 // minimum-image search written here.
-std::map<std::int64_t, double> contactForceScale(const Particles& p, const Box& box, const ContactParams& k) {
+std::map<std::int64_t, double> contactForceScale(const Particles& p, const Box& box, const ContactParams& contact) {
   std::map<std::int64_t, double> scale;
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (std::size_t j = i + 1; j < p.size(); ++j) {
@@ -55,7 +55,7 @@ std::map<std::int64_t, double> contactForceScale(const Particles& p, const Box& 
         double meff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
         if (p.fixed[i]) meff = p.mass[j];
         if (p.fixed[j]) meff = p.mass[i];
-        const double magnitude = k.kn * overlap + meff * k.gammaN * std::fabs(vn);
+        const double magnitude = contact.kn * overlap + meff * contact.gammaN * std::fabs(vn);
         scale[p.id[i]] += magnitude;
         scale[p.id[j]] += magnitude;
       }
