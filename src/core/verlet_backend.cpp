@@ -542,34 +542,36 @@ class VerletBackend final : public ForceBackend {
         }
       }
       m_threadCounts[t] = count;
-    }
-    std::size_t total = 0;
-    for (int t = 0; t < threads; ++t) total += m_threadCounts[t];
-    resizeWithHeadroom(m_newSlot, total);
-    {
-      std::size_t offset = 0;
-      for (int t = 0; t < threads; ++t) {
-        std::copy_n(m_threadSlots[t].data(), m_threadCounts[t], m_newSlot.data() + offset);
-        offset += m_threadCounts[t];
+#pragma omp barrier
+#pragma omp single
+      {
+        std::size_t total = 0;
+        m_threadOffsets.assign(threads + 1, 0);
+        for (int u = 0; u < threads; ++u) {
+          m_threadOffsets[u] = total;
+          total += m_threadCounts[u];
+        }
+        m_threadOffsets[threads] = total;
+        resizeWithHeadroom(m_newSlot, total);
+        resizeWithHeadroom(m_newShearX, total);
+        resizeWithHeadroom(m_newShearY, total);
+        resizeWithHeadroom(m_newShearZ, total);
       }
-    }
-    // Merge history: both slot lists are increasing.
-    resizeWithHeadroom(m_newShearX, total);
-    resizeWithHeadroom(m_newShearY, total);
-    resizeWithHeadroom(m_newShearZ, total);
-    std::size_t old = 0;
-    const std::size_t oldCount = m_contactSlot.size();
-    for (std::size_t c = 0; c < total; ++c) {
-      const std::uint32_t s = m_newSlot[c];
-      while (old < oldCount && m_contactSlot[old] < s) ++old;
-      if (old < oldCount && m_contactSlot[old] == s) {
-        m_newShearX[c] = m_shearX[old];
-        m_newShearY[c] = m_shearY[old];
-        m_newShearZ[c] = m_shearZ[old];
-      } else {
-        m_newShearX[c] = 0.0;
-        m_newShearY[c] = 0.0;
-        m_newShearZ[c] = 0.0;
+      // Each thread places its slots and carries their history: both slot lists are increasing, and the
+      // old contacts of this thread's rows start where its first slot would be.
+      const std::size_t offset = m_threadOffsets[t];
+      std::copy_n(out.data(), count, m_newSlot.data() + offset);
+      const std::uint32_t firstSlot = rowStart[rowBounds[t]];
+      std::size_t old = static_cast<std::size_t>(
+          std::lower_bound(m_contactSlot.begin(), m_contactSlot.end(), firstSlot) - m_contactSlot.begin());
+      const std::size_t oldCount = m_contactSlot.size();
+      for (std::size_t c = offset; c < offset + count; ++c) {
+        const std::uint32_t s = m_newSlot[c];
+        while (old < oldCount && m_contactSlot[old] < s) ++old;
+        const bool kept = old < oldCount && m_contactSlot[old] == s;
+        m_newShearX[c] = kept ? m_shearX[old] : 0.0;
+        m_newShearY[c] = kept ? m_shearY[old] : 0.0;
+        m_newShearZ[c] = kept ? m_shearZ[old] : 0.0;
       }
     }
     m_contactSlot.swap(m_newSlot);
@@ -722,15 +724,37 @@ class VerletBackend final : public ForceBackend {
   }
 
   // Accumulates forces and torques grain by grain in contact order. Thread t owns the grains of one index
-  // range and adds only to them, so there are no races and the sums do not depend on the thread count.
+  // range [lo, hi) and adds only to them, so there are no races and the sums do not depend on the thread
+  // count. Contacts are ordered by i and every listed pair has j > i, so thread t needs only the contacts
+  // before the first one with i >= hi: those before its own i-range touch its grains through j alone. The
+  // ranges are placed so that this uneven work balances (thread t starts at contact fraction
+  // 1 - (1 - t/T)^1.25).
   void scatterForces(Particles& p, const Eigen::Vector3d& gravity) {
     const std::size_t n = p.size();
     const std::size_t nc = m_contactSlot.size();
     const int threads = std::max(1, std::min<int>(m_threads, static_cast<int>(n / 256) + 1));
-    const std::vector<std::size_t> grainBounds = evenSplit(n, threads);
     const std::uint32_t* __restrict slot = m_contactSlot.data();
     const std::uint32_t* __restrict pairI = m_pairI.data();
     const std::uint32_t* __restrict pairJ = m_pairJ.data();
+    auto firstContactWithIAtLeast = [&](std::size_t grain) {
+      std::size_t lo = 0, hi = nc;
+      while (lo < hi) {
+        const std::size_t mid = (lo + hi) / 2;
+        if (pairI[slot[mid]] < grain) lo = mid + 1; else hi = mid;
+      }
+      return lo;
+    };
+    std::vector<std::size_t> grainBounds = evenSplit(n, threads);
+    if (nc > 0) {
+      for (int t = 1; t < threads; ++t) {
+        const double fraction = 1.0 - std::pow(1.0 - static_cast<double>(t) / threads, 1.25);
+        const std::size_t c = std::min(nc - 1, static_cast<std::size_t>(fraction * static_cast<double>(nc)));
+        grainBounds[t] = std::max<std::size_t>(grainBounds[t - 1], pairI[slot[c]]);
+      }
+    }
+    std::vector<std::size_t> contactBounds(threads + 1);
+    for (int t = 0; t <= threads; ++t) contactBounds[t] = firstContactWithIAtLeast(grainBounds[t]);
+    contactBounds[threads] = nc;
     const ContactOutput& b = m_out;
     const double gx = gravity.x();
     const double gy = gravity.y();
@@ -749,11 +773,12 @@ class VerletBackend final : public ForceBackend {
         p.ty[i] = 0.0;
         p.tz[i] = 0.0;
       }
-      for (std::size_t c = 0; c < nc; ++c) {
+      const std::size_t ownFirst = contactBounds[t];
+      const std::size_t ownEnd = contactBounds[t + 1];
+      for (std::size_t c = 0; c < ownEnd; ++c) {
         const std::uint32_t s = slot[c];
-        const std::uint32_t i = pairI[s];
-        const std::uint32_t j = pairJ[s];
-        if (i >= lo && i < hi) {
+        if (c >= ownFirst) {
+          const std::uint32_t i = pairI[s];
           const double ri = p.radius[i];
           p.fx[i] += b.fx[c];
           p.fy[i] += b.fy[c];
@@ -762,6 +787,7 @@ class VerletBackend final : public ForceBackend {
           p.ty[i] -= ri * b.t2[c];
           p.tz[i] -= ri * b.t3[c];
         }
+        const std::uint32_t j = pairJ[s];
         if (j >= lo && j < hi) {
           const double rj = p.radius[j];
           p.fx[j] -= b.fx[c];
@@ -840,7 +866,7 @@ class VerletBackend final : public ForceBackend {
   std::vector<std::uint32_t> m_contactSlot, m_newSlot;
   std::vector<double> m_shearX, m_shearY, m_shearZ, m_newShearX, m_newShearY, m_newShearZ;
   std::vector<std::vector<std::uint32_t>> m_threadSlots;
-  std::vector<std::size_t> m_threadCounts;
+  std::vector<std::size_t> m_threadCounts, m_threadOffsets;
   ContactOutput m_out;
 
   std::vector<IdHistory> m_historyById;
