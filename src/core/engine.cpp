@@ -72,10 +72,15 @@ void Engine::run(std::int64_t steps) {
   if (!m_forcesCurrent) {
     setup();
   }
+  if (steps <= 0) return;
+  initialIntegrate();
   for (std::int64_t s = 0; s < steps; ++s) {
-    initialIntegrate();
     m_backend->compute(m_particles, m_box, m_config.contact, m_config.gravity, m_config.dt, true);
-    finalIntegrate();
+    if (s + 1 < steps) {
+      finalThenInitialIntegrate();  // this step's final half kick and the next step's first half
+    } else {
+      finalIntegrate();
+    }
     ++m_step;
     m_time += m_config.dt;
   }
@@ -83,11 +88,16 @@ void Engine::run(std::int64_t steps) {
 
 namespace {
 
-// One half kick of velocities and angular velocities, plus the drift when Drift (LAMMPS fix nve/sphere:
-// initial_integrate = half kick + drift, final_integrate = half kick). Fixed grains never move: they carry
-// zero velocity (set in the Engine constructor) and zero force and torque (set by every backend), so the
-// same branch-free update leaves them exactly where they are.
-template <bool Drift>
+// The velocity Verlet updates of LAMMPS fix nve/sphere: initial_integrate = half kick + drift,
+// final_integrate = half kick. Between two steps of one run the final half kick of a step and the initial
+// half kick and drift of the next use the same forces, so they run in one pass over memory
+// (KickKickDrift) with the same floating-point operations in the same order: the results are
+// bit-identical to two passes. Fixed grains never move: they carry zero velocity (set in the Engine
+// constructor) and zero force and torque (set by every backend), so the same branch-free update leaves
+// them exactly where they are.
+enum class Update { Kick, KickDrift, KickKickDrift };
+
+template <Update Mode>
 void halfKick(Particles& p, double dt, int threads) {
   const double dtf = 0.5 * dt;
   const double dtfRotate = dtf / kInertiaFactor;
@@ -112,26 +122,46 @@ void halfKick(Particles& p, double dt, int threads) {
 #pragma omp parallel for simd schedule(static) num_threads(threads)
   for (std::int64_t i = 0; i < n; ++i) {
     const double dtfm = dtf / mass[i];
-    vx[i] += dtfm * fx[i];
-    vy[i] += dtfm * fy[i];
-    vz[i] += dtfm * fz[i];
-    if constexpr (Drift) {
-      x[i] += dt * vx[i];
-      y[i] += dt * vy[i];
-      z[i] += dt * vz[i];
+    double ux = vx[i] + dtfm * fx[i];
+    double uy = vy[i] + dtfm * fy[i];
+    double uz = vz[i] + dtfm * fz[i];
+    if constexpr (Mode == Update::KickKickDrift) {
+      ux += dtfm * fx[i];
+      uy += dtfm * fy[i];
+      uz += dtfm * fz[i];
+    }
+    vx[i] = ux;
+    vy[i] = uy;
+    vz[i] = uz;
+    if constexpr (Mode != Update::Kick) {
+      x[i] += dt * ux;
+      y[i] += dt * uy;
+      z[i] += dt * uz;
     }
     const double dtiRotate = dtfRotate / (radius[i] * radius[i] * mass[i]);
-    wx[i] += dtiRotate * tx[i];
-    wy[i] += dtiRotate * ty[i];
-    wz[i] += dtiRotate * tz[i];
+    double ox = wx[i] + dtiRotate * tx[i];
+    double oy = wy[i] + dtiRotate * ty[i];
+    double oz = wz[i] + dtiRotate * tz[i];
+    if constexpr (Mode == Update::KickKickDrift) {
+      ox += dtiRotate * tx[i];
+      oy += dtiRotate * ty[i];
+      oz += dtiRotate * tz[i];
+    }
+    wx[i] = ox;
+    wy[i] = oy;
+    wz[i] = oz;
   }
 }
 
 }  // namespace
 
-void Engine::initialIntegrate() { halfKick<true>(m_particles, m_config.dt, m_config.threads); }
+void Engine::initialIntegrate() { halfKick<Update::KickDrift>(m_particles, m_config.dt, m_config.threads); }
 
-void Engine::finalIntegrate() { halfKick<false>(m_particles, m_config.dt, m_config.threads); }
+void Engine::finalIntegrate() { halfKick<Update::Kick>(m_particles, m_config.dt, m_config.threads); }
+
+void Engine::finalThenInitialIntegrate() {
+  halfKick<Update::KickKickDrift>(m_particles, m_config.dt, m_config.threads);
+}
 
 void Engine::setGravity(const Eigen::Vector3d& gravity) {
   m_config.gravity = gravity;

@@ -117,6 +117,7 @@ class Engine {
  private:
   void initialIntegrate();
   void finalIntegrate();
+  void finalThenInitialIntegrate();
 
   Particles m_particles;
   Box m_box;
