@@ -322,40 +322,59 @@ class VerletBackend final : public ForceBackend {
       std::vector<std::uint32_t> pairJ(m_lastPairCount / threads + m_lastPairCount / (8 * threads) + 1024);
       std::vector<std::uint8_t> pairImage(pairJ.size());
       std::size_t count = 0;
+      std::uint32_t stencilCell = ~0u;
+      std::array<std::uint32_t, 27> stencilOther{};
+      std::array<std::uint8_t, 27> stencilCode{};
+      int stencilSize = 0;
       for (std::size_t i = bounds[t]; i < bounds[t + 1]; ++i) {
         m_rowStart[i] = static_cast<std::uint32_t>(count);  // local offset for now
         const std::uint32_t cell = m_cellOf[i];
-        const int cz = static_cast<int>(cell) / perLayer;
-        const int cy = (static_cast<int>(cell) % perLayer) / m_cellsX;
-        const int cx = static_cast<int>(cell) % m_cellsX;
+        if (cell != stencilCell) {
+          // Grains are sorted by cell: the 27 neighbour cells and their image codes change only here.
+          stencilCell = cell;
+          stencilSize = 0;
+          const int cz = static_cast<int>(cell) / perLayer;
+          const int cy = (static_cast<int>(cell) % perLayer) / m_cellsX;
+          const int cx = static_cast<int>(cell) % m_cellsX;
+          for (int dz = -1; dz <= 1; ++dz) {
+            int nz = cz + dz;
+            int iz = 0;
+            if (periodicZ) {
+              if (nz < 0) { nz += m_cellsZ; iz = -1; }
+              if (nz >= m_cellsZ) { nz -= m_cellsZ; iz = 1; }
+            } else if (nz < 0 || nz >= m_cellsZ) {
+              continue;
+            }
+            for (int dy = -1; dy <= 1; ++dy) {
+              int ny = cy + dy;
+              int iy = 0;
+              if (ny < 0) { ny += m_cellsY; iy = -1; }
+              if (ny >= m_cellsY) { ny -= m_cellsY; iy = 1; }
+              for (int dx = -1; dx <= 1; ++dx) {
+                int nx = cx + dx;
+                int ix = 0;
+                if (nx < 0) { nx += m_cellsX; ix = -1; }
+                if (nx >= m_cellsX) { nx -= m_cellsX; ix = 1; }
+                stencilOther[stencilSize] = static_cast<std::uint32_t>((nz * m_cellsY + ny) * m_cellsX + nx);
+                stencilCode[stencilSize] = imageCode(ix, iy, iz);
+                ++stencilSize;
+              }
+            }
+          }
+        }
         const double xi = p.x[i];
         const double yi = p.y[i];
         const double zi = p.z[i];
         const double ri = p.radius[i];
         const bool fixedI = p.fixed[i] != 0;
-        for (int dz = -1; dz <= 1; ++dz) {
-          int nz = cz + dz;
-          int iz = 0;
-          if (periodicZ) {
-            if (nz < 0) { nz += m_cellsZ; iz = -1; }
-            if (nz >= m_cellsZ) { nz -= m_cellsZ; iz = 1; }
-          } else if (nz < 0 || nz >= m_cellsZ) {
-            continue;
-          }
-          for (int dy = -1; dy <= 1; ++dy) {
-            int ny = cy + dy;
-            int iy = 0;
-            if (ny < 0) { ny += m_cellsY; iy = -1; }
-            if (ny >= m_cellsY) { ny -= m_cellsY; iy = 1; }
-            for (int dx = -1; dx <= 1; ++dx) {
-              int nx = cx + dx;
-              int ix = 0;
-              if (nx < 0) { nx += m_cellsX; ix = -1; }
-              if (nx >= m_cellsX) { nx -= m_cellsX; ix = 1; }
-              const std::uint32_t other = static_cast<std::uint32_t>((nz * m_cellsY + ny) * m_cellsX + nx);
+        for (int q = 0; q < stencilSize; ++q) {
+          {
+            {
+              const std::uint32_t other = stencilOther[q];
               const std::uint32_t end = m_cellStart[other + 1];
+              if (end <= i + 1) continue;
               std::uint32_t j = std::max<std::uint32_t>(m_cellStart[other], static_cast<std::uint32_t>(i + 1));
-              const std::uint8_t code = imageCode(ix, iy, iz);
+              const std::uint8_t code = stencilCode[q];
               const double ox = m_imageX[code];
               const double oy = m_imageY[code];
               const double oz = m_imageZ[code];
@@ -643,82 +662,82 @@ class VerletBackend final : public ForceBackend {
       }
 #pragma omp simd
       for (std::size_t k = 0; k < m; ++k) {
-          const double delx = dx[k];
-          const double dely = dy[k];
-          const double delz = dz[k];
-          const double rsq = delx * delx + dely * dely + delz * delz;
-          const double r = std::sqrt(rsq);
-          const double rinv = 1.0 / r;
-          const double rsqinv = 1.0 / rsq;
-          const double meff = meffs[k];
-          const double radsum = radsums[k];
+        const double delx = dx[k];
+        const double dely = dy[k];
+        const double delz = dz[k];
+        const double rsq = delx * delx + dely * dely + delz * delz;
+        const double r = std::sqrt(rsq);
+        const double rinv = 1.0 / r;
+        const double rsqinv = 1.0 / rsq;
+        const double meff = meffs[k];
+        const double radsum = radsums[k];
 
-          // Relative velocity, its normal and tangential parts.
-          const double vr1 = vrx[k];
-          const double vr2 = vry[k];
-          const double vr3 = vrz[k];
-          const double vnnr = vr1 * delx + vr2 * dely + vr3 * delz;
-          const double vt1 = vr1 - delx * vnnr * rsqinv;
-          const double vt2 = vr2 - dely * vnnr * rsqinv;
-          const double vt3 = vr3 - delz * vnnr * rsqinv;
-          const double wr1 = wsx[k] * rinv;
-          const double wr2 = wsy[k] * rinv;
-          const double wr3 = wsz[k] * rinv;
+        // Relative velocity, its normal and tangential parts.
+        const double vr1 = vrx[k];
+        const double vr2 = vry[k];
+        const double vr3 = vrz[k];
+        const double vnnr = vr1 * delx + vr2 * dely + vr3 * delz;
+        const double vt1 = vr1 - delx * vnnr * rsqinv;
+        const double vt2 = vr2 - dely * vnnr * rsqinv;
+        const double vt3 = vr3 - delz * vnnr * rsqinv;
+        const double wr1 = wsx[k] * rinv;
+        const double wr2 = wsy[k] * rinv;
+        const double wr3 = wsz[k] * rinv;
 
-          // Normal force per unit distance along del: spring plus dashpot; the attractive part is kept.
-          const double damp = meff * gammaN * vnnr * rsqinv;
-          double ccel = kn * (radsum - r) * rinv - damp;
-          double scale = 1.0;
-          if constexpr (Law == NormalLaw::Hertz) {
-            scale = std::sqrt((radsum - r) * reffs[k]);
-            ccel *= scale;
-          }
+        // Normal force per unit distance along del: spring plus dashpot; the attractive part is kept.
+        const double damp = meff * gammaN * vnnr * rsqinv;
+        double ccel = kn * (radsum - r) * rinv - damp;
+        double scale = 1.0;
+        if constexpr (Law == NormalLaw::Hertz) {
+          scale = std::sqrt((radsum - r) * reffs[k]);
+          ccel *= scale;
+        }
 
-          // Tangential relative velocity at the contact point, rotations included.
-          const double vtr1 = vt1 - (delz * wr2 - dely * wr3);
-          const double vtr2 = vt2 - (delx * wr3 - delz * wr1);
-          const double vtr3 = vt3 - (dely * wr1 - delx * wr2);
+        // Tangential relative velocity at the contact point, rotations included.
+        const double vtr1 = vt1 - (delz * wr2 - dely * wr3);
+        const double vtr2 = vt2 - (delx * wr3 - delz * wr1);
+        const double vtr3 = vt3 - (dely * wr1 - delx * wr2);
 
-          // Shear history: incremented, then projected onto the tangent plane.
-          double s1 = sxa[c0 + k] + vtr1 * step;
-          double s2 = sya[c0 + k] + vtr2 * step;
-          double s3 = sza[c0 + k] + vtr3 * step;
-          const double shrmag = std::sqrt(s1 * s1 + s2 * s2 + s3 * s3);
-          const double rsht = (s1 * delx + s2 * dely + s3 * delz) * rsqinv * project;
-          s1 -= rsht * delx;
-          s2 -= rsht * dely;
-          s3 -= rsht * delz;
+        // Shear history: incremented, then projected onto the tangent plane.
+        double s1 = sxa[c0 + k] + vtr1 * step;
+        double s2 = sya[c0 + k] + vtr2 * step;
+        double s3 = sza[c0 + k] + vtr3 * step;
+        const double shrmag = std::sqrt(s1 * s1 + s2 * s2 + s3 * s3);
+        const double rsht = (s1 * delx + s2 * dely + s3 * delz) * rsqinv * project;
+        s1 -= rsht * delx;
+        s2 -= rsht * dely;
+        s3 -= rsht * delz;
 
-          double fs1 = -scale * (kt * s1 + meff * gammaT * vtr1);
-          double fs2 = -scale * (kt * s2 + meff * gammaT * vtr2);
-          double fs3 = -scale * (kt * s3 + meff * gammaT * vtr3);
+        double fs1 = -scale * (kt * s1 + meff * gammaT * vtr1);
+        double fs2 = -scale * (kt * s2 + meff * gammaT * vtr2);
+        double fs3 = -scale * (kt * s3 + meff * gammaT * vtr3);
 
-          // Coulomb limit on the whole normal force: |f_t| <= mu |f_n|.
-          const double fs = std::sqrt(fs1 * fs1 + fs2 * fs2 + fs3 * fs3);
-          const double fn = mu * std::fabs(ccel * r);
-          const bool slide = fs > fn;
-          const bool rescale = slide && shrmag != 0.0;
-          const double ratio = slide ? (rescale ? fn / fs : 0.0) : 1.0;
-          const double g1 = meff * gammaTOverKt * vtr1;
-          const double g2 = meff * gammaTOverKt * vtr2;
-          const double g3 = meff * gammaTOverKt * vtr3;
-          s1 = rescale ? ratio * (s1 + g1) - g1 : s1;
-          s2 = rescale ? ratio * (s2 + g2) - g2 : s2;
-          s3 = rescale ? ratio * (s3 + g3) - g3 : s3;
-          fs1 *= ratio;
-          fs2 *= ratio;
-          fs3 *= ratio;
+        // Coulomb limit on the whole normal force: |f_t| <= mu |f_n|.
+        const double fs = std::sqrt(fs1 * fs1 + fs2 * fs2 + fs3 * fs3);
+        const double fn = mu * std::fabs(ccel * r);
+        const bool slide = fs > fn;
+        const bool rescale = slide && shrmag != 0.0;
+        const double ratio = slide ? (rescale ? fn / fs : 0.0) : 1.0;
+        const double g1 = meff * gammaTOverKt * vtr1;
+        const double g2 = meff * gammaTOverKt * vtr2;
+        const double g3 = meff * gammaTOverKt * vtr3;
+        s1 = rescale ? ratio * (s1 + g1) - g1 : s1;
+        s2 = rescale ? ratio * (s2 + g2) - g2 : s2;
+        s3 = rescale ? ratio * (s3 + g3) - g3 : s3;
+        fs1 *= ratio;
+        fs2 *= ratio;
+        fs3 *= ratio;
 
-          sxa[c0 + k] = s1;
-          sya[c0 + k] = s2;
-          sza[c0 + k] = s3;
-          fxa[c0 + k] = delx * ccel + fs1;
-          fya[c0 + k] = dely * ccel + fs2;
-          fza[c0 + k] = delz * ccel + fs3;
-          // Torque on i is -r_i * t, on j -r_j * t (lever arms are the radii).
-          t1a[c0 + k] = rinv * (dely * fs3 - delz * fs2);
-          t2a[c0 + k] = rinv * (delz * fs1 - delx * fs3);
-          t3a[c0 + k] = rinv * (delx * fs2 - dely * fs1);
+        sxa[c0 + k] = s1;
+        sya[c0 + k] = s2;
+        sza[c0 + k] = s3;
+        fxa[c0 + k] = delx * ccel + fs1;
+        fya[c0 + k] = dely * ccel + fs2;
+        fza[c0 + k] = delz * ccel + fs3;
+        // Torque on i is -r_i * t, on j -r_j * t (lever arms are the radii).
+        t1a[c0 + k] = rinv * (dely * fs3 - delz * fs2);
+        t2a[c0 + k] = rinv * (delz * fs1 - delx * fs3);
+        t3a[c0 + k] = rinv * (delx * fs2 - dely * fs1);
       }
     }
   }
