@@ -368,32 +368,28 @@ class VerletBackend final : public ForceBackend {
         const double ri = p.radius[i];
         const bool fixedI = p.fixed[i] != 0;
         for (int q = 0; q < stencilSize; ++q) {
-          {
-            {
-              const std::uint32_t other = stencilOther[q];
-              const std::uint32_t end = m_cellStart[other + 1];
-              if (end <= i + 1) continue;
-              std::uint32_t j = std::max<std::uint32_t>(m_cellStart[other], static_cast<std::uint32_t>(i + 1));
-              const std::uint8_t code = stencilCode[q];
-              const double ox = m_imageX[code];
-              const double oy = m_imageY[code];
-              const double oz = m_imageZ[code];
-              if (end > j && pairJ.size() < count + (end - j)) {
-                const std::size_t grown = std::max<std::size_t>(2 * pairJ.size(), count + (end - j) + 1024);
-                pairJ.resize(grown);
-                pairImage.resize(grown);
-              }
-              for (; j < end; ++j) {
-                const double ddx = xi - p.x[j] - ox;
-                const double ddy = yi - p.y[j] - oy;
-                const double ddz = zi - p.z[j] - oz;
-                const double cut = ri + p.radius[j] + m_skin;
-                const bool near = ddx * ddx + ddy * ddy + ddz * ddz < cut * cut;
-                pairJ[count] = j;
-                pairImage[count] = code;
-                count += (near && !(fixedI && p.fixed[j])) ? 1 : 0;
-              }
-            }
+          const std::uint32_t other = stencilOther[q];
+          const std::uint32_t end = m_cellStart[other + 1];
+          if (end <= i + 1) continue;  // the whole cell precedes i: its pairs with i are in earlier rows
+          std::uint32_t j = std::max<std::uint32_t>(m_cellStart[other], static_cast<std::uint32_t>(i + 1));
+          const std::uint8_t code = stencilCode[q];
+          const double ox = m_imageX[code];
+          const double oy = m_imageY[code];
+          const double oz = m_imageZ[code];
+          if (pairJ.size() < count + (end - j)) {
+            const std::size_t grown = std::max<std::size_t>(2 * pairJ.size(), count + (end - j) + 1024);
+            pairJ.resize(grown);
+            pairImage.resize(grown);
+          }
+          for (; j < end; ++j) {
+            const double ddx = xi - p.x[j] - ox;
+            const double ddy = yi - p.y[j] - oy;
+            const double ddz = zi - p.z[j] - oz;
+            const double cut = ri + p.radius[j] + m_skin;
+            const bool near = ddx * ddx + ddy * ddy + ddz * ddz < cut * cut;
+            pairJ[count] = j;
+            pairImage[count] = code;
+            count += (near && !(fixedI && p.fixed[j])) ? 1 : 0;
           }
         }
       }
