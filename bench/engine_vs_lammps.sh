@@ -31,10 +31,16 @@ ours_rate() {  # threads
   "$bench" "$work/data.chute" "$steps" "$1" | field atom_steps_per_s
 }
 
+# Interleaved (LAMMPS, booming, LAMMPS, ...) so that slow phases of a shared machine hit both alike.
 declare -A L O
 for r in 1 2; do
-  L[$r]=$(for k in $(seq "$repeats"); do lammps_rate "$r"; done | best)
-  O[$r]=$(for k in $(seq "$repeats"); do ours_rate "$r"; done | best)
+  lam=() our=()
+  for k in $(seq "$repeats"); do
+    lam+=("$(lammps_rate "$r")")
+    our+=("$(ours_rate "$r")")
+  done
+  L[$r]=$(printf '%s\n' "${lam[@]}" | best)
+  O[$r]=$(printf '%s\n' "${our[@]}" | best)
 done
 l_best_2=$(printf '%s\n%s\n' "${L[1]}" "${L[2]}" | best)
 
@@ -43,7 +49,7 @@ rss_large=$("$bench" "$work/data.chute" 200 1 2 | field rss_bytes)
 hwm_small=$("$bench" "$work/data.chute" 200 1 1 | field hwm_bytes)
 hwm_large=$("$bench" "$work/data.chute" 200 1 2 | field hwm_bytes)
 
-printf '\nworkload: data.chute (32000 grains), %s steps, best of %s runs each\n' "$steps" "$repeats"
+printf '\nworkload: data.chute (32000 grains), %s steps, best of %s interleaved runs each\n' "$steps" "$repeats"
 printf '%-28s %14s\n' "run" "atom-steps/s"
 printf '%-28s %14s\n' "LAMMPS, 1 MPI rank" "${L[1]}"
 printf '%-28s %14s\n' "LAMMPS, 2 MPI ranks" "${L[2]}"
