@@ -26,4 +26,7 @@ if(BOOMING_BUILD_APP)
   add_test(NAME cli.bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh $<TARGET_FILE:booming>
                                       ${BOOMING_TEST_DATA})
   set_tests_properties(cli.bad_input PROPERTIES LABELS unit)
+  add_test(NAME cli.lammps_roundtrip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/lammps_roundtrip_test.sh
+                                             $<TARGET_FILE:booming> ${BOOMING_TEST_DATA})
+  set_tests_properties(cli.lammps_roundtrip PROPERTIES LABELS physics)
 endif()
