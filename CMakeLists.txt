@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(booming VERSION 0.1.0 LANGUAGES CXX)
+project(booming VERSION 0.1.0 LANGUAGES C CXX)  # C: FindHDF5 probes with a C compiler
 
 # Release by default: the engine is the product and its speed is a goal.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -22,6 +22,9 @@ set(BOOMING_SANITIZE "" CACHE STRING "Sanitizers for a checking build, e.g. addr
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(fmt REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(tomlplusplus REQUIRED)
 
 # Warnings and code-generation flags, attached target by target (no global flags).
 add_library(booming_options INTERFACE)

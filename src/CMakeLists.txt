@@ -6,24 +6,43 @@ add_library(booming_core
   core/verlet_backend.cpp
   core/brute_force_backend.cpp
   core/packing.cpp
+  core/protocol.cpp
+  core/observables.cpp
 )
 target_include_directories(booming_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(booming_core PUBLIC Eigen3::Eigen PRIVATE OpenMP::OpenMP_CXX booming_options)
 
-# File formats (LAMMPS data and dump files).
+# File formats: LAMMPS data and dump files, extxyz, and the H5MD files of a run (HDF5).
 add_library(booming_io
   io/lammps_data.cpp
+  io/export.cpp
+  io/h5.cpp
+  io/h5md.cpp
 )
 target_include_directories(booming_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(booming_io PUBLIC booming_core PRIVATE ZLIB::ZLIB booming_options)
+target_link_libraries(booming_io PUBLIC booming_core HDF5::HDF5 PRIVATE ZLIB::ZLIB fmt::fmt booming_options)
+
+# Scenes: TOML files with every key typed and documented.
+add_library(booming_scene
+  scene/scene.cpp
+)
+target_include_directories(booming_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(booming_scene PRIVATE BOOMING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(booming_scene PUBLIC booming_core PRIVATE tomlplusplus::tomlplusplus fmt::fmt booming_options)
+
+# The protocol runner: scene -> engine -> observers -> files.
+add_library(booming_run
+  run/runner.cpp
+)
+target_include_directories(booming_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(booming_run PUBLIC booming_scene booming_io PRIVATE fmt::fmt booming_options)
 
 if(BOOMING_BUILD_APP)
   find_package(CLI11 REQUIRED)
-  find_package(fmt REQUIRED)
   add_executable(booming
     app/main.cpp
     app/progress.cpp
   )
-  target_link_libraries(booming PRIVATE booming_core booming_io CLI11::CLI11 fmt::fmt booming_options)
+  target_link_libraries(booming PRIVATE booming_run booming_core booming_io CLI11::CLI11 fmt::fmt booming_options)
   set_target_properties(booming PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()

@@ -8,8 +8,9 @@ add_executable(booming_unit_tests
   unit/contact_model_test.cpp
   unit/neighbor_list_test.cpp
   unit/lammps_io_test.cpp
+  unit/scene_test.cpp
 )
-target_link_libraries(booming_unit_tests PRIVATE booming_core booming_io GTest::gtest_main booming_options)
+target_link_libraries(booming_unit_tests PRIVATE booming_core booming_io booming_scene GTest::gtest_main booming_options)
 target_compile_definitions(booming_unit_tests PRIVATE BOOMING_TEST_DATA="${BOOMING_TEST_DATA}")
 gtest_discover_tests(booming_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
@@ -17,10 +18,13 @@ add_executable(booming_physics_tests
   physics/two_body_test.cpp
   physics/energy_conservation_test.cpp
   physics/lammps_cross_code_test.cpp
+  physics/protocol_test.cpp
 )
-target_link_libraries(booming_physics_tests PRIVATE booming_core booming_io GTest::gtest_main booming_options)
+target_link_libraries(booming_physics_tests PRIVATE booming_core booming_io booming_run GTest::gtest_main booming_options)
 target_compile_definitions(booming_physics_tests PRIVATE BOOMING_TEST_DATA="${BOOMING_TEST_DATA}")
-gtest_discover_tests(booming_physics_tests PROPERTIES LABELS physics DISCOVERY_TIMEOUT 60)
+# Physics tests run the engine on 2 threads: PROCESSORS 2 keeps ctest -j2 from running two of them at once
+# (OpenMP threads that outnumber the cores spin against each other and slow both down many times over).
+gtest_discover_tests(booming_physics_tests PROPERTIES LABELS physics PROCESSORS 2 DISCOVERY_TIMEOUT 60)
 
 if(BOOMING_BUILD_APP)
   add_test(NAME cli.bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh $<TARGET_FILE:booming>
@@ -28,5 +32,10 @@ if(BOOMING_BUILD_APP)
   set_tests_properties(cli.bad_input PROPERTIES LABELS unit)
   add_test(NAME cli.lammps_roundtrip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/lammps_roundtrip_test.sh
                                              $<TARGET_FILE:booming> ${BOOMING_TEST_DATA})
-  set_tests_properties(cli.lammps_roundtrip PROPERTIES LABELS physics)
+  set_tests_properties(cli.lammps_roundtrip PROPERTIES LABELS physics PROCESSORS 2)
+  add_test(NAME cli.resume_after_kill COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_test.sh $<TARGET_FILE:booming>)
+  set_tests_properties(cli.resume_after_kill PROPERTIES LABELS physics PROCESSORS 2)
+  add_test(NAME cli.export_opens_in_lammps COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_lammps_test.sh
+                                                   $<TARGET_FILE:booming>)
+  set_tests_properties(cli.export_opens_in_lammps PROPERTIES LABELS physics PROCESSORS 2)
 endif()

@@ -1,5 +1,7 @@
 // booming: command-line front end. Subcommands:
-//   run       the embedded default scene: a short flowing chute, outputs under recordings/default/
+//   run       a scene through the protocol (default: teaching-demo), outputs under recordings/<scene>/
+//   scene     print a scene (or the defaults) as complete TOML
+//   export    a run's state as a LAMMPS dump, extended XYZ or LAMMPS data file
 //   run-data  a LAMMPS data file with LAMMPS-style parameters (the cross-code workload)
 
 #include <CLI/CLI.hpp>
@@ -11,12 +13,16 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <optional>
 
 #include "app/progress.hpp"
 #include "core/engine.hpp"
-#include "core/packing.hpp"
+#include "io/export.hpp"
+#include "io/h5md.hpp"
 #include "io/lammps_data.hpp"
+#include "run/runner.hpp"
+#include "scene/scene.hpp"
 
 namespace fs = std::filesystem;
 using namespace booming;
@@ -27,106 +33,124 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-double mobileCount(const core::Particles& p) {
-  double n = 0;
-  for (auto f : p.fixed) n += f ? 0 : 1;
-  return n;
-}
-
-double meanDownslopeVelocity(const core::Particles& p) {
-  double sum = 0.0;
-  double n = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.fixed[i]) continue;
-    sum += p.vx[i];
-    n += 1.0;
+// A progress bar per stage on stderr.
+class StageProgress : public run::ProgressSink {
+ public:
+  void beginStage(const std::string& stage, std::int64_t totalSteps, std::int64_t grains) override {
+    m_bar = std::make_unique<app::ProgressBar>(stage, totalSteps, grains);
   }
-  return n > 0 ? sum / n : 0.0;
-}
+  void update(std::int64_t stageSteps, double time) override { m_bar->update(stageSteps, time); }
+  void endStage(double time) override { m_bar->finish(time); }
 
-// Creates `dir` for a new result; refuses to reuse a folder that holds one unless `force`.
-void prepareOutputFolder(const fs::path& dir, bool force) {
-  if (fs::exists(dir / "summary.json") && !force) {
-    throw UsageError(fmt::format("{} already holds a result (summary.json): choose another folder with -o, "
-                                 "or pass --force to replace it",
-                                 dir.string()));
-  }
-  fs::create_directories(dir);
-}
-
-void writeAtomically(const fs::path& path, const std::string& text) {
-  const fs::path temporary = path.string() + ".tmp";
-  {
-    std::ofstream out(temporary);
-    out << text;
-    if (!out) throw std::runtime_error(fmt::format("{}: write failed", temporary.string()));
-  }
-  fs::rename(temporary, path);
-}
-
-struct RunDefaults {
-  double time = 20.0;
-  double theta = 25.0;
-  double kn = 2e4;
-  double restitution = 0.88;
-  double mu = 0.5;
-  std::size_t grains = 2000;
-  double stepsPerCollision = 50.0;
-  double sampleInterval = 0.05;
-  std::uint64_t seed = 1;
+ private:
+  std::unique_ptr<app::ProgressBar> m_bar;
 };
 
-int runDefaultScene(const RunDefaults& o, const fs::path& outDir, int threads, bool force) {
-  core::ChuteBedSpec spec;
-  spec.mobile = o.grains;
-  spec.seed = o.seed;
-  core::Box box;
-  core::Particles particles = core::makeChuteBed(spec, box);
-  core::EngineConfig config;
-  config.contact = core::paperContact(o.kn, o.restitution, o.mu);
-  const core::TimeStepChoice step = core::chooseTimeStep(config.contact, 1.0, std::nullopt, o.stepsPerCollision);
-  if (step.warning) fmt::print(stderr, "warning: {}\n", *step.warning);
-  config.dt = step.dt;
-  config.gravity = core::chuteGravity(o.theta);
-  config.threads = threads;
-  core::Engine engine(std::move(particles), box, config);
-  const double mobile = mobileCount(engine.particles());
-  prepareOutputFolder(outDir, force);  // only once every parameter is known to be valid
+struct SceneRunOptions {
+  std::string scene = "teaching-demo";
+  std::vector<std::string> overrides;
+  fs::path output;
+  fs::path resume;
+  bool force = false;
+};
 
-  const auto totalSteps = static_cast<std::int64_t>(std::ceil(o.time / config.dt));
-  const auto sampleSteps = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::round(o.sampleInterval / config.dt)));
-  std::string series = "# time[sqrt(d/g)] ke_translational[mgd/grain] ke_rotational[mgd/grain] vx_mean[sqrt(gd)]\n";
-  app::ProgressBar progress("chute", totalSteps, static_cast<std::int64_t>(engine.particles().size()));
-  engine.setup();
-  for (std::int64_t done = 0; done < totalSteps;) {
-    const std::int64_t chunk = std::min(sampleSteps, totalSteps - done);
-    engine.run(chunk);
-    done += chunk;
-    series += fmt::format("{:.6f} {:.9e} {:.9e} {:.9e}\n", engine.time(),
-                          engine.translationalKineticEnergy() / mobile, engine.rotationalKineticEnergy() / mobile,
-                          meanDownslopeVelocity(engine.particles()));
-    progress.update(done, engine.time());
+scene::Scene resolveScene(const std::string& nameOrPath, const std::vector<std::string>& overrides) {
+  scene::Scene s = scene::loadScene(scene::resolveScenePath(nameOrPath));
+  for (const auto& o : overrides) scene::applyOverride(s, o);
+  scene::validate(s, "the scene after --set");
+  return s;
+}
+
+void printResult(const run::RunResult& r, const fs::path& out) {
+  for (const auto& s : r.stages) {
+    fmt::print("  {:<5} {:>9} steps  {:>8.2f} sqrt(d/g)  {:>8.1f} s  {:.3e} grain-steps/s\n", s.name, s.steps,
+               s.simulatedTime, s.wallSeconds, s.wallSeconds > 0 ? s.steps * double(s.grains) / s.wallSeconds : 0.0);
   }
-  progress.finish(engine.time());
-  const double wall = progress.elapsedSeconds();
+  fmt::print("wrote {} ({} grains, {} mobile, nL = {:.2f}, chain-model f = {:.4f} sqrt(g/d), {} samples, {} frames, "
+             "{:.1f} s)\n",
+             out.string(), r.grains, r.mobile, r.layers, r.chainFrequency, r.samples, r.frames, r.wallSeconds);
+}
 
-  writeAtomically(outDir / "series.txt", series);
-  const auto& z = engine.particles().z;
-  const double top = z.empty() ? 1.0 : *std::max_element(z.begin(), z.end()) + 1.0;
-  io::writeLammpsData(outDir / "final.data", engine.particles(), engine.box(), 0.0, top,
-                      "booming default chute, final state");
-  const double grainSteps = static_cast<double>(totalSteps) * static_cast<double>(engine.particles().size());
-  writeAtomically(outDir / "summary.json",
-                  fmt::format("{{\n  \"scene\": \"default-chute\",\n  \"grains\": {},\n  \"mobile\": {},\n"
-                              "  \"theta_deg\": {},\n  \"kn\": {},\n  \"e_n\": {},\n  \"gamma_n\": {},\n"
-                              "  \"mu\": {},\n  \"dt\": {},\n  \"tc_over_dt\": {},\n  \"steps\": {},\n"
-                              "  \"time\": {},\n  \"threads\": {},\n  \"wall_seconds\": {:.3f},\n"
-                              "  \"grain_steps_per_second\": {:.4e},\n  \"rebuilds\": {}\n}}\n",
-                              engine.particles().size(), mobile, o.theta, o.kn, o.restitution,
-                              config.contact.gammaN, o.mu, config.dt, step.stepsPerCollision, totalSteps,
-                              engine.time(), threads, wall, grainSteps / wall, engine.stats().rebuilds));
-  fmt::print("wrote {}/series.txt, final.data, summary.json ({} grains, {} steps, {:.1f} s, {:.3e} grain-steps/s)\n",
-             outDir.string(), engine.particles().size(), totalSteps, wall, grainSteps / wall);
+int runScene(const SceneRunOptions& o, int threads, bool threadsGiven) {
+  StageProgress progress;
+  if (!o.resume.empty()) {
+    if (!fs::exists(o.resume / "state.h5")) {
+      throw UsageError(fmt::format("{} holds no state.h5 checkpoint to resume from", o.resume.string()));
+    }
+    if (fs::exists(o.resume / "summary.json")) {
+      throw UsageError(fmt::format("{} holds a finished run (summary.json): nothing to resume", o.resume.string()));
+    }
+    auto runner = run::Runner::resume(o.resume, &progress, threadsGiven ? threads : 0);
+    printResult(runner->run(), o.resume);
+    return 0;
+  }
+  scene::Scene s = resolveScene(o.scene, o.overrides);
+  if (threadsGiven) s.threads = threads;
+  const fs::path root = o.output.empty() ? fs::path("recordings") / s.name : o.output;
+  const auto runs = scene::expandSweep(s);
+  // Every folder is checked before the first run starts, so a sweep never stops half-way on a clash.
+  std::vector<fs::path> existing;
+  for (const auto& r : runs) {
+    for (const auto& f : run::outputFiles()) {
+      if (fs::exists(root / r.folder / f)) existing.push_back(root / r.folder / f);
+    }
+  }
+  if (!existing.empty() && !o.force) {
+    throw UsageError(fmt::format("{} already holds a result: choose another folder with -o, continue it with "
+                                 "--resume {}, or pass --force to replace it",
+                                 existing.front().string(), existing.front().parent_path().string()));
+  }
+  for (const auto& r : runs) {
+    const fs::path out = root / r.folder;
+    if (runs.size() > 1) fmt::print("sweep: {} ({} of {})\n", r.folder, &r - runs.data() + 1, runs.size());
+    run::Runner runner(r.scene, out, &progress);  // every parameter is checked before anything is written
+    fs::create_directories(out);
+    for (const auto& f : run::outputFiles()) fs::remove(out / f);
+    printResult(runner.run(), out);
+  }
+  return 0;
+}
+
+int printScene(const std::string& name, const std::vector<std::string>& overrides, bool defaults, bool list) {
+  if (list) {
+    for (const auto& n : scene::shippedScenes()) fmt::print("{}\n", n);
+    return 0;
+  }
+  scene::Scene s;
+  if (!defaults) {
+    s = resolveScene(name, overrides);
+  } else {
+    for (const auto& o : overrides) scene::applyOverride(s, o);
+  }
+  fmt::print("{}", scene::toToml(s));
+  return 0;
+}
+
+struct ExportOptions {
+  fs::path dir;
+  std::string format;
+  fs::path output;
+  bool force = false;
+};
+
+int exportState(const ExportOptions& o) {
+  const fs::path statePath = fs::is_directory(o.dir) ? o.dir / "state.h5" : o.dir;
+  io::SavedState state = io::readState(statePath);
+  const std::string extension = o.format == "extxyz" ? ".extxyz" : o.format == "lammps-data" ? ".data" : ".dump";
+  const fs::path out = o.output.empty() ? statePath.parent_path() / ("state" + extension) : o.output;
+  if (fs::exists(out) && !o.force) {
+    throw UsageError(fmt::format("{} exists: choose another -o or pass --force", out.string()));
+  }
+  const auto [zlo, zhi] = io::openZExtent(state.particles);
+  if (o.format == "lammps-dump") {
+    io::writeLammpsDump(out, state.particles, state.box, state.step, zlo, zhi);
+  } else if (o.format == "extxyz") {
+    io::writeExtxyz(out, state.particles, state.box, state.time, zlo, zhi);
+  } else {
+    io::writeLammpsData(out, state.particles, state.box, zlo, zhi,
+                        fmt::format("booming state {} at step {}", statePath.string(), state.step));
+  }
+  fmt::print("wrote {} ({} grains, step {})\n", out.string(), state.particles.size(), state.step);
   return 0;
 }
 
@@ -195,22 +219,37 @@ int main(int argc, char** argv) {
   CLI::App cli{"booming: DEM explorer of granular chute flow and the sound of booming dunes"};
   cli.require_subcommand(1);
   int threads = 2;
-  cli.add_option("--threads", threads, "Worker threads (results do not depend on it)")->check(CLI::Range(1, 256));
+  auto* threadsOption =
+      cli.add_option("--threads", threads, "Worker threads (results do not depend on it)")->check(CLI::Range(1, 256));
 
-  RunDefaults run;
-  fs::path runOut = "recordings/default";
-  bool runForce = false;
-  auto* runCmd = cli.add_subcommand("run", "Run the default scene: a short flowing chute (outputs in recordings/)");
-  runCmd->add_option("--time", run.time, "Simulated time, sqrt(d/g)")->check(CLI::PositiveNumber);
-  runCmd->add_option("--theta", run.theta, "Chute inclination, degrees")->check(CLI::Range(0.0, 90.0));
-  runCmd->add_option("--kn", run.kn, "Normal stiffness kn, mg/d")->check(CLI::PositiveNumber);
-  runCmd->add_option("--restitution", run.restitution, "Normal restitution e_n, in (0, 1]");
-  runCmd->add_option("--mu", run.mu, "Friction coefficient");
-  runCmd->add_option("--grains", run.grains, "Number of mobile grains")->check(CLI::Range(1, 10000000));
-  runCmd->add_option("--tc-over-dt", run.stepsPerCollision, "Time steps per collision time t_c (>= 5; 50 default)");
-  runCmd->add_option("--seed", run.seed, "Random seed");
-  runCmd->add_option("-o,--output", runOut, "Output folder");
-  runCmd->add_flag("--force", runForce, "Replace an existing result in the output folder");
+  SceneRunOptions run;
+  auto* runCmd = cli.add_subcommand("run", "Run a scene through the protocol (pour, tilt, ramp, run); outputs in "
+                                           "recordings/<scene>/ (state.h5, series.h5, summary.json)");
+  runCmd->add_option("scene", run.scene, "A shipped scene's name (booming scene --list) or a TOML file")
+      ->capture_default_str();
+  runCmd->add_option("--set", run.overrides, "Override a key: --set contact.kn=2e4 (repeatable)");
+  runCmd->add_option("-o,--output", run.output, "Output folder (default recordings/<scene.name>/)");
+  runCmd->add_option("--resume", run.resume, "Continue the run whose checkpoint is DIR/state.h5");
+  runCmd->add_flag("--force", run.force, "Replace an existing result in the output folder");
+
+  std::string sceneName = "teaching-demo";
+  std::vector<std::string> sceneOverrides;
+  bool sceneDefaults = false;
+  bool sceneList = false;
+  auto* sceneCmd = cli.add_subcommand("scene", "Print a scene as complete TOML (every key, with units)");
+  sceneCmd->add_option("scene", sceneName, "A shipped scene's name or a TOML file")->capture_default_str();
+  sceneCmd->add_flag("--defaults", sceneDefaults, "Print the complete default scene (the paper's values)");
+  sceneCmd->add_flag("--list", sceneList, "List the shipped scenes");
+  sceneCmd->add_option("--set", sceneOverrides, "Override a key (repeatable)");
+
+  ExportOptions exportOptions;
+  auto* exportCmd = cli.add_subcommand("export", "Export a run's state.h5 for OVITO or LAMMPS");
+  exportCmd->add_option("dir", exportOptions.dir, "A run folder (or a state.h5 file)")->required();
+  exportCmd->add_option("--format", exportOptions.format, "lammps-dump | extxyz | lammps-data")
+      ->required()
+      ->check(CLI::IsMember({"lammps-dump", "extxyz", "lammps-data"}));
+  exportCmd->add_option("-o,--output", exportOptions.output, "Output file (default DIR/state.dump|.extxyz|.data)");
+  exportCmd->add_flag("--force", exportOptions.force, "Replace an existing output file");
 
   DataRunOptions data;
   auto* dataCmd = cli.add_subcommand("run-data", "Run a LAMMPS data file (atom_style sphere) as LAMMPS's chute benchmark does");
@@ -235,12 +274,17 @@ int main(int argc, char** argv) {
     return cli.exit(e) == 0 ? 0 : 2;
   }
   try {
-    if (runCmd->parsed()) return runDefaultScene(run, runOut, threads, runForce);
+    if (runCmd->parsed()) return runScene(run, threads, threadsOption->count() > 0);
+    if (sceneCmd->parsed()) return printScene(sceneName, sceneOverrides, sceneDefaults, sceneList);
+    if (exportCmd->parsed()) return exportState(exportOptions);
     if (dataCmd->parsed()) return runDataFile(data, threads);
   } catch (const core::ParameterError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
   } catch (const io::FormatError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  } catch (const scene::SceneError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
   } catch (const UsageError& e) {

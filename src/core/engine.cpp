@@ -64,8 +64,23 @@ Engine::Engine(Particles particles, Box box, EngineConfig config)
 Engine::~Engine() = default;
 
 void Engine::setup() {
-  m_backend->compute(m_particles, m_box, m_config.contact, m_config.gravity, m_config.dt, false);
+  computeForces(false);
   m_forcesCurrent = true;
+}
+
+void Engine::computeForces(bool updateHistory) {
+  m_backend->compute(m_particles, m_box, m_config.contact, m_config.gravity, m_config.dt, updateHistory);
+  if (!m_config.floorZ) return;
+  const double floor = *m_config.floorZ;
+  const ContactParams& c = m_config.contact;
+  Particles& p = m_particles;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double overlap = floor + p.radius[i] - p.z[i];
+    if (overlap <= 0.0 || p.fixed[i]) continue;
+    double force = c.kn * overlap - c.gammaN * p.mass[i] * p.vz[i];
+    if (c.law == NormalLaw::Hertz) force *= std::sqrt(overlap * p.radius[i]);
+    p.fz[i] += force;
+  }
 }
 
 void Engine::run(std::int64_t steps) {
@@ -75,7 +90,7 @@ void Engine::run(std::int64_t steps) {
   if (steps <= 0) return;
   initialIntegrate();
   for (std::int64_t s = 0; s < steps; ++s) {
-    m_backend->compute(m_particles, m_box, m_config.contact, m_config.gravity, m_config.dt, true);
+    computeForces(true);
     if (s + 1 < steps) {
       finalThenInitialIntegrate();  // this step's final half kick and the next step's first half
     } else {
@@ -85,6 +100,22 @@ void Engine::run(std::int64_t steps) {
     m_time += m_config.dt;
   }
 }
+
+void Engine::run(std::int64_t steps, const std::function<void(const Engine&)>& observe) {
+  if (!m_forcesCurrent) {
+    setup();
+  }
+  for (std::int64_t s = 0; s < steps; ++s) {
+    initialIntegrate();
+    computeForces(true);
+    finalIntegrate();
+    ++m_step;
+    m_time += m_config.dt;
+    observe(*this);
+  }
+}
+
+void Engine::requestRebuild() { m_backend->setHistory(m_particles, m_backend->history(m_particles)); }
 
 namespace {
 
@@ -163,13 +194,25 @@ void Engine::finalThenInitialIntegrate() {
   halfKick<Update::KickKickDrift>(m_particles, m_config.dt, m_config.threads);
 }
 
+void Engine::setFloor(std::optional<double> floorZ) {
+  if (floorZ == m_config.floorZ) return;
+  m_config.floorZ = floorZ;
+  m_forcesCurrent = false;
+}
+
 void Engine::setGravity(const Eigen::Vector3d& gravity) {
+  if (gravity == m_config.gravity) return;  // keep the current forces (a resumed run stays bit-identical)
   m_config.gravity = gravity;
   m_forcesCurrent = false;
 }
 
 void Engine::setContact(const ContactParams& contact) {
   validate(contact);
+  const ContactParams& c = m_config.contact;
+  if (contact.law == c.law && contact.kn == c.kn && contact.kt == c.kt && contact.gammaN == c.gammaN &&
+      contact.gammaT == c.gammaT && contact.mu == c.mu) {
+    return;
+  }
   m_config.contact = contact;
   m_forcesCurrent = false;
 }
@@ -207,7 +250,21 @@ void Engine::setHistory(const std::vector<ContactHistory>& history) {
 
 EngineStats Engine::stats() const { return m_backend->stats(); }
 
-double Engine::elasticEnergy() const { return m_backend->elasticEnergy(m_particles, m_config.contact); }
+double Engine::elasticEnergy() const {
+  double energy = m_backend->elasticEnergy(m_particles, m_config.contact);
+  if (m_config.floorZ) {
+    const Particles& p = m_particles;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double overlap = *m_config.floorZ + p.radius[i] - p.z[i];
+      if (overlap <= 0.0 || p.fixed[i]) continue;
+      // Hooke: kn delta^2 / 2; Hertz (force kn sqrt(R) delta^1.5): 2/5 kn sqrt(R) delta^2.5.
+      energy += m_config.contact.law == NormalLaw::Hertz
+                    ? 0.4 * m_config.contact.kn * std::sqrt(p.radius[i] * overlap) * overlap * overlap
+                    : 0.5 * m_config.contact.kn * overlap * overlap;
+    }
+  }
+  return energy;
+}
 
 double Engine::translationalKineticEnergy() const {
   const Particles& p = m_particles;

@@ -8,7 +8,9 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/contact_model.hpp"
@@ -38,6 +40,9 @@ struct EngineConfig {
   double skin = 0.1;                        // Verlet skin, d
   int threads = 1;                          // worker threads; results do not depend on it
   NeighborMethod neighbors = NeighborMethod::VerletList;
+  // A flat frictionless floor at this height (the pour's floor), d; the grains meet it with the normal law
+  // of the contacts (m_eff = the grain's mass, LAMMPS fix wall/gran conventions without friction).
+  std::optional<double> floorZ;
 };
 
 // The tangential history of one touching pair: the elastic tangential displacement of grain idA relative
@@ -83,6 +88,11 @@ class Engine {
   void setup();
   // Advances `steps` time steps.
   void run(std::int64_t steps);
+  // The same, calling `observe` after every step with the step's final state (read-only). The final half
+  // kick and the next initial half kick then run as two passes, with the same bits as the fused one.
+  void run(std::int64_t steps, const std::function<void(const Engine&)>& observe);
+  // Makes the next step rebuild (and re-sort) its neighbour list, exactly as a restored checkpoint does.
+  void requestRebuild();
 
   const Particles& particles() const { return m_particles; }
   const Box& box() const { return m_box; }
@@ -94,6 +104,7 @@ class Engine {
   void setGravity(const Eigen::Vector3d& gravity);
   void setContact(const ContactParams& contact);
   void setTimeStep(double dt);
+  void setFloor(std::optional<double> floorZ);
   // Gives direct access to the grains; the neighbour list is rebuilt and forces recomputed before the next
   // step. Contact history is kept by grain id.
   Particles& editParticles();
@@ -118,6 +129,7 @@ class Engine {
   void initialIntegrate();
   void finalIntegrate();
   void finalThenInitialIntegrate();
+  void computeForces(bool updateHistory);
 
   Particles m_particles;
   Box m_box;

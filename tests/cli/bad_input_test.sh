@@ -24,12 +24,30 @@ printf 'title\n\n3 atoms\n0 10 xlo xhi\n0 10 ylo yhi\n0 5 zlo zhi\n\nAtoms\n\n1 
 expect 2 "truncated" -- "$booming" run-data "$work/truncated.data" --steps 1
 expect 2 "cannot open" -- "$booming" run-data "$work/missing.data" --steps 1
 expect 2 "kn = -5 must be positive" -- "$booming" run-data "$data/lammps-chute/data.chute.gz" --steps 1 --kn -5
-expect 2 "outside (0, 1]" -- "$booming" run --restitution 1.5 -o "$work/r1"
-expect 2 "too coarse" -- "$booming" run --tc-over-dt 4 -o "$work/r2"
-# A finished result is not overwritten without --force.
+
+# Bad scenes: each names the file, the line and the key; exit code 2; nothing written.
+printf '[contact]\nkn = 2e5\nmu = = 3\n' > "$work/malformed.toml"
+expect 2 "malformed.toml:3: malformed TOML" -- "$booming" run "$work/malformed.toml" -o "$work/out"
+printf '[contact]\nrestitutoin = 0.9\n' > "$work/unknown.toml"
+expect 2 "unknown.toml:2: unknown key 'contact.restitutoin'; did you mean 'contact.restitution'" -- \
+  "$booming" run "$work/unknown.toml" -o "$work/out"
+printf '[grains]\ncount = "many"\n' > "$work/type.toml"
+expect 2 "type.toml:2: grains.count must be an integer" -- "$booming" run "$work/type.toml" -o "$work/out"
+printf '# comment\n[contact]\nrestitution = 1.5\n' > "$work/range.toml"
+expect 2 "range.toml:3: contact.restitution = 1.5 is out of range" -- "$booming" run "$work/range.toml" -o "$work/out"
+expect 2 "integration.tc_over_dt = 4 is out of range" -- "$booming" run --set integration.tc_over_dt=4 -o "$work/out"
+expect 2 "did you mean 'contact.kn'" -- "$booming" run --set contact.kk=1 -o "$work/out"
+expect 2 "no such scene file or shipped scene" -- "$booming" run no-such-scene -o "$work/out"
+expect 2 "run.repose_angle is not set" -- "$booming" run --set 'run.theta="repose + 1"' -o "$work/out"
+[ ! -e "$work/out" ] || { echo "FAILED: a refused scene wrote $work/out"; fail=1; }
+expect 2 "unknown key" -- "$booming" scene "$work/unknown.toml"
+
+# A finished result is not overwritten without --force; a missing checkpoint is named.
 mkdir -p "$work/done" && echo '{}' > "$work/done/summary.json"
-expect 2 "already holds a result" -- "$booming" run --time 0.01 -o "$work/done"
+expect 2 "already holds a result" -- "$booming" run teaching-demo -o "$work/done"
 [ "$(cat "$work/done/summary.json")" = '{}' ] || { echo "FAILED: summary.json was clobbered"; fail=1; }
+expect 2 "holds no state.h5" -- "$booming" run --resume "$work/empty-folder"
+expect 2 "no such state file" -- "$booming" export "$work/empty-folder" --format extxyz
 
 if [ $fail -eq 0 ]; then echo "bad input: all cases give their message and exit code 2"; fi
 exit $fail

@@ -1,0 +1,52 @@
+#pragma once
+// Observables of the mobile bed, averaged over a sampling interval (every step contributes), so that
+// collision noise above the sampling rate does not alias into the band of the bed's modes.
+// Units: energies mgd per mobile grain, velocities sqrt(gd), heights d.
+
+#include <cstddef>
+#include <vector>
+
+#include "core/particles.hpp"
+
+namespace booming::core {
+
+struct BedSample {
+  double keTranslational = 0.0;  // per mobile grain
+  double keRotational = 0.0;     // per mobile grain
+  double vzBed = 0.0;            // mean base-normal velocity of the mobile grains
+  double vzTop = 0.0;            // the same for the top layer (grains within 1 d of the surface)
+  double zCom = 0.0;             // centre-of-mass height of the mobile grains
+  double vxBed = 0.0;            // mean downslope velocity
+  std::vector<double> vzLayers;  // mean vz in bins of height layerWidth from z = 0 (0 for empty bins)
+};
+
+class BedObserver {
+ public:
+  // Takes the layer bins and the top layer from the grains' current heights: bins of `layerWidth` from
+  // z = 0 to 2 d above the highest mobile grain; the top layer is everything above the surface minus 1 d,
+  // the surface being the height below which 99% of the mobile grains lie.
+  BedObserver(const Particles& particles, double layerWidth);
+  // The same bins and top layer as an earlier observer (resuming a run).
+  BedObserver(std::size_t layers, double layerWidth, double surface);
+  // Adds the current state to the running average.
+  void accumulate(const Particles& particles);
+  std::size_t accumulated() const { return m_steps; }
+  // The average since the last call (or construction); resets the running sums.
+  BedSample take();
+
+  std::size_t layers() const { return m_bins; }
+  double layerWidth() const { return m_width; }
+  double surface() const { return m_surface; }
+
+ private:
+  double m_width;
+  std::size_t m_bins = 0;
+  double m_surface = 0.0;
+  double m_topFrom = 0.0;
+  std::size_t m_steps = 0;
+  BedSample m_sum;
+  std::vector<double> m_binSum;
+  std::vector<double> m_binCount;
+};
+
+}  // namespace booming::core

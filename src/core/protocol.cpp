@@ -1,0 +1,68 @@
+#include "core/protocol.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/packing.hpp"
+
+namespace booming::core {
+
+Particles makePourLattice(const PourSpec& spec, std::mt19937_64& rng, Box& box) {
+  box.lx = spec.lx;
+  box.ly = spec.ly;
+  box.lz = 0.0;
+  const double largest = 1.0 + spec.sigma;
+  if (!(spec.spacing >= largest)) {
+    throw ParameterError("pour.spacing must be at least the largest diameter 1 + sigma");
+  }
+  const int perX = static_cast<int>(std::floor(spec.lx / spec.spacing));
+  const int perY = static_cast<int>(std::floor(spec.ly / spec.spacing));
+  if (perX < 1 || perY < 1) throw ParameterError("the box is narrower than one pour.spacing");
+  const std::vector<double> diameters = polydisperseDiameters(spec.count, spec.sigma, rng);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  // The jitter leaves at least 0.01 d between lattice neighbours of the largest diameter.
+  const double jitter = std::max(0.0, 0.5 * (spec.spacing - largest) - 0.005);
+  Particles p;
+  p.reserve(spec.count);
+  const double ax = spec.lx / perX;
+  const double ay = spec.ly / perY;
+  for (std::size_t k = 0; k < spec.count; ++k) {
+    const std::size_t layer = k / static_cast<std::size_t>(perX * perY);
+    const int inLayer = static_cast<int>(k % static_cast<std::size_t>(perX * perY));
+    const double x = (inLayer % perX + 0.5) * ax + jitter * unit(rng);
+    const double y = (inLayer / perX + 0.5) * ay + jitter * unit(rng);
+    const double z = 0.5 * largest + 0.01 + spec.spacing * static_cast<double>(layer) + jitter * (unit(rng) + 1.0) * 0.5;
+    const double d = diameters[k];
+    p.add(static_cast<std::int64_t>(k + 1), std::fmod(x + spec.lx, spec.lx), std::fmod(y + spec.ly, spec.ly), z,
+          0.5 * d, d * d * d, false, 1);
+    p.vx.back() = spec.speed * unit(rng);
+    p.vy.back() = spec.speed * unit(rng);
+    p.vz.back() = spec.speed * unit(rng);
+  }
+  return p;
+}
+
+std::size_t fixGrainsNearFloor(Particles& p, double floorZ, double gap) {
+  std::size_t fixedNow = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.fixed[i] || p.z[i] - p.radius[i] - floorZ >= gap) continue;
+    p.fixed[i] = 1;
+    p.type[i] = 2;
+    p.vx[i] = p.vy[i] = p.vz[i] = 0.0;
+    p.wx[i] = p.wy[i] = p.wz[i] = 0.0;
+    ++fixedNow;
+  }
+  return fixedNow;
+}
+
+std::size_t mobileCount(const Particles& p) {
+  return static_cast<std::size_t>(std::count(p.fixed.begin(), p.fixed.end(), std::uint8_t{0}));
+}
+
+double layerCount(const Particles& p, const Box& box) {
+  return static_cast<double>(mobileCount(p)) / (box.lx * box.ly);
+}
+
+double chainModeFrequency(double kn, double layers) { return std::sqrt(kn) / (4.0 * layers); }
+
+}  // namespace booming::core

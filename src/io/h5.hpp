@@ -1,0 +1,99 @@
+#pragma once
+// A small RAII wrapper over the HDF5 C API: every handle closes itself, every failing call throws
+// H5Error naming what failed and on which object.
+
+#include <hdf5.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace booming::io::h5 {
+
+struct H5Error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Owns one hid_t and closes it with the matching H5*close.
+class Handle {
+ public:
+  using Closer = herr_t (*)(hid_t);
+  Handle() = default;
+  Handle(hid_t id, Closer closer, const std::string& what);
+  ~Handle();
+  Handle(Handle&& other) noexcept;
+  Handle& operator=(Handle&& other) noexcept;
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  hid_t id() const { return m_id; }
+  explicit operator bool() const { return m_id >= 0; }
+
+ private:
+  hid_t m_id = -1;
+  Closer m_closer = nullptr;
+};
+
+enum class Mode { Create, ReadOnly, ReadWrite };
+
+class File {
+ public:
+  // Create truncates; the library version is pinned to the latest format (needed for SWMR).
+  File(const std::filesystem::path& path, Mode mode);
+  hid_t id() const { return m_file.id(); }
+  const std::string& path() const { return m_path; }
+  // Enters single-writer/multiple-reader mode: readers may open the file while it grows, and a crash
+  // leaves it readable up to the last flush. Every dataset must exist before this call.
+  void startSwmr();
+  void flush();
+
+ private:
+  std::string m_path;
+  Handle m_file;
+};
+
+// Creates the group at `path` (and its parents) if absent; returns it.
+Handle requireGroup(hid_t parent, const std::string& path);
+bool exists(hid_t parent, const std::string& path);
+
+void writeAttribute(hid_t object, const std::string& name, const std::string& value);
+void writeAttribute(hid_t object, const std::string& name, double value);
+void writeAttribute(hid_t object, const std::string& name, std::int64_t value);
+void writeAttribute(hid_t object, const std::string& name, const std::vector<int>& value);
+void writeAttribute(hid_t object, const std::string& name, const std::vector<std::string>& value);
+std::string readStringAttribute(hid_t object, const std::string& name);
+double readDoubleAttribute(hid_t object, const std::string& name);
+std::int64_t readIntAttribute(hid_t object, const std::string& name);
+
+// Fixed-size datasets (chunked and deflate-compressed when large): shape {rows} or {rows, cols}.
+void writeDataset(hid_t parent, const std::string& name, const std::vector<double>& values, std::size_t cols = 1);
+void writeDataset(hid_t parent, const std::string& name, const std::vector<float>& values, std::size_t cols = 1);
+void writeDataset(hid_t parent, const std::string& name, const std::vector<std::int64_t>& values, std::size_t cols = 1);
+std::vector<double> readDoubles(hid_t parent, const std::string& name);
+std::vector<std::int64_t> readIntegers(hid_t parent, const std::string& name);
+std::vector<float> readFloats(hid_t parent, const std::string& name);
+
+// A dataset that grows along its first dimension: rows of shape `rowShape` ({} for scalars, {3} for
+// vectors, {N, 3} for per-grain vectors).
+class Appendable {
+ public:
+  Appendable() = default;
+  // Creates it (chunked, shuffled and deflated, unlimited first dimension).
+  Appendable(hid_t parent, const std::string& name, hid_t type, std::vector<std::size_t> rowShape,
+             std::size_t chunkRows);
+  void append(const void* rows, std::size_t count);
+  std::size_t rows() const { return m_rows; }
+  void flush();
+  hid_t id() const { return m_dataset.id(); }
+
+ private:
+  Handle m_dataset;
+  hid_t m_type = -1;
+  std::vector<std::size_t> m_shape;
+  std::size_t m_rowSize = 1;
+  std::size_t m_rows = 0;
+  std::string m_name;
+};
+
+}  // namespace booming::io::h5

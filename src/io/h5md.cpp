@@ -1,0 +1,455 @@
+#include "io/h5md.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <fstream>
+#include <numeric>
+
+#include "io/lammps_data.hpp"
+
+namespace booming::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kCreatorVersion = "0.3";
+
+void writeH5mdHeader(hid_t file) {
+  h5::Handle root = h5::requireGroup(file, "h5md");
+  h5::writeAttribute(root.id(), "version", std::vector<int>{1, 1});
+  h5::Handle author = h5::requireGroup(file, "h5md/author");
+  h5::writeAttribute(author.id(), "name", std::string("booming"));
+  h5::Handle creator = h5::requireGroup(file, "h5md/creator");
+  h5::writeAttribute(creator.id(), "name", std::string("booming"));
+  h5::writeAttribute(creator.id(), "version", std::string(kCreatorVersion));
+  h5::Handle parameters = h5::requireGroup(file, "parameters");
+  h5::writeAttribute(parameters.id(), "unit_length", std::string("d (nominal grain diameter)"));
+  h5::writeAttribute(parameters.id(), "unit_time", std::string("sqrt(d/g)"));
+  h5::writeAttribute(parameters.id(), "unit_mass", std::string("m (mass of a grain of diameter d)"));
+}
+
+void writeBox(hid_t file, const std::string& group, const core::Box& box) {
+  h5::Handle g = h5::requireGroup(file, group);
+  h5::writeAttribute(g.id(), "dimension", std::int64_t{3});
+  h5::writeAttribute(g.id(), "boundary",
+                     std::vector<std::string>{"periodic", "periodic", box.periodicZ() ? "periodic" : "none"});
+  h5::writeDataset(g.id(), "edges", std::vector<double>{box.lx, box.ly, box.lz});
+}
+
+void unit(hid_t parent, const std::string& dataset, const std::string& value) {
+  h5::Handle set(H5Dopen2(parent, dataset.c_str(), H5P_DEFAULT), H5Dclose, "opening " + dataset);
+  h5::writeAttribute(set.id(), "unit", value);
+}
+
+std::vector<double> interleave(const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& c) {
+  std::vector<double> out(3 * a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    out[3 * i] = a[i];
+    out[3 * i + 1] = b[i];
+    out[3 * i + 2] = c[i];
+  }
+  return out;
+}
+
+void split(const std::vector<double>& in, std::vector<double>& a, std::vector<double>& b, std::vector<double>& c) {
+  const std::size_t n = in.size() / 3;
+  a.resize(n);
+  b.resize(n);
+  c.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    a[i] = in[3 * i];
+    b[i] = in[3 * i + 1];
+    c[i] = in[3 * i + 2];
+  }
+}
+
+template <typename T>
+std::vector<std::int64_t> widen(const std::vector<T>& v) {
+  return {v.begin(), v.end()};
+}
+
+}  // namespace
+
+void writeState(const fs::path& path, const SavedState& s) {
+  const fs::path temporary = path.string() + ".tmp";
+  {
+    h5::File file(temporary, h5::Mode::Create);
+    writeH5mdHeader(file.id());
+    writeBox(file.id(), "particles/all/box", s.box);
+    h5::Handle all = h5::requireGroup(file.id(), "particles/all");
+    const core::Particles& p = s.particles;
+    h5::writeDataset(all.id(), "id", p.id);
+    h5::writeDataset(all.id(), "species", widen(p.type));
+    h5::writeDataset(all.id(), "fixed", widen(p.fixed));
+    h5::writeDataset(all.id(), "position", interleave(p.x, p.y, p.z), 3);
+    h5::writeDataset(all.id(), "velocity", interleave(p.vx, p.vy, p.vz), 3);
+    h5::writeDataset(all.id(), "angular_velocity", interleave(p.wx, p.wy, p.wz), 3);
+    h5::writeDataset(all.id(), "force", interleave(p.fx, p.fy, p.fz), 3);
+    h5::writeDataset(all.id(), "torque", interleave(p.tx, p.ty, p.tz), 3);
+    h5::writeDataset(all.id(), "radius", p.radius);
+    h5::writeDataset(all.id(), "mass", p.mass);
+    unit(all.id(), "position", "d");
+    unit(all.id(), "velocity", "sqrt(g d)");
+    unit(all.id(), "angular_velocity", "sqrt(g/d)");
+    unit(all.id(), "force", "m g");
+    unit(all.id(), "torque", "m g d");
+    unit(all.id(), "radius", "d");
+    unit(all.id(), "mass", "m");
+
+    h5::Handle contacts = h5::requireGroup(file.id(), "booming/contacts");
+    std::vector<std::int64_t> a, b;
+    std::vector<double> shear;
+    a.reserve(s.history.size());
+    b.reserve(s.history.size());
+    shear.reserve(3 * s.history.size());
+    for (const auto& h : s.history) {
+      a.push_back(h.idA);
+      b.push_back(h.idB);
+      shear.insert(shear.end(), h.shear.begin(), h.shear.end());
+    }
+    h5::writeDataset(contacts.id(), "id_a", a);
+    h5::writeDataset(contacts.id(), "id_b", b);
+    h5::writeDataset(contacts.id(), "shear", shear, 3);
+    unit(contacts.id(), "shear", "d");
+
+    h5::Handle run = h5::requireGroup(file.id(), "booming");
+    h5::writeAttribute(run.id(), "format", std::string("booming state 1"));
+    h5::writeAttribute(run.id(), "step", s.step);
+    h5::writeAttribute(run.id(), "time", s.time);
+    h5::writeAttribute(run.id(), "scene", s.scene);
+    h5::Handle numbers = h5::requireGroup(file.id(), "booming/numbers");
+    for (const auto& [k, v] : s.numbers) h5::writeAttribute(numbers.id(), k, v);
+    h5::Handle strings = h5::requireGroup(file.id(), "booming/strings");
+    for (const auto& [k, v] : s.strings) h5::writeAttribute(strings.id(), k, v);
+  }
+  fs::rename(temporary, path);
+}
+
+namespace {
+
+std::vector<std::string> attributeNames(hid_t object) {
+  std::vector<std::string> names;
+  H5O_info_t info;
+  if (H5Oget_info2(object, &info, H5O_INFO_NUM_ATTRS) < 0) return names;
+  for (hsize_t k = 0; k < info.num_attrs; ++k) {
+    const ssize_t size = H5Aget_name_by_idx(object, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+    std::string name(static_cast<std::size_t>(size), '\0');
+    H5Aget_name_by_idx(object, ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size() + 1, H5P_DEFAULT);
+    names.push_back(name);
+  }
+  return names;
+}
+
+}  // namespace
+
+SavedState readState(const fs::path& path) {
+  if (!fs::exists(path)) throw FormatError(path.string() + ": no such state file");
+  h5::File file(path, h5::Mode::ReadOnly);
+  if (!h5::exists(file.id(), "booming/contacts") || !h5::exists(file.id(), "particles/all/position")) {
+    throw FormatError(path.string() + ": not a booming state.h5 (no /booming/contacts or /particles/all/position)");
+  }
+  SavedState s;
+  h5::Handle all(H5Gopen2(file.id(), "particles/all", H5P_DEFAULT), H5Gclose, "opening /particles/all");
+  h5::Handle boxGroup(H5Gopen2(file.id(), "particles/all/box", H5P_DEFAULT), H5Gclose, "opening the box");
+  const auto edges = h5::readDoubles(boxGroup.id(), "edges");
+  if (edges.size() != 3) throw FormatError(path.string() + ": the box edges are not 3 numbers");
+  s.box.lx = edges[0];
+  s.box.ly = edges[1];
+  s.box.lz = edges[2];
+  core::Particles& p = s.particles;
+  p.id = h5::readIntegers(all.id(), "id");
+  const auto species = h5::readIntegers(all.id(), "species");
+  const auto fixed = h5::readIntegers(all.id(), "fixed");
+  p.type.assign(species.begin(), species.end());
+  p.fixed.assign(fixed.begin(), fixed.end());
+  split(h5::readDoubles(all.id(), "position"), p.x, p.y, p.z);
+  split(h5::readDoubles(all.id(), "velocity"), p.vx, p.vy, p.vz);
+  split(h5::readDoubles(all.id(), "angular_velocity"), p.wx, p.wy, p.wz);
+  split(h5::readDoubles(all.id(), "force"), p.fx, p.fy, p.fz);
+  split(h5::readDoubles(all.id(), "torque"), p.tx, p.ty, p.tz);
+  p.radius = h5::readDoubles(all.id(), "radius");
+  p.mass = h5::readDoubles(all.id(), "mass");
+  const std::size_t n = p.id.size();
+  for (const auto* v : {&p.x, &p.vx, &p.wx, &p.fx, &p.tx, &p.radius, &p.mass}) {
+    if (v->size() != n) throw FormatError(path.string() + ": per-grain arrays of different lengths");
+  }
+  if (p.type.size() != n || p.fixed.size() != n) {
+    throw FormatError(path.string() + ": per-grain arrays of different lengths");
+  }
+  h5::Handle contacts(H5Gopen2(file.id(), "booming/contacts", H5P_DEFAULT), H5Gclose, "opening the contacts");
+  const auto a = h5::readIntegers(contacts.id(), "id_a");
+  const auto b = h5::readIntegers(contacts.id(), "id_b");
+  const auto shear = h5::readDoubles(contacts.id(), "shear");
+  if (b.size() != a.size() || shear.size() != 3 * a.size()) {
+    throw FormatError(path.string() + ": contact arrays of different lengths");
+  }
+  s.history.resize(a.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    s.history[k] = {a[k], b[k], {shear[3 * k], shear[3 * k + 1], shear[3 * k + 2]}};
+  }
+  h5::Handle run(H5Gopen2(file.id(), "booming", H5P_DEFAULT), H5Gclose, "opening /booming");
+  s.step = h5::readIntAttribute(run.id(), "step");
+  s.time = h5::readDoubleAttribute(run.id(), "time");
+  s.scene = h5::readStringAttribute(run.id(), "scene");
+  h5::Handle numbers(H5Gopen2(file.id(), "booming/numbers", H5P_DEFAULT), H5Gclose, "opening /booming/numbers");
+  for (const auto& name : attributeNames(numbers.id())) s.numbers[name] = h5::readDoubleAttribute(numbers.id(), name);
+  h5::Handle strings(H5Gopen2(file.id(), "booming/strings", H5P_DEFAULT), H5Gclose, "opening /booming/strings");
+  for (const auto& name : attributeNames(strings.id())) s.strings[name] = h5::readStringAttribute(strings.id(), name);
+  return s;
+}
+
+namespace {
+
+struct SeriesName {
+  const char* name;
+  const char* unit;
+  double core::BedSample::*member;
+};
+
+constexpr SeriesName kScalars[] = {
+    {"ke_translational", "m g d per mobile grain", &core::BedSample::keTranslational},
+    {"ke_rotational", "m g d per mobile grain", &core::BedSample::keRotational},
+    {"vz_bed", "sqrt(g d)", &core::BedSample::vzBed},
+    {"vz_top", "sqrt(g d)", &core::BedSample::vzTop},
+    {"z_com", "d", &core::BedSample::zCom},
+    {"vx_bed", "sqrt(g d)", &core::BedSample::vxBed},
+};
+
+}  // namespace
+
+SeriesWriter::SeriesWriter(const fs::path& path, std::size_t layers, double layerWidth, bool resume,
+                           std::size_t keepRows)
+    : m_layers(layers) {
+  const bool copy = resume && fs::exists(path);
+  const fs::path target = copy ? fs::path(path.string() + ".tmp") : path;
+  std::map<std::string, std::array<std::vector<double>, 2>> old;
+  std::map<std::string, std::vector<std::int64_t>> oldSteps;
+  if (copy) {
+    h5::File previous(path, h5::Mode::ReadOnly);
+    for (const char* name : {"ke_translational", "ke_rotational", "vz_bed", "vz_top", "z_com", "vx_bed", "vz_layers"}) {
+      const std::string group = std::string("observables/") + name;
+      if (!h5::exists(previous.id(), group)) continue;
+      h5::Handle g(H5Gopen2(previous.id(), group.c_str(), H5P_DEFAULT), H5Gclose, "opening " + group);
+      old[name] = {h5::readDoubles(g.id(), "value"), h5::readDoubles(g.id(), "time")};
+      oldSteps[name] = h5::readIntegers(g.id(), "step");
+    }
+  }
+  m_file = std::make_unique<h5::File>(target, h5::Mode::Create);
+  writeH5mdHeader(m_file->id());
+  auto add = [&](const std::string& name, std::vector<std::size_t> shape, const std::string& unitText) {
+    h5::Handle group = h5::requireGroup(m_file->id(), "observables/" + name);
+    Element e{h5::Appendable(group.id(), "value", H5T_NATIVE_DOUBLE, shape, 1024),
+              h5::Appendable(group.id(), "step", H5T_NATIVE_INT64, {}, 1024),
+              h5::Appendable(group.id(), "time", H5T_NATIVE_DOUBLE, {}, 1024)};
+    h5::writeAttribute(e.value.id(), "unit", unitText);
+    h5::writeAttribute(e.time.id(), "unit", std::string("sqrt(d/g)"));
+    h5::writeAttribute(e.value.id(), "averaging",
+                       std::string("mean over the sampling interval ending at time (every step contributes)"));
+    if (copy) {
+      const auto& [value, time] = old[name];
+      const auto& step = oldSteps[name];
+      const std::size_t width = shape.empty() ? 1 : shape[0];
+      const std::size_t rows = std::min({keepRows, time.size(), step.size(), value.size() / width});
+      if (rows < keepRows) {
+        throw FormatError(fmt::format("{}: {} has {} rows, fewer than the {} the checkpoint counts", path.string(),
+                                      name, rows, keepRows));
+      }
+      e.value.append(value.data(), rows);
+      e.step.append(step.data(), rows);
+      e.time.append(time.data(), rows);
+      m_rows = rows;
+    }
+    m_elements.emplace(name, std::move(e));
+  };
+  for (const auto& s : kScalars) add(s.name, {}, s.unit);
+  add("vz_layers", {layers}, "sqrt(g d)");
+  h5::Handle group = h5::requireGroup(m_file->id(), "observables/vz_layers");
+  h5::writeAttribute(group.id(), "layer_width", layerWidth);
+  h5::writeAttribute(group.id(), "description",
+                     std::string("column k: mean vz of the mobile grains with k w <= z < (k+1) w, w = layer_width "
+                                 "(d); 0 where a bin is empty"));
+  if (copy) {
+    m_file->flush();
+    fs::rename(target, path);
+  }
+  m_file->startSwmr();
+}
+
+void SeriesWriter::append(std::int64_t step, double time, const core::BedSample& sample) {
+  for (const auto& s : kScalars) {
+    Element& e = m_elements.at(s.name);
+    const double v = sample.*(s.member);
+    e.value.append(&v, 1);
+    e.step.append(&step, 1);
+    e.time.append(&time, 1);
+  }
+  Element& layers = m_elements.at("vz_layers");
+  std::vector<double> row = sample.vzLayers;
+  row.resize(m_layers, 0.0);
+  layers.value.append(row.data(), 1);
+  layers.step.append(&step, 1);
+  layers.time.append(&time, 1);
+  ++m_rows;
+}
+
+void SeriesWriter::flush() {
+  for (auto& [name, e] : m_elements) {
+    e.value.flush();
+    e.step.flush();
+    e.time.flush();
+  }
+}
+
+SeriesColumn readSeries(const fs::path& path, const std::string& name) {
+  h5::File file(path, h5::Mode::ReadOnly);
+  const std::string group = "observables/" + name;
+  if (!h5::exists(file.id(), group)) throw FormatError(path.string() + ": no observable " + name);
+  h5::Handle g(H5Gopen2(file.id(), group.c_str(), H5P_DEFAULT), H5Gclose, "opening " + group);
+  SeriesColumn c;
+  c.value = h5::readDoubles(g.id(), "value");
+  c.time = h5::readDoubles(g.id(), "time");
+  c.columns = c.time.empty() ? 1 : c.value.size() / c.time.size();
+  return c;
+}
+
+TrajectoryWriter::TrajectoryWriter(const fs::path& path, const core::Particles& p, const core::Box& box, bool resume,
+                                   std::size_t keepFrames)
+    : m_path(path), m_grains(p.size()) {
+  const bool copy = resume && fs::exists(path);
+  const fs::path target = copy ? fs::path(path.string() + ".tmp") : path;
+  std::vector<float> oldPosition, oldVelocity;
+  std::vector<std::int64_t> oldSteps;
+  if (copy) {
+    h5::File previous(path, h5::Mode::ReadOnly);
+    h5::Handle pos(H5Gopen2(previous.id(), "particles/all/position", H5P_DEFAULT), H5Gclose, "opening position");
+    h5::Handle vel(H5Gopen2(previous.id(), "particles/all/velocity", H5P_DEFAULT), H5Gclose, "opening velocity");
+    oldPosition = h5::readFloats(pos.id(), "value");
+    oldVelocity = h5::readFloats(vel.id(), "value");
+    oldSteps = h5::readIntegers(pos.id(), "step");
+    m_times = h5::readDoubles(pos.id(), "time");
+    const std::size_t frame = 3 * m_grains;
+    const std::size_t have = std::min({oldSteps.size(), m_times.size(), oldPosition.size() / std::max<std::size_t>(frame, 1),
+                                       oldVelocity.size() / std::max<std::size_t>(frame, 1)});
+    if (have < keepFrames) {
+      throw FormatError(fmt::format("{}: {} frames, fewer than the {} the checkpoint counts", path.string(), have,
+                                    keepFrames));
+    }
+    m_times.resize(keepFrames);
+  }
+  m_file = std::make_unique<h5::File>(target, h5::Mode::Create);
+  m_byId.resize(p.size());
+  std::iota(m_byId.begin(), m_byId.end(), 0u);
+  std::sort(m_byId.begin(), m_byId.end(), [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
+  writeH5mdHeader(m_file->id());
+  writeBox(m_file->id(), "particles/all/box", box);
+  h5::Handle all = h5::requireGroup(m_file->id(), "particles/all");
+  std::vector<std::int64_t> ids(p.size());
+  std::vector<double> radius(p.size());
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    ids[k] = p.id[m_byId[k]];
+    radius[k] = p.radius[m_byId[k]];
+  }
+  h5::writeDataset(all.id(), "id", ids);
+  h5::writeDataset(all.id(), "radius", radius);
+  unit(all.id(), "radius", "d");
+  h5::Handle pos = h5::requireGroup(m_file->id(), "particles/all/position");
+  h5::Handle vel = h5::requireGroup(m_file->id(), "particles/all/velocity");
+  const std::size_t chunk = std::max<std::size_t>(1, 262144 / (3 * std::max<std::size_t>(m_grains, 1)));
+  m_position = h5::Appendable(pos.id(), "value", H5T_NATIVE_FLOAT, {m_grains, 3}, chunk);
+  m_positionStep = h5::Appendable(pos.id(), "step", H5T_NATIVE_INT64, {}, 256);
+  m_positionTime = h5::Appendable(pos.id(), "time", H5T_NATIVE_DOUBLE, {}, 256);
+  m_velocity = h5::Appendable(vel.id(), "value", H5T_NATIVE_FLOAT, {m_grains, 3}, chunk);
+  m_velocityStep = h5::Appendable(vel.id(), "step", H5T_NATIVE_INT64, {}, 256);
+  m_velocityTime = h5::Appendable(vel.id(), "time", H5T_NATIVE_DOUBLE, {}, 256);
+  h5::writeAttribute(m_position.id(), "unit", std::string("d"));
+  h5::writeAttribute(m_velocity.id(), "unit", std::string("sqrt(g d)"));
+  if (copy && keepFrames > 0) {
+    m_position.append(oldPosition.data(), keepFrames);
+    m_velocity.append(oldVelocity.data(), keepFrames);
+    m_positionStep.append(oldSteps.data(), keepFrames);
+    m_velocityStep.append(oldSteps.data(), keepFrames);
+    m_positionTime.append(m_times.data(), keepFrames);
+    m_velocityTime.append(m_times.data(), keepFrames);
+    m_frames = keepFrames;
+  }
+  if (copy) {
+    m_file->flush();
+    fs::rename(target, path);
+  }
+  m_file->startSwmr();
+  writeXdmf();
+}
+
+void TrajectoryWriter::append(std::int64_t step, double time, const core::Particles& p) {
+  m_buffer.resize(3 * m_grains);
+  auto fill = [&](const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& c) {
+    for (std::size_t k = 0; k < m_grains; ++k) {
+      const std::uint32_t i = m_byId[k];
+      m_buffer[3 * k] = static_cast<float>(a[i]);
+      m_buffer[3 * k + 1] = static_cast<float>(b[i]);
+      m_buffer[3 * k + 2] = static_cast<float>(c[i]);
+    }
+  };
+  // The engine re-sorts grains by cell: map ids to the current order.
+  std::vector<std::uint32_t> order(p.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
+  m_byId = std::move(order);
+  fill(p.x, p.y, p.z);
+  m_position.append(m_buffer.data(), 1);
+  fill(p.vx, p.vy, p.vz);
+  m_velocity.append(m_buffer.data(), 1);
+  m_positionStep.append(&step, 1);
+  m_velocityStep.append(&step, 1);
+  m_positionTime.append(&time, 1);
+  m_velocityTime.append(&time, 1);
+  ++m_frames;
+  m_times.push_back(time);
+}
+
+void TrajectoryWriter::flush() {
+  for (auto* a : {&m_position, &m_positionStep, &m_positionTime, &m_velocity, &m_velocityStep, &m_velocityTime}) {
+    a->flush();
+  }
+  writeXdmf();
+}
+
+void TrajectoryWriter::writeXdmf() const {
+  const fs::path xdmf = fs::path(m_path).replace_extension(".xdmf");
+  const std::string h5 = m_path.filename().string();
+  const std::size_t n = m_grains;
+  std::string out = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+                    "  <Grid Name=\"bed\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  auto slab = [&](std::size_t frame, const char* element) {
+    return "       <DataItem ItemType=\"HyperSlab\" Dimensions=\"" + std::to_string(n) + " 3\">\n"
+           "        <DataItem Dimensions=\"3 3\" Format=\"XML\">" + std::to_string(frame) + " 0 0 1 1 1 1 " +
+           std::to_string(n) + " 3</DataItem>\n"
+           "        <DataItem Dimensions=\"" + std::to_string(m_frames) + " " + std::to_string(n) +
+           " 3\" NumberType=\"Float\" Precision=\"4\" Format=\"HDF\">" + h5 + ":/particles/all/" + element +
+           "/value</DataItem>\n       </DataItem>\n";
+  };
+  for (std::size_t f = 0; f < m_frames; ++f) {
+    out += "   <Grid Name=\"frame" + std::to_string(f) + "\" GridType=\"Uniform\">\n";
+    out += "    <Time Value=\"" + std::to_string(m_times[f]) + "\"/>\n";
+    out += "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + std::to_string(n) + "\"/>\n";
+    out += "    <Geometry GeometryType=\"XYZ\">\n" + slab(f, "position") + "    </Geometry>\n";
+    out += "    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n" + slab(f, "velocity") +
+           "    </Attribute>\n";
+    out += "    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+           "     <DataItem Dimensions=\"" + std::to_string(n) + "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" +
+           h5 + ":/particles/all/radius</DataItem>\n    </Attribute>\n";
+    out += "   </Grid>\n";
+  }
+  out += "  </Grid>\n </Domain>\n</Xdmf>\n";
+  const fs::path temporary = xdmf.string() + ".tmp";
+  {
+    std::ofstream file(temporary);
+    file << out;
+  }
+  fs::rename(temporary, xdmf);
+}
+
+}  // namespace booming::io

@@ -1,0 +1,90 @@
+#pragma once
+// The run's files in the H5MD 1.1 layout (/h5md, /particles/all/..., /observables/...), units as "unit"
+// attributes in d, sqrt(d/g), m:
+//   state.h5       a complete checkpoint, written under a temporary name and renamed
+//   series.h5      time series of bed observables, grown sample by sample, readable while written (SWMR)
+//   trajectory.h5  float32 positions and velocities of every grain (by id) at chosen times, + an XDMF file
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/engine.hpp"
+#include "core/observables.hpp"
+#include "io/h5.hpp"
+
+namespace booming::io {
+
+// Everything a run needs to continue exactly: the grains (in the engine's current order, with the forces
+// and torques of the step they were saved at), the contact history, and the run's own bookkeeping.
+struct SavedState {
+  core::Particles particles;
+  core::Box box;
+  std::vector<core::ContactHistory> history;
+  std::int64_t step = 0;
+  double time = 0.0;
+  std::string scene;                           // the resolved scene, TOML
+  std::map<std::string, double> numbers;       // the runner's counters (stage step, kn, dt, rows written, ...)
+  std::map<std::string, std::string> strings;  // the runner's words (stage, RNG state, ...)
+};
+
+// Writes `path` atomically (path.tmp, then rename).
+void writeState(const std::filesystem::path& path, const SavedState& state);
+// Throws H5Error (or FormatError for a file that is not a booming state) naming the file.
+SavedState readState(const std::filesystem::path& path);
+
+// series.h5: /observables/<name>/{value, step, time}, in SWMR mode so readers can follow it. Resuming
+// from a checkpoint rewrites it with its first `keepRows` rows (a killed SWMR writer leaves a file that
+// reads but cannot be reopened for writing), under a temporary name that is then renamed.
+class SeriesWriter {
+ public:
+  SeriesWriter(const std::filesystem::path& path, std::size_t layers, double layerWidth, bool resume,
+               std::size_t keepRows);
+  void append(std::int64_t step, double time, const core::BedSample& sample);
+  void flush();
+  std::size_t rows() const { return m_rows; }
+
+ private:
+  struct Element {
+    h5::Appendable value, step, time;
+  };
+  std::unique_ptr<h5::File> m_file;
+  std::map<std::string, Element> m_elements;
+  std::size_t m_layers = 0;
+  std::size_t m_rows = 0;
+};
+
+// trajectory.h5: /particles/all/{position, velocity}/{value (frames, N, 3) float32, step, time}, grains in
+// id order; trajectory.xdmf beside it. Resumes like SeriesWriter, keeping `keepFrames` frames.
+class TrajectoryWriter {
+ public:
+  TrajectoryWriter(const std::filesystem::path& path, const core::Particles& particles, const core::Box& box,
+                   bool resume, std::size_t keepFrames);
+  void append(std::int64_t step, double time, const core::Particles& particles);
+  void flush();
+  std::size_t frames() const { return m_frames; }
+
+ private:
+  void writeXdmf() const;
+  std::filesystem::path m_path;
+  std::unique_ptr<h5::File> m_file;
+  h5::Appendable m_position, m_positionStep, m_positionTime, m_velocity, m_velocityStep, m_velocityTime;
+  std::size_t m_grains = 0;
+  std::size_t m_frames = 0;
+  std::vector<double> m_times;
+  std::vector<float> m_buffer;
+  std::vector<std::uint32_t> m_byId;
+};
+
+// Reads one observable's values of series.h5 (rows x columns, flattened) and its times.
+struct SeriesColumn {
+  std::vector<double> value;
+  std::vector<double> time;
+  std::size_t columns = 1;
+};
+SeriesColumn readSeries(const std::filesystem::path& path, const std::string& name);
+
+}  // namespace booming::io

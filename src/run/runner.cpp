@@ -1,0 +1,484 @@
+#include "run/runner.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include "core/engine.hpp"
+#include "core/observables.hpp"
+#include "core/protocol.hpp"
+#include "io/h5md.hpp"
+#include "io/lammps_data.hpp"
+
+namespace booming::run {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::vector<std::string> kStages = {"pour", "tilt", "ramp", "run"};
+constexpr double kCheckEvery = 0.25;    // sqrt(d/g): settle and fallen-grain checks during preparation
+constexpr double kRampFactor = 1.05;    // largest kn ratio between two ramp sub-stages
+constexpr double kFlushSeconds = 2.0;   // wall time between series.h5 flushes
+
+std::string nextStage(const std::string& stage) {
+  const auto it = std::find(kStages.begin(), kStages.end(), stage);
+  return it == kStages.end() || it + 1 == kStages.end() ? "done" : *(it + 1);
+}
+
+std::string jsonEscape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          out += fmt::format("\\u{:04x}", static_cast<int>(c));
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out;
+}
+
+void writeTextAtomically(const fs::path& path, const std::string& text) {
+  const fs::path temporary = path.string() + ".tmp";
+  {
+    std::ofstream out(temporary);
+    out << text;
+    if (!out) throw std::runtime_error(fmt::format("{}: write failed", temporary.string()));
+  }
+  fs::rename(temporary, path);
+}
+
+double lightestMass(const core::Particles& p) {
+  double m = std::numeric_limits<double>::infinity();
+  for (double v : p.mass) m = std::min(m, v);
+  return std::isfinite(m) ? m : 1.0;
+}
+
+}  // namespace
+
+std::vector<std::string> outputFiles() {
+  return {"summary.json", "state.h5", "series.h5", "trajectory.h5", "trajectory.xdmf"};
+}
+
+struct Runner::Impl {
+  scene::Scene scene;
+  fs::path out;
+  ProgressSink* progress = nullptr;
+  std::unique_ptr<core::Engine> engine;
+  std::mt19937_64 rng;
+  std::string stage = "pour";
+  std::int64_t stageStep = 0;
+  double nextCheckpoint = 0.0;
+  std::int64_t settled = 0;
+  double kn = 0.0;
+  double lightest = 1.0;
+  double observerSurface = 0.0;
+  std::int64_t observerBins = 0;
+  std::unique_ptr<core::BedObserver> observer;
+  std::unique_ptr<io::SeriesWriter> series;
+  std::unique_ptr<io::TrajectoryWriter> trajectory;
+  std::int64_t seriesRows = 0;
+  std::int64_t frames = 0;
+  bool resumedRunStage = false;
+  std::map<std::string, StageReport> reports;
+  std::chrono::steady_clock::time_point lastFlush = std::chrono::steady_clock::now();
+
+  double dtFor(double stiffness) const {
+    if (scene.dt) return *scene.dt * std::sqrt(scene.kn / stiffness);
+    return core::chooseTimeStep(scene.contactAt(stiffness), lightest, std::nullopt, scene.tcOverDt).dt;
+  }
+
+  core::EngineConfig configFor(double stiffness, bool floor) const {
+    core::EngineConfig c;
+    c.contact = scene.contactAt(stiffness);
+    c.dt = dtFor(stiffness);
+    c.skin = scene.skin;
+    c.threads = static_cast<int>(scene.threads);
+    if (floor) c.floorZ = 0.0;
+    return c;
+  }
+
+  void setStiffness(double stiffness) {
+    kn = stiffness;
+    engine->setContact(scene.contactAt(stiffness));
+    engine->setTimeStep(dtFor(stiffness));
+  }
+
+  double thetaOf(const std::string& s) const {
+    if (s == "pour") return 0.0;
+    if (s == "tilt") return scene.tiltTheta;
+    return scene.finalTheta();
+  }
+
+  // --- checkpoints -----------------------------------------------------------------------------------
+  void checkpoint() {
+    if (series) series->flush();
+    if (trajectory) trajectory->flush();
+    io::SavedState s;
+    s.particles = engine->particles();
+    s.box = engine->box();
+    s.history = engine->history();
+    s.step = engine->stepCount();
+    s.time = engine->time();
+    s.scene = scene::toToml(scene);
+    s.strings["stage"] = stage;
+    std::ostringstream rngState;
+    rngState << rng;
+    s.strings["rng"] = rngState.str();
+    s.numbers["stage_step"] = static_cast<double>(stageStep);
+    s.numbers["kn"] = kn;
+    s.numbers["dt"] = engine->config().dt;
+    s.numbers["floor"] = engine->config().floorZ ? 1.0 : 0.0;
+    s.numbers["settled_checks"] = static_cast<double>(settled);
+    s.numbers["next_checkpoint"] = nextCheckpoint;
+    s.numbers["series_rows"] = static_cast<double>(seriesRows);
+    s.numbers["frames"] = static_cast<double>(frames);
+    s.numbers["observer_surface"] = observerSurface;
+    s.numbers["observer_bins"] = static_cast<double>(observerBins);
+    for (const auto& [name, r] : reports) {
+      s.numbers["report_" + name + "_steps"] = static_cast<double>(r.steps);
+      s.numbers["report_" + name + "_time"] = r.simulatedTime;
+      s.numbers["report_" + name + "_wall"] = r.wallSeconds;
+      s.numbers["report_" + name + "_kn"] = r.kn;
+      s.numbers["report_" + name + "_dt"] = r.dt;
+    }
+    io::writeState(out / "state.h5", s);
+    // The continuing run rebuilds its lists exactly as a run resumed from this file does.
+    engine->requestRebuild();
+  }
+
+  void maybeCheckpoint() {
+    if (engine->time() + 1e-9 < nextCheckpoint) return;
+    const double interval = scene.checkpointInterval;
+    nextCheckpoint = (std::floor(engine->time() / interval + 1e-9) + 1.0) * interval;
+    checkpoint();
+  }
+
+  // Grains that reached the floor height through a hole in the base join the base.
+  void fixFallen() {
+    const core::Particles& p = engine->particles();
+    bool any = false;
+    for (std::size_t i = 0; i < p.size() && !any; ++i) {
+      any = !p.fixed[i] && p.z[i] - p.radius[i] < scene.fixGap;
+    }
+    if (any) core::fixGrainsNearFloor(engine->editParticles(), 0.0, scene.fixGap);
+  }
+
+  // --- stages ----------------------------------------------------------------------------------------
+  StageReport& report(const std::string& name) {
+    StageReport& r = reports[name];
+    r.name = name;
+    return r;
+  }
+
+  template <typename Body>
+  void timed(const std::string& name, std::int64_t total, Body body) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::int64_t step0 = engine->stepCount();
+    const double time0 = engine->time();
+    if (progress) progress->beginStage(name, total, static_cast<std::int64_t>(engine->particles().size()));
+    body();
+    if (progress) progress->endStage(engine->time());
+    StageReport& r = report(name);
+    r.steps += engine->stepCount() - step0;
+    r.simulatedTime += engine->time() - time0;
+    r.wallSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    r.kn = kn;
+    r.dt = engine->config().dt;
+    r.grains = static_cast<std::int64_t>(engine->particles().size());
+  }
+
+  void pour() {
+    engine->setGravity(core::chuteGravity(0.0));
+    const double dt = engine->config().dt;
+    const auto total = static_cast<std::int64_t>(std::ceil(scene.pourTime / dt));
+    const auto chunk = std::max<std::int64_t>(1, std::llround(kCheckEvery / dt));
+    timed("pour", total, [&] {
+      while (stageStep < total && settled < 2) {
+        const std::int64_t n = std::min(chunk, total - stageStep);
+        engine->run(n);
+        stageStep += n;
+        const double mobile = static_cast<double>(std::max<std::size_t>(1, core::mobileCount(engine->particles())));
+        const double ke = (engine->translationalKineticEnergy() + engine->rotationalKineticEnergy()) / mobile;
+        settled = ke < scene.settleEnergy ? settled + 1 : 0;
+        if (progress) progress->update(stageStep, engine->time());
+        maybeCheckpoint();
+      }
+      core::fixGrainsNearFloor(engine->editParticles(), 0.0, scene.fixGap);
+      engine->setFloor(std::nullopt);
+    });
+  }
+
+  void tilt() {
+    engine->setGravity(core::chuteGravity(scene.tiltTheta));
+    const double dt = engine->config().dt;
+    const auto total = static_cast<std::int64_t>(std::llround(scene.tiltTime / dt));
+    const auto chunk = std::max<std::int64_t>(1, std::llround(kCheckEvery / dt));
+    timed("tilt", total, [&] {
+      while (stageStep < total) {
+        const std::int64_t n = std::min(chunk, total - stageStep);
+        engine->run(n);
+        stageStep += n;
+        fixFallen();
+        if (progress) progress->update(stageStep, engine->time());
+        maybeCheckpoint();
+      }
+    });
+  }
+
+  void ramp() {
+    engine->setGravity(core::chuteGravity(scene.finalTheta()));
+    const double from = scene.preparationKn();
+    const double to = scene.kn;
+    if (from == to || scene.rampTime <= 0.0) {
+      setStiffness(to);
+      return;
+    }
+    const auto parts = static_cast<std::int64_t>(std::ceil(std::abs(std::log(to / from)) / std::log(kRampFactor)));
+    timed("ramp", parts, [&] {
+      while (stageStep < parts) {
+        setStiffness(from * std::pow(to / from, static_cast<double>(stageStep + 1) / static_cast<double>(parts)));
+        const double dt = engine->config().dt;
+        engine->run(std::max<std::int64_t>(1, std::llround(scene.rampTime / static_cast<double>(parts) / dt)));
+        ++stageStep;
+        fixFallen();
+        if (progress) progress->update(stageStep, engine->time());
+        maybeCheckpoint();
+      }
+    });
+    setStiffness(to);
+  }
+
+  double sampleIntervalFor() const {
+    if (scene.sampleInterval > 0.0) return scene.sampleInterval;
+    const double layers = std::max(1.0, core::layerCount(engine->particles(), engine->box()));
+    return 1.0 / (40.0 * core::chainModeFrequency(scene.kn, layers));
+  }
+
+  void measure() {
+    engine->setGravity(core::chuteGravity(scene.finalTheta()));
+    if (kn != scene.kn) setStiffness(scene.kn);
+    const double dt = engine->config().dt;
+    const auto total = scene.runSteps > 0 ? scene.runSteps : static_cast<std::int64_t>(std::ceil(scene.runTime / dt));
+    const auto sampleSteps = std::max<std::int64_t>(1, std::llround(sampleIntervalFor() / dt));
+    const std::int64_t frameEvery =
+        scene.frameInterval > 0.0
+            ? std::max<std::int64_t>(1, std::llround(scene.frameInterval / (static_cast<double>(sampleSteps) * dt)))
+            : 0;
+    if (!resumedRunStage) {
+      observer = std::make_unique<core::BedObserver>(engine->particles(), scene.layerWidth);
+      observerSurface = observer->surface();
+      observerBins = static_cast<std::int64_t>(observer->layers());
+      seriesRows = 0;
+      frames = 0;
+    } else {
+      observer = std::make_unique<core::BedObserver>(static_cast<std::size_t>(observerBins), scene.layerWidth,
+                                                     observerSurface);
+    }
+    series = std::make_unique<io::SeriesWriter>(out / "series.h5", observer->layers(), scene.layerWidth,
+                                                resumedRunStage, static_cast<std::size_t>(seriesRows));
+    if (frameEvery > 0) {
+      trajectory = std::make_unique<io::TrajectoryWriter>(out / "trajectory.h5", engine->particles(), engine->box(),
+                                                          resumedRunStage, static_cast<std::size_t>(frames));
+    }
+    timed("run", total, [&] {
+      while (stageStep < total) {
+        const std::int64_t n = std::min(sampleSteps, total - stageStep);
+        engine->run(n, [&](const core::Engine& e) { observer->accumulate(e.particles()); });
+        stageStep += n;
+        series->append(engine->stepCount(), engine->time(), observer->take());
+        ++seriesRows;
+        if (trajectory && seriesRows % frameEvery == 0) {
+          trajectory->append(engine->stepCount(), engine->time(), engine->particles());
+          ++frames;
+        }
+        fixFallen();
+        const auto now = std::chrono::steady_clock::now();
+        if (std::chrono::duration<double>(now - lastFlush).count() > kFlushSeconds) {
+          series->flush();
+          if (trajectory) trajectory->flush();
+          lastFlush = now;
+        }
+        if (progress) progress->update(stageStep, engine->time());
+        maybeCheckpoint();
+      }
+    });
+  }
+
+  RunResult runAll() {
+    fs::create_directories(out);
+    while (stage != "done") {
+      if (stage == "pour") pour();
+      if (stage == "tilt") tilt();
+      if (stage == "ramp") ramp();
+      if (stage == "run") measure();
+      stage = nextStage(stage);
+      stageStep = 0;
+      settled = 0;
+      resumedRunStage = false;
+      checkpoint();
+    }
+    if (series) series->flush();
+    if (trajectory) trajectory->flush();
+    series.reset();
+    trajectory.reset();
+    RunResult result;
+    for (const auto& name : kStages) {
+      if (reports.count(name)) result.stages.push_back(reports.at(name));
+    }
+    result.grains = static_cast<std::int64_t>(engine->particles().size());
+    result.mobile = static_cast<std::int64_t>(core::mobileCount(engine->particles()));
+    result.layers = core::layerCount(engine->particles(), engine->box());
+    result.chainFrequency = core::chainModeFrequency(scene.kn, std::max(1.0, result.layers));
+    result.sampleInterval = sampleIntervalFor();
+    result.samples = seriesRows;
+    result.frames = frames;
+    for (const auto& r : result.stages) result.wallSeconds += r.wallSeconds;
+    result.rebuilds = static_cast<std::int64_t>(engine->stats().rebuilds);
+    writeSummary(result);
+    return result;
+  }
+
+  void writeSummary(const RunResult& r) const {
+    std::string stages;
+    double grainSteps = 0.0;
+    for (const auto& s : r.stages) {
+      const double gs = static_cast<double>(s.steps) * static_cast<double>(s.grains);
+      grainSteps += gs;
+      stages += fmt::format(
+          "{}    {{\"name\": \"{}\", \"steps\": {}, \"simulated_time\": {}, \"wall_seconds\": {:.3f}, "
+          "\"grain_steps_per_second\": {:.4e}, \"kn\": {}, \"dt\": {}}}",
+          stages.empty() ? "" : ",\n", s.name, s.steps, s.simulatedTime, s.wallSeconds,
+          s.wallSeconds > 0 ? gs / s.wallSeconds : 0.0, s.kn, s.dt);
+    }
+    std::string outputs;
+    for (const auto& f : outputFiles()) {
+      if (f == "summary.json" || fs::exists(out / f)) outputs += fmt::format("{}\"{}\"", outputs.empty() ? "" : ", ", f);
+    }
+    const std::string text = fmt::format(
+        "{{\n  \"scene_name\": \"{}\",\n  \"grains\": {},\n  \"mobile\": {},\n  \"layers\": {:.4f},\n"
+        "  \"final_theta_deg\": {},\n  \"kn\": {},\n  \"chain_mode_frequency\": {:.6f},\n"
+        "  \"sample_interval\": {:.6g},\n  \"samples\": {},\n  \"frames\": {},\n  \"steps\": {},\n"
+        "  \"time\": {},\n  \"threads\": {},\n  \"rebuilds\": {},\n  \"wall_seconds\": {:.3f},\n"
+        "  \"grain_steps_per_second\": {:.4e},\n  \"stages\": [\n{}\n  ],\n  \"outputs\": [{}],\n"
+        "  \"units\": {{\"length\": \"d\", \"time\": \"sqrt(d/g)\", \"mass\": \"m\", \"stiffness\": \"mg/d\"}},\n"
+        "  \"scene\": \"{}\"\n}}\n",
+        jsonEscape(scene.name), r.grains, r.mobile, r.layers, scene.finalTheta(), scene.kn, r.chainFrequency,
+        r.sampleInterval, r.samples, r.frames, engine->stepCount(), engine->time(), scene.threads, r.rebuilds,
+        r.wallSeconds, r.wallSeconds > 0 ? grainSteps / r.wallSeconds : 0.0, stages, outputs,
+        jsonEscape(scene::toToml(scene)));
+    writeTextAtomically(out / "summary.json", text);
+  }
+};
+
+Runner::Runner(std::unique_ptr<Impl> impl) : m_impl(std::move(impl)) {}
+
+Runner::Runner(scene::Scene scene, fs::path outDir, ProgressSink* progress) : m_impl(std::make_unique<Impl>()) {
+  Impl& m = *m_impl;
+  m.scene = std::move(scene);
+  m.out = std::move(outDir);
+  m.progress = progress;
+  m.rng.seed(static_cast<std::uint64_t>(m.scene.seed));
+  m.nextCheckpoint = m.scene.checkpointInterval;
+  const scene::Scene& s = m.scene;
+  switch (s.startFrom()) {
+    case scene::StartFrom::Pour: {
+      core::PourSpec spec;
+      spec.lx = s.lx;
+      spec.ly = s.ly;
+      spec.count = static_cast<std::size_t>(s.count);
+      spec.sigma = s.sigma;
+      spec.spacing = s.spacing;
+      core::Box box;
+      core::Particles particles = core::makePourLattice(spec, m.rng, box);
+      m.lightest = lightestMass(particles);
+      m.kn = s.preparationKn();
+      m.engine = std::make_unique<core::Engine>(std::move(particles), box, m.configFor(m.kn, true));
+      m.stage = "pour";
+      break;
+    }
+    case scene::StartFrom::LammpsData: {
+      io::LammpsData data = io::readLammpsData(s.file, {static_cast<int>(s.fixedType)});
+      m.lightest = lightestMass(data.particles);
+      m.stage = s.stage.empty() ? "run" : s.stage;
+      m.kn = m.stage == "run" ? s.kn : s.preparationKn();
+      m.engine = std::make_unique<core::Engine>(std::move(data.particles), data.box, m.configFor(m.kn, m.stage == "pour"));
+      break;
+    }
+    case scene::StartFrom::State: {
+      io::SavedState saved = io::readState(s.file);
+      m.lightest = lightestMass(saved.particles);
+      std::string savedStage = saved.strings.count("stage") ? saved.strings.at("stage") : "run";
+      if (savedStage == "done") savedStage = "run";
+      m.stage = s.stage.empty() ? savedStage : s.stage;
+      m.kn = m.stage == "run" ? s.kn : s.preparationKn();
+      m.engine = std::make_unique<core::Engine>(saved.particles, saved.box, m.configFor(m.kn, m.stage == "pour"));
+      // A new run from a saved state: the stage starts afresh at the state's clock.
+      m.engine->restoreState(std::move(saved.particles), saved.history, saved.step, saved.time);
+      m.engine->setContact(s.contactAt(m.kn));
+      m.nextCheckpoint = (std::floor(saved.time / s.checkpointInterval) + 1.0) * s.checkpointInterval;
+      break;
+    }
+  }
+}
+
+std::unique_ptr<Runner> Runner::resume(const fs::path& outDir, ProgressSink* progress, std::int64_t threads) {
+  io::SavedState saved = io::readState(outDir / "state.h5");
+  auto impl = std::make_unique<Impl>();
+  Impl& m = *impl;
+  m.scene = scene::parseScene(saved.scene, (outDir / "state.h5").string() + " (saved scene)");
+  if (threads > 0) m.scene.threads = threads;
+  m.out = outDir;
+  m.progress = progress;
+  std::istringstream rngState(saved.strings["rng"]);
+  rngState >> m.rng;
+  m.stage = saved.strings["stage"];
+  auto number = [&](const std::string& key) { return saved.numbers.count(key) ? saved.numbers.at(key) : 0.0; };
+  m.stageStep = static_cast<std::int64_t>(number("stage_step"));
+  m.kn = number("kn");
+  m.settled = static_cast<std::int64_t>(number("settled_checks"));
+  m.nextCheckpoint = number("next_checkpoint");
+  m.seriesRows = static_cast<std::int64_t>(number("series_rows"));
+  m.frames = static_cast<std::int64_t>(number("frames"));
+  m.observerSurface = number("observer_surface");
+  m.observerBins = static_cast<std::int64_t>(number("observer_bins"));
+  m.resumedRunStage = m.stage == "run" && m.stageStep > 0;
+  for (const auto& name : kStages) {
+    if (!saved.numbers.count("report_" + name + "_steps")) continue;
+    StageReport& r = m.report(name);
+    r.steps = static_cast<std::int64_t>(number("report_" + name + "_steps"));
+    r.simulatedTime = number("report_" + name + "_time");
+    r.wallSeconds = number("report_" + name + "_wall");
+    r.kn = number("report_" + name + "_kn");
+    r.dt = number("report_" + name + "_dt");
+    r.grains = static_cast<std::int64_t>(saved.particles.size());
+  }
+  m.lightest = lightestMass(saved.particles);
+  core::EngineConfig config = m.configFor(m.kn, number("floor") > 0.5);
+  config.dt = number("dt");
+  config.gravity = core::chuteGravity(m.thetaOf(m.stage));
+  m.engine = std::make_unique<core::Engine>(saved.particles, saved.box, config);
+  m.engine->restoreState(std::move(saved.particles), saved.history, saved.step, saved.time);
+  return std::unique_ptr<Runner>(new Runner(std::move(impl)));
+}
+
+Runner::~Runner() = default;
+
+RunResult Runner::run() { return m_impl->runAll(); }
+
+const scene::Scene& Runner::scene() const { return m_impl->scene; }
+
+}  // namespace booming::run

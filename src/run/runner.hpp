@@ -1,0 +1,78 @@
+#pragma once
+// Runs a scene through the paper's protocol, as stages, and writes its outputs:
+//   pour  grains fall at theta = 0 onto a flat frictionless floor (z = 0) until settled; the grains whose gap
+//         to the floor is below pour.fix_gap become the fixed rough base; the floor is removed
+//   tilt  flow at tilt.theta (about 30 degrees) for tilt.time, which erases the initial state
+//   ramp  at the final theta, kn rises geometrically from pour.kn to contact.kn (gamma_n and dt follow)
+//   run   the measured run at the final theta: series.h5 (and trajectory.h5 when frames are asked for)
+// Throughout, grains that reach the floor height through a hole in the base are fixed by the same rule.
+// state.h5 is checkpointed periodically and at every stage end; a run resumes from it exactly.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "scene/scene.hpp"
+
+namespace booming::run {
+
+// Receives the progress of each stage (for a progress bar).
+class ProgressSink {
+ public:
+  virtual ~ProgressSink() = default;
+  virtual void beginStage(const std::string& stage, std::int64_t totalSteps, std::int64_t grains) = 0;
+  virtual void update(std::int64_t stageSteps, double time) = 0;
+  virtual void endStage(double time) = 0;
+};
+
+struct StageReport {
+  std::string name;
+  std::int64_t steps = 0;
+  double simulatedTime = 0.0;  // sqrt(d/g)
+  double wallSeconds = 0.0;
+  double kn = 0.0;             // at the stage's end, mg/d
+  double dt = 0.0;             // at the stage's end, sqrt(d/g)
+  std::int64_t grains = 0;
+};
+
+struct RunResult {
+  std::vector<StageReport> stages;
+  std::int64_t grains = 0;
+  std::int64_t mobile = 0;
+  double layers = 0.0;           // nL = N_mobile / (Lx Ly)
+  double chainFrequency = 0.0;   // sqrt(kn) / (4 nL), cycles per sqrt(d/g)
+  double sampleInterval = 0.0;   // sqrt(d/g)
+  std::int64_t samples = 0;
+  std::int64_t frames = 0;
+  double wallSeconds = 0.0;
+  std::int64_t rebuilds = 0;
+};
+
+class Runner {
+ public:
+  // A new run of `scene` into `outDir` (which must be free of a previous result: the caller checks).
+  Runner(scene::Scene scene, std::filesystem::path outDir, ProgressSink* progress);
+  // Continues the run whose checkpoint is outDir/state.h5. Throws if there is none.
+  static std::unique_ptr<Runner> resume(const std::filesystem::path& outDir, ProgressSink* progress,
+                                        std::int64_t threads = 0);
+  ~Runner();
+  Runner(const Runner&) = delete;
+  Runner& operator=(const Runner&) = delete;
+
+  // Runs every remaining stage, writes summary.json, and returns what was done.
+  RunResult run();
+  const scene::Scene& scene() const;
+
+ private:
+  struct Impl;
+  explicit Runner(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> m_impl;
+};
+
+// The files a run writes into its folder (for --force and for the CLI's checks).
+std::vector<std::string> outputFiles();
+
+}  // namespace booming::run

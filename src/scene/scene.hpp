@@ -1,0 +1,115 @@
+#pragma once
+// Scenes: everything a run needs, read from TOML (assets/scenes/*.toml), every key typed, documented with
+// its unit, and defaulting to the paper's values. Units: d, sqrt(d/g), m, mg/d (see core/units.hpp).
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/contact_model.hpp"
+
+namespace booming::scene {
+
+// A bad scene: the message names the file, the line, the key and the fix.
+struct SceneError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+enum class StartFrom { Pour, LammpsData, State };
+
+struct Scene {
+  // [scene]
+  std::string name = "custom";
+  std::int64_t seed = 1;
+  // [grains]
+  std::int64_t count = 8000;  // grains poured (the base is made of some of them)
+  double sigma = 0.0;         // diameters uniform in [d(1 - sigma), d(1 + sigma)]
+  // [box]
+  double lx = 20.0;  // d, down the slope (periodic)
+  double ly = 10.0;  // d, across (periodic)
+  // [contact]
+  std::string law = "hooke";          // hooke | hertz
+  double kn = 2e5;                    // mg/d
+  double restitution = 0.88;          // e_n of two mobile grains; sets gamma_n unless gamma_n is given
+  std::optional<double> gammaN;       // sqrt(g/d) per unit effective mass
+  double ktOverKn = 2.0 / 7.0;        // kt / kn
+  double gammaT = 0.0;                // sqrt(g/d) per unit effective mass
+  double mu = 0.5;
+  // [integration]
+  double tcOverDt = 50.0;             // steps per collision time (>= 5; < 20 warns)
+  std::optional<double> dt;           // sqrt(d/g), overrides tc_over_dt
+  double skin = 0.1;                  // d
+  std::int64_t threads = 2;
+  // [start]
+  std::string from = "pour";          // pour | lammps-data | state
+  std::string file;                   // the data file or state.h5 (relative to the scene file)
+  std::int64_t fixedType = 2;         // LAMMPS atom type of the base grains in a data file
+  std::string stage;                  // "": continue where the state was saved; or pour|tilt|ramp|run
+  // [pour]
+  double pourTime = 40.0;             // sqrt(d/g), longest pour
+  double settleEnergy = 1e-4;         // mgd per grain: the pour ends once the KE stays below this
+  double fixGap = 0.01;               // d: grains closer than this to the floor become the base
+  double spacing = 1.2;               // d, lattice spacing of the grains before they fall
+  std::optional<double> prepareKn;    // mg/d: a softer kn for pour and tilt, ramped to kn afterwards
+  // [tilt]
+  double tiltTheta = 30.0;            // degrees
+  double tiltTime = 50.0;             // sqrt(d/g)
+  // [ramp]
+  double rampTime = 10.0;             // sqrt(d/g), geometric ramp of kn from prepare_kn to kn
+  // [run]
+  double theta = 20.0;                      // degrees
+  std::optional<double> thetaAboveRepose;   // degrees above repose_angle (run.theta = "repose + x")
+  std::optional<double> reposeAngle;        // degrees, the measured angle of repose of this bed
+  double runTime = 100.0;                   // sqrt(d/g)
+  std::int64_t runSteps = 0;                // > 0: run exactly this many steps instead of run.time
+  // [output]
+  double sampleInterval = 0.0;        // sqrt(d/g); 0: 1/40 of the chain-model period 4 nL / sqrt(kn)
+  double checkpointInterval = 25.0;   // sqrt(d/g) of simulated time between state.h5 checkpoints
+  double frameInterval = 0.0;         // sqrt(d/g) between trajectory frames; 0: no trajectory.h5
+  double layerWidth = 1.0;            // d, bin height of the layer-averaged vertical velocity profile
+  // [sweep]
+  std::string sweepKey;               // a numeric key varied over sweep.values, one run per value
+  std::vector<double> sweepValues;
+
+  StartFrom startFrom() const;
+  // The final inclination in degrees (theta, or repose_angle + theta_above_repose).
+  double finalTheta() const;
+  // The contact parameters at normal stiffness `kn`; gamma_n from e_n (so it follows sqrt(kn)) unless
+  // gamma_n is given, in which case it is scaled by sqrt(kn / contact.kn) to keep e_n.
+  core::ContactParams contactAt(double kn) const;
+  core::ContactParams contact() const { return contactAt(kn); }
+  // The stiffness of the preparation stages (pour and tilt).
+  double preparationKn() const { return prepareKn.value_or(kn); }
+};
+
+// Reads a TOML scene file, starting from the defaults. Throws SceneError.
+Scene loadScene(const std::filesystem::path& path);
+// Parses TOML text (source is the file name used in messages).
+Scene parseScene(const std::string& text, const std::string& source);
+// Applies "key=value" (a TOML value: contact.kn=2e4, scene.name="x" or scene.name=x). Throws SceneError.
+void applyOverride(Scene& scene, const std::string& assignment);
+// Checks every value's range and their combinations; throws SceneError naming the key and the fix.
+void validate(const Scene& scene, const std::string& source = "scene");
+// The complete scene as TOML with a comment per key (unit and meaning); parseScene reads it back.
+std::string toToml(const Scene& scene);
+// Every key, dotted (for help texts and tests).
+std::vector<std::string> allKeys();
+
+// The folder of the shipped scenes (assets/scenes/ of the source tree).
+std::filesystem::path sceneDirectory();
+// A path to a file, or the name of a shipped scene. Throws SceneError listing the shipped scenes.
+std::filesystem::path resolveScenePath(const std::string& nameOrPath);
+std::vector<std::string> shippedScenes();
+
+// The runs of a sweep (one scene per sweep value, sweep cleared, named after the value), or the scene
+// itself. `folder` is the run's sub-folder ("" for a single run), e.g. "kn-2e+04".
+struct SweepRun {
+  std::string folder;
+  Scene scene;
+};
+std::vector<SweepRun> expandSweep(const Scene& scene);
+
+}  // namespace booming::scene

@@ -1,0 +1,156 @@
+// Scenes: defaults are the paper's values, every key round-trips through the printed TOML, overrides apply,
+// and every kind of bad scene is refused with a message that names the file, the line and the key.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/contact_model.hpp"
+#include "scene/scene.hpp"
+
+namespace booming::scene {
+namespace {
+
+std::string errorOf(const std::string& text) {
+  try {
+    parseScene(text, "bad.toml");
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scene, DefaultsAreThePapersValues) {
+  const Scene s;
+  EXPECT_EQ(s.count, 8000);
+  EXPECT_EQ(s.lx, 20.0);
+  EXPECT_EQ(s.ly, 10.0);
+  EXPECT_EQ(s.restitution, 0.88);
+  EXPECT_EQ(s.mu, 0.5);
+  EXPECT_DOUBLE_EQ(s.ktOverKn, 2.0 / 7.0);
+  EXPECT_EQ(s.gammaT, 0.0);
+  EXPECT_EQ(s.tiltTheta, 30.0);
+  EXPECT_EQ(s.tiltTime, 50.0);
+  EXPECT_EQ(s.fixGap, 0.01);
+  const core::ContactParams c = s.contact();
+  EXPECT_DOUBLE_EQ(c.kt, 2.0 / 7.0 * c.kn);
+  // gamma_n from e_n: a head-on collision of two grains of mass 1 restitutes 0.88.
+  EXPECT_NEAR(core::restitutionOf(c.kn, c.gammaN, 0.5), 0.88, 1e-12);
+}
+
+TEST(Scene, PrintedTomlReadsBackToTheSameScene) {
+  Scene s;
+  applyOverride(s, "contact.kn=2e6");
+  applyOverride(s, "grains.sigma=0.1");
+  applyOverride(s, "scene.name=demo");
+  applyOverride(s, "pour.kn=2e4");
+  applyOverride(s, "run.repose_angle=19.1");
+  applyOverride(s, "run.theta=\"repose + 0.4\"");
+  const Scene back = parseScene(toToml(s), "printed");
+  EXPECT_EQ(toToml(back), toToml(s));
+  EXPECT_EQ(back.kn, 2e6);
+  EXPECT_EQ(back.name, "demo");
+  EXPECT_NEAR(back.finalTheta(), 19.5, 1e-12);
+  const std::string text = toToml(Scene{});
+  for (const auto& key : allKeys()) {
+    const std::string leaf = key.substr(key.find('.') + 1);
+    // Every key is printed; unset optional keys as a comment.
+    const bool printed = text.find("\n" + leaf + " = ") != std::string::npos ||
+                         text.find("\n# " + leaf + " = ") != std::string::npos;
+    EXPECT_TRUE(printed) << key;
+  }
+}
+
+TEST(Scene, ThetaInDegreesOrRelativeToRepose) {
+  Scene s = parseScene("[run]\ntheta = 21.5\n", "a");
+  EXPECT_EQ(s.finalTheta(), 21.5);
+  s = parseScene("[run]\nrepose_angle = 19.1\ntheta = \"repose + 0.9\"\n", "b");
+  EXPECT_NEAR(s.finalTheta(), 20.0, 1e-12);
+  s = parseScene("[run]\nrepose_angle = 19.1\ntheta = \"repose-1\"\n", "c");
+  EXPECT_NEAR(s.finalTheta(), 18.1, 1e-12);
+}
+
+TEST(Scene, SofterPreparationKeepsTheRestitution) {
+  Scene s;
+  s.gammaN = 50.0;
+  const core::ContactParams soft = s.contactAt(s.kn / 100.0);
+  EXPECT_NEAR(soft.gammaN, 5.0, 1e-12);  // gamma_n ~ sqrt(kn) keeps e_n
+  EXPECT_NEAR(core::restitutionOf(soft.kn, soft.gammaN, 0.5), core::restitutionOf(s.kn, 50.0, 0.5), 1e-12);
+}
+
+TEST(SceneErrors, MalformedTomlNamesTheLine) {
+  const std::string e = errorOf("[contact]\nkn = 2e5\nmu = = 3\n");
+  EXPECT_NE(e.find("bad.toml:3"), std::string::npos) << e;
+  EXPECT_NE(e.find("malformed TOML"), std::string::npos) << e;
+}
+
+TEST(SceneErrors, UnknownKeySuggestsTheNearest) {
+  const std::string e = errorOf("[contact]\nkn = 2e5\nrestitutoin = 0.9\n");
+  EXPECT_NE(e.find("bad.toml:3"), std::string::npos) << e;
+  EXPECT_NE(e.find("contact.restitutoin"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'contact.restitution'"), std::string::npos) << e;
+  EXPECT_NE(errorOf("[contcat]\nkn = 1\n").find("unknown table [contcat]"), std::string::npos);
+}
+
+TEST(SceneErrors, WrongTypeNamesTheKey) {
+  const std::string e = errorOf("[grains]\ncount = 8000.5\n");
+  EXPECT_NE(e.find("bad.toml:2"), std::string::npos) << e;
+  EXPECT_NE(e.find("grains.count must be an integer"), std::string::npos) << e;
+  EXPECT_NE(errorOf("[contact]\nkn = \"stiff\"\n").find("contact.kn must be a number"), std::string::npos);
+  EXPECT_NE(errorOf("[contact]\nlaw = \"hookean\"\n").find("is not one of"), std::string::npos);
+}
+
+TEST(SceneErrors, OutOfRangeNamesTheRange) {
+  const std::string e = errorOf("[contact]\nrestitution = 1.5\n");
+  EXPECT_NE(e.find("bad.toml:2"), std::string::npos) << e;
+  EXPECT_NE(e.find("contact.restitution = 1.5 is out of range"), std::string::npos) << e;
+  EXPECT_NE(errorOf("[integration]\ntc_over_dt = 4\n").find("integration.tc_over_dt"), std::string::npos);
+  EXPECT_NE(errorOf("[contact]\nkn = -1\n").find("(0, 1e+12]"), std::string::npos);
+}
+
+TEST(SceneErrors, InconsistentCombinationsAreRefused) {
+  EXPECT_NE(errorOf("[run]\ntheta = \"repose + 1\"\n").find("run.repose_angle is not set"), std::string::npos);
+  EXPECT_NE(errorOf("[start]\nfrom = \"state\"\n").find("needs start.file"), std::string::npos);
+  EXPECT_NE(errorOf("[contact]\nlaw = \"hertz\"\n").find("set integration.dt"), std::string::npos);
+  EXPECT_NE(errorOf("[pour]\nkn = 2e4\n[ramp]\ntime = 2\n").find("at least 10"), std::string::npos);
+}
+
+TEST(SceneErrors, BadOverrideNamesTheAssignment) {
+  Scene s;
+  try {
+    applyOverride(s, "contact.kk=3");
+    FAIL() << "no error";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("--set contact.kk=3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("did you mean 'contact.kn'"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(applyOverride(s, "contact.kn"), SceneError);
+  EXPECT_THROW(applyOverride(s, "contact.kn=abc"), SceneError);
+}
+
+TEST(Scene, SweepExpandsIntoOneRunPerValue) {
+  const Scene s = parseScene("[scene]\nname = \"sw\"\n[sweep]\nkey = \"contact.kn\"\nvalues = [2e4, 2e5]\n", "sweep");
+  const auto runs = expandSweep(s);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].scene.kn, 2e4);
+  EXPECT_EQ(runs[1].scene.kn, 2e5);
+  EXPECT_EQ(runs[0].folder, "kn-20000");
+  EXPECT_TRUE(runs[1].scene.sweepValues.empty());
+  EXPECT_NE(errorOf("[sweep]\nkey = \"contact.law\"\nvalues = [1]\n").find("not a numeric scene key"), std::string::npos);
+  EXPECT_NE(errorOf("[sweep]\nkey = \"contact.restitution\"\nvalues = [0.5, 2]\n").find("out of range"),
+            std::string::npos);
+}
+
+TEST(Scene, ShippedScenesAllParse) {
+  const auto names = shippedScenes();
+  for (const char* required : {"teaching-demo", "silbert-oscillation", "static-bed", "stiffness-sweep",
+                               "depth-sweep", "polydisperse", "lammps-chute"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), required), names.end()) << required;
+  }
+  for (const auto& name : names) {
+    EXPECT_NO_THROW(loadScene(resolveScenePath(name))) << name;
+  }
+}
+
+}  // namespace
+}  // namespace booming::scene
