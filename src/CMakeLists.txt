@@ -37,12 +37,22 @@ add_library(booming_run
 target_include_directories(booming_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(booming_run PUBLIC booming_scene booming_io PRIVATE fmt::fmt booming_options)
 
+# Analysis: spectra (FFTW) and the bed's modes from a run's files.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+add_library(booming_analysis
+  analysis/spectrum.cpp
+  analysis/bed_modes.cpp
+)
+target_include_directories(booming_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(booming_analysis PUBLIC booming_io booming_scene PRIVATE PkgConfig::FFTW3 fmt::fmt booming_options)
+
 if(BOOMING_BUILD_APP)
   find_package(CLI11 REQUIRED)
   add_executable(booming
     app/main.cpp
     app/progress.cpp
   )
-  target_link_libraries(booming PRIVATE booming_run booming_core booming_io CLI11::CLI11 fmt::fmt booming_options)
+  target_link_libraries(booming PRIVATE booming_analysis booming_run booming_core booming_io CLI11::CLI11 fmt::fmt booming_options)
   set_target_properties(booming PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()

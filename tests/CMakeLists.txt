@@ -9,8 +9,10 @@ add_executable(booming_unit_tests
   unit/neighbor_list_test.cpp
   unit/lammps_io_test.cpp
   unit/scene_test.cpp
+  unit/spectrum_test.cpp
 )
-target_link_libraries(booming_unit_tests PRIVATE booming_core booming_io booming_scene GTest::gtest_main booming_options)
+target_link_libraries(booming_unit_tests PRIVATE booming_core booming_io booming_scene booming_analysis GTest::gtest_main
+                                                 booming_options)
 target_compile_definitions(booming_unit_tests PRIVATE BOOMING_TEST_DATA="${BOOMING_TEST_DATA}")
 gtest_discover_tests(booming_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
@@ -35,6 +37,9 @@ if(BOOMING_BUILD_APP)
   set_tests_properties(cli.lammps_roundtrip PROPERTIES LABELS physics PROCESSORS 2)
   add_test(NAME cli.resume_after_kill COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_test.sh $<TARGET_FILE:booming>)
   set_tests_properties(cli.resume_after_kill PROPERTIES LABELS physics PROCESSORS 2)
+  add_test(NAME cli.teaching_demo_shows_the_mode COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/teaching_demo_test.sh
+                                                        $<TARGET_FILE:booming>)
+  set_tests_properties(cli.teaching_demo_shows_the_mode PROPERTIES LABELS physics PROCESSORS 2)
   add_test(NAME cli.export_opens_in_lammps COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_lammps_test.sh
                                                    $<TARGET_FILE:booming>)
   set_tests_properties(cli.export_opens_in_lammps PROPERTIES LABELS physics PROCESSORS 2)

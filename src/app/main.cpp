@@ -16,6 +16,7 @@
 #include <memory>
 #include <optional>
 
+#include "analysis/bed_modes.hpp"
 #include "app/progress.hpp"
 #include "core/engine.hpp"
 #include "io/export.hpp"
@@ -123,6 +124,25 @@ int printScene(const std::string& name, const std::vector<std::string>& override
     for (const auto& o : overrides) scene::applyOverride(s, o);
   }
   fmt::print("{}", scene::toToml(s));
+  return 0;
+}
+
+int analyseRun(const fs::path& dir, double from, bool force) {
+  const analysis::BedModeReport r = analysis::analyseBed(dir, from);
+  const fs::path out = dir / "analysis.json";
+  if (fs::exists(out) && !force) {
+    throw UsageError(fmt::format("{} exists: pass --force to replace it", out.string()));
+  }
+  const fs::path temporary = out.string() + ".tmp";
+  {
+    std::ofstream file(temporary);
+    file << r.json();
+  }
+  fs::rename(temporary, out);
+  fmt::print("lowest mode: f = {:.4f} sqrt(g/d) ({:.3f} x the chain model's {:.4f}; resolution {:.3f}), "
+             "peak {:.1f} x background, bottom-top coherence {:.3f} (layers {} and {}); wrote {}\n",
+             r.peakFrequency, r.peakFrequency / r.chainFrequency, r.chainFrequency, r.resolution, r.peakRatio,
+             r.coherence, r.bottomLayer, r.topLayer, out.string());
   return 0;
 }
 
@@ -242,6 +262,15 @@ int main(int argc, char** argv) {
   sceneCmd->add_flag("--list", sceneList, "List the shipped scenes");
   sceneCmd->add_option("--set", sceneOverrides, "Override a key (repeatable)");
 
+  fs::path analyseDir;
+  double analyseFrom = 0.0;
+  bool analyseForce = false;
+  auto* analyseCmd = cli.add_subcommand("analyse", "The bed's lowest vertical mode from a run's series.h5: "
+                                                   "peak frequency, peak over background, bottom-top coherence");
+  analyseCmd->add_option("dir", analyseDir, "A run folder")->required();
+  analyseCmd->add_option("--from", analyseFrom, "Analyse samples from this time on, sqrt(d/g)");
+  analyseCmd->add_flag("--force", analyseForce, "Replace an existing analysis.json");
+
   ExportOptions exportOptions;
   auto* exportCmd = cli.add_subcommand("export", "Export a run's state.h5 for OVITO or LAMMPS");
   exportCmd->add_option("dir", exportOptions.dir, "A run folder (or a state.h5 file)")->required();
@@ -277,6 +306,7 @@ int main(int argc, char** argv) {
     if (runCmd->parsed()) return runScene(run, threads, threadsOption->count() > 0);
     if (sceneCmd->parsed()) return printScene(sceneName, sceneOverrides, sceneDefaults, sceneList);
     if (exportCmd->parsed()) return exportState(exportOptions);
+    if (analyseCmd->parsed()) return analyseRun(analyseDir, analyseFrom, analyseForce);
     if (dataCmd->parsed()) return runDataFile(data, threads);
   } catch (const core::ParameterError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
@@ -288,6 +318,9 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
   } catch (const UsageError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
   } catch (const std::exception& e) {

@@ -1,0 +1,185 @@
+#include "analysis/spectrum.hpp"
+
+#include <fftw3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace booming::analysis {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// One FFTW real-to-complex plan and its buffers; FFTW's planner is not thread-safe, so plans are made
+// by the caller's thread only.
+class RealFft {
+ public:
+  explicit RealFft(std::size_t n)
+      : m_n(n),
+        m_in(fftw_alloc_real(n)),
+        m_out(fftw_alloc_complex(n / 2 + 1)),
+        m_plan(fftw_plan_dft_r2c_1d(static_cast<int>(n), m_in, m_out, FFTW_ESTIMATE)) {
+    if (!m_in || !m_out || !m_plan) throw std::runtime_error("FFTW: planning a transform of " + std::to_string(n) + " failed");
+  }
+  ~RealFft() {
+    if (m_plan) fftw_destroy_plan(m_plan);
+    fftw_free(m_in);
+    fftw_free(m_out);
+  }
+  RealFft(const RealFft&) = delete;
+  RealFft& operator=(const RealFft&) = delete;
+  double* input() { return m_in; }
+  std::complex<double> output(std::size_t k) const { return {m_out[k][0], m_out[k][1]}; }
+  void run() { fftw_execute(m_plan); }
+  std::size_t size() const { return m_n; }
+
+ private:
+  std::size_t m_n;
+  double* m_in;
+  fftw_complex* m_out;
+  fftw_plan m_plan;
+};
+
+std::vector<double> hann(std::size_t n) {
+  std::vector<double> w(n);
+  for (std::size_t i = 0; i < n; ++i) w[i] = 0.5 - 0.5 * std::cos(2.0 * kPi * static_cast<double>(i) / static_cast<double>(n));
+  return w;
+}
+
+// Copies x[start, start + n) into the FFT input, linearly detrended and windowed.
+void load(RealFft& fft, const std::vector<double>& x, std::size_t start, const std::vector<double>& window) {
+  const std::size_t n = fft.size();
+  double st = 0.0, sx = 0.0, stt = 0.0, stx = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = static_cast<double>(i);
+    st += t;
+    sx += x[start + i];
+    stt += t * t;
+    stx += t * x[start + i];
+  }
+  const double dn = static_cast<double>(n);
+  const double slope = (dn * stx - st * sx) / (dn * stt - st * st);
+  const double offset = (sx - slope * st) / dn;
+  for (std::size_t i = 0; i < n; ++i) {
+    fft.input()[i] = (x[start + i] - offset - slope * static_cast<double>(i)) * window[i];
+  }
+}
+
+void checkArguments(std::size_t samples, double dt, std::size_t segmentLength) {
+  if (!(dt > 0.0)) throw std::invalid_argument("spectrum: the sample interval must be positive");
+  if (segmentLength < 8 || segmentLength > samples) {
+    throw std::invalid_argument("spectrum: a segment of " + std::to_string(segmentLength) + " samples does not fit " +
+                                std::to_string(samples) + " samples (it needs 8 <= segment <= samples)");
+  }
+}
+
+template <typename Visit>
+std::size_t forEachSegment(std::size_t samples, std::size_t n, Visit visit) {
+  std::size_t count = 0;
+  for (std::size_t start = 0; start + n <= samples; start += n / 2) {
+    visit(start);
+    ++count;
+  }
+  return count;
+}
+
+}  // namespace
+
+std::size_t segmentLengthFor(std::size_t samples, std::size_t segments) {
+  // k half-overlapping segments of n samples span (k + 1) n / 2 samples.
+  const double longest = 2.0 * static_cast<double>(samples) / static_cast<double>(segments + 1);
+  std::size_t n = 8;
+  while (static_cast<double>(2 * n) <= longest) n *= 2;
+  return n;
+}
+
+Spectrum welch(const std::vector<double>& x, double dt, std::size_t n) {
+  checkArguments(x.size(), dt, n);
+  RealFft fft(n);
+  const std::vector<double> window = hann(n);
+  double windowPower = 0.0;
+  for (double w : window) windowPower += w * w;
+  Spectrum s;
+  s.power.assign(n / 2 + 1, 0.0);
+  s.segments = forEachSegment(x.size(), n, [&](std::size_t start) {
+    load(fft, x, start, window);
+    fft.run();
+    for (std::size_t k = 0; k <= n / 2; ++k) s.power[k] += std::norm(fft.output(k));
+  });
+  // One-sided density: |X|^2 dt / sum(w^2), doubled except at 0 and Nyquist.
+  const double scale = dt / (windowPower * static_cast<double>(s.segments));
+  s.frequency.resize(n / 2 + 1);
+  s.resolution = 1.0 / (static_cast<double>(n) * dt);
+  for (std::size_t k = 0; k <= n / 2; ++k) {
+    s.power[k] *= scale * ((k == 0 || 2 * k == n) ? 1.0 : 2.0);
+    s.frequency[k] = static_cast<double>(k) * s.resolution;
+  }
+  return s;
+}
+
+std::vector<double> coherence(const std::vector<double>& x, const std::vector<double>& y, double dt, std::size_t n) {
+  if (x.size() != y.size()) throw std::invalid_argument("coherence: the two series differ in length");
+  checkArguments(x.size(), dt, n);
+  RealFft fx(n);
+  RealFft fy(n);
+  const std::vector<double> window = hann(n);
+  std::vector<double> sxx(n / 2 + 1, 0.0), syy(n / 2 + 1, 0.0);
+  std::vector<std::complex<double>> sxy(n / 2 + 1);
+  forEachSegment(x.size(), n, [&](std::size_t start) {
+    load(fx, x, start, window);
+    load(fy, y, start, window);
+    fx.run();
+    fy.run();
+    for (std::size_t k = 0; k <= n / 2; ++k) {
+      const auto a = fx.output(k);
+      const auto b = fy.output(k);
+      sxx[k] += std::norm(a);
+      syy[k] += std::norm(b);
+      sxy[k] += a * std::conj(b);
+    }
+  });
+  std::vector<double> c(n / 2 + 1, 0.0);
+  for (std::size_t k = 0; k <= n / 2; ++k) {
+    const double denominator = sxx[k] * syy[k];
+    c[k] = denominator > 0.0 ? std::norm(sxy[k]) / denominator : 0.0;
+  }
+  return c;
+}
+
+Peak findPeak(const Spectrum& s, double fmin, double fmax) {
+  Peak p;
+  bool found = false;
+  for (std::size_t k = 1; k < s.power.size(); ++k) {
+    if (s.frequency[k] < fmin || s.frequency[k] > fmax) continue;
+    if (!found || s.power[k] > p.power) {
+      p.index = k;
+      p.power = s.power[k];
+      p.frequency = s.frequency[k];
+      found = true;
+    }
+  }
+  if (!found) {
+    throw std::invalid_argument("spectrum: no frequency bin between " + std::to_string(fmin) + " and " +
+                                std::to_string(fmax) + " (longer series or finer sampling needed)");
+  }
+  std::vector<double> around;
+  for (std::size_t k = 1; k < s.power.size(); ++k) {
+    const double f = s.frequency[k];
+    if (f >= 0.5 * p.frequency && f <= 2.0 * p.frequency && std::abs(f - p.frequency) >= 0.2 * p.frequency) {
+      around.push_back(s.power[k]);
+    }
+  }
+  if (!around.empty()) {
+    std::nth_element(around.begin(), around.begin() + static_cast<std::ptrdiff_t>(around.size() / 2), around.end());
+    p.background = around[around.size() / 2];
+  }
+  p.ratio = p.background > 0.0 ? p.power / p.background : 0.0;
+  return p;
+}
+
+}  // namespace booming::analysis

@@ -1,0 +1,41 @@
+#pragma once
+// Spectra of sampled time series (FFTW): Welch power spectral densities, magnitude-squared coherence, and
+// the bed's spectral peak against its background. Frequencies in cycles per unit of the sample interval
+// (cycles per sqrt(d/g) for a run's series).
+
+#include <cstddef>
+#include <vector>
+
+namespace booming::analysis {
+
+struct Spectrum {
+  std::vector<double> frequency;  // cycles per time unit, 0 .. Nyquist
+  std::vector<double> power;      // one-sided PSD, (unit of x)^2 per (cycle per time unit)
+  std::size_t segments = 0;
+  double resolution = 0.0;        // frequency bin width
+};
+
+// Welch's estimate: Hann-windowed segments of `segmentLength` samples with 50% overlap, each linearly
+// detrended (a slowly stopping flow would otherwise leak into every bin). Throws std::invalid_argument
+// unless 8 <= segmentLength <= x.size() and dt > 0.
+Spectrum welch(const std::vector<double>& x, double dt, std::size_t segmentLength);
+
+// Magnitude-squared coherence |Sxy|^2 / (Sxx Syy) per frequency bin of the same Welch segmentation.
+std::vector<double> coherence(const std::vector<double>& x, const std::vector<double>& y, double dt,
+                              std::size_t segmentLength);
+
+// A segment length giving at least `segments` half-overlapping segments, as a power of two.
+std::size_t segmentLengthFor(std::size_t samples, std::size_t segments = 8);
+
+struct Peak {
+  std::size_t index = 0;
+  double frequency = 0.0;
+  double power = 0.0;
+  double background = 0.0;  // median PSD over [f/2, 2f] outside |f' - f| < 0.2 f
+  double ratio = 0.0;       // power / background
+};
+
+// The highest bin with fmin <= f <= fmax. Throws std::invalid_argument when the band holds no bin.
+Peak findPeak(const Spectrum& spectrum, double fmin, double fmax);
+
+}  // namespace booming::analysis

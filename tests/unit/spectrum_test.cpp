@@ -1,0 +1,74 @@
+// Spectra against known signals: a sine's peak lands in its bin and towers over white noise; the PSD
+// integrates to the variance (Parseval); coherence is 1 for two scaled copies of a signal and small for
+// independent noise.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "analysis/spectrum.hpp"
+
+namespace booming::analysis {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::vector<double> noise(std::size_t n, double sigma, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, sigma);
+  std::vector<double> x(n);
+  for (double& v : x) v = normal(rng);
+  return x;
+}
+
+TEST(Spectrum, SineStandsOutOfNoiseAtItsFrequency) {
+  const double dt = 0.0025;
+  const double f = 5.4;
+  std::vector<double> x = noise(16384, 0.1, 1);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] += std::sin(2.0 * kPi * f * dt * static_cast<double>(i));
+  const Spectrum s = welch(x, dt, segmentLengthFor(x.size()));
+  EXPECT_GE(s.segments, 8u);
+  const Peak p = findPeak(s, 1.0, 30.0);
+  EXPECT_NEAR(p.frequency, f, s.resolution);
+  EXPECT_GT(p.ratio, 1000.0);
+}
+
+TEST(Spectrum, DensityIntegratesToTheVariance) {
+  const std::vector<double> x = noise(32768, 0.3, 2);
+  const Spectrum s = welch(x, 0.01, 1024);
+  double integral = 0.0;
+  for (double p : s.power) integral += p * s.resolution;
+  EXPECT_NEAR(integral, 0.09, 0.09 * 0.03);
+}
+
+TEST(Spectrum, CoherenceSeparatesSharedFromIndependentSignals) {
+  const std::size_t n = 16384;
+  const double dt = 0.0025;
+  std::vector<double> a = noise(n, 0.05, 3), b = noise(n, 0.05, 4);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double shared = std::sin(2.0 * kPi * 4.0 * dt * static_cast<double>(i));
+    a[i] += shared;
+    b[i] += 0.3 * shared;
+  }
+  const std::size_t segment = segmentLengthFor(n, 16);
+  const Spectrum s = welch(a, dt, segment);
+  const Peak p = findPeak(s, 1.0, 30.0);
+  const std::vector<double> c = coherence(a, b, dt, segment);
+  EXPECT_GT(c[p.index], 0.99);
+  const std::vector<double> independent = coherence(noise(n, 1.0, 5), noise(n, 1.0, 6), dt, segment);
+  double mean = 0.0;
+  for (double v : independent) mean += v / static_cast<double>(independent.size());
+  EXPECT_LT(mean, 0.2);  // about 1 / segments for independent noise
+}
+
+TEST(Spectrum, RefusesSegmentsThatDoNotFit) {
+  const std::vector<double> x(100, 1.0);
+  EXPECT_THROW(welch(x, 0.1, 200), std::invalid_argument);
+  EXPECT_THROW(welch(x, 0.0, 16), std::invalid_argument);
+  const Spectrum s = welch(x, 0.1, 16);
+  EXPECT_THROW(findPeak(s, 100.0, 200.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace booming::analysis
