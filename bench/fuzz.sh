@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Fuzzes the scene parser and the LAMMPS data/dump readers with libFuzzer (clang, with AddressSanitizer and
+# UndefinedBehaviorSanitizer), SECONDS seconds each (default 300), from the shipped scenes and small data
+# files. Not part of CI. Prints the executions and whether a crash was found (reproducers in build-fuzz/).
+#   bench/fuzz.sh [SECONDS]
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+seconds=${1:-300}
+"$root/scripts/setup" --fuzz
+build="$root/build-fuzz"
+CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DBOOMING_SANITIZE=address,undefined -DBOOMING_BUILD_FUZZ=ON -DBOOMING_BUILD_TESTS=OFF \
+  -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link" > "$build.log"
+cmake --build "$build" --target fuzz_scene fuzz_lammps_data >> "$build.log"
+status=0
+run() {  # run NAME CORPUS...
+  local name=$1
+  shift
+  local work="$build/$name-corpus"
+  mkdir -p "$work"
+  cd "$build"
+  if "$build/bench/$name" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 \
+       "$work" "$@" > "$build/$name.log" 2>&1; then
+    echo "$name: no crash in $seconds s, $(grep -o 'stat::number_of_executed_units: *[0-9]*' "$build/$name.log" | grep -o '[0-9]*$') inputs run, corpus $(ls "$work" | wc -l) inputs"
+  else
+    echo "$name: CRASH, see $build/$name.log and the crash-* file in $build"
+    status=1
+  fi
+}
+run fuzz_scene "$root/assets/scenes"
+run fuzz_lammps_data "$root/bench/fuzz/corpus/data"
+exit $status
