@@ -5,6 +5,7 @@
 // f = sqrt(kn) / (4 nL).
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace booming::analysis {
@@ -18,7 +19,9 @@ struct BedModeReport {
   double layers = 0.0;           // nL
   double kn = 0.0;               // mg/d
   double chainFrequency = 0.0;   // sqrt(kn) / (4 nL)
-  double peakFrequency = 0.0;    // of vz_bed, cycles per sqrt(d/g)
+  double stopTime = -1.0;        // when |vx_bed| fell below 1e-2 sqrt(gd) for good (-1: it never did)
+  double peakFrequency = 0.0;    // of vz_bed (Welch bin), cycles per sqrt(d/g)
+  double refinedFrequency = 0.0; // the same peak from a zero-padded periodogram of the whole window
   double peakRatio = 0.0;        // peak PSD / background (median over [f/2, 2f] outside +-20%)
   double coherence = 0.0;        // bottom-top layer coherence at the peak
   std::size_t bottomLayer = 0;   // layer bins used (index k: k w <= z < (k+1) w)
@@ -26,8 +29,14 @@ struct BedModeReport {
   std::string json() const;
 };
 
-// Analyses `dir`/series.h5 from time `from` on (sqrt(d/g); 0: everything), with kn and nL from
-// `dir`/state.h5. Throws std::runtime_error naming what is missing.
-BedModeReport analyseBed(const std::filesystem::path& dir, double from = 0.0);
+struct AnalysisWindow {
+  double from = 0.0;                   // first sample time, sqrt(d/g); 0: the whole record
+  std::optional<double> afterStop;     // instead: this long after the flow stopped (|vx_bed| < 1e-2 for good)
+  std::optional<double> length;        // window length, sqrt(d/g) (default: to the end)
+};
+
+// Analyses `dir`/series.h5 over `window`, with kn and nL from `dir`/state.h5. Throws std::runtime_error
+// naming what is missing (no series, too few samples, a flow that never stopped).
+BedModeReport analyseBed(const std::filesystem::path& dir, const AnalysisWindow& window = {});
 
 }  // namespace booming::analysis

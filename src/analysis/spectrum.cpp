@@ -151,6 +151,34 @@ std::vector<double> coherence(const std::vector<double>& x, const std::vector<do
   return c;
 }
 
+double refinedPeakFrequency(const std::vector<double>& x, double dt, double fmin, double fmax, std::size_t padding) {
+  checkArguments(x.size(), dt, x.size());
+  const std::size_t n = x.size();
+  const std::size_t padded = n * std::max<std::size_t>(padding, 1);
+  RealFft fft(padded);
+  std::vector<double> window = hann(n);
+  std::vector<double> copy(x);
+  RealFft unpadded(n);  // only for its input buffer's detrending helper
+  load(unpadded, copy, 0, window);
+  std::fill(fft.input(), fft.input() + padded, 0.0);
+  std::copy(unpadded.input(), unpadded.input() + n, fft.input());
+  fft.run();
+  const double resolution = 1.0 / (static_cast<double>(padded) * dt);
+  double best = -1.0;
+  double frequency = 0.0;
+  for (std::size_t k = 1; k <= padded / 2; ++k) {
+    const double f = static_cast<double>(k) * resolution;
+    if (f < fmin || f > fmax) continue;
+    const double p = std::norm(fft.output(k));
+    if (p > best) {
+      best = p;
+      frequency = f;
+    }
+  }
+  if (best < 0.0) throw std::invalid_argument("spectrum: no frequency in the band");
+  return frequency;
+}
+
 Peak findPeak(const Spectrum& s, double fmin, double fmax) {
   Peak p;
   bool found = false;

@@ -35,6 +35,11 @@ struct Peak {
   double ratio = 0.0;       // power / background
 };
 
+// The frequency of the highest peak of a Hann-windowed, linearly detrended periodogram of the whole series,
+// zero-padded `padding` times, within [fmin, fmax]: finer than a Welch bin (for a ringing bed whose
+// frequency is all that is wanted). Throws std::invalid_argument like welch.
+double refinedPeakFrequency(const std::vector<double>& x, double dt, double fmin, double fmax, std::size_t padding = 8);
+
 // The highest bin with fmin <= f <= fmax. Throws std::invalid_argument when the band holds no bin.
 Peak findPeak(const Spectrum& spectrum, double fmin, double fmax);
 

@@ -127,8 +127,8 @@ int printScene(const std::string& name, const std::vector<std::string>& override
   return 0;
 }
 
-int analyseRun(const fs::path& dir, double from, bool force) {
-  const analysis::BedModeReport r = analysis::analyseBed(dir, from);
+int analyseRun(const fs::path& dir, const analysis::AnalysisWindow& window, bool force) {
+  const analysis::BedModeReport r = analysis::analyseBed(dir, window);
   const fs::path out = dir / "analysis.json";
   if (fs::exists(out) && !force) {
     throw UsageError(fmt::format("{} exists: pass --force to replace it", out.string()));
@@ -139,9 +139,11 @@ int analyseRun(const fs::path& dir, double from, bool force) {
     file << r.json();
   }
   fs::rename(temporary, out);
-  fmt::print("lowest mode: f = {:.4f} sqrt(g/d) ({:.3f} x the chain model's {:.4f}; resolution {:.3f}), "
-             "peak {:.1f} x background, bottom-top coherence {:.3f} (layers {} and {}); wrote {}\n",
-             r.peakFrequency, r.peakFrequency / r.chainFrequency, r.chainFrequency, r.resolution, r.peakRatio,
+  fmt::print("lowest mode over t = {:.2f} .. {:.2f}: f = {:.4f} sqrt(g/d) ({:.3f} x the chain model's {:.4f}; "
+             "Welch bin {:.3f} of width {:.3f}), peak {:.1f} x background, bottom-top coherence {:.3f} (layers {} "
+             "and {}); wrote {}\n",
+             r.from, r.from + r.sampleInterval * static_cast<double>(r.samples - 1), r.refinedFrequency,
+             r.refinedFrequency / r.chainFrequency, r.chainFrequency, r.peakFrequency, r.resolution, r.peakRatio,
              r.coherence, r.bottomLayer, r.topLayer, out.string());
   return 0;
 }
@@ -263,12 +265,15 @@ int main(int argc, char** argv) {
   sceneCmd->add_option("--set", sceneOverrides, "Override a key (repeatable)");
 
   fs::path analyseDir;
-  double analyseFrom = 0.0;
+  analysis::AnalysisWindow analyseWindow;
   bool analyseForce = false;
   auto* analyseCmd = cli.add_subcommand("analyse", "The bed's lowest vertical mode from a run's series.h5: "
                                                    "peak frequency, peak over background, bottom-top coherence");
   analyseCmd->add_option("dir", analyseDir, "A run folder")->required();
-  analyseCmd->add_option("--from", analyseFrom, "Analyse samples from this time on, sqrt(d/g)");
+  analyseCmd->add_option("--from", analyseWindow.from, "Analyse samples from this time on, sqrt(d/g)");
+  analyseCmd->add_option("--after-stop", analyseWindow.afterStop,
+                         "Analyse from this long after the flow stopped (|vx_bed| < 1e-2 for good), sqrt(d/g)");
+  analyseCmd->add_option("--length", analyseWindow.length, "Length of the analysed window, sqrt(d/g)");
   analyseCmd->add_flag("--force", analyseForce, "Replace an existing analysis.json");
 
   ExportOptions exportOptions;
@@ -306,7 +311,7 @@ int main(int argc, char** argv) {
     if (runCmd->parsed()) return runScene(run, threads, threadsOption->count() > 0);
     if (sceneCmd->parsed()) return printScene(sceneName, sceneOverrides, sceneDefaults, sceneList);
     if (exportCmd->parsed()) return exportState(exportOptions);
-    if (analyseCmd->parsed()) return analyseRun(analyseDir, analyseFrom, analyseForce);
+    if (analyseCmd->parsed()) return analyseRun(analyseDir, analyseWindow, analyseForce);
     if (dataCmd->parsed()) return runDataFile(data, threads);
   } catch (const core::ParameterError& e) {
     fmt::print(stderr, "error: {}\n", e.what());

@@ -239,15 +239,20 @@ struct Runner::Impl {
     });
   }
 
+  // At the final theta for ramp.time, so that every run's record starts the same time after the angle
+  // was set; when the preparation was softer, kn rises geometrically meanwhile (at most kRampFactor per
+  // sub-stage), gamma_n and dt following.
   void ramp() {
     engine->setGravity(core::chuteGravity(scene.finalTheta()));
     const double from = scene.preparationKn();
     const double to = scene.kn;
-    if (from == to || scene.rampTime <= 0.0) {
+    if (scene.rampTime <= 0.0) {
       setStiffness(to);
       return;
     }
-    const auto parts = static_cast<std::int64_t>(std::ceil(std::abs(std::log(to / from)) / std::log(kRampFactor)));
+    const auto parts = std::max<std::int64_t>(
+        static_cast<std::int64_t>(std::ceil(scene.rampTime / kCheckEvery)),
+        static_cast<std::int64_t>(std::ceil(std::abs(std::log(to / from)) / std::log(kRampFactor))));
     timed("ramp", parts, [&] {
       while (stageStep < parts) {
         setStiffness(from * std::pow(to / from, static_cast<double>(stageStep + 1) / static_cast<double>(parts)));
@@ -371,12 +376,14 @@ struct Runner::Impl {
     const std::string text = fmt::format(
         "{{\n  \"scene_name\": \"{}\",\n  \"grains\": {},\n  \"mobile\": {},\n  \"layers\": {:.4f},\n"
         "  \"final_theta_deg\": {},\n  \"kn\": {},\n  \"chain_mode_frequency\": {:.6f},\n"
+        "  \"bed_surface\": {:.4f},\n  \"bed_surface_over_layers\": {:.4f},\n"
         "  \"sample_interval\": {:.6g},\n  \"samples\": {},\n  \"frames\": {},\n  \"steps\": {},\n"
         "  \"time\": {},\n  \"threads\": {},\n  \"rebuilds\": {},\n  \"wall_seconds\": {:.3f},\n"
         "  \"grain_steps_per_second\": {:.4e},\n  \"stages\": [\n{}\n  ],\n  \"outputs\": [{}],\n"
         "  \"units\": {{\"length\": \"d\", \"time\": \"sqrt(d/g)\", \"mass\": \"m\", \"stiffness\": \"mg/d\"}},\n"
         "  \"scene\": \"{}\"\n}}\n",
         jsonEscape(scene.name), r.grains, r.mobile, r.layers, scene.finalTheta(), scene.kn, r.chainFrequency,
+        observerSurface, r.layers > 0 ? observerSurface / r.layers : 0.0,
         r.sampleInterval, r.samples, r.frames, engine->stepCount(), engine->time(), scene.threads, r.rebuilds,
         r.wallSeconds, r.wallSeconds > 0 ? grainSteps / r.wallSeconds : 0.0, stages, outputs,
         jsonEscape(scene::toToml(scene)));

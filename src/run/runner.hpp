@@ -3,7 +3,8 @@
 //   pour  grains fall at theta = 0 onto a flat frictionless floor (z = 0) until settled; the grains whose gap
 //         to the floor is below pour.fix_gap become the fixed rough base; the floor is removed
 //   tilt  flow at tilt.theta (about 30 degrees) for tilt.time, which erases the initial state
-//   ramp  at the final theta, kn rises geometrically from pour.kn to contact.kn (gamma_n and dt follow)
+//   ramp  ramp.time at the final theta, while kn rises geometrically from pour.kn to contact.kn (gamma_n
+//         and dt following); with no softer preparation it only lets the bed adjust to the final angle
 //   run   the measured run at the final theta: series.h5 (and trajectory.h5 when frames are asked for)
 // Throughout, grains that reach the floor height through a hole in the base are fixed by the same rule.
 // state.h5 is checkpointed periodically and at every stage end; a run resumes from it exactly.

@@ -66,7 +66,7 @@ const std::vector<Key>& registry() {
       {"pour.kn", &Scene::prepareKn, "mg/d", "a softer kn for pour and tilt, ramped to contact.kn before the run", 0, 1e12, true},
       {"tilt.theta", &Scene::tiltTheta, "degrees", "inclination of the erasing flow", 0, 89},
       {"tilt.time", &Scene::tiltTime, "sqrt(d/g)", "duration of the erasing flow (0: no tilt)", 0, 1e6},
-      {"ramp.time", &Scene::rampTime, "sqrt(d/g)", "geometric ramp of kn from pour.kn to contact.kn (>= 10)", 0, 1e6},
+      {"ramp.time", &Scene::rampTime, "sqrt(d/g)", "time at the final theta before the record, kn ramping from pour.kn (>= 10 then)", 0, 1e6},
       {"run.theta", &Scene::theta, "degrees", "final inclination, or \"repose + x\" (x degrees above run.repose_angle)", -89, 89},
       {"run.repose_angle", &Scene::reposeAngle, "degrees", "measured angle of repose of this bed", 0, 89},
       {"run.time", &Scene::runTime, "sqrt(d/g)", "duration of the measured run", 0, 1e7},
