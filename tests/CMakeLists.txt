@@ -10,6 +10,7 @@ add_executable(booming_unit_tests
   unit/lammps_io_test.cpp
   unit/scene_test.cpp
   unit/spectrum_test.cpp
+  unit/h5md_test.cpp
 )
 target_link_libraries(booming_unit_tests PRIVATE booming_core booming_io booming_scene booming_analysis GTest::gtest_main
                                                  booming_options)

@@ -1,0 +1,104 @@
+// The H5MD files: a state written and read back is the same state (every array, the history, the
+// bookkeeping); a series resumed from a checkpoint keeps exactly the rows the checkpoint counts; the
+// H5MD header and units are there.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <unistd.h>
+
+#include "core/packing.hpp"
+#include "io/h5md.hpp"
+#include "io/lammps_data.hpp"
+
+namespace booming::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("booming-h5md-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+TEST(H5md, StateRoundTripsExactly) {
+  core::ChuteBedSpec spec;
+  spec.mobile = 300;
+  core::Box box;
+  SavedState s;
+  s.particles = core::makeChuteBed(spec, box);
+  for (std::size_t i = 0; i < s.particles.size(); ++i) {
+    s.particles.fx[i] = 0.1 * static_cast<double>(i);
+    s.particles.wy[i] = -0.3 / static_cast<double>(i + 1);
+    s.particles.tz[i] = 1e-17 * static_cast<double>(i);
+  }
+  s.box = box;
+  s.history = {{3, 7, {1e-3, -2e-4, 5e-9}}, {8, 2, {0.0, 1.0 / 3.0, -1e-300}}};
+  s.step = 123456789;
+  s.time = 12.345678901234567;
+  s.scene = "[scene]\nname = \"x\"\n";
+  s.numbers["kn"] = 2e5;
+  s.strings["stage"] = "tilt";
+  const fs::path path = scratch("state.h5");
+  writeState(path, s);
+  EXPECT_FALSE(fs::exists(path.string() + ".tmp"));
+  const SavedState r = readState(path);
+  EXPECT_EQ(r.particles.id, s.particles.id);
+  EXPECT_EQ(r.particles.fixed, s.particles.fixed);
+  EXPECT_EQ(r.particles.x, s.particles.x);
+  EXPECT_EQ(r.particles.vz, s.particles.vz);
+  EXPECT_EQ(r.particles.fx, s.particles.fx);
+  EXPECT_EQ(r.particles.wy, s.particles.wy);
+  EXPECT_EQ(r.particles.tz, s.particles.tz);
+  EXPECT_EQ(r.particles.radius, s.particles.radius);
+  EXPECT_EQ(r.particles.mass, s.particles.mass);
+  ASSERT_EQ(r.history.size(), 2u);
+  EXPECT_EQ(r.history[1].idA, 8);
+  EXPECT_EQ(r.history[1].shear, s.history[1].shear);
+  EXPECT_EQ(r.step, s.step);
+  EXPECT_EQ(r.time, s.time);
+  EXPECT_EQ(r.scene, s.scene);
+  EXPECT_EQ(r.numbers.at("kn"), 2e5);
+  EXPECT_EQ(r.strings.at("stage"), "tilt");
+  EXPECT_EQ(r.box.lx, box.lx);
+  EXPECT_THROW(readState(scratch("missing.h5")), FormatError);
+}
+
+TEST(H5md, SeriesResumesWithTheCheckpointsRows) {
+  const fs::path path = scratch("series.h5");
+  core::BedSample sample;
+  sample.vzLayers.assign(4, 0.0);
+  {
+    SeriesWriter w(path, 4, 1.0, false, 0);
+    for (int k = 0; k < 10; ++k) {
+      sample.vzBed = k;
+      sample.vzLayers[2] = -k;
+      w.append(k * 10, k * 0.5, sample);
+    }
+    w.flush();
+  }
+  {
+    SeriesWriter w(path, 4, 1.0, true, 6);  // the checkpoint counted 6 rows
+    EXPECT_EQ(w.rows(), 6u);
+    sample.vzBed = 100;
+    w.append(60, 3.0, sample);
+  }
+  const SeriesColumn vz = readSeries(path, "vz_bed");
+  ASSERT_EQ(vz.value.size(), 7u);
+  EXPECT_EQ(vz.value[5], 5.0);
+  EXPECT_EQ(vz.value[6], 100.0);
+  EXPECT_EQ(vz.time[6], 3.0);
+  const SeriesColumn layers = readSeries(path, "vz_layers");
+  EXPECT_EQ(layers.columns, 4u);
+  EXPECT_EQ(layers.value[5 * 4 + 2], -5.0);
+  h5::File file(path, h5::Mode::ReadOnly);
+  EXPECT_TRUE(h5::exists(file.id(), "h5md/creator"));
+  h5::Handle g(H5Gopen2(file.id(), "observables/vz_bed", H5P_DEFAULT), H5Gclose, "open");
+  h5::Handle d(H5Dopen2(g.id(), "value", H5P_DEFAULT), H5Dclose, "open");
+  EXPECT_EQ(h5::readStringAttribute(d.id(), "unit"), "sqrt(g d)");
+  fs::remove_all(path.parent_path());
+}
+
+}  // namespace
+}  // namespace booming::io
