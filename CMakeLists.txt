@@ -12,6 +12,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(BOOMING_BUILD_APP "Build the booming command-line program" ON)
+option(BOOMING_BUILD_RENDER "Build the OSMesa renderer and the video encoder" ON)
 option(BOOMING_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(BOOMING_BUILD_BENCH "Build the benchmark drivers in bench/" ON)
 # Instruction set the binaries require. x86-64-v3 = AVX2 + FMA + BMI2 (every x86-64 CPU since ~2015);
@@ -39,6 +40,9 @@ if(BOOMING_SANITIZE)
   target_link_options(booming_options INTERFACE -fsanitize=${BOOMING_SANITIZE})
 endif()
 
+if(BOOMING_BUILD_RENDER)
+  add_subdirectory(render)
+endif()
 add_subdirectory(src)
 if(BOOMING_BUILD_BENCH)
   add_subdirectory(bench)

@@ -53,6 +53,11 @@ if(BOOMING_BUILD_APP)
     app/main.cpp
     app/progress.cpp
   )
+  if(BOOMING_BUILD_RENDER)
+    target_sources(booming PRIVATE app/render_command.cpp)
+    target_link_libraries(booming PRIVATE booming_render)
+    target_compile_definitions(booming PRIVATE BOOMING_WITH_RENDER=1)
+  endif()
   target_link_libraries(booming PRIVATE booming_analysis booming_run booming_core booming_io CLI11::CLI11 fmt::fmt booming_options)
   set_target_properties(booming PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()

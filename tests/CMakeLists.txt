@@ -29,6 +29,12 @@ target_compile_definitions(booming_physics_tests PRIVATE BOOMING_TEST_DATA="${BO
 # (OpenMP threads that outnumber the cores spin against each other and slow both down many times over).
 gtest_discover_tests(booming_physics_tests PROPERTIES LABELS physics PROCESSORS 2 DISCOVERY_TIMEOUT 60)
 
+if(BOOMING_BUILD_RENDER)
+  add_executable(booming_render_tests render/render_test.cpp)
+  target_link_libraries(booming_render_tests PRIVATE booming_render GTest::gtest_main booming_options)
+  gtest_discover_tests(booming_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
+endif()
+
 if(BOOMING_BUILD_APP)
   add_test(NAME cli.bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh $<TARGET_FILE:booming>
                                       ${BOOMING_TEST_DATA})
@@ -41,6 +47,10 @@ if(BOOMING_BUILD_APP)
   add_test(NAME cli.teaching_demo_shows_the_mode COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/teaching_demo_test.sh
                                                         $<TARGET_FILE:booming>)
   set_tests_properties(cli.teaching_demo_shows_the_mode PROPERTIES LABELS physics PROCESSORS 2)
+  if(BOOMING_BUILD_RENDER)
+    add_test(NAME cli.render_video COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_video_test.sh $<TARGET_FILE:booming>)
+    set_tests_properties(cli.render_video PROPERTIES LABELS render PROCESSORS 2)
+  endif()
   add_test(NAME cli.export_opens_in_lammps COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_lammps_test.sh
                                                    $<TARGET_FILE:booming>)
   set_tests_properties(cli.export_opens_in_lammps PROPERTIES LABELS physics PROCESSORS 2)

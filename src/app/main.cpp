@@ -18,6 +18,11 @@
 
 #include "analysis/bed_modes.hpp"
 #include "app/progress.hpp"
+#ifdef BOOMING_WITH_RENDER
+#include "app/render_command.hpp"
+#include "render/gl_context.hpp"
+#include "render/video_encoder.hpp"
+#endif
 #include "core/engine.hpp"
 #include "io/export.hpp"
 #include "io/h5md.hpp"
@@ -276,6 +281,22 @@ int main(int argc, char** argv) {
   analyseCmd->add_option("--length", analyseWindow.length, "Length of the analysed window, sqrt(d/g)");
   analyseCmd->add_flag("--force", analyseForce, "Replace an existing analysis.json");
 
+#ifdef BOOMING_WITH_RENDER
+  app::RenderOptions renderOptions;
+  auto* renderCmd = cli.add_subcommand("render", "A run's trajectory.h5 as an MP4 video of the bed (colour by vz)");
+  renderCmd->add_option("dir", renderOptions.dir, "A run folder with trajectory.h5")->required();
+  renderCmd->add_option("-o,--output", renderOptions.output, "Video file (default DIR/video.mp4)");
+  renderCmd->add_option("--camera", renderOptions.camera, "side | oblique | top")->capture_default_str();
+  renderCmd->add_option("--color", renderOptions.colour, "vz | speed | vx | height | mobile")->capture_default_str();
+  renderCmd->add_option("--size", renderOptions.size, "WIDTHxHEIGHT (even)")->capture_default_str();
+  renderCmd->add_option("--fps", renderOptions.fps, "Video frames per second (one trajectory frame each)")
+      ->capture_default_str();
+  renderCmd->add_option("--range", renderOptions.range, "Colour range (default: an envelope of the 80th percentile of |value|)");
+  renderCmd->add_option("--orbit", renderOptions.orbit, "Turn the camera about the vertical, degrees");
+  renderCmd->add_option("--zoom", renderOptions.zoom, "Zoom factor (> 1 closer)");
+  renderCmd->add_flag("--force", renderOptions.force, "Replace an existing video");
+#endif
+
   ExportOptions exportOptions;
   auto* exportCmd = cli.add_subcommand("export", "Export a run's state.h5 for OVITO or LAMMPS");
   exportCmd->add_option("dir", exportOptions.dir, "A run folder (or a state.h5 file)")->required();
@@ -312,6 +333,9 @@ int main(int argc, char** argv) {
     if (sceneCmd->parsed()) return printScene(sceneName, sceneOverrides, sceneDefaults, sceneList);
     if (exportCmd->parsed()) return exportState(exportOptions);
     if (analyseCmd->parsed()) return analyseRun(analyseDir, analyseWindow, analyseForce);
+#ifdef BOOMING_WITH_RENDER
+    if (renderCmd->parsed()) return app::renderRun(renderOptions);
+#endif
     if (dataCmd->parsed()) return runDataFile(data, threads);
   } catch (const core::ParameterError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
@@ -322,6 +346,14 @@ int main(int argc, char** argv) {
   } catch (const scene::SceneError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
+#ifdef BOOMING_WITH_RENDER
+  } catch (const render::RenderError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  } catch (const render::EncodeError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 1;
+#endif
   } catch (const UsageError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;

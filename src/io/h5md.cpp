@@ -352,8 +352,11 @@ TrajectoryWriter::TrajectoryWriter(const fs::path& path, const core::Particles& 
     ids[k] = p.id[m_byId[k]];
     radius[k] = p.radius[m_byId[k]];
   }
+  std::vector<std::int64_t> fixed(p.size());
+  for (std::size_t k = 0; k < p.size(); ++k) fixed[k] = p.fixed[m_byId[k]];
   h5::writeDataset(all.id(), "id", ids);
   h5::writeDataset(all.id(), "radius", radius);
+  h5::writeDataset(all.id(), "fixed", fixed);
   unit(all.id(), "radius", "d");
   h5::Handle pos = h5::requireGroup(m_file->id(), "particles/all/position");
   h5::Handle vel = h5::requireGroup(m_file->id(), "particles/all/velocity");
@@ -450,6 +453,56 @@ void TrajectoryWriter::writeXdmf() const {
     file << out;
   }
   fs::rename(temporary, xdmf);
+}
+
+TrajectoryReader::TrajectoryReader(const fs::path& path) {
+  if (!fs::exists(path)) {
+    throw FormatError(path.string() + ": no trajectory: run the scene with output.frame_interval > 0 "
+                      "(e.g. --set output.frame_interval=0.025)");
+  }
+  m_file = std::make_unique<h5::File>(path, h5::Mode::ReadOnly);
+  if (!h5::exists(m_file->id(), "particles/all/position/value")) {
+    throw FormatError(path.string() + ": not a booming trajectory.h5 (no /particles/all/position/value)");
+  }
+  h5::Handle all(H5Gopen2(m_file->id(), "particles/all", H5P_DEFAULT), H5Gclose, "opening /particles/all");
+  h5::Handle pos(H5Gopen2(m_file->id(), "particles/all/position", H5P_DEFAULT), H5Gclose, "opening position");
+  h5::Handle box(H5Gopen2(m_file->id(), "particles/all/box", H5P_DEFAULT), H5Gclose, "opening the box");
+  m_radius = h5::readDoubles(all.id(), "radius");
+  m_fixed = h5::exists(all.id(), "fixed") ? h5::readIntegers(all.id(), "fixed") : std::vector<std::int64_t>(m_radius.size(), 0);
+  m_times = h5::readDoubles(pos.id(), "time");
+  m_steps = h5::readIntegers(pos.id(), "step");
+  const auto edges = h5::readDoubles(box.id(), "edges");
+  if (edges.size() == 3) {
+    m_box.lx = edges[0];
+    m_box.ly = edges[1];
+    m_box.lz = edges[2];
+  }
+  // A run killed mid-write may hold more times than complete frames: keep the complete ones.
+  h5::Handle value(H5Dopen2(pos.id(), "value", H5P_DEFAULT), H5Dclose, "opening position/value");
+  h5::Handle space(H5Dget_space(value.id()), H5Sclose, "reading the shape of position/value");
+  hsize_t dims[3] = {0, 0, 0};
+  H5Sget_simple_extent_dims(space.id(), dims, nullptr);
+  m_times.resize(std::min<std::size_t>(m_times.size(), dims[0]));
+}
+
+void TrajectoryReader::frame(std::size_t k, std::vector<float>& position, std::vector<float>& velocity) const {
+  const std::size_t n = grains();
+  position.resize(3 * n);
+  velocity.resize(3 * n);
+  for (const auto& [name, out] : {std::pair<const char*, std::vector<float>*>{"particles/all/position/value", &position},
+                                  {"particles/all/velocity/value", &velocity}}) {
+    h5::Handle set(H5Dopen2(m_file->id(), name, H5P_DEFAULT), H5Dclose, std::string("opening ") + name);
+    h5::Handle space(H5Dget_space(set.id()), H5Sclose, "selecting a frame");
+    const hsize_t start[3] = {k, 0, 0};
+    const hsize_t count[3] = {1, n, 3};
+    if (H5Sselect_hyperslab(space.id(), H5S_SELECT_SET, start, nullptr, count, nullptr) < 0) {
+      throw h5::H5Error("HDF5: selecting frame " + std::to_string(k) + " failed");
+    }
+    h5::Handle memory(H5Screate_simple(3, count, nullptr), H5Sclose, "creating a frame space");
+    if (H5Dread(set.id(), H5T_NATIVE_FLOAT, memory.id(), space.id(), H5P_DEFAULT, out->data()) < 0) {
+      throw h5::H5Error(std::string("HDF5: reading frame ") + std::to_string(k) + " of " + name + " failed");
+    }
+  }
 }
 
 }  // namespace booming::io

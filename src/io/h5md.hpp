@@ -79,6 +79,29 @@ class TrajectoryWriter {
   std::vector<std::uint32_t> m_byId;
 };
 
+// Reads trajectory.h5 frame by frame (grains in id order).
+class TrajectoryReader {
+ public:
+  explicit TrajectoryReader(const std::filesystem::path& path);
+  std::size_t frames() const { return m_times.size(); }
+  std::size_t grains() const { return m_radius.size(); }
+  const std::vector<double>& times() const { return m_times; }
+  const std::vector<std::int64_t>& steps() const { return m_steps; }
+  const std::vector<double>& radius() const { return m_radius; }
+  const std::vector<std::int64_t>& fixed() const { return m_fixed; }  // at the first frame
+  const core::Box& box() const { return m_box; }
+  // Positions and velocities of frame k, 3 floats per grain.
+  void frame(std::size_t k, std::vector<float>& position, std::vector<float>& velocity) const;
+
+ private:
+  std::unique_ptr<h5::File> m_file;
+  std::vector<double> m_times;
+  std::vector<std::int64_t> m_steps;
+  std::vector<double> m_radius;
+  std::vector<std::int64_t> m_fixed;
+  core::Box m_box;
+};
+
 // Reads one observable's values of series.h5 (rows x columns, flattened) and its times.
 struct SeriesColumn {
   std::vector<double> value;

@@ -1,0 +1,203 @@
+#include "video_encoder.hpp"
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/imgutils.h>
+#include <libavutil/opt.h>
+#include <libswscale/swscale.h>
+}
+
+namespace booming::render {
+
+namespace {
+
+std::string avError(int code) {
+  char text[AV_ERROR_MAX_STRING_SIZE] = {0};
+  av_strerror(code, text, sizeof text);
+  return text;
+}
+
+void check(int code, const std::string& what) {
+  if (code < 0) throw EncodeError("libav: " + what + " failed: " + avError(code));
+}
+
+}  // namespace
+
+struct VideoEncoder::State {
+  AVFormatContext* format = nullptr;
+  AVCodecContext* codec = nullptr;
+  AVStream* stream = nullptr;
+  AVFrame* frame = nullptr;
+  AVPacket* packet = nullptr;
+  SwsContext* scaler = nullptr;
+  bool headerWritten = false;
+
+  ~State() {
+    sws_freeContext(scaler);
+    av_packet_free(&packet);
+    av_frame_free(&frame);
+    avcodec_free_context(&codec);
+    if (format) {
+      if (format->pb) avio_closep(&format->pb);
+      avformat_free_context(format);
+    }
+  }
+
+  void drain(bool flush) {
+    if (flush) check(avcodec_send_frame(codec, nullptr), "flushing the encoder");
+    while (true) {
+      const int r = avcodec_receive_packet(codec, packet);
+      if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) return;
+      check(r, "encoding a frame");
+      av_packet_rescale_ts(packet, codec->time_base, stream->time_base);
+      packet->stream_index = stream->index;
+      check(av_interleaved_write_frame(format, packet), "writing a packet");
+    }
+  }
+};
+
+VideoEncoder::VideoEncoder(const std::filesystem::path& path, const VideoSettings& s)
+    : m_state(std::make_unique<State>()), m_path(path), m_temporary(path.string() + ".tmp.mp4") {
+  if (s.width < 16 || s.height < 16 || s.width % 2 || s.height % 2) {
+    throw EncodeError("the video size must be even and at least 16x16, not " + std::to_string(s.width) + "x" +
+                      std::to_string(s.height));
+  }
+  if (s.fps < 1 || s.fps > 240) throw EncodeError("the frame rate must be between 1 and 240 frames per second");
+  av_log_set_level(AV_LOG_ERROR);  // x264's statistics and libav's notes are not for our users
+  State& st = *m_state;
+  check(avformat_alloc_output_context2(&st.format, nullptr, "mp4", m_temporary.c_str()), "creating the MP4 muxer");
+  const AVCodec* codec = avcodec_find_encoder_by_name("libx264");
+  if (!codec) throw EncodeError("libav: the libx264 encoder is missing (Debian's libavcodec59 has it: run scripts/setup)");
+  st.stream = avformat_new_stream(st.format, nullptr);
+  st.codec = avcodec_alloc_context3(codec);
+  if (!st.stream || !st.codec) throw EncodeError("libav: allocating the video stream failed");
+  st.codec->width = s.width;
+  st.codec->height = s.height;
+  st.codec->time_base = AVRational{1, s.fps};
+  st.codec->framerate = AVRational{s.fps, 1};
+  st.codec->pix_fmt = AV_PIX_FMT_YUV420P;
+  st.codec->gop_size = 2 * s.fps;
+  st.codec->max_b_frames = 2;
+  st.codec->thread_count = 2;
+  if (st.format->oformat->flags & AVFMT_GLOBALHEADER) st.codec->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+  av_opt_set(st.codec->priv_data, "preset", s.preset.c_str(), 0);
+  av_opt_set(st.codec->priv_data, "crf", std::to_string(s.crf).c_str(), 0);
+  check(avcodec_open2(st.codec, codec, nullptr), "opening the H.264 encoder");
+  check(avcodec_parameters_from_context(st.stream->codecpar, st.codec), "copying the stream parameters");
+  st.stream->time_base = st.codec->time_base;
+  st.stream->avg_frame_rate = st.codec->framerate;
+  check(avio_open(&st.format->pb, m_temporary.c_str(), AVIO_FLAG_WRITE), "opening " + m_temporary.string());
+  AVDictionary* options = nullptr;
+  av_dict_set(&options, "movflags", "+faststart", 0);
+  const int header = avformat_write_header(st.format, &options);
+  av_dict_free(&options);
+  check(header, "writing the MP4 header");
+  st.headerWritten = true;
+  st.frame = av_frame_alloc();
+  st.packet = av_packet_alloc();
+  st.frame->format = st.codec->pix_fmt;
+  st.frame->width = s.width;
+  st.frame->height = s.height;
+  check(av_frame_get_buffer(st.frame, 0), "allocating a frame");
+  st.scaler = sws_getContext(s.width, s.height, AV_PIX_FMT_RGBA, s.width, s.height, AV_PIX_FMT_YUV420P,
+                             SWS_BICUBIC, nullptr, nullptr, nullptr);
+  if (!st.scaler) throw EncodeError("libswscale: creating the RGBA to YUV 4:2:0 converter failed");
+}
+
+VideoEncoder::~VideoEncoder() {
+  if (!m_finished) {
+    m_state.reset();
+    std::error_code ec;
+    std::filesystem::remove(m_temporary, ec);
+  }
+}
+
+void VideoEncoder::addFrame(const std::uint8_t* rgba) {
+  State& st = *m_state;
+  check(av_frame_make_writable(st.frame), "making a frame writable");
+  const std::uint8_t* source[1] = {rgba};
+  const int stride[1] = {4 * st.codec->width};
+  sws_scale(st.scaler, source, stride, 0, st.codec->height, st.frame->data, st.frame->linesize);
+  st.frame->pts = m_frames++;
+  check(avcodec_send_frame(st.codec, st.frame), "sending a frame to the encoder");
+  st.drain(false);
+}
+
+void VideoEncoder::finish() {
+  State& st = *m_state;
+  st.drain(true);
+  check(av_write_trailer(st.format), "writing the MP4 index");
+  check(avio_closep(&st.format->pb), "closing " + m_temporary.string());
+  std::filesystem::rename(m_temporary, m_path);
+  m_finished = true;
+}
+
+DecodedVideo decodeVideo(const std::filesystem::path& path, bool keepFrames) {
+  DecodedVideo out;
+  AVFormatContext* format = nullptr;
+  check(avformat_open_input(&format, path.c_str(), nullptr, nullptr), "opening " + path.string());
+  struct Closer {
+    AVFormatContext** f;
+    AVCodecContext* c = nullptr;
+    AVFrame* frame = nullptr;
+    AVPacket* packet = nullptr;
+    SwsContext* sws = nullptr;
+    ~Closer() {
+      sws_freeContext(sws);
+      av_packet_free(&packet);
+      av_frame_free(&frame);
+      avcodec_free_context(&c);
+      avformat_close_input(f);
+    }
+  } closer{&format};
+  check(avformat_find_stream_info(format, nullptr), "reading the streams of " + path.string());
+  int videoIndex = -1;
+  for (unsigned k = 0; k < format->nb_streams; ++k) {
+    const auto type = format->streams[k]->codecpar->codec_type;
+    if (type == AVMEDIA_TYPE_VIDEO) {
+      ++out.videoStreams;
+      if (videoIndex < 0) videoIndex = static_cast<int>(k);
+    }
+    if (type == AVMEDIA_TYPE_AUDIO) ++out.audioStreams;
+  }
+  if (videoIndex < 0) return out;
+  AVStream* stream = format->streams[videoIndex];
+  const AVCodec* codec = avcodec_find_decoder(stream->codecpar->codec_id);
+  if (!codec) throw EncodeError("libav: no decoder for " + path.string());
+  closer.c = avcodec_alloc_context3(codec);
+  check(avcodec_parameters_to_context(closer.c, stream->codecpar), "reading the codec parameters");
+  check(avcodec_open2(closer.c, codec, nullptr), "opening the decoder");
+  out.width = closer.c->width;
+  out.height = closer.c->height;
+  out.fps = av_q2d(stream->avg_frame_rate);
+  closer.frame = av_frame_alloc();
+  closer.packet = av_packet_alloc();
+  auto receive = [&] {
+    while (avcodec_receive_frame(closer.c, closer.frame) >= 0) {
+      ++out.frames;
+      if (!keepFrames) continue;
+      if (!closer.sws) {
+        closer.sws = sws_getContext(out.width, out.height, static_cast<AVPixelFormat>(closer.frame->format), out.width,
+                                    out.height, AV_PIX_FMT_RGBA, SWS_BICUBIC, nullptr, nullptr, nullptr);
+      }
+      std::vector<std::uint8_t> rgba(static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height) * 4);
+      std::uint8_t* dest[1] = {rgba.data()};
+      const int stride[1] = {4 * out.width};
+      sws_scale(closer.sws, closer.frame->data, closer.frame->linesize, 0, out.height, dest, stride);
+      out.rgba.push_back(std::move(rgba));
+    }
+  };
+  while (av_read_frame(format, closer.packet) >= 0) {
+    if (closer.packet->stream_index == videoIndex) {
+      check(avcodec_send_packet(closer.c, closer.packet), "decoding a packet");
+      receive();
+    }
+    av_packet_unref(closer.packet);
+  }
+  avcodec_send_packet(closer.c, nullptr);
+  receive();
+  return out;
+}
+
+}  // namespace booming::render

@@ -1,0 +1,185 @@
+#include "app/render_command.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "app/progress.hpp"
+#include "io/h5md.hpp"
+#include "render/camera.hpp"
+#include "render/colormap.hpp"
+#include "render/gl_context.hpp"
+#include "render/sphere_renderer.hpp"
+#include "render/video_encoder.hpp"
+
+namespace booming::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The colour range follows the bulk of the bed, not its fastest grains: a few grains bouncing on the surface
+// would otherwise take the whole scale and leave the in-phase motion of the bulk white.
+constexpr double kPercentile = 0.8;
+
+double valueOf(render::ColourMode mode, std::size_t i, const std::vector<float>& x, const std::vector<float>& v) {
+  switch (mode) {
+    case render::ColourMode::VerticalVelocity: return v[3 * i + 2];
+    case render::ColourMode::DownslopeVelocity: return v[3 * i];
+    case render::ColourMode::Speed: return std::sqrt(v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] + v[3 * i + 2] * v[3 * i + 2]);
+    case render::ColourMode::Height: return x[3 * i + 2];
+    case render::ColourMode::MobileFixed: return 0.0;
+  }
+  return 0.0;
+}
+
+std::optional<double> jsonNumber(const fs::path& file, const std::string& key) {
+  std::ifstream in(file);
+  if (!in) return std::nullopt;
+  std::stringstream text;
+  text << in.rdbuf();
+  std::smatch m;
+  const std::string s = text.str();
+  if (std::regex_search(s, m, std::regex("\"" + key + "\": *([-0-9.eE+]+)"))) return std::stod(m[1]);
+  return std::nullopt;
+}
+
+}  // namespace
+
+int renderRun(const RenderOptions& o) {
+  int width = 0, height = 0;
+  if (std::sscanf(o.size.c_str(), "%dx%d", &width, &height) != 2) {
+    throw render::RenderError("--size must be WIDTHxHEIGHT, e.g. 1280x720, not '" + o.size + "'");
+  }
+  const render::CameraPreset preset = render::parseCameraPreset(o.camera);
+  const render::ColourMode mode = render::parseColourMode(o.colour);
+  const io::TrajectoryReader trajectory(o.dir / "trajectory.h5");
+  if (trajectory.frames() == 0) throw render::RenderError((o.dir / "trajectory.h5").string() + " holds no frames");
+  const fs::path out = o.output.empty() ? o.dir / "video.mp4" : o.output;
+  if (fs::exists(out) && !o.force) {
+    throw render::RenderError(out.string() + " exists: choose another -o or pass --force to replace it");
+  }
+  const std::size_t n = trajectory.grains();
+  const auto& fixed = trajectory.fixed();
+  std::vector<float> x, v;
+
+  // Colour range: a fixed --range, or an envelope that follows the bed's agitation: the 80th percentile of
+  // |value| per frame, maximised over a window of +-2 mode periods (so the in-phase flashing of the mode
+  // keeps its contrast while it decays, and a single frame near the turning point is not rescaled).
+  double top = 1.0;
+  trajectory.frame(0, x, v);
+  for (std::size_t i = 0; i < n; ++i) top = std::max(top, static_cast<double>(x[3 * i + 2]) + trajectory.radius()[i]);
+  std::vector<double> percentile(trajectory.frames(), 1.0);
+  if (!o.range && mode != render::ColourMode::Height) {
+    std::vector<double> magnitudes;
+    for (std::size_t k = 0; k < trajectory.frames(); ++k) {
+      trajectory.frame(k, x, v);
+      magnitudes.clear();
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!fixed[i]) magnitudes.push_back(std::abs(valueOf(mode, i, x, v)));
+      }
+      percentile[k] = render::robustRange(std::move(magnitudes), kPercentile);
+    }
+  }
+
+  const auto& times = trajectory.times();
+  const double frameDt = times.size() > 1 ? (times.back() - times.front()) / static_cast<double>(times.size() - 1) : 0.0;
+  const std::optional<double> modeFrequency = jsonNumber(o.dir / "analysis.json", "refined_frequency")
+                                                  ? jsonNumber(o.dir / "analysis.json", "refined_frequency")
+                                                  : jsonNumber(o.dir / "summary.json", "chain_mode_frequency");
+  double framesPerPeriod = 0.0;
+  if (modeFrequency && *modeFrequency > 0.0 && frameDt > 0.0) {
+    framesPerPeriod = 1.0 / (*modeFrequency * frameDt);
+    if (framesPerPeriod < 8.0) {
+      fmt::print(stderr, "warning: {:.1f} frames per period of the mode at f = {:.3f} sqrt(g/d): the video under-"
+                         "resolves it (8 or more wanted); lower output.frame_interval\n",
+                 framesPerPeriod, *modeFrequency);
+    }
+  }
+
+  const auto window = static_cast<std::ptrdiff_t>(std::ceil(2.0 * std::max(framesPerPeriod, 4.0)));
+  auto rangeAt = [&](std::size_t k) {
+    if (o.range) return *o.range;
+    if (mode == render::ColourMode::Height) return top;
+    const auto from = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, static_cast<std::ptrdiff_t>(k) - window));
+    const auto to = std::min(percentile.size(), k + static_cast<std::size_t>(window) + 1);
+    return *std::max_element(percentile.begin() + static_cast<std::ptrdiff_t>(from),
+                             percentile.begin() + static_cast<std::ptrdiff_t>(to));
+  };
+  double rangeMin = 1e300, rangeMax = 0.0;
+
+  render::OffscreenContext context(width, height);
+  render::SphereRenderer renderer;
+  const core::Box& box = trajectory.box();
+  const render::Camera camera = render::frameCell(preset, static_cast<float>(box.lx), static_cast<float>(box.ly),
+                                                  static_cast<float>(top), static_cast<float>(width) / height,
+                                                  o.orbit, o.zoom);
+  render::VideoSettings settings;
+  settings.width = width;
+  settings.height = height;
+  settings.fps = o.fps;
+  render::VideoEncoder encoder(out, settings);
+  render::SphereBatch batch;
+  batch.xyzr.resize(4 * n);
+  batch.rgba.resize(4 * n);
+  std::vector<std::uint8_t> pixels;
+  render::RenderStyle style;
+  ProgressBar progress("render", static_cast<std::int64_t>(trajectory.frames()), static_cast<std::int64_t>(n));
+  for (std::size_t k = 0; k < trajectory.frames(); ++k) {
+    trajectory.frame(k, x, v);
+    const double range = rangeAt(k);
+    rangeMin = std::min(rangeMin, range);
+    rangeMax = std::max(rangeMax, range);
+    for (std::size_t i = 0; i < n; ++i) {
+      batch.xyzr[4 * i] = x[3 * i];
+      batch.xyzr[4 * i + 1] = x[3 * i + 1];
+      batch.xyzr[4 * i + 2] = x[3 * i + 2];
+      batch.xyzr[4 * i + 3] = static_cast<float>(trajectory.radius()[i]);
+      render::Rgba c = render::kFixedGray;
+      if (!fixed[i]) {
+        const double value = valueOf(mode, i, x, v);
+        c = mode == render::ColourMode::MobileFixed ? render::Rgba{230, 180, 90, 255}
+            : render::isSigned(mode)                ? render::diverging(value, range)
+                                                    : render::sequential(value, range);
+      }
+      std::copy(c.begin(), c.end(), batch.rgba.begin() + static_cast<std::ptrdiff_t>(4 * i));
+    }
+    renderer.render(batch, camera, width, height, style, static_cast<float>(box.lx), static_cast<float>(box.ly),
+                    static_cast<float>(top));
+    context.readPixels(pixels);
+    encoder.addFrame(pixels.data());
+    progress.update(static_cast<std::int64_t>(k + 1), times[k]);
+  }
+  encoder.finish();
+  progress.finish(times.back());
+
+  const fs::path sidecar = fs::path(out).replace_extension(".json");
+  {
+    std::ofstream json(sidecar.string() + ".tmp");
+    json << fmt::format(
+        "{{\n  \"video\": \"{}\",\n  \"frames\": {},\n  \"fps\": {},\n  \"size\": [{}, {}],\n"
+        "  \"simulated_time\": [{}, {}],\n  \"simulated_time_per_frame\": {:.6g},\n"
+        "  \"simulated_time_per_video_second\": {:.6g},\n  \"mode_frequency\": {},\n"
+        "  \"frames_per_mode_period\": {:.3f},\n  \"camera\": \"{}\",\n  \"colour\": \"{}\",\n"
+        "  \"colour_range\": [{:.6g}, {:.6g}],\n  \"colour_scale\": \"{}\",\n  \"colour_map\": \"{}\",\n"
+        "  \"renderer\": \"{}\",\n"
+        "  \"units\": \"time sqrt(d/g), velocity sqrt(g d), frequency sqrt(g/d)\"\n}}\n",
+        out.filename().string(), trajectory.frames(), o.fps, width, height, times.front(), times.back(), frameDt,
+        frameDt * o.fps, modeFrequency.value_or(0.0), framesPerPeriod, o.camera, o.colour, rangeMin, rangeMax,
+        o.range ? "fixed (--range)"
+                : fmt::format("envelope: {:.0f}th percentile of |value| per frame, maximised over +-{} frames", 100 * kPercentile, window),
+        render::isSigned(mode) ? "diverging: blue -range, white 0, red +range; fixed grains gray"
+                               : "sequential: dark blue 0 to yellow range; fixed grains gray",
+        context.description());
+  }
+  fs::rename(sidecar.string() + ".tmp", sidecar);
+  fmt::print("wrote {} ({} frames at {} fps, {:.4g} sqrt(d/g) per video second) and {}\n", out.string(),
+             trajectory.frames(), o.fps, frameDt * o.fps, sidecar.filename().string());
+  return 0;
+}
+
+}  // namespace booming::app

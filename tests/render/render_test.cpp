@@ -1,0 +1,161 @@
+// The renderer and the encoder, on small frames: a sphere moving up is red at its centre, one moving down
+// blue, one at rest white, a fixed one gray; the nearer of two overlapping spheres wins; the periodic
+// cell's edges are drawn; a short video decodes back with its frame count, size and colours.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <unistd.h>
+
+#include "render/camera.hpp"
+#include "render/colormap.hpp"
+#include "render/gl_context.hpp"
+#include "render/sphere_renderer.hpp"
+#include "render/video_encoder.hpp"
+
+namespace booming::render {
+namespace {
+
+constexpr int kW = 160;
+constexpr int kH = 96;
+
+struct Pixel {
+  int r, g, b;
+};
+
+Pixel at(const std::vector<std::uint8_t>& rgba, int x, int y, int width = kW) {
+  const std::size_t k = 4 * (static_cast<std::size_t>(y) * width + x);
+  return {rgba[k], rgba[k + 1], rgba[k + 2]};
+}
+
+// Projects a point to pixel coordinates (x right, y down) with the renderer's matrices.
+std::pair<int, int> project(const Camera& c, const Eigen::Vector3f& p, int width = kW, int height = kH) {
+  const Eigen::Vector4f clip = c.projection(static_cast<float>(width) / height) * c.view() * p.homogeneous();
+  const float x = clip.x() / clip.w(), y = clip.y() / clip.w();
+  return {static_cast<int>((x * 0.5f + 0.5f) * width), static_cast<int>((0.5f - y * 0.5f) * height)};
+}
+
+class Render : public ::testing::Test {
+ protected:
+  Render() : context(kW, kH) {}
+  OffscreenContext context;
+  SphereRenderer renderer;
+};
+
+TEST_F(Render, SpheresTakeTheColourOfTheirVerticalVelocity) {
+  // Four spheres side by side in a 12 d x 4 d cell, seen from the side: up, down, at rest, fixed.
+  SphereBatch batch;
+  const double vz[] = {1.0, -1.0, 0.0, 0.0};
+  for (int k = 0; k < 4; ++k) {
+    batch.xyzr.insert(batch.xyzr.end(), {1.5f + 3.0f * k, 2.0f, 1.5f, 1.0f});
+    const Rgba c = k == 3 ? kFixedGray : diverging(vz[k], 1.0);
+    batch.rgba.insert(batch.rgba.end(), c.begin(), c.end());
+  }
+  const Camera camera = frameCell(CameraPreset::Side, 12.0f, 4.0f, 3.0f, static_cast<float>(kW) / kH);
+  RenderStyle style;
+  style.cellEdges = false;
+  renderer.render(batch, camera, kW, kH, style);
+  std::vector<std::uint8_t> pixels;
+  context.readPixels(pixels);
+  // The centre of each sphere faces the camera: its colour is the map's, times the lighting (the same
+  // for all four), so compare channels.
+  const auto [ux, uy] = project(camera, {1.5f, 2.0f, 1.5f});
+  const Pixel up = at(pixels, ux, uy);
+  EXPECT_GT(up.r, up.b + 60) << "moving up: red";
+  const auto [dx, dy] = project(camera, {4.5f, 2.0f, 1.5f});
+  const Pixel down = at(pixels, dx, dy);
+  EXPECT_GT(down.b, down.r + 60) << "moving down: blue";
+  const auto [rx, ry] = project(camera, {7.5f, 2.0f, 1.5f});
+  const Pixel rest = at(pixels, rx, ry);
+  EXPECT_LT(std::abs(rest.r - rest.b), 12) << "at rest: white";
+  EXPECT_GT(rest.g, 150);
+  const auto [fx, fy] = project(camera, {10.5f, 2.0f, 1.5f});
+  const Pixel gray = at(pixels, fx, fy);
+  EXPECT_LT(std::abs(gray.r - gray.b), 12);
+  EXPECT_LT(gray.g, rest.g - 40) << "fixed: gray, darker than white";
+  // Between spheres, and above them, the background shows.
+  const Pixel background = at(pixels, kW / 2, 2);
+  EXPECT_LT(background.r + background.g + background.b, 120);
+}
+
+TEST_F(Render, TheNearerOfTwoOverlappingSpheresWins) {
+  SphereBatch batch;
+  // A red sphere behind a blue one on the line of sight (the side camera looks along +y).
+  batch.xyzr = {3.0f, 3.0f, 1.5f, 1.0f, 3.0f, 1.0f, 1.5f, 1.0f};
+  const Rgba red = diverging(1.0, 1.0), blue = diverging(-1.0, 1.0);
+  batch.rgba = {red[0], red[1], red[2], 255, blue[0], blue[1], blue[2], 255};
+  const Camera camera = frameCell(CameraPreset::Side, 6.0f, 4.0f, 3.0f, static_cast<float>(kW) / kH);
+  RenderStyle style;
+  style.cellEdges = false;
+  renderer.render(batch, camera, kW, kH, style);
+  std::vector<std::uint8_t> pixels;
+  context.readPixels(pixels);
+  const auto [x, y] = project(camera, {3.0f, 1.0f, 1.5f});
+  const Pixel p = at(pixels, x, y);
+  EXPECT_GT(p.b, p.r + 60) << "the blue sphere is in front";
+  // Drawn in the other order, the same.
+  std::swap_ranges(batch.xyzr.begin(), batch.xyzr.begin() + 4, batch.xyzr.begin() + 4);
+  std::swap_ranges(batch.rgba.begin(), batch.rgba.begin() + 4, batch.rgba.begin() + 4);
+  renderer.render(batch, camera, kW, kH, style);
+  context.readPixels(pixels);
+  const Pixel q = at(pixels, x, y);
+  EXPECT_GT(q.b, q.r + 60);
+}
+
+TEST_F(Render, CellEdgesAreDrawn) {
+  const Camera camera = frameCell(CameraPreset::Side, 12.0f, 4.0f, 3.0f, static_cast<float>(kW) / kH);
+  RenderStyle style;
+  renderer.render(SphereBatch{}, camera, kW, kH, style, 12.0f, 4.0f, 3.0f);
+  std::vector<std::uint8_t> pixels;
+  context.readPixels(pixels);
+  // The near bottom edge runs from (0, 0, 0) to (12, 0, 0): its middle pixel is light.
+  const auto [x, y] = project(camera, {6.0f, 0.0f, 0.0f});
+  int brightest = 0;
+  for (int dy = -1; dy <= 1; ++dy) {
+    const Pixel p = at(pixels, x, std::clamp(y + dy, 0, kH - 1));
+    brightest = std::max(brightest, p.r + p.g + p.b);
+  }
+  EXPECT_GT(brightest, 400);
+}
+
+TEST(Video, EncodedFramesDecodeBackWithTheirCountSizeAndColours) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("booming-video-" + std::to_string(::getpid()) + ".mp4");
+  VideoSettings settings;
+  settings.width = 64;
+  settings.height = 48;
+  settings.fps = 25;
+  {
+    VideoEncoder encoder(path, settings);
+    std::vector<std::uint8_t> frame(64 * 48 * 4);
+    for (int k = 0; k < 30; ++k) {
+      for (int i = 0; i < 64 * 48; ++i) {
+        const bool left = i % 64 < 32;  // left half red, right half blue
+        frame[4 * i] = left ? 200 : 20;
+        frame[4 * i + 1] = 30;
+        frame[4 * i + 2] = left ? 20 : 200;
+        frame[4 * i + 3] = 255;
+      }
+      encoder.addFrame(frame.data());
+    }
+    EXPECT_FALSE(std::filesystem::exists(path)) << "the video appears under its name only when finished";
+    encoder.finish();
+  }
+  const DecodedVideo video = decodeVideo(path, true);
+  EXPECT_EQ(video.frames, 30);
+  EXPECT_EQ(video.width, 64);
+  EXPECT_EQ(video.height, 48);
+  EXPECT_NEAR(video.fps, 25.0, 1e-9);
+  EXPECT_EQ(video.videoStreams, 1);
+  ASSERT_EQ(video.rgba.size(), 30u);
+  const Pixel left = at(video.rgba[15], 10, 24, 64);
+  const Pixel right = at(video.rgba[15], 54, 24, 64);
+  EXPECT_NEAR(left.r, 200, 12);
+  EXPECT_NEAR(left.b, 20, 12);
+  EXPECT_NEAR(right.b, 200, 12);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace booming::render
