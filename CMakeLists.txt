@@ -42,6 +42,7 @@ endif()
 
 if(BOOMING_BUILD_RENDER)
   add_subdirectory(render)
+  add_subdirectory(ui)
 endif()
 add_subdirectory(src)
 if(BOOMING_BUILD_BENCH)

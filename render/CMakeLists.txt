@@ -1,7 +1,7 @@
 # Offscreen rendering (OSMesa: OpenGL 4.5 core on llvmpipe; libOSMesa exports the GL functions, so no libGL)
 # and video encoding (libav). Depends on the engine only through plain arrays.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET GLOBAL osmesa)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
 add_library(booming_render
   gl_context.cpp

@@ -152,8 +152,8 @@ SphereRenderer::~SphereRenderer() {
 }
 
 void SphereRenderer::render(const SphereBatch& spheres, const Camera& camera, int width, int height,
-                            const RenderStyle& style, float lx, float ly, float cellHeight) {
-  glViewport(0, 0, width, height);
+                            const RenderStyle& style, float lx, float ly, float cellHeight, int viewportX) {
+  glViewport(viewportX, 0, width, height);
   glClearColor(style.background[0], style.background[1], style.background[2], 1.0f);
   glClearDepth(1.0);
   glEnable(GL_DEPTH_TEST);

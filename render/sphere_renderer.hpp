@@ -33,8 +33,9 @@ class SphereRenderer {
 
   // Clears and draws the spheres (and the cell [0,lx] x [0,ly] x [0,height] when style.cellEdges) into
   // the current framebuffer of width x height pixels.
+  // viewportX > 0 draws into the columns [viewportX, viewportX + width) of a wider framebuffer.
   void render(const SphereBatch& spheres, const Camera& camera, int width, int height, const RenderStyle& style,
-              float lx = 0.0f, float ly = 0.0f, float cellHeight = 0.0f);
+              float lx = 0.0f, float ly = 0.0f, float cellHeight = 0.0f, int viewportX = 0);
 
  private:
   unsigned m_sphereProgram = 0;

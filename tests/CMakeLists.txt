@@ -30,8 +30,9 @@ target_compile_definitions(booming_physics_tests PRIVATE BOOMING_TEST_DATA="${BO
 gtest_discover_tests(booming_physics_tests PROPERTIES LABELS physics PROCESSORS 2 DISCOVERY_TIMEOUT 60)
 
 if(BOOMING_BUILD_RENDER)
-  add_executable(booming_render_tests render/render_test.cpp)
-  target_link_libraries(booming_render_tests PRIVATE booming_render GTest::gtest_main booming_options)
+  add_executable(booming_render_tests render/render_test.cpp render/panel_test.cpp)
+  target_link_libraries(booming_render_tests PRIVATE booming_render booming_ui booming_analysis GTest::gtest_main
+                                                     booming_options)
   gtest_discover_tests(booming_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
 endif()
 

@@ -8,7 +8,12 @@
 #include <regex>
 #include <sstream>
 
+#include "analysis/spectrum.hpp"
 #include "app/progress.hpp"
+#include "core/protocol.hpp"
+#include "scene/scene.hpp"
+#include "ui/imgui_gl.hpp"
+#include "ui/spectrum_panel.hpp"
 #include "io/h5md.hpp"
 #include "render/camera.hpp"
 #include "render/colormap.hpp"
@@ -112,11 +117,37 @@ int renderRun(const RenderOptions& o) {
   };
   double rangeMin = 1e300, rangeMax = 0.0;
 
+  // The spectrum panel: the series up to each frame, and the run's parameters from its state.
+  const bool panel = o.panel && fs::exists(o.dir / "series.h5") && fs::exists(o.dir / "state.h5");
+  io::SeriesColumn vzSeries, keSeries;
+  ui::SpectrumPanelData panelData;
+  std::string sceneLine, stiffnessLine;
+  if (panel) {
+    vzSeries = io::readSeries(o.dir / "series.h5", "vz_bed");
+    keSeries = io::readSeries(o.dir / "series.h5", "ke_translational");
+    const io::SavedState state = io::readState(o.dir / "state.h5");
+    const scene::Scene s = scene::parseScene(state.scene, (o.dir / "state.h5").string());
+    const double layers = core::layerCount(state.particles, state.box);
+    panelData.chain = core::chainModeFrequency(s.kn, std::max(1.0, layers));
+    panelData.maxFrequency = 2.5 * panelData.chain;
+    panelData.diameter = o.diameter;
+    panelData.hertzPerUnit = std::sqrt(9.81 / o.diameter);
+    const double newtonsPerMetre = s.kn * 2500.0 * 3.14159265358979 * o.diameter * o.diameter * 9.81 / 6.0;
+    sceneLine = fmt::format("{}: N = {} ({} mobile, nL = {:.1f}), theta = {:g} deg", s.name, state.particles.size(),
+                            core::mobileCount(state.particles), layers, s.finalTheta());
+    stiffnessLine = fmt::format("kn = {:g} mg/d = {:.3g} N/m (glass, d = {:.0f} um), e_n = {:g}, mu = {:g}", s.kn,
+                                newtonsPerMetre, o.diameter * 1e6, s.restitution, s.mu);
+  }
+  const int panelWidth = panel ? 2 * static_cast<int>(0.19 * width) : 0;
+  const int viewWidth = width - panelWidth;
+
   render::OffscreenContext context(width, height);
   render::SphereRenderer renderer;
+  std::unique_ptr<ui::ImGuiLayer> imgui;
+  if (panel) imgui = std::make_unique<ui::ImGuiLayer>(width, height, height >= 600 ? 18.0f : 13.0f);
   const core::Box& box = trajectory.box();
   const render::Camera camera = render::frameCell(preset, static_cast<float>(box.lx), static_cast<float>(box.ly),
-                                                  static_cast<float>(top), static_cast<float>(width) / height,
+                                                  static_cast<float>(top), static_cast<float>(viewWidth) / height,
                                                   o.orbit, o.zoom);
   render::VideoSettings settings;
   settings.width = width;
@@ -148,8 +179,42 @@ int renderRun(const RenderOptions& o) {
       }
       std::copy(c.begin(), c.end(), batch.rgba.begin() + static_cast<std::ptrdiff_t>(4 * i));
     }
-    renderer.render(batch, camera, width, height, style, static_cast<float>(box.lx), static_cast<float>(box.ly),
-                    static_cast<float>(top));
+    renderer.render(batch, camera, viewWidth, height, style, static_cast<float>(box.lx), static_cast<float>(box.ly),
+                    static_cast<float>(top), panelWidth);
+    if (panel) {
+      std::size_t m = 0;
+      while (m < vzSeries.time.size() && vzSeries.time[m] <= times[k] + 1e-9) ++m;
+      panelData.frequency.clear();
+      panelData.powerVz.clear();
+      panelData.powerKe.clear();
+      panelData.peakVz = panelData.peakKe = 0.0;
+      if (m >= 256) {
+        const std::vector<double> vzPart(vzSeries.value.begin(), vzSeries.value.begin() + static_cast<std::ptrdiff_t>(m));
+        const std::vector<double> kePart(keSeries.value.begin(), keSeries.value.begin() + static_cast<std::ptrdiff_t>(m));
+        const double dt = (vzSeries.time[m - 1] - vzSeries.time[0]) / static_cast<double>(m - 1);
+        const std::size_t segment = analysis::segmentLengthFor(m, 6);
+        const analysis::Spectrum sv = analysis::welch(vzPart, dt, segment);
+        const analysis::Spectrum se = analysis::welch(kePart, dt, segment);
+        panelData.frequency = sv.frequency;
+        panelData.powerVz = sv.power;
+        panelData.powerKe = se.power;
+        panelData.peakVz = analysis::findPeak(sv, 0.1 * panelData.chain, 2.4 * panelData.chain).frequency;
+        panelData.peakKe = analysis::findPeak(se, 0.2 * panelData.chain, 2.4 * panelData.chain).frequency;
+      }
+      panelData.overlay = {fmt::format("t = {:.2f} sqrt(d/g) = {:.4f} s at d = {:.0f} um", times[k],
+                                       times[k] / panelData.hertzPerUnit, o.diameter * 1e6),
+                           sceneLine, stiffnessLine,
+                           panelData.peakVz > 0.0
+                               ? fmt::format("peak f_v = {:.2f} sqrt(g/d) = {:.0f} Hz; chain model {:.2f}",
+                                             panelData.peakVz, panelData.peakVz * panelData.hertzPerUnit,
+                                             panelData.chain)
+                               : std::string("spectrum: collecting samples"),
+                           "colour: vz, blue down, white at rest, red up; base gray"};
+      imgui->frame([&] {
+        ui::drawSpectrumPanel(ImVec2(0.0f, 0.0f), ImVec2(static_cast<float>(panelWidth), static_cast<float>(height)),
+                              panelData);
+      });
+    }
     context.readPixels(pixels);
     encoder.addFrame(pixels.data());
     progress.update(static_cast<std::int64_t>(k + 1), times[k]);

@@ -18,6 +18,8 @@ struct RenderOptions {
   float orbit = 0.0f;                // degrees
   float zoom = 1.0f;
   bool force = false;
+  bool panel = true;                 // the spectrum panel beside the bed (needs series.h5)
+  double diameter = 200e-6;          // m, for the Hz and N/m of the panel
 };
 
 int renderRun(const RenderOptions& options);

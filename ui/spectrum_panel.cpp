@@ -1,0 +1,66 @@
+#include "spectrum_panel.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "plot.hpp"
+
+namespace booming::ui {
+
+namespace {
+
+constexpr ImU32 kVz = IM_COL32(120, 190, 255, 255);
+constexpr ImU32 kKe = IM_COL32(255, 190, 90, 255);
+constexpr ImU32 kPeak = IM_COL32(255, 90, 90, 255);
+constexpr ImU32 kChain = IM_COL32(160, 230, 140, 255);
+
+Axis powerAxis(const std::vector<double>& f, const std::vector<double>& p, double fmax) {
+  double hi = 0.0;
+  for (std::size_t k = 1; k < f.size() && k < p.size(); ++k) {
+    if (f[k] <= fmax) hi = std::max(hi, p[k]);
+  }
+  if (!(hi > 0.0)) hi = 1.0;
+  const double top = std::pow(10.0, std::ceil(std::log10(hi)));
+  return Axis{top * 1e-6, top, true, ""};
+}
+
+std::string hz(double f, double hertzPerUnit) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.2f (%.0f Hz)", f, f * hertzPerUnit);
+  return text;
+}
+
+void spectrumPlot(ImDrawList* list, ImVec2 at, ImVec2 size, const SpectrumPanelData& d,
+                  const std::vector<double>& power, double peak, ImU32 colour, const std::string& title,
+                  const std::string& peakName) {
+  const Axis x{0.0, d.maxFrequency, false, "frequency, sqrt(g/d)"};
+  Plot plot(list, at, size, x, powerAxis(d.frequency, power, d.maxFrequency), title);
+  if (d.chain > 0.0) plot.marker(d.chain, kChain, "chain " + hz(d.chain, d.hertzPerUnit), true, 0.0f);
+  if (d.chain > 0.0) plot.marker(2.0 * d.chain, kChain, "2x chain", true, 1.0f);
+  plot.line(d.frequency, power, colour);
+  if (peak > 0.0) plot.marker(peak, kPeak, peakName + " " + hz(peak, d.hertzPerUnit), false, 2.2f);
+}
+
+}  // namespace
+
+void drawSpectrumPanel(ImVec2 topLeft, ImVec2 size, const SpectrumPanelData& d) {
+  ImDrawList* list = ImGui::GetForegroundDrawList();
+  const float font = ImGui::GetFontSize();
+  list->AddRectFilled(topLeft, ImVec2(topLeft.x + size.x, topLeft.y + size.y), IM_COL32(16, 17, 20, 255));
+  float y = topLeft.y + 0.5f * font;
+  for (const auto& line : d.overlay) {
+    list->AddText(ImVec2(topLeft.x + 0.6f * font, y), IM_COL32(235, 235, 235, 255), line.c_str());
+    y += 1.15f * font;
+  }
+  y += 0.4f * font;
+  const float plotHeight = 0.5f * (topLeft.y + size.y - y) - 0.2f * font;
+  char title[128];
+  std::snprintf(title, sizeof title, "spectrum of the bed's vertical velocity (d = %.0f um)", d.diameter * 1e6);
+  spectrumPlot(list, ImVec2(topLeft.x, y), ImVec2(size.x, plotHeight), d, d.powerVz, d.peakVz, kVz, title, "f_v");
+  y += plotHeight + 0.4f * font;
+  spectrumPlot(list, ImVec2(topLeft.x, y), ImVec2(size.x, plotHeight), d, d.powerKe, d.peakKe, kKe,
+               "spectrum of the kinetic energy (a harmonic vibration: 2 f_v)", "KE peak");
+}
+
+}  // namespace booming::ui
