@@ -45,10 +45,10 @@ if(BOOMING_BUILD_APP)
   set_tests_properties(cli.lammps_roundtrip PROPERTIES LABELS physics PROCESSORS 2)
   add_test(NAME cli.resume_after_kill COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_test.sh $<TARGET_FILE:booming>)
   set_tests_properties(cli.resume_after_kill PROPERTIES LABELS physics PROCESSORS 2)
-  add_test(NAME cli.teaching_demo_shows_the_mode COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/teaching_demo_test.sh
-                                                        $<TARGET_FILE:booming>)
-  set_tests_properties(cli.teaching_demo_shows_the_mode PROPERTIES LABELS physics PROCESSORS 2)
   if(BOOMING_BUILD_RENDER)
+    add_test(NAME cli.teaching_demo_shows_the_mode COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/teaching_demo_test.sh
+                                                          $<TARGET_FILE:booming>)
+    set_tests_properties(cli.teaching_demo_shows_the_mode PROPERTIES LABELS physics PROCESSORS 2)
     add_test(NAME cli.render_video COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_video_test.sh $<TARGET_FILE:booming>)
     set_tests_properties(cli.render_video PROPERTIES LABELS render PROCESSORS 2)
   endif()

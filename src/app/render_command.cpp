@@ -227,13 +227,15 @@ int renderRun(const RenderOptions& o) {
     std::ofstream json(sidecar.string() + ".tmp");
     json << fmt::format(
         "{{\n  \"video\": \"{}\",\n  \"frames\": {},\n  \"fps\": {},\n  \"size\": [{}, {}],\n"
+        "  \"view_columns\": [{}, {}],\n"
         "  \"simulated_time\": [{}, {}],\n  \"simulated_time_per_frame\": {:.6g},\n"
         "  \"simulated_time_per_video_second\": {:.6g},\n  \"mode_frequency\": {},\n"
         "  \"frames_per_mode_period\": {:.3f},\n  \"camera\": \"{}\",\n  \"colour\": \"{}\",\n"
         "  \"colour_range\": [{:.6g}, {:.6g}],\n  \"colour_scale\": \"{}\",\n  \"colour_map\": \"{}\",\n"
         "  \"renderer\": \"{}\",\n"
         "  \"units\": \"time sqrt(d/g), velocity sqrt(g d), frequency sqrt(g/d)\"\n}}\n",
-        out.filename().string(), trajectory.frames(), o.fps, width, height, times.front(), times.back(), frameDt,
+        out.filename().string(), trajectory.frames(), o.fps, width, height, panelWidth, width, times.front(),
+        times.back(), frameDt,
         frameDt * o.fps, modeFrequency.value_or(0.0), framesPerPeriod, o.camera, o.colour, rangeMin, rangeMax,
         o.range ? "fixed (--range)"
                 : fmt::format("envelope: {:.0f}th percentile of |value| per frame, maximised over +-{} frames", 100 * kPercentile, window),

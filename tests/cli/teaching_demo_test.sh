@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The main job's scene does what it is for: in its record the bed's mean vertical velocity has a spectral
 # peak at least 10 times its background, and the vertical velocities of a layer near the bottom and a layer
-# near the top are coherent (>= 0.8) at that frequency.
+# near the top are coherent (>= 0.8) at that frequency; and in its video (decoded back from the MP4) the
+# slabs of the bed flash at that frequency within 5%, in phase, more strongly upward
+# (bench/video_shows_mode.py).
 set -euo pipefail
 booming=$1
 work=$(mktemp -d)
@@ -16,3 +18,7 @@ print(f"teaching-demo: peak {a['peak_ratio']:.1f} x background (>= 10), coherenc
       f"(>= 0.8) at f = {a['peak_frequency']:.3f} sqrt(g/d): " + ("ok" if ok else "FAILED"))
 sys.exit(0 if ok else 1)
 PY
+"$booming" render "$work/demo" --size 640x360 > "$work/render.log" 2>&1 || { cat "$work/render.log"; exit 1; }
+/usr/bin/python3 "$(dirname "$0")/../../bench/video_shows_mode.py" "$work/demo" > "$work/visible.json" ||
+  { cat "$work/visible.json"; echo "FAILED: the mode is not visible in the video"; exit 1; }
+/usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(f\"video: slabs at {[round(s['frequency'],3) for s in d['slabs']]} vs f_v {d['f_v_series']:.3f}, phase spread {d['phase_spread_deg']:.1f} deg, amplitude grows upward: {d['amplitude_grows_upward']}\")" "$work/visible.json"
