@@ -53,14 +53,32 @@ void drawSpectrumPanel(ImVec2 topLeft, ImVec2 size, const SpectrumPanelData& d) 
     list->AddText(ImVec2(topLeft.x + 0.6f * font, y), IM_COL32(235, 235, 235, 255), line.c_str());
     y += 1.15f * font;
   }
+  if (d.colourRange > 0.0) {
+    // The colour bar of the bed's grains, the diverging map of render/colormap (blue, white, red).
+    const float x0 = topLeft.x + 0.6f * font, x1 = topLeft.x + size.x - 0.6f * font;
+    const float xm = 0.5f * (x0 + x1);
+    const ImU32 blue = IM_COL32(33, 102, 172, 255), white = IM_COL32(247, 247, 247, 255), red = IM_COL32(178, 24, 43, 255);
+    list->AddRectFilledMultiColor(ImVec2(x0, y), ImVec2(xm, y + font), blue, white, white, blue);
+    list->AddRectFilledMultiColor(ImVec2(xm, y), ImVec2(x1, y + font), white, red, red, white);
+    char low[48], high[48];
+    std::snprintf(low, sizeof low, "%.2g", -d.colourRange);
+    std::snprintf(high, sizeof high, "+%.2g", d.colourRange);
+    const ImU32 text = IM_COL32(230, 230, 230, 255);
+    list->AddText(ImVec2(x0, y + 1.05f * font), text, low);
+    list->AddText(ImVec2(xm - 0.3f * font, y + 1.05f * font), text, "0");
+    list->AddText(ImVec2(x1 - ImGui::CalcTextSize(high).x, y + 1.05f * font), text, high);
+    const std::string label = d.colourLabel;
+    list->AddText(ImVec2(xm - 0.5f * ImGui::CalcTextSize(label.c_str()).x, y + 2.1f * font), text, label.c_str());
+    y += 3.3f * font;
+  }
   y += 0.4f * font;
   const float plotHeight = 0.5f * (topLeft.y + size.y - y) - 0.2f * font;
   char title[128];
-  std::snprintf(title, sizeof title, "spectrum of the bed's vertical velocity (d = %.0f um)", d.diameter * 1e6);
+  std::snprintf(title, sizeof title, "spectrum of the bed's mean vz");
   spectrumPlot(list, ImVec2(topLeft.x, y), ImVec2(size.x, plotHeight), d, d.powerVz, d.peakVz, kVz, title, "f_v");
   y += plotHeight + 0.4f * font;
   spectrumPlot(list, ImVec2(topLeft.x, y), ImVec2(size.x, plotHeight), d, d.powerKe, d.peakKe, kKe,
-               "spectrum of the kinetic energy (a harmonic vibration: 2 f_v)", "KE peak");
+               "spectrum of the KE (2 f_v if harmonic)", "KE peak");
 }
 
 }  // namespace booming::ui

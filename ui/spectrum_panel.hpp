@@ -22,6 +22,8 @@ struct SpectrumPanelData {
   double hertzPerUnit = 0.0;      // sqrt(g/d) in Hz for the chosen d
   double diameter = 200e-6;       // m
   std::vector<std::string> overlay;  // lines of text: time, theta, kn, N, ...
+  double colourRange = 0.0;       // the colour bar: -range blue, 0 white, +range red (0: no bar)
+  std::string colourLabel;        // e.g. "vz, sqrt(gd)"
 };
 
 void drawSpectrumPanel(ImVec2 topLeft, ImVec2 size, const SpectrumPanelData& data);

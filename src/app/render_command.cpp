@@ -133,12 +133,12 @@ int renderRun(const RenderOptions& o) {
     panelData.diameter = o.diameter;
     panelData.hertzPerUnit = std::sqrt(9.81 / o.diameter);
     const double newtonsPerMetre = s.kn * 2500.0 * 3.14159265358979 * o.diameter * o.diameter * 9.81 / 6.0;
-    sceneLine = fmt::format("{}: N = {} ({} mobile, nL = {:.1f}), theta = {:g} deg", s.name, state.particles.size(),
-                            core::mobileCount(state.particles), layers, s.finalTheta());
-    stiffnessLine = fmt::format("kn = {:g} mg/d = {:.3g} N/m (glass, d = {:.0f} um), e_n = {:g}, mu = {:g}", s.kn,
-                                newtonsPerMetre, o.diameter * 1e6, s.restitution, s.mu);
+    sceneLine = fmt::format("{}: N = {}, nL = {:.1f}, theta = {:g} deg", s.name, state.particles.size(), layers,
+                            s.finalTheta());
+    stiffnessLine = fmt::format("kn = {:g} mg/d = {:.3g} N/m (glass), e_n = {:g}", s.kn, newtonsPerMetre,
+                                s.restitution);
   }
-  const int panelWidth = panel ? 2 * static_cast<int>(0.19 * width) : 0;
+  const int panelWidth = panel ? 2 * static_cast<int>(0.2 * width) : 0;
   const int viewWidth = width - panelWidth;
 
   render::OffscreenContext context(width, height);
@@ -201,15 +201,17 @@ int renderRun(const RenderOptions& o) {
         panelData.peakVz = analysis::findPeak(sv, 0.1 * panelData.chain, 2.4 * panelData.chain).frequency;
         panelData.peakKe = analysis::findPeak(se, 0.2 * panelData.chain, 2.4 * panelData.chain).frequency;
       }
-      panelData.overlay = {fmt::format("t = {:.2f} sqrt(d/g) = {:.4f} s at d = {:.0f} um", times[k],
+      panelData.overlay = {fmt::format("t = {:.2f} sqrt(d/g) = {:.4f} s (d = {:.0f} um)", times[k],
                                        times[k] / panelData.hertzPerUnit, o.diameter * 1e6),
                            sceneLine, stiffnessLine,
                            panelData.peakVz > 0.0
-                               ? fmt::format("peak f_v = {:.2f} sqrt(g/d) = {:.0f} Hz; chain model {:.2f}",
-                                             panelData.peakVz, panelData.peakVz * panelData.hertzPerUnit,
-                                             panelData.chain)
+                               ? fmt::format("peak f_v = {:.2f} sqrt(g/d) = {:.0f} Hz", panelData.peakVz,
+                                             panelData.peakVz * panelData.hertzPerUnit)
                                : std::string("spectrum: collecting samples"),
-                           "colour: vz, blue down, white at rest, red up; base gray"};
+                           };
+      panelData.colourRange = render::isSigned(mode) ? range : 0.0;
+      panelData.colourLabel = fmt::format("{}, sqrt(gd) (grain colours; base gray)",
+                                          mode == render::ColourMode::VerticalVelocity ? "vz (up +)" : "vx (downslope +)");
       imgui->frame([&] {
         ui::drawSpectrumPanel(ImVec2(0.0f, 0.0f), ImVec2(static_cast<float>(panelWidth), static_cast<float>(height)),
                               panelData);
