@@ -2,6 +2,12 @@ add_executable(chute_bench chute_bench.cpp)
 target_link_libraries(chute_bench PRIVATE booming_core booming_io booming_options)
 set_target_properties(chute_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 
+if(BOOMING_BUILD_RENDER)
+  add_executable(render_bench render_bench.cpp)
+  target_link_libraries(render_bench PRIVATE booming_render booming_io booming_core booming_options)
+  set_target_properties(render_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endif()
+
 # libFuzzer harnesses (clang only; bench/fuzz.sh configures a separate build with them).
 option(BOOMING_BUILD_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
 if(BOOMING_BUILD_FUZZ)
