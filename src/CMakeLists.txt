@@ -47,6 +47,14 @@ add_library(booming_analysis
 target_include_directories(booming_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(booming_analysis PUBLIC booming_io booming_scene PRIVATE PkgConfig::FFTW3 fmt::fmt booming_options)
 
+# Sonification: the bed's tone at the physical scale of a grain diameter (libswresample, libavformat).
+pkg_check_modules(SOUND_LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswresample)
+add_library(booming_sound
+  sound/sonify.cpp
+)
+target_include_directories(booming_sound PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(booming_sound PRIVATE PkgConfig::SOUND_LIBAV booming_options)
+
 if(BOOMING_BUILD_APP)
   find_package(CLI11 REQUIRED)
   add_executable(booming
@@ -58,6 +66,6 @@ if(BOOMING_BUILD_APP)
     target_link_libraries(booming PRIVATE booming_render booming_ui)
     target_compile_definitions(booming PRIVATE BOOMING_WITH_RENDER=1)
   endif()
-  target_link_libraries(booming PRIVATE booming_analysis booming_run booming_core booming_io CLI11::CLI11 fmt::fmt booming_options)
+  target_link_libraries(booming PRIVATE booming_sound booming_analysis booming_run booming_core booming_io CLI11::CLI11 fmt::fmt booming_options)
   set_target_properties(booming PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()

@@ -11,8 +11,10 @@ add_executable(booming_unit_tests
   unit/scene_test.cpp
   unit/spectrum_test.cpp
   unit/h5md_test.cpp
+  unit/sonify_test.cpp
 )
-target_link_libraries(booming_unit_tests PRIVATE booming_core booming_io booming_scene booming_analysis GTest::gtest_main
+target_link_libraries(booming_unit_tests PRIVATE booming_core booming_io booming_scene booming_analysis booming_sound
+                                                 GTest::gtest_main
                                                  booming_options)
 target_compile_definitions(booming_unit_tests PRIVATE BOOMING_TEST_DATA="${BOOMING_TEST_DATA}")
 gtest_discover_tests(booming_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

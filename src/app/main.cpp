@@ -29,6 +29,7 @@
 #include "io/lammps_data.hpp"
 #include "run/runner.hpp"
 #include "scene/scene.hpp"
+#include "sound/sonify.hpp"
 
 namespace fs = std::filesystem;
 using namespace booming;
@@ -150,6 +151,70 @@ int analyseRun(const fs::path& dir, const analysis::AnalysisWindow& window, bool
              r.from, r.from + r.sampleInterval * static_cast<double>(r.samples - 1), r.refinedFrequency,
              r.refinedFrequency / r.chainFrequency, r.chainFrequency, r.peakFrequency, r.resolution, r.peakRatio,
              r.coherence, r.bottomLayer, r.topLayer, out.string());
+  return 0;
+}
+
+struct SonifyOptions {
+  fs::path dir;
+  std::string mode = "audify";
+  std::string observable = "vz_bed";
+  double diameter = 200e-6;
+  double gravity = 9.81;
+  double duration = 3.0;
+  double from = 0.0;
+  fs::path output;
+  bool force = false;
+};
+
+int sonifyRun(const SonifyOptions& o) {
+  const sound::PhysicalScale scale{o.diameter, o.gravity};
+  const fs::path out = o.output.empty() ? o.dir / ("sound-" + o.mode + ".wav") : o.output;
+  if (fs::exists(out) && !o.force) throw UsageError(fmt::format("{} exists: choose another -o or pass --force", out.string()));
+  std::string details;
+  std::vector<float> samples;
+  if (o.mode == "audify") {
+    const io::SeriesColumn series = io::readSeries(o.dir / "series.h5", o.observable);
+    std::size_t first = 0;
+    while (first < series.time.size() && series.time[first] < o.from) ++first;
+    if (series.time.size() < first + 64) throw UsageError("too few samples after --from to audify (64 at least)");
+    const std::vector<double> values(series.value.begin() + static_cast<std::ptrdiff_t>(first), series.value.end());
+    const double interval = (series.time.back() - series.time[first]) / static_cast<double>(values.size() - 1);
+    const sound::AudifyResult r = sound::audify(values, interval, scale, o.duration);
+    samples = r.samples;
+    details = fmt::format("\"observable\": \"{}\",\n  \"from\": {},\n  \"record_seconds\": {:.6g},\n  \"loops\": {},\n"
+                          "  \"looping\": \"the record repeats with 20 ms linear crossfades to fill the duration\",\n"
+                          "  \"source_rate_hz\": {},\n",
+                          o.observable, o.from, r.recordSeconds, r.loops, r.sourceRate);
+  } else {
+    const analysis::BedModeReport mode = analysis::analyseBed(o.dir, {});
+    samples = sound::synthesise({{scale.hertz(mode.refinedFrequency), 1.0}}, o.duration);
+    details = fmt::format("\"partials_hz\": [{:.6g}],\n  \"from_frequency\": {:.6g},\n", scale.hertz(mode.refinedFrequency),
+                          mode.refinedFrequency);
+  }
+  sound::writeAudio(out, samples);
+  const fs::path sidecar = fs::path(out).replace_extension(".json");
+  std::optional<double> modeFrequency;
+  if (fs::exists(o.dir / "analysis.json")) {
+    std::ifstream in(o.dir / "analysis.json");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto at = text.find("\"refined_frequency\": ");
+    if (at != std::string::npos) modeFrequency = std::stod(text.substr(at + 21));
+  }
+  {
+    std::ofstream json(sidecar.string() + ".tmp");
+    json << fmt::format("{{\n  \"audio\": \"{}\",\n  \"mode\": \"{}\",\n  \"diameter_m\": {},\n  \"gravity\": {},\n"
+                        "  \"tau_seconds\": {:.6g},\n  \"hz_per_sqrt_g_over_d\": {:.6g},\n  {}"
+                        "  \"mode_frequency_hz\": {:.6g},\n  \"sample_rate\": {},\n  \"seconds\": {:.6f},\n"
+                        "  \"mapping\": \"a simulated frequency f* sounds at f* sqrt(g/d) Hz\"\n}}\n",
+                        out.filename().string(), o.mode, o.diameter, o.gravity, scale.tau(), 1.0 / scale.tau(), details,
+                        modeFrequency ? scale.hertz(*modeFrequency) : 0.0, sound::kSampleRate,
+                        static_cast<double>(samples.size()) / sound::kSampleRate);
+  }
+  fs::rename(sidecar.string() + ".tmp", sidecar);
+  fmt::print("wrote {} ({:.2f} s, {} at d = {:g} m: 1 sqrt(g/d) = {:.1f} Hz{}) and {}\n", out.string(),
+             static_cast<double>(samples.size()) / sound::kSampleRate, o.mode, o.diameter, 1.0 / scale.tau(),
+             modeFrequency ? fmt::format(", the mode at {:.0f} Hz", scale.hertz(*modeFrequency)) : std::string(),
+             sidecar.filename().string());
   return 0;
 }
 
@@ -301,6 +366,21 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1e-7, 1.0));
 #endif
 
+  SonifyOptions sonifyOptions;
+  auto* sonifyCmd = cli.add_subcommand("sonify", "Hear the bed at the physical scale of a grain diameter: WAV or FLAC");
+  sonifyCmd->add_option("dir", sonifyOptions.dir, "A run folder (series.h5)")->required();
+  sonifyCmd->add_option("--mode", sonifyOptions.mode, "audify (the signal itself) | synth (a tone at the measured peak)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"audify", "synth"}));
+  sonifyCmd->add_option("--observable", sonifyOptions.observable, "The series to audify (vz_bed, vz_top, ke_translational)")
+      ->capture_default_str();
+  sonifyCmd->add_option("--diameter", sonifyOptions.diameter, "Grain diameter d, m")->capture_default_str()->check(CLI::Range(1e-7, 1.0));
+  sonifyCmd->add_option("--gravity", sonifyOptions.gravity, "g, m/s^2")->capture_default_str()->check(CLI::PositiveNumber);
+  sonifyCmd->add_option("--duration", sonifyOptions.duration, "Seconds of sound")->capture_default_str()->check(CLI::Range(0.01, 600.0));
+  sonifyCmd->add_option("--from", sonifyOptions.from, "Audify samples from this simulated time on, sqrt(d/g)");
+  sonifyCmd->add_option("-o,--output", sonifyOptions.output, "Audio file, .wav (float) or .flac (24-bit)");
+  sonifyCmd->add_flag("--force", sonifyOptions.force, "Replace an existing file");
+
   ExportOptions exportOptions;
   auto* exportCmd = cli.add_subcommand("export", "Export a run's state.h5 for OVITO or LAMMPS");
   exportCmd->add_option("dir", exportOptions.dir, "A run folder (or a state.h5 file)")->required();
@@ -337,6 +417,7 @@ int main(int argc, char** argv) {
     if (sceneCmd->parsed()) return printScene(sceneName, sceneOverrides, sceneDefaults, sceneList);
     if (exportCmd->parsed()) return exportState(exportOptions);
     if (analyseCmd->parsed()) return analyseRun(analyseDir, analyseWindow, analyseForce);
+    if (sonifyCmd->parsed()) return sonifyRun(sonifyOptions);
 #ifdef BOOMING_WITH_RENDER
     if (renderCmd->parsed()) return app::renderRun(renderOptions);
 #endif
@@ -358,6 +439,9 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 1;
 #endif
+  } catch (const sound::SoundError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
   } catch (const UsageError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;

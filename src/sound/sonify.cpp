@@ -1,0 +1,202 @@
+#include "sound/sonify.hpp"
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/channel_layout.h>
+#include <libavutil/opt.h>
+#include <libswresample/swresample.h>
+}
+
+#include <algorithm>
+#include <cmath>
+
+namespace booming::sound {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+void check(int code, const std::string& what) {
+  if (code < 0) {
+    char text[AV_ERROR_MAX_STRING_SIZE] = {0};
+    av_strerror(code, text, sizeof text);
+    throw SoundError("libav: " + what + " failed: " + text);
+  }
+}
+
+void normalise(std::vector<float>& s, float peak = 0.9f) {
+  float largest = 0.0f;
+  for (float v : s) largest = std::max(largest, std::abs(v));
+  if (largest > 0.0f) {
+    for (float& v : s) v *= peak / largest;
+  }
+}
+
+}  // namespace
+
+double PhysicalScale::tau() const { return std::sqrt(diameter / gravity); }
+
+AudifyResult audify(const std::vector<double>& values, double interval, const PhysicalScale& scale,
+                    double duration) {
+  if (values.size() < 64) throw SoundError("the record is too short to play: 64 samples at least");
+  if (!(interval > 0.0) || !(scale.diameter > 0.0) || !(scale.gravity > 0.0)) {
+    throw SoundError("audify: the sample interval, the diameter and g must be positive");
+  }
+  AudifyResult r;
+  const double sourceRate = 1.0 / (interval * scale.tau());
+  if (sourceRate < 1000.0 || sourceRate > 2.0e6) {
+    throw SoundError("audify: the record's sample rate at this diameter is " + std::to_string(sourceRate) +
+                     " Hz; it must be between 1 kHz and 2 MHz (choose another --diameter or sample interval)");
+  }
+  r.sourceRate = static_cast<int>(std::lround(sourceRate));
+  r.recordSeconds = static_cast<double>(values.size()) / sourceRate;
+  // Linear trend removed (a stopping flow is not a sound), then looped with crossfades to the duration.
+  const std::size_t n = values.size();
+  double st = 0, sx = 0, stt = 0, stx = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = static_cast<double>(i);
+    st += t;
+    sx += values[i];
+    stt += t * t;
+    stx += t * values[i];
+  }
+  const double dn = static_cast<double>(n);
+  const double slope = (dn * stx - st * sx) / (dn * stt - st * st);
+  const double offset = (sx - slope * st) / dn;
+  std::vector<float> one(n);
+  for (std::size_t i = 0; i < n; ++i) one[i] = static_cast<float>(values[i] - offset - slope * static_cast<double>(i));
+  const double want = duration > 0.0 ? duration : r.recordSeconds;
+  const auto fade = std::min<std::size_t>(n / 4, static_cast<std::size_t>(0.02 * sourceRate));
+  std::vector<float> source(one);
+  while (static_cast<double>(source.size()) < want * sourceRate + 64.0) {
+    const std::size_t start = source.size() - fade;
+    for (std::size_t i = 0; i < fade; ++i) {
+      const float a = static_cast<float>(i) / static_cast<float>(fade);
+      source[start + i] = (1.0f - a) * source[start + i] + a * one[i];
+    }
+    source.insert(source.end(), one.begin() + static_cast<std::ptrdiff_t>(fade), one.end());
+    ++r.loops;
+  }
+  SwrContext* swr = nullptr;
+  AVChannelLayout mono = AV_CHANNEL_LAYOUT_MONO;
+  check(swr_alloc_set_opts2(&swr, &mono, AV_SAMPLE_FMT_FLT, kSampleRate, &mono, AV_SAMPLE_FMT_FLT, r.sourceRate, 0,
+                            nullptr),
+        "configuring the resampler");
+  struct Free {
+    SwrContext** s;
+    ~Free() { swr_free(s); }
+  } freeSwr{&swr};
+  check(swr_init(swr), "starting the resampler");
+  const auto outCount = static_cast<std::size_t>(std::lround(want * kSampleRate));
+  std::vector<float> out(outCount + 4096);
+  const std::uint8_t* in[1] = {reinterpret_cast<const std::uint8_t*>(source.data())};
+  std::uint8_t* dst[1] = {reinterpret_cast<std::uint8_t*>(out.data())};
+  int got = swr_convert(swr, dst, static_cast<int>(out.size()), in, static_cast<int>(source.size()));
+  check(got, "resampling");
+  std::size_t have = static_cast<std::size_t>(got);
+  dst[0] = reinterpret_cast<std::uint8_t*>(out.data() + have);
+  const int tail = swr_convert(swr, dst, static_cast<int>(out.size() - have), nullptr, 0);
+  check(tail, "flushing the resampler");
+  have += static_cast<std::size_t>(tail);
+  if (have < outCount) throw SoundError("audify: the resampler returned fewer samples than the duration needs");
+  out.resize(outCount);
+  normalise(out);
+  r.samples = std::move(out);
+  return r;
+}
+
+std::vector<float> synthesise(const std::vector<Partial>& partials, double duration) {
+  if (!(duration > 0.0) || partials.empty()) throw SoundError("synthesise: a positive duration and a partial are needed");
+  const auto n = static_cast<std::size_t>(std::lround(duration * kSampleRate));
+  std::vector<float> s(n, 0.0f);
+  const double attack = std::min(0.03, 0.25 * duration);
+  const double release = 0.3 * duration;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = static_cast<double>(i) / kSampleRate;
+    double v = 0.0;
+    for (const auto& p : partials) v += p.amplitude * std::sin(2.0 * kPi * p.frequency * t);
+    double envelope = std::min(1.0, t / attack);
+    if (t > duration - release) envelope *= std::exp(-5.0 * (t - (duration - release)) / release);
+    s[i] = static_cast<float>(v * envelope);
+  }
+  normalise(s);
+  return s;
+}
+
+void writeAudio(const std::filesystem::path& path, const std::vector<float>& samples) {
+  const std::string extension = path.extension().string();
+  const bool flac = extension == ".flac";
+  if (!flac && extension != ".wav") throw SoundError(path.string() + ": the audio file must end in .wav or .flac");
+  const std::filesystem::path temporary = path.string() + ".tmp";
+  AVFormatContext* format = nullptr;
+  check(avformat_alloc_output_context2(&format, nullptr, flac ? "flac" : "wav", temporary.c_str()), "creating the muxer");
+  struct Closer {
+    AVFormatContext* f;
+    AVCodecContext* c = nullptr;
+    AVFrame* frame = nullptr;
+    AVPacket* packet = nullptr;
+    ~Closer() {
+      av_packet_free(&packet);
+      av_frame_free(&frame);
+      avcodec_free_context(&c);
+      if (f && f->pb) avio_closep(&f->pb);
+      avformat_free_context(f);
+    }
+  } closer{format};
+  const AVCodec* codec = avcodec_find_encoder(flac ? AV_CODEC_ID_FLAC : AV_CODEC_ID_PCM_F32LE);
+  if (!codec) throw SoundError("libav: no encoder for " + extension);
+  AVStream* stream = avformat_new_stream(format, nullptr);
+  closer.c = avcodec_alloc_context3(codec);
+  AVCodecContext* c = closer.c;
+  c->sample_rate = kSampleRate;
+  c->sample_fmt = flac ? AV_SAMPLE_FMT_S32 : AV_SAMPLE_FMT_FLT;
+  if (flac) c->bits_per_raw_sample = 24;
+  AVChannelLayout mono = AV_CHANNEL_LAYOUT_MONO;
+  check(av_channel_layout_copy(&c->ch_layout, &mono), "setting the channel layout");
+  c->time_base = AVRational{1, kSampleRate};
+  check(avcodec_open2(c, codec, nullptr), "opening the audio encoder");
+  check(avcodec_parameters_from_context(stream->codecpar, c), "copying the audio parameters");
+  stream->time_base = c->time_base;
+  check(avio_open(&format->pb, temporary.c_str(), AVIO_FLAG_WRITE), "opening " + temporary.string());
+  check(avformat_write_header(format, nullptr), "writing the audio header");
+  closer.frame = av_frame_alloc();
+  closer.packet = av_packet_alloc();
+  const int frameSize = c->frame_size > 0 ? c->frame_size : 1024;
+  auto drain = [&] {
+    while (avcodec_receive_packet(c, closer.packet) >= 0) {
+      av_packet_rescale_ts(closer.packet, c->time_base, stream->time_base);
+      closer.packet->stream_index = stream->index;
+      check(av_interleaved_write_frame(format, closer.packet), "writing audio");
+    }
+  };
+  for (std::size_t start = 0; start < samples.size(); start += static_cast<std::size_t>(frameSize)) {
+    const int count = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(frameSize), samples.size() - start));
+    AVFrame* f = closer.frame;
+    av_frame_unref(f);
+    f->nb_samples = count;
+    f->format = c->sample_fmt;
+    f->sample_rate = kSampleRate;
+    check(av_channel_layout_copy(&f->ch_layout, &c->ch_layout), "setting the frame layout");
+    check(av_frame_get_buffer(f, 0), "allocating an audio frame");
+    if (flac) {
+      auto* d = reinterpret_cast<std::int32_t*>(f->data[0]);
+      for (int i = 0; i < count; ++i) {
+        const double v = std::clamp(static_cast<double>(samples[start + static_cast<std::size_t>(i)]), -1.0, 1.0);
+        d[i] = static_cast<std::int32_t>(std::lround(v * 8388607.0)) * 256;  // 24 significant bits
+      }
+    } else {
+      std::copy_n(samples.data() + start, count, reinterpret_cast<float*>(f->data[0]));
+    }
+    f->pts = static_cast<std::int64_t>(start);
+    check(avcodec_send_frame(c, f), "encoding audio");
+    drain();
+  }
+  check(avcodec_send_frame(c, nullptr), "flushing the audio encoder");
+  drain();
+  check(av_write_trailer(format), "finishing " + temporary.string());
+  check(avio_closep(&format->pb), "closing " + temporary.string());
+  std::filesystem::rename(temporary, path);
+}
+
+}  // namespace booming::sound

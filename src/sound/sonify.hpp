@@ -1,0 +1,53 @@
+#pragma once
+// Sonification at the physical scale of a grain diameter d: the time unit tau = sqrt(d/g) seconds, the
+// frequency unit sqrt(g/d) Hz, so a simulated frequency f* sounds at f* sqrt(g/d) Hz exactly.
+//   audify: the bed's signal itself, taken from simulated time to audio time (tau per unit) and resampled
+//           to 48 kHz by libswresample; a clip longer than the record loops it with crossfades
+//   synth:  a tone of any length from measured spectral peaks, with a natural attack and decay
+
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace booming::sound {
+
+struct SoundError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct PhysicalScale {
+  double diameter = 200e-6;  // m
+  double gravity = 9.81;     // m/s^2
+  double tau() const;        // sqrt(d/g), seconds per simulated time unit
+  double hertz(double simulatedFrequency) const { return simulatedFrequency / tau(); }
+};
+
+inline constexpr int kSampleRate = 48000;
+
+struct AudifyResult {
+  std::vector<float> samples;  // mono, 48 kHz, peak-normalised to 0.9
+  double recordSeconds = 0.0;  // the record's length at the physical scale
+  int loops = 1;               // how many times the record plays (crossfaded) to fill the duration
+  int sourceRate = 0;          // the record's sample rate at the physical scale, Hz (rounded)
+};
+
+// `values` sampled every `interval` simulated time units, played at `scale`, `duration` seconds long
+// (0: the record's own length). Throws SoundError when the record is too short to play (< 64 samples).
+AudifyResult audify(const std::vector<double>& values, double interval, const PhysicalScale& scale,
+                    double duration);
+
+struct Partial {
+  double frequency = 0.0;  // Hz
+  double amplitude = 1.0;  // relative
+};
+// A chord of partials, `duration` seconds, with a 30 ms attack and an exponential release over the last
+// 30%; peak-normalised to 0.9.
+std::vector<float> synthesise(const std::vector<Partial>& partials, double duration);
+
+// Writes mono float samples at 48 kHz as WAV (32-bit float) or FLAC (24-bit), by the file's extension,
+// through libavformat; under a temporary name, then renamed.
+void writeAudio(const std::filesystem::path& path, const std::vector<float>& samples);
+
+}  // namespace booming::sound

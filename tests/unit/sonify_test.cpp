@@ -1,0 +1,70 @@
+// Sonification: the written audio's spectral peak sits at f* sqrt(g/d) within 1% for several diameters;
+// durations are exact; nothing clips; a WAV file holds exactly the samples written.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+#include "analysis/spectrum.hpp"
+#include "sound/sonify.hpp"
+
+namespace booming::sound {
+namespace {
+
+double peakHz(const std::vector<float>& s) {
+  const std::vector<double> x(s.begin(), s.end());
+  return analysis::refinedPeakFrequency(x, 1.0 / kSampleRate, 20.0, 20000.0);
+}
+
+TEST(Sonify, AudifiedToneSoundsAtTheScaledFrequency) {
+  const double f = 5.0;         // cycles per sqrt(d/g)
+  const double interval = 0.0025;  // sqrt(d/g)
+  std::vector<double> record(10000);
+  for (std::size_t i = 0; i < record.size(); ++i) {
+    record[i] = 0.01 * std::sin(2.0 * 3.14159265358979 * f * interval * static_cast<double>(i)) + 1e-4 * i;
+  }
+  for (double d : {50e-6, 200e-6, 1e-3}) {
+    const PhysicalScale scale{d, 9.81};
+    const AudifyResult r = audify(record, interval, scale, 1.5);
+    ASSERT_EQ(r.samples.size(), 72000u) << d;  // exactly 1.5 s at 48 kHz
+    float largest = 0.0f;
+    for (float v : r.samples) largest = std::max(largest, std::abs(v));
+    EXPECT_LE(largest, 0.9f + 1e-6f) << "no clipping";
+    const double expected = f * std::sqrt(9.81 / d);
+    EXPECT_NEAR(peakHz(r.samples), expected, 0.01 * expected) << "d = " << d;
+    EXPECT_NEAR(r.recordSeconds, 10000 * interval * std::sqrt(d / 9.81), 1e-9);
+  }
+}
+
+TEST(Sonify, SynthesisedToneHasItsFrequencyAndLength) {
+  const std::vector<float> s = synthesise({{440.0, 1.0}}, 2.0);
+  EXPECT_EQ(s.size(), 96000u);
+  EXPECT_NEAR(peakHz(s), 440.0, 4.4);
+  EXPECT_LT(std::abs(s.front()), 1e-3f) << "attack from silence";
+}
+
+TEST(Sonify, WavFileHoldsTheSamples) {
+  const auto path = std::filesystem::temp_directory_path() / ("booming-sound-" + std::to_string(::getpid()) + ".wav");
+  const std::vector<float> s = synthesise({{300.0, 1.0}}, 0.5);
+  writeAudio(path, s);
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = bytes.find("data");
+  ASSERT_NE(at, std::string::npos);
+  std::uint32_t size = 0;
+  std::memcpy(&size, bytes.data() + at + 4, 4);
+  ASSERT_EQ(size, 4 * s.size());
+  std::vector<float> back(s.size());
+  std::memcpy(back.data(), bytes.data() + at + 8, size);
+  EXPECT_EQ(back, s);
+  std::filesystem::remove(path);
+  EXPECT_THROW(writeAudio(path.string() + ".mp3", s), SoundError);
+}
+
+}  // namespace
+}  // namespace booming::sound
