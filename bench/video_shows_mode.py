@@ -3,7 +3,8 @@
 mean red-minus-blue of horizontal slabs of the bed (grains coloured by vz: red up, blue down) frame by frame,
 and checks over the ringing window (8 sqrt(d/g) from the flow's stop on) that every slab oscillates at the
 bed's velocity frequency f_v from series.h5 within 5%, in phase across slabs (spread below 30 degrees), with an
-amplitude that grows upward. The phase is compared over the slabs whose amplitude is at least a quarter of the
+amplitude that grows upward (each slab at least 0.9 times the one below, the top twice the bottom: the
+colour scale saturates the top slabs). The phase is compared over the slabs whose amplitude is at least a quarter of the
 largest (near the base the quarter wave's amplitude vanishes and its phase is noise); the spread over all
 slabs is printed too. Usage: video_shows_mode.py RUN_DIR [VIDEO.mp4]"""
 import json, subprocess, sys
@@ -83,7 +84,10 @@ strong = [p for p, a in zip(phases, amplitudes) if a >= 0.25 * max(amplitudes)]
 spread = spread_of(strong)
 result["phase_spread_all_slabs_deg"] = float(spread_of(phases))
 result["slabs_in_phase_check"] = len(strong)
-growing = all(amplitudes[k] >= amplitudes[k + 1] for k in range(slabs - 1))
+# Upward growth: no slab weaker than 0.9 times the one below it (the colour scale saturates the top slabs,
+# which flattens the profile there without reversing it), and the top at least twice the bottom.
+growing = all(amplitudes[k] >= 0.9 * amplitudes[k + 1] for k in range(slabs - 1)) and \
+    amplitudes[0] >= 2.0 * amplitudes[-1]
 result.update({"phase_spread_deg": float(spread), "amplitude_grows_upward": bool(growing)})
 ok = ok and spread < 30 and growing
 result["visible"] = bool(ok)

@@ -32,8 +32,16 @@ struct VideoEncoder::State {
   AVPacket* packet = nullptr;
   SwsContext* scaler = nullptr;
   bool headerWritten = false;
+  // The soundtrack.
+  AVCodecContext* audioCodec = nullptr;
+  AVStream* audioStream = nullptr;
+  AVFrame* audioFrame = nullptr;
+  const std::vector<float>* audio = nullptr;
+  std::size_t audioDone = 0;
 
   ~State() {
+    av_frame_free(&audioFrame);
+    avcodec_free_context(&audioCodec);
     sws_freeContext(scaler);
     av_packet_free(&packet);
     av_frame_free(&frame);
@@ -44,15 +52,35 @@ struct VideoEncoder::State {
     }
   }
 
-  void drain(bool flush) {
-    if (flush) check(avcodec_send_frame(codec, nullptr), "flushing the encoder");
+  void drain(bool flush) { drainCodec(codec, stream, flush); }
+
+  void drainCodec(AVCodecContext* c, AVStream* s, bool flush) {
+    if (flush) check(avcodec_send_frame(c, nullptr), "flushing the encoder");
     while (true) {
-      const int r = avcodec_receive_packet(codec, packet);
+      const int r = avcodec_receive_packet(c, packet);
       if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) return;
-      check(r, "encoding a frame");
-      av_packet_rescale_ts(packet, codec->time_base, stream->time_base);
-      packet->stream_index = stream->index;
+      check(r, "encoding");
+      av_packet_rescale_ts(packet, c->time_base, s->time_base);
+      packet->stream_index = s->index;
       check(av_interleaved_write_frame(format, packet), "writing a packet");
+    }
+  }
+
+  // Encodes the soundtrack up to sample `until` (whole AAC frames; the rest, zero-padded, at the end).
+  void encodeAudio(std::size_t until, bool last) {
+    if (!audio) return;
+    const std::size_t size = static_cast<std::size_t>(audioCodec->frame_size);
+    until = std::min(until, audio->size());
+    while (audioDone + size <= until || (last && audioDone < audio->size())) {
+      check(av_frame_make_writable(audioFrame), "making an audio frame writable");
+      auto* out = reinterpret_cast<float*>(audioFrame->data[0]);
+      for (std::size_t i = 0; i < size; ++i) {
+        out[i] = audioDone + i < audio->size() ? (*audio)[audioDone + i] : 0.0f;
+      }
+      audioFrame->pts = static_cast<std::int64_t>(audioDone);
+      check(avcodec_send_frame(audioCodec, audioFrame), "encoding audio");
+      drainCodec(audioCodec, audioStream, false);
+      audioDone += size;
     }
   }
 };
@@ -87,6 +115,29 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& path, const VideoSetting
   check(avcodec_parameters_from_context(st.stream->codecpar, st.codec), "copying the stream parameters");
   st.stream->time_base = st.codec->time_base;
   st.stream->avg_frame_rate = st.codec->framerate;
+  if (s.audio && !s.audio->empty()) {
+    const AVCodec* aac = avcodec_find_encoder(AV_CODEC_ID_AAC);
+    if (!aac) throw EncodeError("libav: the AAC encoder is missing (run scripts/setup)");
+    st.audio = s.audio;
+    st.audioStream = avformat_new_stream(st.format, nullptr);
+    st.audioCodec = avcodec_alloc_context3(aac);
+    st.audioCodec->sample_rate = 48000;
+    st.audioCodec->sample_fmt = AV_SAMPLE_FMT_FLTP;
+    st.audioCodec->bit_rate = 128000;
+    AVChannelLayout mono = AV_CHANNEL_LAYOUT_MONO;
+    check(av_channel_layout_copy(&st.audioCodec->ch_layout, &mono), "setting the audio layout");
+    st.audioCodec->time_base = AVRational{1, 48000};
+    if (st.format->oformat->flags & AVFMT_GLOBALHEADER) st.audioCodec->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+    check(avcodec_open2(st.audioCodec, aac, nullptr), "opening the AAC encoder");
+    check(avcodec_parameters_from_context(st.audioStream->codecpar, st.audioCodec), "copying the audio parameters");
+    st.audioStream->time_base = st.audioCodec->time_base;
+    st.audioFrame = av_frame_alloc();
+    st.audioFrame->nb_samples = st.audioCodec->frame_size;
+    st.audioFrame->format = AV_SAMPLE_FMT_FLTP;
+    st.audioFrame->sample_rate = 48000;
+    check(av_channel_layout_copy(&st.audioFrame->ch_layout, &mono), "setting the audio frame layout");
+    check(av_frame_get_buffer(st.audioFrame, 0), "allocating an audio frame");
+  }
   check(avio_open(&st.format->pb, m_temporary.c_str(), AVIO_FLAG_WRITE), "opening " + m_temporary.string());
   AVDictionary* options = nullptr;
   av_dict_set(&options, "movflags", "+faststart", 0);
@@ -122,11 +173,16 @@ void VideoEncoder::addFrame(const std::uint8_t* rgba) {
   st.frame->pts = m_frames++;
   check(avcodec_send_frame(st.codec, st.frame), "sending a frame to the encoder");
   st.drain(false);
+  st.encodeAudio(static_cast<std::size_t>(m_frames * 48000 / st.codec->time_base.den), false);
 }
 
 void VideoEncoder::finish() {
   State& st = *m_state;
   st.drain(true);
+  if (st.audio) {
+    st.encodeAudio(st.audio->size(), true);
+    st.drainCodec(st.audioCodec, st.audioStream, true);
+  }
   check(av_write_trailer(st.format), "writing the MP4 index");
   check(avio_closep(&st.format->pb), "closing " + m_temporary.string());
   std::filesystem::rename(m_temporary, m_path);

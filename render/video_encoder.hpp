@@ -22,6 +22,8 @@ struct VideoSettings {
   int fps = 30;
   int crf = 20;       // x264 quality (lower: better, larger)
   std::string preset = "veryfast";
+  // A mono 48 kHz soundtrack muxed as AAC in sync with the frames (sample k plays at k / 48000 s), or none.
+  const std::vector<float>* audio = nullptr;
 };
 
 class VideoEncoder {

@@ -361,6 +361,8 @@ int main(int argc, char** argv) {
   renderCmd->add_option("--zoom", renderOptions.zoom, "Zoom factor (> 1 closer)");
   renderCmd->add_flag("--force", renderOptions.force, "Replace an existing video");
   renderCmd->add_flag("!--no-panel", renderOptions.panel, "Leave out the spectrum panel");
+  renderCmd->add_flag("--audio", renderOptions.audio,
+                      "Add a soundtrack: the bed's vz at the physical scale of --diameter, in sync with the picture");
   renderCmd->add_option("--diameter", renderOptions.diameter, "Grain diameter d for the panel's Hz and N/m, m")
       ->capture_default_str()
       ->check(CLI::Range(1e-7, 1.0));

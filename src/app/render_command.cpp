@@ -12,6 +12,7 @@
 #include "app/progress.hpp"
 #include "core/protocol.hpp"
 #include "scene/scene.hpp"
+#include "sound/sonify.hpp"
 #include "ui/imgui_gl.hpp"
 #include "ui/spectrum_panel.hpp"
 #include "io/h5md.hpp"
@@ -153,6 +154,19 @@ int renderRun(const RenderOptions& o) {
   settings.width = width;
   settings.height = height;
   settings.fps = o.fps;
+  std::vector<float> soundtrack;
+  double grainUnits = 0.0;
+  if (o.audio) {
+    if (!fs::exists(o.dir / "series.h5")) {
+      throw render::RenderError((o.dir / "series.h5").string() + " is missing: --audio plays the run's series");
+    }
+    const io::SeriesColumn vz = io::readSeries(o.dir / "series.h5", "vz_bed");
+    // Grains of 4 periods of the mode (or 1 sqrt(d/g) when no frequency is known).
+    grainUnits = modeFrequency && *modeFrequency > 0.0 ? 4.0 / *modeFrequency : 1.0;
+    soundtrack = sound::granularTrack(vz.value, vz.time, times, o.fps, sound::PhysicalScale{o.diameter, 9.81}, grainUnits,
+                                      modeFrequency.value_or(0.0));
+    settings.audio = &soundtrack;
+  }
   render::VideoEncoder encoder(out, settings);
   render::SphereBatch batch;
   batch.xyzr.resize(4 * n);
@@ -235,6 +249,7 @@ int renderRun(const RenderOptions& o) {
         "  \"frames_per_mode_period\": {:.3f},\n  \"camera\": \"{}\",\n  \"colour\": \"{}\",\n"
         "  \"colour_range\": [{:.6g}, {:.6g}],\n  \"colour_scale\": \"{}\",\n  \"colour_map\": \"{}\",\n"
         "  \"renderer\": \"{}\",\n"
+        "  \"audio\": \"{}\",\n"
         "  \"units\": \"time sqrt(d/g), velocity sqrt(g d), frequency sqrt(g/d)\"\n}}\n",
         out.filename().string(), trajectory.frames(), o.fps, width, height, panelWidth, width, times.front(),
         times.back(), frameDt,
@@ -243,7 +258,11 @@ int renderRun(const RenderOptions& o) {
                 : fmt::format("envelope: {:.0f}th percentile of |value| per frame, maximised over +-{} frames", 100 * kPercentile, window),
         render::isSigned(mode) ? "diverging: blue -range, white 0, red +range; fixed grains gray"
                                : "sequential: dark blue 0 to yellow range; fixed grains gray",
-        context.description());
+        context.description(),
+        o.audio ? fmt::format("AAC mono 48 kHz: vz_bed at the physical scale of d = {:g} m (1 sqrt(g/d) = {:.1f} Hz), "
+                              "Hann grains of {:.3g} sqrt(d/g) around the frame shown, overlap-added with waveform-similarity alignment (WSOLA)",
+                              o.diameter, std::sqrt(9.81 / o.diameter), grainUnits)
+                : std::string("none"));
   }
   fs::rename(sidecar.string() + ".tmp", sidecar);
   fmt::print("wrote {} ({} frames at {} fps, {:.4g} sqrt(d/g) per video second) and {}\n", out.string(),

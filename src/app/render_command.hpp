@@ -19,7 +19,8 @@ struct RenderOptions {
   float zoom = 1.0f;
   bool force = false;
   bool panel = true;                 // the spectrum panel beside the bed (needs series.h5)
-  double diameter = 200e-6;          // m, for the Hz and N/m of the panel
+  double diameter = 200e-6;          // m, for the Hz and N/m of the panel and the soundtrack's pitch
+  bool audio = false;                // a soundtrack: the bed's vz at the physical scale, in sync (AAC)
 };
 
 int renderRun(const RenderOptions& options);

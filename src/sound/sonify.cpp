@@ -124,6 +124,70 @@ std::vector<float> synthesise(const std::vector<Partial>& partials, double durat
   return s;
 }
 
+std::vector<float> granularTrack(const std::vector<double>& values, const std::vector<double>& valueTimes,
+                                 const std::vector<double>& frameTimes, int fps, const PhysicalScale& scale,
+                                 double windowUnits, double modeFrequency) {
+  if (values.size() != valueTimes.size() || values.size() < 16 || frameTimes.empty() || fps < 1) {
+    throw SoundError("granularTrack: a record of 16 samples or more and at least one frame are needed");
+  }
+  const double interval = (valueTimes.back() - valueTimes.front()) / static_cast<double>(values.size() - 1);
+  // One grain: the window at the physical scale, in 48 kHz samples (at least 64).
+  const double grainSeconds = windowUnits * scale.tau();
+  const auto grain = std::max<std::size_t>(64, static_cast<std::size_t>(std::lround(grainSeconds * kSampleRate)));
+  const std::size_t hop = grain / 2;
+  const std::size_t perFrame = static_cast<std::size_t>(kSampleRate / fps);
+  const std::size_t total = perFrame * frameTimes.size();
+  std::vector<float> out(total + grain, 0.0f);
+  std::vector<float> window(grain);
+  for (std::size_t i = 0; i < grain; ++i) window[i] = static_cast<float>(0.5 - 0.5 * std::cos(2.0 * kPi * static_cast<double>(i) / static_cast<double>(grain)));
+  const double step = 1.0 / kSampleRate / scale.tau();  // simulated time per output sample
+  const double hopUnits = static_cast<double>(hop) * step;
+  const double maxShift = modeFrequency > 0.0 ? 0.6 / modeFrequency : 0.5 * windowUnits;
+  const auto sampleAt = [&](double t) {
+    const double u = std::clamp((t - valueTimes.front()) / interval, 0.0, static_cast<double>(values.size() - 1));
+    const auto k = std::min(static_cast<std::size_t>(u), values.size() - 2);
+    const double a = u - static_cast<double>(k);
+    return (1.0 - a) * values[k] + a * values[k + 1];
+  };
+  double read = frameTimes.front() - 0.5 * windowUnits;
+  for (std::size_t start = 0; start < total; start += hop) {
+    const std::size_t frame = std::min(frameTimes.size() - 1, (start + hop) / perFrame);
+    const double target = frameTimes[frame] - 0.5 * windowUnits;
+    if (start == 0) {
+      read = target;
+    } else {
+      // WSOLA: near where the picture is, the offset whose first half-grain best matches the natural
+      // continuation of the previous grain (so the waveform goes on without a phase jump).
+      const double natural = read + hopUnits;
+      double best = -1e300;
+      double chosen = target;
+      const auto candidates = static_cast<int>(std::ceil(maxShift / interval));
+      for (int j = -candidates; j <= candidates; ++j) {
+        const double c = target + j * interval;
+        double score = 0.0;
+        for (std::size_t i = 0; i < hop; i += 2) score += sampleAt(c + static_cast<double>(i) * step) *
+                                                          sampleAt(natural + static_cast<double>(i) * step);
+        if (score > best) {
+          best = score;
+          chosen = c;
+        }
+      }
+      read = chosen;
+    }
+    double mean = 0.0;
+    std::vector<double> g(grain);
+    for (std::size_t i = 0; i < grain; ++i) {
+      g[i] = sampleAt(read + static_cast<double>(i) * step);
+      mean += g[i];
+    }
+    mean /= static_cast<double>(grain);
+    for (std::size_t i = 0; i < grain; ++i) out[start + i] += static_cast<float>(g[i] - mean) * window[i];
+  }
+  out.resize(total);
+  normalise(out);
+  return out;
+}
+
 void writeAudio(const std::filesystem::path& path, const std::vector<float>& samples) {
   const std::string extension = path.extension().string();
   const bool flac = extension == ".flac";

@@ -46,6 +46,17 @@ struct Partial {
 // 30%; peak-normalised to 0.9.
 std::vector<float> synthesise(const std::vector<Partial>& partials, double duration);
 
+// An audio track in sync with a video of the run: video frame k shows simulated time frameTimes[k] for
+// 1/fps seconds; meanwhile the track plays, at the physical scale, the record around that time (a window of
+// `windowUnits` simulated time units, resampled to 48 kHz) as overlapping Hann grains (granular extension:
+// the pitch is the physical one, the loudness follows the bed's agitation in the picture). Each grain starts
+// near the picture's time at the offset (within 0.6 periods of `modeFrequency`, cycles per sqrt(d/g), or
+// half a window when 0) that best continues the previous grain's waveform (WSOLA), so the tone goes on
+// without phase jumps (no comb at the grain rate). Peak-normalised to 0.9 over the whole track; exactly frames / fps seconds long.
+std::vector<float> granularTrack(const std::vector<double>& values, const std::vector<double>& valueTimes,
+                                 const std::vector<double>& frameTimes, int fps, const PhysicalScale& scale,
+                                 double windowUnits, double modeFrequency);
+
 // Writes mono float samples at 48 kHz as WAV (32-bit float) or FLAC (24-bit), by the file's extension,
 // through libavformat; under a temporary name, then renamed.
 void writeAudio(const std::filesystem::path& path, const std::vector<float>& samples);

@@ -48,6 +48,30 @@ TEST(Sonify, SynthesisedToneHasItsFrequencyAndLength) {
   EXPECT_LT(std::abs(s.front()), 1e-3f) << "attack from silence";
 }
 
+TEST(Sonify, SoundtrackInSyncHasTheVideosLengthAndThePhysicalPitch) {
+  // A record sampled every 0.0025 sqrt(d/g): silence for 5 units, then a tone at f* = 5 for 5 units.
+  std::vector<double> t, v;
+  for (int i = 0; i < 4000; ++i) {
+    t.push_back(40.0 + 0.0025 * i);
+    v.push_back(t.back() < 45.0 ? 0.0 : std::sin(2.0 * 3.14159265358979 * 5.0 * (t.back() - 45.0)));
+  }
+  std::vector<double> frames;
+  for (int k = 0; k < 400; ++k) frames.push_back(40.0 + 0.025 * k);  // 400 frames, 0.025 apart
+  const PhysicalScale scale{200e-6, 9.81};
+  const std::vector<float> track = granularTrack(v, t, frames, 30, scale, 0.8, 5.0);
+  ASSERT_EQ(track.size(), 400u * 1600u) << "exactly frames / fps seconds";
+  // Silent while the picture shows the silent part; the tone while it shows the tone, at its physical pitch.
+  const std::vector<float> first(track.begin(), track.begin() + 150 * 1600);
+  const std::vector<float> second(track.begin() + 250 * 1600, track.end());
+  float loudFirst = 0, loudSecond = 0;
+  for (float x : first) loudFirst = std::max(loudFirst, std::abs(x));
+  for (float x : second) loudSecond = std::max(loudSecond, std::abs(x));
+  EXPECT_LT(loudFirst, 1e-6f);
+  EXPECT_GT(loudSecond, 0.5f);
+  const double expected = 5.0 * std::sqrt(9.81 / 200e-6);
+  EXPECT_NEAR(peakHz(second), expected, 0.01 * expected);
+}
+
 TEST(Sonify, WavFileHoldsTheSamples) {
   const auto path = std::filesystem::temp_directory_path() / ("booming-sound-" + std::to_string(::getpid()) + ".wav");
   const std::vector<float> s = synthesise({{300.0, 1.0}}, 0.5);
