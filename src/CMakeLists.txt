@@ -43,6 +43,7 @@ pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 add_library(booming_analysis
   analysis/spectrum.cpp
   analysis/bed_modes.cpp
+  analysis/hertz.cpp
 )
 target_include_directories(booming_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(booming_analysis PUBLIC booming_io booming_scene PRIVATE PkgConfig::FFTW3 fmt::fmt booming_options)

@@ -12,6 +12,7 @@ add_executable(booming_unit_tests
   unit/spectrum_test.cpp
   unit/h5md_test.cpp
   unit/sonify_test.cpp
+  unit/hertz_test.cpp
 )
 target_link_libraries(booming_unit_tests PRIVATE booming_core booming_io booming_scene booming_analysis booming_sound
                                                  GTest::gtest_main

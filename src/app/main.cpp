@@ -17,6 +17,7 @@
 #include <optional>
 
 #include "analysis/bed_modes.hpp"
+#include "analysis/hertz.hpp"
 #include "app/progress.hpp"
 #ifdef BOOMING_WITH_RENDER
 #include "app/render_command.hpp"
@@ -164,6 +165,11 @@ struct SonifyOptions {
   double from = 0.0;
   fs::path output;
   bool force = false;
+  // extrapolate
+  double layers = 500.0;          // target depth nL (the paper: H/d ~ 500)
+  std::string stiffness = "hertz";  // hertz | simulated | a number (kn d/mg)
+  double softer = 1.0;            // the target stiffness divided by this
+  std::string contact = "paper";  // paper | sphere-sphere
 };
 
 int sonifyRun(const SonifyOptions& o) {
@@ -185,11 +191,45 @@ int sonifyRun(const SonifyOptions& o) {
                           "  \"looping\": \"the record repeats with 20 ms linear crossfades to fill the duration\",\n"
                           "  \"source_rate_hz\": {},\n",
                           o.observable, o.from, r.recordSeconds, r.loops, r.sourceRate);
-  } else {
+  } else if (o.mode == "synth") {
     const analysis::BedModeReport mode = analysis::analyseBed(o.dir, {});
     samples = sound::synthesise({{scale.hertz(mode.refinedFrequency), 1.0}}, o.duration);
     details = fmt::format("\"partials_hz\": [{:.6g}],\n  \"from_frequency\": {:.6g},\n", scale.hertz(mode.refinedFrequency),
                           mode.refinedFrequency);
+  } else {
+    // The paper's argument: the measured frequency carried by f ~ sqrt(kn) / nL to a real bed's depth and
+    // to a stiffness (the Hertz estimate for glass at this diameter and depth, softened by a factor).
+    const analysis::BedModeReport mode = analysis::analyseBed(o.dir, {});
+    analysis::Material glass;
+    const double k = analysis::hertzK(glass, o.contact == "sphere-sphere" ? analysis::HertzContact::SphereSphere
+                                                                        : analysis::HertzContact::Paper);
+    double knTarget = mode.kn;
+    std::string hypothesis;
+    if (o.stiffness == "hertz") {
+      knTarget = analysis::hertzStiffness(k, o.layers, o.diameter) / o.softer;
+      hypothesis = o.softer == 1.0
+                       ? fmt::format("Hertz contacts of glass ({} prefactor): kn d/mg = {:.3g}", o.contact, knTarget)
+                       : fmt::format("contacts {:g} times softer than Hertz glass ({} prefactor): kn d/mg = {:.3g}",
+                                     o.softer, o.contact, knTarget);
+    } else if (o.stiffness == "simulated") {
+      knTarget = mode.kn / o.softer;
+      hypothesis = fmt::format("the simulated stiffness kn d/mg = {:.3g}", knTarget);
+    } else {
+      knTarget = std::stod(o.stiffness) / o.softer;
+      hypothesis = fmt::format("a given stiffness kn d/mg = {:.3g}", knTarget);
+    }
+    const double target = analysis::extrapolateFrequency(mode.refinedFrequency, mode.kn, mode.layers, knTarget, o.layers);
+    samples = sound::synthesise({{scale.hertz(target), 1.0}}, o.duration);
+    details = fmt::format(
+        "\"hypothesis\": \"{} at nL = {:g} layers, d = {:g} m\",\n  \"measured_frequency\": {:.6g},\n"
+        "  \"measured_kn\": {:g},\n  \"measured_layers\": {:.4g},\n  \"target_kn\": {:.6g},\n"
+        "  \"target_layers\": {:g},\n  \"hertz_K\": {:.6g},\n  \"hertz_overlap_m\": {:.4g},\n"
+        "  \"target_frequency\": {:.6g},\n  \"partials_hz\": [{:.6g}],\n"
+        "  \"law\": \"f_target = f sqrt(kn_target / kn) nL / nL_target\",\n",
+        hypothesis, o.layers, o.diameter, mode.refinedFrequency, mode.kn, mode.layers, knTarget, o.layers, k,
+        analysis::hertzOverlap(k, o.layers, o.diameter), target, scale.hertz(target));
+    fmt::print("extrapolated: {} at nL = {:g}: {:.3f} sqrt(g/d) = {:.1f} Hz (measured {:.3f} at kn = {:g}, nL = {:.2f})\n",
+               hypothesis, o.layers, target, scale.hertz(target), mode.refinedFrequency, mode.kn, mode.layers);
   }
   sound::writeAudio(out, samples);
   const fs::path sidecar = fs::path(out).replace_extension(".json");
@@ -371,9 +411,21 @@ int main(int argc, char** argv) {
   SonifyOptions sonifyOptions;
   auto* sonifyCmd = cli.add_subcommand("sonify", "Hear the bed at the physical scale of a grain diameter: WAV or FLAC");
   sonifyCmd->add_option("dir", sonifyOptions.dir, "A run folder (series.h5)")->required();
-  sonifyCmd->add_option("--mode", sonifyOptions.mode, "audify (the signal itself) | synth (a tone at the measured peak)")
+  sonifyCmd->add_option("--mode", sonifyOptions.mode,
+                        "audify (the signal itself) | synth (a tone at the measured peak) | extrapolate (the tone "
+                        "of a real bed by the paper's scaling laws)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"audify", "synth"}));
+      ->check(CLI::IsMember({"audify", "synth", "extrapolate"}));
+  sonifyCmd->add_option("--layers", sonifyOptions.layers, "extrapolate: the target depth nL")->capture_default_str();
+  sonifyCmd->add_option("--stiffness", sonifyOptions.stiffness,
+                        "extrapolate: hertz (glass at --diameter and --layers) | simulated | a kn d/mg value")
+      ->capture_default_str();
+  sonifyCmd->add_option("--softer", sonifyOptions.softer, "extrapolate: divide the target stiffness by this")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sonifyCmd->add_option("--contact", sonifyOptions.contact, "extrapolate: Hertz prefactor, paper | sphere-sphere")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"paper", "sphere-sphere"}));
   sonifyCmd->add_option("--observable", sonifyOptions.observable, "The series to audify (vz_bed, vz_top, ke_translational)")
       ->capture_default_str();
   sonifyCmd->add_option("--diameter", sonifyOptions.diameter, "Grain diameter d, m")->capture_default_str()->check(CLI::Range(1e-7, 1.0));

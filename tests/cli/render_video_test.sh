@@ -22,6 +22,31 @@ codec, rate, dur = '$audio'.split(',')
 ok = codec == 'aac' and rate == '48000' and abs(float(dur) - float('$video')) < 0.05
 sys.exit(0 if ok else 1)" || { echo "FAILED: expected one AAC 48 kHz stream as long as the video"; exit 1; }
 grep -q '"frames": 20' "$work/run/video.json" || { echo "FAILED: sidecar"; exit 1; }
+# Sonify the same run: audified FLAC (24-bit, 2 s), and the extrapolated tone, whose WAV peaks where its
+# sidecar says (the scaling law), 3 s long, unclipped.
+"$booming" analyse "$work/run" > /dev/null
+"$booming" sonify "$work/run" --duration 2 -o "$work/run/audify.flac" > /dev/null
+flac=$(ffprobe -v error -show_entries stream=codec_name,sample_rate,bits_per_raw_sample,duration -of csv=p=0 "$work/run/audify.flac")
+[ "$flac" = "flac,48000,2.000000,24" ] || { echo "FAILED: FLAC is $flac"; exit 1; }
+"$booming" sonify "$work/run" --mode extrapolate --softer 20 -o "$work/run/ext.wav" > /dev/null
+/usr/bin/python3 - "$work/run/ext.wav" "$work/run/ext.json" <<'PY'
+import json, struct, sys
+import numpy as np
+raw = open(sys.argv[1], "rb").read()
+at = raw.find(b"data")
+n = struct.unpack("<I", raw[at + 4:at + 8])[0]
+x = np.frombuffer(raw[at + 8:at + 8 + n], "<f4")
+side = json.load(open(sys.argv[2]))
+want = side["partials_hz"][0]
+law = side["measured_frequency"] * (side["target_kn"] / side["measured_kn"]) ** 0.5 * side["measured_layers"] / side["target_layers"]
+X = np.abs(np.fft.rfft(x * np.hanning(len(x)), 8 * len(x)))
+f = np.fft.rfftfreq(8 * len(x), 1 / 48000)
+got = f[np.argmax(X)]
+ok = len(x) == 3 * 48000 and abs(x).max() <= 0.9 + 1e-6 and abs(got - want) < 0.01 * want and \
+    abs(want - law * side["hz_per_sqrt_g_over_d"]) < 1e-4 * want  # the sidecar prints 6 digits
+print(f"extrapolated tone: {got:.2f} Hz, sidecar {want:.2f} Hz, law {law * side['hz_per_sqrt_g_over_d']:.2f} Hz: " + ("ok" if ok else "FAILED"))
+sys.exit(0 if ok else 1)
+PY
 set +e
 "$booming" render "$work/run" > /dev/null 2>&1; code=$?
 [ $code -eq 2 ] || { echo "FAILED: overwriting without --force exited $code"; exit 1; }

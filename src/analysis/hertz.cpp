@@ -1,0 +1,31 @@
+#include "analysis/hertz.hpp"
+
+#include <cmath>
+
+namespace booming::analysis {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+double hertzK(const Material& m, HertzContact contact) {
+  const double paper = 1.5 * std::pow(2.0 * std::sqrt(2.0) * m.young / (kPi * (1.0 - m.poisson * m.poisson) * m.density * m.gravity),
+                                      2.0 / 3.0);
+  // sqrt(d) instead of sqrt(2d) in the force: the force constant is 2^(-1/2) of the paper's, K scales
+  // like its 2/3 power.
+  return contact == HertzContact::Paper ? paper : paper * std::pow(2.0, -1.0 / 3.0);
+}
+
+double hertzStiffness(double k, double layers, double diameter) {
+  return k * std::cbrt(layers) / std::pow(diameter, 2.0 / 3.0);
+}
+
+double hertzOverlap(double k, double layers, double diameter) {
+  return 3.0 * std::pow(diameter, 5.0 / 3.0) * std::pow(layers, 2.0 / 3.0) / (2.0 * k);
+}
+
+double extrapolateFrequency(double frequency, double kn, double layers, double knTarget, double layersTarget) {
+  return frequency * std::sqrt(knTarget / kn) * layers / layersTarget;
+}
+
+}  // namespace booming::analysis
