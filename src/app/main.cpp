@@ -18,6 +18,7 @@
 
 #include "analysis/bed_modes.hpp"
 #include "analysis/hertz.hpp"
+#include "analysis/spectrum.hpp"
 #include "app/progress.hpp"
 #ifdef BOOMING_WITH_RENDER
 #include "app/render_command.hpp"
@@ -192,10 +193,38 @@ int sonifyRun(const SonifyOptions& o) {
                           "  \"source_rate_hz\": {},\n",
                           o.observable, o.from, r.recordSeconds, r.loops, r.sourceRate);
   } else if (o.mode == "synth") {
+    // The record's spectral peaks (Welch, vz_bed): the main one and up to two more local maxima within
+    // [0.1, 3] x the chain model holding at least a tenth of its power, each with its amplitude (sqrt of
+    // the power) and half-power width.
     const analysis::BedModeReport mode = analysis::analyseBed(o.dir, {});
-    samples = sound::synthesise({{scale.hertz(mode.refinedFrequency), 1.0}}, o.duration);
-    details = fmt::format("\"partials_hz\": [{:.6g}],\n  \"from_frequency\": {:.6g},\n", scale.hertz(mode.refinedFrequency),
-                          mode.refinedFrequency);
+    const io::SeriesColumn vz = io::readSeries(o.dir / "series.h5", "vz_bed");
+    const double dt = (vz.time.back() - vz.time.front()) / static_cast<double>(vz.time.size() - 1);
+    const analysis::Spectrum s = analysis::welch(vz.value, dt, analysis::segmentLengthFor(vz.value.size()));
+    std::vector<std::size_t> maxima;
+    for (std::size_t k = 1; k + 1 < s.power.size(); ++k) {
+      const double f = s.frequency[k];
+      if (f < 0.1 * mode.chainFrequency || f > 3.0 * mode.chainFrequency) continue;
+      if (s.power[k] > s.power[k - 1] && s.power[k] >= s.power[k + 1]) maxima.push_back(k);
+    }
+    std::sort(maxima.begin(), maxima.end(), [&](std::size_t a, std::size_t b) { return s.power[a] > s.power[b]; });
+    std::vector<sound::Partial> partials;
+    std::string list;
+    for (std::size_t m = 0; m < maxima.size() && partials.size() < 3; ++m) {
+      const std::size_t k = maxima[m];
+      if (s.power[k] < 0.1 * s.power[maxima[0]]) break;
+      std::size_t lo = k, hi = k;
+      while (lo > 0 && s.power[lo] > 0.5 * s.power[k]) --lo;
+      while (hi + 1 < s.power.size() && s.power[hi] > 0.5 * s.power[k]) ++hi;
+      const double width = 0.5 * (s.frequency[hi] - s.frequency[lo]);
+      const double f = m == 0 ? mode.refinedFrequency : s.frequency[k];
+      partials.push_back({scale.hertz(f), std::sqrt(s.power[k] / s.power[maxima[0]]), scale.hertz(width)});
+      list += fmt::format("{}{{\"hz\": {:.6g}, \"amplitude\": {:.4g}, \"width_hz\": {:.4g}}}", list.empty() ? "" : ", ",
+                          partials.back().frequency, partials.back().amplitude, partials.back().width);
+    }
+    if (partials.empty()) partials.push_back({scale.hertz(mode.refinedFrequency), 1.0, 0.0});
+    samples = sound::synthesise(partials, o.duration);
+    details = fmt::format("\"partials\": [{}],\n  \"partials_hz\": [{:.6g}],\n  \"from_frequency\": {:.6g},\n", list,
+                          partials.front().frequency, mode.refinedFrequency);
   } else {
     // The paper's argument: the measured frequency carried by f ~ sqrt(kn) / nL to a real bed's depth and
     // to a stiffness (the Hertz estimate for glass at this diameter and depth, softened by a factor).

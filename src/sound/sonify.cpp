@@ -112,10 +112,24 @@ std::vector<float> synthesise(const std::vector<Partial>& partials, double durat
   std::vector<float> s(n, 0.0f);
   const double attack = std::min(0.03, 0.25 * duration);
   const double release = 0.3 * duration;
+  struct Tone {
+    double frequency, amplitude, phase;
+  };
+  std::vector<Tone> tones;
+  for (const auto& p : partials) {
+    if (p.width <= 0.0) {
+      tones.push_back({p.frequency, p.amplitude, 0.0});
+      continue;
+    }
+    for (int j = -3; j <= 3; ++j) {
+      const double offset = p.width * j / 3.0;
+      tones.push_back({p.frequency + offset, p.amplitude * std::exp(-0.5 * (j / 1.5) * (j / 1.5)), 2.399963 * j * j});
+    }
+  }
   for (std::size_t i = 0; i < n; ++i) {
     const double t = static_cast<double>(i) / kSampleRate;
     double v = 0.0;
-    for (const auto& p : partials) v += p.amplitude * std::sin(2.0 * kPi * p.frequency * t);
+    for (const auto& tone : tones) v += tone.amplitude * std::sin(2.0 * kPi * tone.frequency * t + tone.phase);
     double envelope = std::min(1.0, t / attack);
     if (t > duration - release) envelope *= std::exp(-5.0 * (t - (duration - release)) / release);
     s[i] = static_cast<float>(v * envelope);

@@ -41,9 +41,11 @@ AudifyResult audify(const std::vector<double>& values, double interval, const Ph
 struct Partial {
   double frequency = 0.0;  // Hz
   double amplitude = 1.0;  // relative
+  double width = 0.0;      // Hz: the spectral peak's half-power width (0: a pure tone)
 };
 // A chord of partials, `duration` seconds, with a 30 ms attack and an exponential release over the last
-// 30%; peak-normalised to 0.9.
+// 30%; a partial of width w is 7 tones spread over +-w (Gaussian weights, fixed phases), whose beating gives
+// the peak its width. Peak-normalised to 0.9.
 std::vector<float> synthesise(const std::vector<Partial>& partials, double duration);
 
 // An audio track in sync with a video of the run: video frame k shows simulated time frameTimes[k] for

@@ -72,6 +72,29 @@ TEST(Sonify, SoundtrackInSyncHasTheVideosLengthAndThePhysicalPitch) {
   EXPECT_NEAR(peakHz(second), expected, 0.01 * expected);
 }
 
+TEST(Sonify, APartialsWidthSpreadsItsPeak) {
+  const std::vector<float> pure = synthesise({{500.0, 1.0, 0.0}}, 4.0);
+  const std::vector<float> wide = synthesise({{500.0, 1.0, 20.0}}, 4.0);
+  EXPECT_NEAR(peakHz(wide), 500.0, 20.0);
+  // The power-weighted spread of frequency within +-60 Hz of the tone.
+  auto width = [](const std::vector<float>& s) {
+    const std::vector<double> x(s.begin(), s.end());
+    const analysis::Spectrum sp = analysis::welch(x, 1.0 / kSampleRate, 65536);
+    double w = 0.0, m = 0.0, m2 = 0.0;
+    for (std::size_t i = 0; i < sp.power.size(); ++i) {
+      if (std::abs(sp.frequency[i] - 500.0) > 60.0) continue;
+      w += sp.power[i];
+      m += sp.power[i] * sp.frequency[i];
+      m2 += sp.power[i] * sp.frequency[i] * sp.frequency[i];
+    }
+    m /= w;
+    return std::sqrt(std::max(0.0, m2 / w - m * m));
+  };
+  EXPECT_GT(width(wide), 0.3 * 20.0);
+  EXPECT_LT(width(wide), 1.5 * 20.0);
+  EXPECT_GT(width(wide), 3.0 * width(pure));
+}
+
 TEST(Sonify, WavFileHoldsTheSamples) {
   const auto path = std::filesystem::temp_directory_path() / ("booming-sound-" + std::to_string(::getpid()) + ".wav");
   const std::vector<float> s = synthesise({{300.0, 1.0}}, 0.5);
