@@ -188,7 +188,8 @@ int sonifyRun(const SonifyOptions& o) {
     const double interval = (series.time.back() - series.time[first]) / static_cast<double>(values.size() - 1);
     const sound::AudifyResult r = sound::audify(values, interval, scale, o.duration);
     samples = r.samples;
-    details = fmt::format("\"observable\": \"{}\",\n  \"from\": {},\n  \"record_seconds\": {:.6g},\n  \"loops\": {},\n"
+    details = fmt::format("\"hypothesis\": \"none: the simulated bed itself, heard at the physical scale of d\",\n"
+                          "  \"observable\": \"{}\",\n  \"from\": {},\n  \"record_seconds\": {:.6g},\n  \"loops\": {},\n"
                           "  \"looping\": \"the record repeats with 20 ms linear crossfades to fill the duration\",\n"
                           "  \"source_rate_hz\": {},\n",
                           o.observable, o.from, r.recordSeconds, r.loops, r.sourceRate);
@@ -223,7 +224,8 @@ int sonifyRun(const SonifyOptions& o) {
     }
     if (partials.empty()) partials.push_back({scale.hertz(mode.refinedFrequency), 1.0, 0.0});
     samples = sound::synthesise(partials, o.duration);
-    details = fmt::format("\"partials\": [{}],\n  \"partials_hz\": [{:.6g}],\n  \"from_frequency\": {:.6g},\n", list,
+    details = fmt::format("\"hypothesis\": \"none: the simulated bed's spectral peaks, resynthesised at the physical "
+                          "scale of d\",\n  \"partials\": [{}],\n  \"partials_hz\": [{:.6g}],\n  \"from_frequency\": {:.6g},\n", list,
                           partials.front().frequency, mode.refinedFrequency);
   } else {
     // The paper's argument: the measured frequency carried by f ~ sqrt(kn) / nL to a real bed's depth and
