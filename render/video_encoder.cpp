@@ -71,16 +71,20 @@ struct VideoEncoder::State {
     if (!audio) return;
     const std::size_t size = static_cast<std::size_t>(audioCodec->frame_size);
     until = std::min(until, audio->size());
+    const bool smallLast = audioCodec->codec->capabilities & AV_CODEC_CAP_SMALL_LAST_FRAME;
     while (audioDone + size <= until || (last && audioDone < audio->size())) {
       check(av_frame_make_writable(audioFrame), "making an audio frame writable");
+      const std::size_t count = std::min(size, audio->size() - audioDone);
+      // The last frame is cut to the track's end where the encoder allows it (the streams end together).
+      audioFrame->nb_samples = static_cast<int>(smallLast ? count : size);
       auto* out = reinterpret_cast<float*>(audioFrame->data[0]);
-      for (std::size_t i = 0; i < size; ++i) {
-        out[i] = audioDone + i < audio->size() ? (*audio)[audioDone + i] : 0.0f;
+      for (std::size_t i = 0; i < static_cast<std::size_t>(audioFrame->nb_samples); ++i) {
+        out[i] = i < count ? (*audio)[audioDone + i] : 0.0f;
       }
       audioFrame->pts = static_cast<std::int64_t>(audioDone);
       check(avcodec_send_frame(audioCodec, audioFrame), "encoding audio");
       drainCodec(audioCodec, audioStream, false);
-      audioDone += size;
+      audioDone += count;
     }
   }
 };

@@ -19,7 +19,7 @@ echo "ffprobe audio: $audio; video duration $video"
 python3 -c "
 import sys
 codec, rate, dur = '$audio'.split(',')
-ok = codec == 'aac' and rate == '48000' and abs(float(dur) - float('$video')) < 0.05
+ok = codec == 'aac' and rate == '48000' and abs(float(dur) - float('$video')) < 0.01
 sys.exit(0 if ok else 1)" || { echo "FAILED: expected one AAC 48 kHz stream as long as the video"; exit 1; }
 grep -q '"frames": 20' "$work/run/video.json" || { echo "FAILED: sidecar"; exit 1; }
 # Sonify the same run: audified FLAC (24-bit, 2 s), and the extrapolated tone, whose WAV peaks where its
