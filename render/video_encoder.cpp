@@ -52,8 +52,6 @@ struct VideoEncoder::State {
     }
   }
 
-  void drain(bool flush) { drainCodec(codec, stream, flush); }
-
   void drainCodec(AVCodecContext* c, AVStream* s, bool flush) {
     if (flush) check(avcodec_send_frame(c, nullptr), "flushing the encoder");
     while (true) {
@@ -176,13 +174,13 @@ void VideoEncoder::addFrame(const std::uint8_t* rgba) {
   sws_scale(st.scaler, source, stride, 0, st.codec->height, st.frame->data, st.frame->linesize);
   st.frame->pts = m_frames++;
   check(avcodec_send_frame(st.codec, st.frame), "sending a frame to the encoder");
-  st.drain(false);
+  st.drainCodec(st.codec, st.stream, false);
   st.encodeAudio(static_cast<std::size_t>(m_frames * 48000 / st.codec->time_base.den), false);
 }
 
 void VideoEncoder::finish() {
   State& st = *m_state;
-  st.drain(true);
+  st.drainCodec(st.codec, st.stream, true);
   if (st.audio) {
     st.encodeAudio(st.audio->size(), true);
     st.drainCodec(st.audioCodec, st.audioStream, true);

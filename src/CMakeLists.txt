@@ -18,6 +18,7 @@ add_library(booming_io
   io/export.cpp
   io/h5.cpp
   io/h5md.cpp
+  io/text_file.cpp
 )
 target_include_directories(booming_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(booming_io PUBLIC booming_core HDF5::HDF5 PRIVATE ZLIB::ZLIB fmt::fmt booming_options)

@@ -29,6 +29,7 @@
 #include "io/export.hpp"
 #include "io/h5md.hpp"
 #include "io/lammps_data.hpp"
+#include "io/text_file.hpp"
 #include "run/runner.hpp"
 #include "scene/scene.hpp"
 #include "sound/sonify.hpp"
@@ -141,12 +142,7 @@ int analyseRun(const fs::path& dir, const analysis::AnalysisWindow& window, bool
   if (fs::exists(out) && !force) {
     throw UsageError(fmt::format("{} exists: pass --force to replace it", out.string()));
   }
-  const fs::path temporary = out.string() + ".tmp";
-  {
-    std::ofstream file(temporary);
-    file << r.json();
-  }
-  fs::rename(temporary, out);
+  io::writeTextAtomically(out, r.json());
   fmt::print("lowest mode over t = {:.2f} .. {:.2f}: f = {:.4f} sqrt(g/d) ({:.3f} x the chain model's {:.4f}; "
              "Welch bin {:.3f} of width {:.3f}), peak {:.1f} x background, bottom-top coherence {:.3f} (layers {} "
              "and {}); wrote {}\n",
@@ -264,24 +260,14 @@ int sonifyRun(const SonifyOptions& o) {
   }
   sound::writeAudio(out, samples);
   const fs::path sidecar = fs::path(out).replace_extension(".json");
-  std::optional<double> modeFrequency;
-  if (fs::exists(o.dir / "analysis.json")) {
-    std::ifstream in(o.dir / "analysis.json");
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const auto at = text.find("\"refined_frequency\": ");
-    if (at != std::string::npos) modeFrequency = std::stod(text.substr(at + 21));
-  }
-  {
-    std::ofstream json(sidecar.string() + ".tmp");
-    json << fmt::format("{{\n  \"audio\": \"{}\",\n  \"mode\": \"{}\",\n  \"diameter_m\": {},\n  \"gravity\": {},\n"
+  const std::optional<double> modeFrequency = io::readJsonNumber(o.dir / "analysis.json", "refined_frequency");
+  io::writeTextAtomically(sidecar, fmt::format("{{\n  \"audio\": \"{}\",\n  \"mode\": \"{}\",\n  \"diameter_m\": {},\n  \"gravity\": {},\n"
                         "  \"tau_seconds\": {:.6g},\n  \"hz_per_sqrt_g_over_d\": {:.6g},\n  {}"
                         "  \"mode_frequency_hz\": {:.6g},\n  \"sample_rate\": {},\n  \"seconds\": {:.6f},\n"
                         "  \"mapping\": \"a simulated frequency f* sounds at f* sqrt(g/d) Hz\"\n}}\n",
                         out.filename().string(), o.mode, o.diameter, o.gravity, scale.tau(), 1.0 / scale.tau(), details,
                         modeFrequency ? scale.hertz(*modeFrequency) : 0.0, sound::kSampleRate,
-                        static_cast<double>(samples.size()) / sound::kSampleRate);
-  }
-  fs::rename(sidecar.string() + ".tmp", sidecar);
+                        static_cast<double>(samples.size()) / sound::kSampleRate));
   fmt::print("wrote {} ({:.2f} s, {} at d = {:g} m: 1 sqrt(g/d) = {:.1f} Hz{}) and {}\n", out.string(),
              static_cast<double>(samples.size()) / sound::kSampleRate, o.mode, o.diameter, 1.0 / scale.tau(),
              modeFrequency ? fmt::format(", the mode at {:.0f} Hz", scale.hertz(*modeFrequency)) : std::string(),
@@ -374,6 +360,22 @@ int runDataFile(const DataRunOptions& o, int threads) {
                         fmt::format("booming run-data {} after {} steps", o.data.string(), o.steps));
   }
   return 0;
+}
+
+}  // namespace
+
+namespace {
+
+// Bad input (a scene, a file, an option, a parameter) exits with 2; anything else that fails, with 1.
+int exitCodeFor(const std::exception& e) {
+  const bool badInput = dynamic_cast<const core::ParameterError*>(&e) || dynamic_cast<const io::FormatError*>(&e) ||
+                        dynamic_cast<const scene::SceneError*>(&e) || dynamic_cast<const sound::SoundError*>(&e) ||
+                        dynamic_cast<const UsageError*>(&e) || dynamic_cast<const std::invalid_argument*>(&e)
+#ifdef BOOMING_WITH_RENDER
+                        || dynamic_cast<const render::RenderError*>(&e)
+#endif
+      ;
+  return badInput ? 2 : 1;
 }
 
 }  // namespace
@@ -507,35 +509,9 @@ int main(int argc, char** argv) {
     if (renderCmd->parsed()) return app::renderRun(renderOptions);
 #endif
     if (dataCmd->parsed()) return runDataFile(data, threads);
-  } catch (const core::ParameterError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 2;
-  } catch (const io::FormatError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 2;
-  } catch (const scene::SceneError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 2;
-#ifdef BOOMING_WITH_RENDER
-  } catch (const render::RenderError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 2;
-  } catch (const render::EncodeError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 1;
-#endif
-  } catch (const sound::SoundError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 2;
-  } catch (const UsageError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 2;
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
-    return 1;
+    return exitCodeFor(e);
   }
   return 0;
 }

@@ -4,9 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <regex>
-#include <sstream>
 
 #include "analysis/spectrum.hpp"
 #include "app/progress.hpp"
@@ -16,6 +13,7 @@
 #include "ui/imgui_gl.hpp"
 #include "ui/spectrum_panel.hpp"
 #include "io/h5md.hpp"
+#include "io/text_file.hpp"
 #include "render/camera.hpp"
 #include "render/colormap.hpp"
 #include "render/gl_context.hpp"
@@ -41,17 +39,6 @@ double valueOf(render::ColourMode mode, std::size_t i, const std::vector<float>&
     case render::ColourMode::MobileFixed: return 0.0;
   }
   return 0.0;
-}
-
-std::optional<double> jsonNumber(const fs::path& file, const std::string& key) {
-  std::ifstream in(file);
-  if (!in) return std::nullopt;
-  std::stringstream text;
-  text << in.rdbuf();
-  std::smatch m;
-  const std::string s = text.str();
-  if (std::regex_search(s, m, std::regex("\"" + key + "\": *([-0-9.eE+]+)"))) return std::stod(m[1]);
-  return std::nullopt;
 }
 
 }  // namespace
@@ -94,9 +81,8 @@ int renderRun(const RenderOptions& o) {
 
   const auto& times = trajectory.times();
   const double frameDt = times.size() > 1 ? (times.back() - times.front()) / static_cast<double>(times.size() - 1) : 0.0;
-  const std::optional<double> modeFrequency = jsonNumber(o.dir / "analysis.json", "refined_frequency")
-                                                  ? jsonNumber(o.dir / "analysis.json", "refined_frequency")
-                                                  : jsonNumber(o.dir / "summary.json", "chain_mode_frequency");
+  std::optional<double> modeFrequency = io::readJsonNumber(o.dir / "analysis.json", "refined_frequency");
+  if (!modeFrequency) modeFrequency = io::readJsonNumber(o.dir / "summary.json", "chain_mode_frequency");
   double framesPerPeriod = 0.0;
   if (modeFrequency && *modeFrequency > 0.0 && frameDt > 0.0) {
     framesPerPeriod = 1.0 / (*modeFrequency * frameDt);
@@ -239,9 +225,7 @@ int renderRun(const RenderOptions& o) {
   progress.finish(times.back());
 
   const fs::path sidecar = fs::path(out).replace_extension(".json");
-  {
-    std::ofstream json(sidecar.string() + ".tmp");
-    json << fmt::format(
+  io::writeTextAtomically(sidecar, fmt::format(
         "{{\n  \"video\": \"{}\",\n  \"frames\": {},\n  \"fps\": {},\n  \"size\": [{}, {}],\n"
         "  \"view_columns\": [{}, {}],\n"
         "  \"simulated_time\": [{}, {}],\n  \"simulated_time_per_frame\": {:.6g},\n"
@@ -262,9 +246,7 @@ int renderRun(const RenderOptions& o) {
         o.audio ? fmt::format("AAC mono 48 kHz: vz_bed at the physical scale of d = {:g} m (1 sqrt(g/d) = {:.1f} Hz), "
                               "Hann grains of {:.3g} sqrt(d/g) around the frame shown, overlap-added with waveform-similarity alignment (WSOLA)",
                               o.diameter, std::sqrt(9.81 / o.diameter), grainUnits)
-                : std::string("none"));
-  }
-  fs::rename(sidecar.string() + ".tmp", sidecar);
+                : std::string("none")));
   fmt::print("wrote {} ({} frames at {} fps, {:.4g} sqrt(d/g) per video second) and {}\n", out.string(),
              trajectory.frames(), o.fps, frameDt * o.fps, sidecar.filename().string());
   return 0;

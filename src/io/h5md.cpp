@@ -3,11 +3,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <array>
-#include <fstream>
 #include <numeric>
 
 #include "io/lammps_data.hpp"
+#include "io/text_file.hpp"
 
 namespace booming::io {
 
@@ -225,16 +224,20 @@ SeriesWriter::SeriesWriter(const fs::path& path, std::size_t layers, double laye
     : m_layers(layers) {
   const bool copy = resume && fs::exists(path);
   const fs::path target = copy ? fs::path(path.string() + ".tmp") : path;
-  std::map<std::string, std::array<std::vector<double>, 2>> old;
-  std::map<std::string, std::vector<std::int64_t>> oldSteps;
+  struct Column {
+    std::vector<double> value, time;
+    std::vector<std::int64_t> step;
+  };
+  std::map<std::string, Column> old;
   if (copy) {
     h5::File previous(path, h5::Mode::ReadOnly);
-    for (const char* name : {"ke_translational", "ke_rotational", "vz_bed", "vz_top", "z_com", "vx_bed", "vz_layers"}) {
-      const std::string group = std::string("observables/") + name;
+    std::vector<std::string> names{"vz_layers"};
+    for (const auto& scalar : kScalars) names.emplace_back(scalar.name);
+    for (const auto& name : names) {
+      const std::string group = "observables/" + name;
       if (!h5::exists(previous.id(), group)) continue;
       h5::Handle g(H5Gopen2(previous.id(), group.c_str(), H5P_DEFAULT), H5Gclose, "opening " + group);
-      old[name] = {h5::readDoubles(g.id(), "value"), h5::readDoubles(g.id(), "time")};
-      oldSteps[name] = h5::readIntegers(g.id(), "step");
+      old[name] = {h5::readDoubles(g.id(), "value"), h5::readDoubles(g.id(), "time"), h5::readIntegers(g.id(), "step")};
     }
   }
   m_file = std::make_unique<h5::File>(target, h5::Mode::Create);
@@ -249,8 +252,7 @@ SeriesWriter::SeriesWriter(const fs::path& path, std::size_t layers, double laye
     h5::writeAttribute(e.value.id(), "averaging",
                        std::string("mean over the sampling interval ending at time (every step contributes)"));
     if (copy) {
-      const auto& [value, time] = old[name];
-      const auto& step = oldSteps[name];
+      const auto& [value, time, step] = old[name];
       const std::size_t width = shape.empty() ? 1 : shape[0];
       const std::size_t rows = std::min({keepRows, time.size(), step.size(), value.size() / width});
       if (rows < keepRows) {
@@ -397,10 +399,9 @@ void TrajectoryWriter::append(std::int64_t step, double time, const core::Partic
     }
   };
   // The engine re-sorts grains by cell: map ids to the current order.
-  std::vector<std::uint32_t> order(p.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
-  m_byId = std::move(order);
+  m_byId.resize(p.size());
+  std::iota(m_byId.begin(), m_byId.end(), 0u);
+  std::sort(m_byId.begin(), m_byId.end(), [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
   fill(p.x, p.y, p.z);
   m_position.append(m_buffer.data(), 1);
   fill(p.vx, p.vy, p.vz);
@@ -447,12 +448,7 @@ void TrajectoryWriter::writeXdmf() const {
     out += "   </Grid>\n";
   }
   out += "  </Grid>\n </Domain>\n</Xdmf>\n";
-  const fs::path temporary = xdmf.string() + ".tmp";
-  {
-    std::ofstream file(temporary);
-    file << out;
-  }
-  fs::rename(temporary, xdmf);
+  writeTextAtomically(xdmf, out);
 }
 
 TrajectoryReader::TrajectoryReader(const fs::path& path) {

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <random>
 #include <sstream>
@@ -15,6 +14,7 @@
 #include "core/protocol.hpp"
 #include "io/h5md.hpp"
 #include "io/lammps_data.hpp"
+#include "io/text_file.hpp"
 
 namespace booming::run {
 
@@ -49,16 +49,6 @@ std::string jsonEscape(const std::string& text) {
     }
   }
   return out;
-}
-
-void writeTextAtomically(const fs::path& path, const std::string& text) {
-  const fs::path temporary = path.string() + ".tmp";
-  {
-    std::ofstream out(temporary);
-    out << text;
-    if (!out) throw std::runtime_error(fmt::format("{}: write failed", temporary.string()));
-  }
-  fs::rename(temporary, path);
 }
 
 double lightestMass(const core::Particles& p) {
@@ -387,7 +377,7 @@ struct Runner::Impl {
         r.sampleInterval, r.samples, r.frames, engine->stepCount(), engine->time(), scene.threads, r.rebuilds,
         r.wallSeconds, r.wallSeconds > 0 ? grainSteps / r.wallSeconds : 0.0, stages, outputs,
         jsonEscape(scene::toToml(scene)));
-    writeTextAtomically(out / "summary.json", text);
+    io::writeTextAtomically(out / "summary.json", text);
   }
 };
 

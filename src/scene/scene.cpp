@@ -329,7 +329,7 @@ Scene loadScene(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw SceneError(fmt::format("{}: cannot read the scene file (does it exist? shipped scenes: {})", path.string(),
-                                 fmt::format("{}", fmt::join(shippedScenes(), ", "))));
+                                 fmt::join(shippedScenes(), ", ")));
   }
   std::stringstream buffer;
   buffer << in.rdbuf();
@@ -496,7 +496,7 @@ std::filesystem::path resolveScenePath(const std::string& nameOrPath) {
   const auto shipped = sceneDirectory() / (nameOrPath + ".toml");
   if (std::filesystem::exists(shipped)) return shipped;
   throw SceneError(fmt::format("{}: no such scene file or shipped scene; shipped scenes: {}", nameOrPath,
-                               fmt::format("{}", fmt::join(shippedScenes(), ", "))));
+                               fmt::join(shippedScenes(), ", ")));
 }
 
 }  // namespace booming::scene
