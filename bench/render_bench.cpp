@@ -95,7 +95,24 @@ int main(int argc, char** argv) {
     out << "P6\n" << width << " " << height << "\n255\n";
     for (std::size_t k = 0; k < pixels.size(); k += 4) out.write(reinterpret_cast<const char*>(&pixels[k]), 3);
   }
-  std::printf("grains=%zu size=%dx%d frames=%d render_fps=%.3f render_encode_fps=%.3f renderer=\"%s\"\n", p.size(),
-              width, height, frames, frames / renderSeconds, frames / encodeSeconds, context.description().c_str());
+  // The same frames without culling, for the gain and the check that the image is unchanged.
+  style.cull = false;
+  std::vector<std::uint8_t> unculled;
+  renderer.render(batch, camera, width, height, style, float(box.lx), float(box.ly), float(top));
+  context.readPixels(unculled);
+  std::size_t differ = 0;
+  for (std::size_t k = 0; k < pixels.size(); ++k) differ += pixels[k] != unculled[k];
+  t0 = std::chrono::steady_clock::now();
+  for (int f = 0; f < frames; ++f) {
+    renderer.render(batch, camera, width, height, style, float(box.lx), float(box.ly), float(top));
+    context.readPixels(unculled);
+  }
+  const double uncullSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  style.cull = true;
+  renderer.render(batch, camera, width, height, style, float(box.lx), float(box.ly), float(top));
+  std::printf("grains=%zu drawn=%zu size=%dx%d frames=%d render_fps=%.3f render_encode_fps=%.3f "
+              "render_fps_no_cull=%.3f pixels_differing_from_no_cull=%zu renderer=\"%s\"\n", p.size(),
+              renderer.drawn(), width, height, frames, frames / renderSeconds, frames / encodeSeconds,
+              frames / uncullSeconds, differ, context.description().c_str());
   return 0;
 }

@@ -7,6 +7,7 @@ add_library(booming_render
   gl_context.cpp
   camera.cpp
   colormap.cpp
+  occlusion.cpp
   sphere_renderer.cpp
   video_encoder.cpp
 )

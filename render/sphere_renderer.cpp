@@ -163,18 +163,32 @@ void SphereRenderer::render(const SphereBatch& spheres, const Camera& camera, in
   const Eigen::Matrix4f view = camera.view();
   const Eigen::Matrix4f proj = camera.projection(aspect);
 
-  if (spheres.size() > 0) {
+  const SphereBatch* drawn = &spheres;
+  if (style.cull && spheres.size() > 0) {
+    // The kept spheres in their original order, so that depth ties resolve as without culling.
+    m_culler.cull(spheres, view, proj, width, height, m_visible);
+    m_kept.xyzr.clear();
+    m_kept.rgba.clear();
+    for (std::size_t i = 0; i < spheres.size(); ++i) {
+      if (!m_visible[i]) continue;
+      m_kept.xyzr.insert(m_kept.xyzr.end(), spheres.xyzr.begin() + 4 * i, spheres.xyzr.begin() + 4 * i + 4);
+      m_kept.rgba.insert(m_kept.rgba.end(), spheres.rgba.begin() + 4 * i, spheres.rgba.begin() + 4 * i + 4);
+    }
+    drawn = &m_kept;
+  }
+  m_drawn = drawn->size();
+  if (drawn->size() > 0) {
     glUseProgram(m_sphereProgram);
     glUniformMatrix4fv(glGetUniformLocation(m_sphereProgram, "view"), 1, GL_FALSE, view.data());
     glUniformMatrix4fv(glGetUniformLocation(m_sphereProgram, "proj"), 1, GL_FALSE, proj.data());
     glUniform1f(glGetUniformLocation(m_sphereProgram, "outline"), style.outline);
     glBindVertexArray(m_vao);
     glBindBuffer(GL_ARRAY_BUFFER, m_sphereBuffer);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(spheres.xyzr.size() * sizeof(float)), spheres.xyzr.data(),
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(drawn->xyzr.size() * sizeof(float)), drawn->xyzr.data(),
                  GL_STREAM_DRAW);
     glBindBuffer(GL_ARRAY_BUFFER, m_colourBuffer);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(spheres.rgba.size()), spheres.rgba.data(), GL_STREAM_DRAW);
-    glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(spheres.size()));
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(drawn->rgba.size()), drawn->rgba.data(), GL_STREAM_DRAW);
+    glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(drawn->size()));
   }
   if (style.cellEdges && lx > 0.0f) {
     const float e[] = {0, 0, 0, lx, 0, 0, lx, 0, 0, lx, ly, 0, lx, ly, 0, 0, ly, 0, 0, ly, 0, 0, 0, 0,

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "camera.hpp"
+#include "occlusion.hpp"
 
 namespace booming::render {
 
@@ -20,6 +21,7 @@ struct SphereBatch {
 struct RenderStyle {
   std::array<float, 3> background{0.10f, 0.11f, 0.13f};
   float outline = 0.18f;    // outline where the surface is within this of grazing (0: none)
+  bool cull = true;         // drop spheres hidden behind others before drawing (same image, see occlusion.hpp)
   bool cellEdges = true;
   std::array<float, 3> edgeColour{0.75f, 0.75f, 0.75f};
 };
@@ -36,6 +38,8 @@ class SphereRenderer {
   // viewportX > 0 draws into the columns [viewportX, viewportX + width) of a wider framebuffer.
   void render(const SphereBatch& spheres, const Camera& camera, int width, int height, const RenderStyle& style,
               float lx = 0.0f, float ly = 0.0f, float cellHeight = 0.0f, int viewportX = 0);
+  // Spheres drawn by the last render (after culling).
+  std::size_t drawn() const { return m_drawn; }
 
  private:
   unsigned m_sphereProgram = 0;
@@ -45,6 +49,10 @@ class SphereRenderer {
   unsigned m_colourBuffer = 0;
   unsigned m_lineVao = 0;
   unsigned m_lineBuffer = 0;
+  OcclusionCuller m_culler;
+  std::vector<std::uint8_t> m_visible;
+  SphereBatch m_kept;
+  std::size_t m_drawn = 0;
 };
 
 }  // namespace booming::render

@@ -1,5 +1,11 @@
 #include "video_encoder.hpp"
 
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <thread>
+
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
@@ -37,7 +43,9 @@ struct VideoEncoder::State {
   AVStream* audioStream = nullptr;
   AVFrame* audioFrame = nullptr;
   const std::vector<float>* audio = nullptr;
+  bool lateAudio = false;
   std::size_t audioDone = 0;
+  std::int64_t encoded = 0;  // video frames sent to the encoder
 
   ~State() {
     av_frame_free(&audioFrame);
@@ -64,6 +72,17 @@ struct VideoEncoder::State {
     }
   }
 
+  void encodeFrame(const std::uint8_t* rgba) {
+    check(av_frame_make_writable(frame), "making a frame writable");
+    const std::uint8_t* source[1] = {rgba};
+    const int stride[1] = {4 * codec->width};
+    sws_scale(scaler, source, stride, 0, codec->height, frame->data, frame->linesize);
+    frame->pts = encoded++;
+    check(avcodec_send_frame(codec, frame), "sending a frame to the encoder");
+    drainCodec(codec, stream, false);
+    encodeAudio(static_cast<std::size_t>(encoded * 48000 / codec->time_base.den), false);
+  }
+
   // Encodes the soundtrack up to sample `until` (whole AAC frames; the rest, zero-padded, at the end).
   void encodeAudio(std::size_t until, bool last) {
     if (!audio) return;
@@ -83,6 +102,40 @@ struct VideoEncoder::State {
       check(avcodec_send_frame(audioCodec, audioFrame), "encoding audio");
       drainCodec(audioCodec, audioStream, false);
       audioDone += count;
+    }
+  }
+};
+
+// The encoding thread: frames queue up (at most two waiting), are converted and encoded in order; the first
+// error stops it and is rethrown to the caller.
+struct VideoEncoder::Worker {
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::deque<std::vector<std::uint8_t>> queue;
+  std::vector<std::vector<std::uint8_t>> spare;
+  std::size_t frameBytes = 0;
+  bool stopping = false;
+  std::exception_ptr error;
+  std::thread thread;
+
+  void run(State& st) {
+    std::unique_lock lock(mutex);
+    while (true) {
+      changed.wait(lock, [&] { return stopping || !queue.empty(); });
+      if (queue.empty()) return;
+      std::vector<std::uint8_t> rgba = std::move(queue.front());
+      queue.pop_front();
+      lock.unlock();
+      try {
+        if (!error) st.encodeFrame(rgba.data());
+      } catch (...) {
+        lock.lock();
+        error = std::current_exception();
+        lock.unlock();
+      }
+      lock.lock();
+      spare.push_back(std::move(rgba));
+      changed.notify_all();
     }
   }
 };
@@ -117,10 +170,11 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& path, const VideoSetting
   check(avcodec_parameters_from_context(st.stream->codecpar, st.codec), "copying the stream parameters");
   st.stream->time_base = st.codec->time_base;
   st.stream->avg_frame_rate = st.codec->framerate;
-  if (s.audio && !s.audio->empty()) {
+  if ((s.audio && !s.audio->empty()) || s.lateAudio) {
     const AVCodec* aac = avcodec_find_encoder(AV_CODEC_ID_AAC);
     if (!aac) throw EncodeError("libav: the AAC encoder is missing (run scripts/setup)");
-    st.audio = s.audio;
+    st.audio = s.lateAudio ? nullptr : s.audio;
+    st.lateAudio = s.lateAudio;
     st.audioStream = avformat_new_stream(st.format, nullptr);
     st.audioCodec = avcodec_alloc_context3(aac);
     st.audioCodec->sample_rate = 48000;
@@ -143,6 +197,7 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& path, const VideoSetting
   check(avio_open(&st.format->pb, m_temporary.c_str(), AVIO_FLAG_WRITE), "opening " + m_temporary.string());
   AVDictionary* options = nullptr;
   av_dict_set(&options, "movflags", "+faststart", 0);
+  if (s.lateAudio) st.format->max_interleave_delta = 0;  // wait for the audio however late it comes
   const int header = avformat_write_header(st.format, &options);
   av_dict_free(&options);
   check(header, "writing the MP4 header");
@@ -156,9 +211,23 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& path, const VideoSetting
   st.scaler = sws_getContext(s.width, s.height, AV_PIX_FMT_RGBA, s.width, s.height, AV_PIX_FMT_YUV420P,
                              SWS_BICUBIC, nullptr, nullptr, nullptr);
   if (!st.scaler) throw EncodeError("libswscale: creating the RGBA to YUV 4:2:0 converter failed");
+  m_worker = std::make_unique<Worker>();
+  m_worker->frameBytes = 4 * static_cast<std::size_t>(s.width) * static_cast<std::size_t>(s.height);
+  m_worker->thread = std::thread([this] { m_worker->run(*m_state); });
+}
+
+void VideoEncoder::stopWorker() {
+  if (!m_worker || !m_worker->thread.joinable()) return;
+  {
+    const std::lock_guard lock(m_worker->mutex);
+    m_worker->stopping = true;
+  }
+  m_worker->changed.notify_all();
+  m_worker->thread.join();
 }
 
 VideoEncoder::~VideoEncoder() {
+  stopWorker();
   if (!m_finished) {
     m_state.reset();
     std::error_code ec;
@@ -167,19 +236,31 @@ VideoEncoder::~VideoEncoder() {
 }
 
 void VideoEncoder::addFrame(const std::uint8_t* rgba) {
-  State& st = *m_state;
-  check(av_frame_make_writable(st.frame), "making a frame writable");
-  const std::uint8_t* source[1] = {rgba};
-  const int stride[1] = {4 * st.codec->width};
-  sws_scale(st.scaler, source, stride, 0, st.codec->height, st.frame->data, st.frame->linesize);
-  st.frame->pts = m_frames++;
-  check(avcodec_send_frame(st.codec, st.frame), "sending a frame to the encoder");
-  st.drainCodec(st.codec, st.stream, false);
-  st.encodeAudio(static_cast<std::size_t>(m_frames * 48000 / st.codec->time_base.den), false);
+  Worker& w = *m_worker;
+  std::unique_lock lock(w.mutex);
+  w.changed.wait(lock, [&] { return w.queue.size() < 2 || w.error; });
+  if (w.error) std::rethrow_exception(w.error);
+  std::vector<std::uint8_t> buffer;
+  if (!w.spare.empty()) {
+    buffer = std::move(w.spare.back());
+    w.spare.pop_back();
+  }
+  lock.unlock();
+  buffer.assign(rgba, rgba + w.frameBytes);
+  lock.lock();
+  w.queue.push_back(std::move(buffer));
+  ++m_frames;
+  w.changed.notify_all();
 }
 
-void VideoEncoder::finish() {
+void VideoEncoder::finish(const std::vector<float>* lateAudio) {
+  stopWorker();
+  if (m_worker->error) std::rethrow_exception(m_worker->error);
   State& st = *m_state;
+  if (st.lateAudio) {
+    if (!lateAudio || lateAudio->empty()) throw EncodeError("the video was opened with a late soundtrack: pass its samples to finish()");
+    st.audio = lateAudio;
+  }
   st.drainCodec(st.codec, st.stream, true);
   if (st.audio) {
     st.encodeAudio(st.audio->size(), true);

@@ -34,8 +34,9 @@ gtest_discover_tests(booming_physics_tests PROPERTIES LABELS physics PROCESSORS 
 
 if(BOOMING_BUILD_RENDER)
   add_executable(booming_render_tests render/render_test.cpp render/panel_test.cpp)
-  target_link_libraries(booming_render_tests PRIVATE booming_render booming_ui booming_analysis GTest::gtest_main
-                                                     booming_options)
+  target_link_libraries(booming_render_tests PRIVATE booming_render booming_ui booming_analysis booming_io
+                                                     GTest::gtest_main booming_options)
+  target_compile_definitions(booming_render_tests PRIVATE BOOMING_TEST_DATA="${BOOMING_TEST_DATA}")
   gtest_discover_tests(booming_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
 endif()
 

@@ -1,13 +1,15 @@
 // The renderer and the encoder, on small frames: a sphere moving up is red at its centre, one moving down
 // blue, one at rest white, a fixed one gray; the nearer of two overlapping spheres wins; the periodic
-// cell's edges are drawn; a short video decodes back with its frame count, size and colours.
+// cell's edges are drawn; culling hidden grains changes no pixel; a short video decodes back with its frame count, size and colours.
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <filesystem>
+#include <tuple>
 #include <unistd.h>
 
+#include "io/lammps_data.hpp"
 #include "render/camera.hpp"
 #include "render/colormap.hpp"
 #include "render/gl_context.hpp"
@@ -117,6 +119,45 @@ TEST_F(Render, CellEdgesAreDrawn) {
     brightest = std::max(brightest, p.r + p.g + p.b);
   }
   EXPECT_GT(brightest, 400);
+}
+
+TEST(Culling, HiddenGrainsAreDroppedAndTheImageIsUnchanged) {
+  // data.chute's bed (32,000 grains), seen from every preset and an orbit, at a small size: with culling the
+  // renderer draws fewer spheres (measured: 30%, 34%, 8%, 15% of them), and every pixel is the same as without.
+  constexpr int w = 480, h = 270;
+  OffscreenContext context(w, h);
+  SphereRenderer renderer;
+  const io::LammpsData data = io::readLammpsData(std::filesystem::path(BOOMING_TEST_DATA) / "lammps-chute" / "data.chute.gz", {2});
+  const core::Particles& p = data.particles;
+  SphereBatch batch;
+  float top = 0.0f;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    batch.xyzr.insert(batch.xyzr.end(), {float(p.x[i]), float(p.y[i]), float(p.z[i]), float(p.radius[i])});
+    top = std::max(top, float(p.z[i] + p.radius[i]));
+    const Rgba c = p.fixed[i] ? kFixedGray : diverging(p.vz[i], 0.05);
+    batch.rgba.insert(batch.rgba.end(), c.begin(), c.end());
+  }
+  const float lx = float(data.box.lx), ly = float(data.box.ly);
+  for (const auto& [preset, orbit, zoom, maxKept] : {std::tuple{CameraPreset::Side, 0.0f, 1.0f, 0.4},
+                                                     {CameraPreset::Oblique, 0.0f, 1.0f, 0.4},
+                                                     {CameraPreset::Oblique, 130.0f, 2.5f, 0.2},
+                                                     {CameraPreset::Top, 0.0f, 1.0f, 0.2}}) {
+    const Camera camera = frameCell(preset, lx, ly, top, static_cast<float>(w) / h, orbit, zoom);
+    RenderStyle style;
+    style.cull = false;
+    renderer.render(batch, camera, w, h, style, lx, ly, top);
+    ASSERT_EQ(renderer.drawn(), batch.size());
+    std::vector<std::uint8_t> all, culled;
+    context.readPixels(all);
+    style.cull = true;
+    renderer.render(batch, camera, w, h, style, lx, ly, top);
+    context.readPixels(culled);
+    const std::string view = "preset " + std::to_string(static_cast<int>(preset)) + " orbit " + std::to_string(orbit);
+    EXPECT_LT(static_cast<double>(renderer.drawn()), maxKept * static_cast<double>(batch.size())) << view;
+    std::size_t differ = 0;
+    for (std::size_t k = 0; k < all.size(); ++k) differ += all[k] != culled[k];
+    EXPECT_EQ(differ, 0u) << view;
+  }
 }
 
 TEST(Video, EncodedFramesDecodeBackWithTheirCountSizeAndColours) {
