@@ -6,13 +6,18 @@ bed's velocity frequency f_v from series.h5 within 5%, in phase across slabs (sp
 amplitude that grows upward (each slab at least 0.9 times the one below, the top twice the bottom: the
 colour scale saturates the top slabs). The phase is compared over the slabs whose amplitude is at least a quarter of the
 largest (near the base the quarter wave's amplitude vanishes and its phase is noise); the spread over all
-slabs is printed too. Usage: video_shows_mode.py RUN_DIR [VIDEO.mp4]"""
+slabs is printed too. With --mode-filter (a video coloured by the band-passed vz, `--color mode`) the flashing
+must be in phase over every slab, near the base too (spread below 30 degrees), and the top at least twice the
+bottom; the slabs above the middle may level off (the quarter wave is flat within 11% over its top 40%, and
+the filtered colours saturate there first). Usage: video_shows_mode.py RUN_DIR [VIDEO.mp4] [--mode-filter]"""
 import json, subprocess, sys
 import numpy as np
 import h5py
 
-run = sys.argv[1]
-video = sys.argv[2] if len(sys.argv) > 2 else f"{run}/video.mp4"
+args = [a for a in sys.argv[1:] if a != "--mode-filter"]
+mode_filter = "--mode-filter" in sys.argv
+run = args[0]
+video = args[1] if len(args) > 1 else f"{run}/video.mp4"
 side = json.load(open(video[:-4] + ".json"))
 w, h = side["size"]
 x0, x1 = side["view_columns"]
@@ -88,6 +93,10 @@ result["slabs_in_phase_check"] = len(strong)
 # which flattens the profile there without reversing it), and the top at least twice the bottom.
 growing = all(amplitudes[k] >= 0.9 * amplitudes[k + 1] for k in range(slabs - 1)) and \
     amplitudes[0] >= 2.0 * amplitudes[-1]
+if mode_filter:
+    spread = spread_of(phases)
+    lower = range(slabs // 2, slabs - 1)  # from the middle slab down: strictly growing upward
+    growing = amplitudes[0] >= 2.0 * amplitudes[-1] and all(amplitudes[k] >= amplitudes[k + 1] for k in lower)
 result.update({"phase_spread_deg": float(spread), "amplitude_grows_upward": bool(growing)})
 ok = ok and spread < 30 and growing
 result["visible"] = bool(ok)

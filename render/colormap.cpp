@@ -38,11 +38,14 @@ ColourMode parseColourMode(const std::string& name) {
   if (name == "vx") return ColourMode::DownslopeVelocity;
   if (name == "height") return ColourMode::Height;
   if (name == "mobile") return ColourMode::MobileFixed;
-  throw RenderError("unknown colour mode '" + name + "': choose vz, speed, vx, height or mobile");
+  if (name == "mode") return ColourMode::ModeFilter;
+  throw RenderError("unknown colour mode '" + name + "': choose vz, speed, vx, height, mobile or mode (vz band-passed "
+                    "around the bed's mode)");
 }
 
 bool isSigned(ColourMode mode) {
-  return mode == ColourMode::VerticalVelocity || mode == ColourMode::DownslopeVelocity;
+  return mode == ColourMode::VerticalVelocity || mode == ColourMode::DownslopeVelocity ||
+         mode == ColourMode::ModeFilter;
 }
 
 double robustRange(std::vector<double> magnitudes, double percentile) {

@@ -18,8 +18,9 @@ Rgba diverging(double value, double range);
 // value / range clamped to [0, 1] through a perceptually ordered dark-blue -> teal -> yellow ramp.
 Rgba sequential(double value, double range);
 
-enum class ColourMode { VerticalVelocity, Speed, DownslopeVelocity, Height, MobileFixed };
-ColourMode parseColourMode(const std::string& name);  // vz | speed | vx | height | mobile
+// ModeFilter: vz band-passed around the bed's mode frequency (by the caller), so the mode stands out.
+enum class ColourMode { VerticalVelocity, Speed, DownslopeVelocity, Height, MobileFixed, ModeFilter };
+ColourMode parseColourMode(const std::string& name);  // vz | speed | vx | height | mobile | mode
 bool isSigned(ColourMode mode);
 
 // A symmetric (signed) or upper (unsigned) range from the `percentile` of |values| (robust to a few fast

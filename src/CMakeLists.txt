@@ -45,6 +45,7 @@ add_library(booming_analysis
   analysis/spectrum.cpp
   analysis/bed_modes.cpp
   analysis/hertz.cpp
+  analysis/band_pass.cpp
 )
 target_include_directories(booming_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(booming_analysis PUBLIC booming_io booming_scene PRIVATE PkgConfig::FFTW3 fmt::fmt booming_options)

@@ -44,7 +44,8 @@ Plot::Plot(ImDrawList* list, ImVec2 topLeft, ImVec2 size, Axis x, Axis y, const 
     : m_list(list), m_x(std::move(x)), m_y(std::move(y)) {
   const float font = ImGui::GetFontSize();
   m_min = ImVec2(topLeft.x + 4.2f * font, topLeft.y + 1.6f * font);
-  m_max = ImVec2(topLeft.x + size.x - 0.8f * font, topLeft.y + size.y - 2.6f * font);
+  const bool secondary = m_x.secondaryScale > 0.0 && !m_x.log;
+  m_max = ImVec2(topLeft.x + size.x - 0.8f * font, topLeft.y + size.y - (secondary ? 3.7f : 2.6f) * font);
   const ImU32 frame = IM_COL32(200, 200, 200, 255);
   const ImU32 grid = IM_COL32(70, 72, 78, 255);
   list->AddRectFilled(m_min, m_max, IM_COL32(24, 26, 30, 255));
@@ -64,8 +65,26 @@ Plot::Plot(ImDrawList* list, ImVec2 topLeft, ImVec2 size, Axis x, Axis y, const 
     list->AddText(ImVec2(m_min.x - s.x - 0.3f * font, py - 0.5f * s.y), frame, label.c_str());
   }
   list->AddRect(m_min, m_max, frame);
+  float labelRow = 1.3f;
+  if (secondary) {
+    // The second unit's round numbers, placed where they fall on the first unit's axis, with short ticks.
+    const Axis other{m_x.min * m_x.secondaryScale, m_x.max * m_x.secondaryScale, false, ""};
+    const ImU32 colour = IM_COL32(255, 200, 120, 255);
+    for (double t : niceTicks(other, 5)) {
+      const float px = toScreen(t / m_x.secondaryScale, m_y.min).x;
+      list->AddLine(ImVec2(px, m_max.y), ImVec2(px, m_max.y + 0.3f * font), colour, 2.0f);
+      const std::string label = tickLabel(t, false);
+      const ImVec2 s = ImGui::CalcTextSize(label.c_str());
+      list->AddText(ImVec2(px - 0.5f * s.x, m_max.y + 1.2f * font), colour, label.c_str());
+    }
+    labelRow = 2.4f;
+    const std::string unit = m_x.secondaryUnit;
+    const ImVec2 us = ImGui::CalcTextSize(unit.c_str());
+    list->AddText(ImVec2(m_max.x - us.x, m_max.y + labelRow * font), colour, unit.c_str());
+  }
   const ImVec2 xs = ImGui::CalcTextSize(m_x.label.c_str());
-  list->AddText(ImVec2(0.5f * (m_min.x + m_max.x - xs.x), m_max.y + 1.3f * font), frame, m_x.label.c_str());
+  list->AddText(ImVec2(secondary ? m_min.x : 0.5f * (m_min.x + m_max.x - xs.x), m_max.y + labelRow * font), frame,
+                m_x.label.c_str());
 }
 
 double Plot::normal(const Axis& a, double v) const {

@@ -1,6 +1,6 @@
 #pragma once
 // Small plots on Dear ImGui draw lists: a framed area with linear or log axes, "nice" ticks with labels,
-// curves, vertical markers with labels, and a legend. Used by the video's spectrum panel.
+// a second unit under the x axis, curves, vertical markers with labels, and a legend. Used by the video's spectrum panel.
 
 #include <imgui.h>
 
@@ -14,6 +14,10 @@ struct Axis {
   double max = 1.0;
   bool log = false;
   std::string label;
+  // A second row of tick labels in other units (value x scale, e.g. Hz per sqrt(g/d)) under the first,
+  // with its own round numbers; 0: none.
+  double secondaryScale = 0.0;
+  std::string secondaryUnit;
 };
 
 // Ticks at 1, 2, 5 x 10^k (linear) or at decades (log) inside [min, max].

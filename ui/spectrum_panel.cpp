@@ -34,7 +34,9 @@ std::string hz(double f, double hertzPerUnit) {
 void spectrumPlot(ImDrawList* list, ImVec2 at, ImVec2 size, const SpectrumPanelData& d,
                   const std::vector<double>& power, double peak, ImU32 colour, const std::string& title,
                   const std::string& peakName) {
-  const Axis x{0.0, d.maxFrequency, false, "frequency, sqrt(g/d)"};
+  char unit[64];
+  std::snprintf(unit, sizeof unit, "Hz at d = %.0f um", d.diameter * 1e6);
+  const Axis x{0.0, d.maxFrequency, false, "frequency, sqrt(g/d)", d.hertzPerUnit, unit};
   Plot plot(list, at, size, x, powerAxis(d.frequency, power, d.maxFrequency), title);
   if (d.chain > 0.0) plot.marker(d.chain, kChain, "chain " + hz(d.chain, d.hertzPerUnit), true, 0.0f);
   if (d.chain > 0.0) plot.marker(2.0 * d.chain, kChain, "2x chain", true, 1.0f);

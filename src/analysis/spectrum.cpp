@@ -179,6 +179,21 @@ double refinedPeakFrequency(const std::vector<double>& x, double dt, double fmin
   return frequency;
 }
 
+std::vector<double> peakTrack(const std::vector<double>& x, const std::vector<double>& time, const std::vector<double>& at,
+                              double before, double after, double fmin, double fmax, double fallback) {
+  std::vector<double> track(at.size(), fallback);
+  if (time.size() < 2 || x.size() != time.size()) return track;
+  const double dt = (time.back() - time.front()) / static_cast<double>(time.size() - 1);
+  for (std::size_t k = 0; k < at.size(); ++k) {
+    const auto from = static_cast<std::size_t>(std::lower_bound(time.begin(), time.end(), at[k] - before) - time.begin());
+    const auto to = static_cast<std::size_t>(std::upper_bound(time.begin(), time.end(), at[k] + after) - time.begin());
+    if (to < from + 64) continue;
+    const std::vector<double> part(x.begin() + static_cast<std::ptrdiff_t>(from), x.begin() + static_cast<std::ptrdiff_t>(to));
+    track[k] = refinedPeakFrequency(part, dt, fmin, fmax);
+  }
+  return track;
+}
+
 Peak findPeak(const Spectrum& s, double fmin, double fmax) {
   Peak p;
   bool found = false;

@@ -40,6 +40,12 @@ struct Peak {
 // frequency is all that is wanted). Throws std::invalid_argument like welch.
 double refinedPeakFrequency(const std::vector<double>& x, double dt, double fmin, double fmax, std::size_t padding = 8);
 
+// A drifting peak followed in time (a spectrogram's ridge): at each time of `at`, refinedPeakFrequency of the
+// samples x (at times `time`, evenly spaced) within [t - before, t + after], clipped to the record, searched
+// in [fmin, fmax]; `fallback` where the window holds fewer than 64 samples.
+std::vector<double> peakTrack(const std::vector<double>& x, const std::vector<double>& time, const std::vector<double>& at,
+                              double before, double after, double fmin, double fmax, double fallback);
+
 // The highest bin with fmin <= f <= fmax. Throws std::invalid_argument when the band holds no bin.
 Peak findPeak(const Spectrum& spectrum, double fmin, double fmax);
 

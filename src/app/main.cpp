@@ -43,18 +43,7 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// A progress bar per stage on stderr.
-class StageProgress : public run::ProgressSink {
- public:
-  void beginStage(const std::string& stage, std::int64_t totalSteps, std::int64_t grains) override {
-    m_bar = std::make_unique<app::ProgressBar>(stage, totalSteps, grains);
-  }
-  void update(std::int64_t stageSteps, double time) override { m_bar->update(stageSteps, time); }
-  void endStage(double time) override { m_bar->finish(time); }
-
- private:
-  std::unique_ptr<app::ProgressBar> m_bar;
-};
+using app::StageProgress;
 
 struct SceneRunOptions {
   std::string scene = "teaching-demo";
@@ -421,11 +410,22 @@ int main(int argc, char** argv) {
 
 #ifdef BOOMING_WITH_RENDER
   app::RenderOptions renderOptions;
-  auto* renderCmd = cli.add_subcommand("render", "A run's trajectory.h5 as an MP4 video of the bed (colour by vz)");
-  renderCmd->add_option("dir", renderOptions.dir, "A run folder with trajectory.h5")->required();
-  renderCmd->add_option("-o,--output", renderOptions.output, "Video file (default DIR/video.mp4)");
+  auto* renderCmd = cli.add_subcommand("render", "An MP4 video of the bed (colour by vz): of a finished run's "
+                                                 "trajectory.h5, or of a scene simulated and rendered at once");
+  renderCmd->add_option("source", renderOptions.source,
+                        "A run folder with trajectory.h5, or a scene (shipped name or TOML file) to simulate")
+      ->required();
+  renderCmd->add_option("--set", renderOptions.overrides, "A scene: override a key (repeatable)");
+  renderCmd->add_option("--run-dir", renderOptions.runDir, "A scene: its run's folder (default recordings/<scene>/)");
+  renderCmd->add_option("-o,--output", renderOptions.output, "Video file (default <run folder>/video.mp4)");
   renderCmd->add_option("--camera", renderOptions.camera, "side | oblique | top")->capture_default_str();
-  renderCmd->add_option("--color", renderOptions.colour, "vz | speed | vx | height | mobile")->capture_default_str();
+  renderCmd->add_option("--color", renderOptions.colour,
+                        "vz | speed | vx | height | mobile | mode (vz band-passed around the mode frequency)")
+      ->capture_default_str();
+  renderCmd->add_option("--mode-band", renderOptions.modeBand,
+                        "The mode filter's bandwidth as a fraction of the mode frequency")
+      ->capture_default_str()
+      ->check(CLI::Range(0.02, 1.5));
   renderCmd->add_option("--size", renderOptions.size, "WIDTHxHEIGHT (even)")->capture_default_str();
   renderCmd->add_option("--fps", renderOptions.fps, "Video frames per second (one trajectory frame each)")
       ->capture_default_str();
@@ -506,7 +506,10 @@ int main(int argc, char** argv) {
     if (analyseCmd->parsed()) return analyseRun(analyseDir, analyseWindow, analyseForce);
     if (sonifyCmd->parsed()) return sonifyRun(sonifyOptions);
 #ifdef BOOMING_WITH_RENDER
-    if (renderCmd->parsed()) return app::renderRun(renderOptions);
+    if (renderCmd->parsed()) {
+      if (threadsOption->count() > 0) renderOptions.threads = threads;
+      return app::renderCommand(renderOptions);
+    }
 #endif
     if (dataCmd->parsed()) return runDataFile(data, threads);
   } catch (const std::exception& e) {

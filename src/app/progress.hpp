@@ -4,7 +4,10 @@
 
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <string>
+
+#include "run/runner.hpp"
 
 namespace booming::app {
 
@@ -27,6 +30,19 @@ class ProgressBar {
   int m_lastDecile = -1;
   std::chrono::steady_clock::time_point m_start;
   std::chrono::steady_clock::time_point m_lastDraw;
+};
+
+// A progress bar per stage of a run.
+class StageProgress : public run::ProgressSink {
+ public:
+  void beginStage(const std::string& stage, std::int64_t totalSteps, std::int64_t grains) override {
+    m_bar = std::make_unique<ProgressBar>(stage, totalSteps, grains);
+  }
+  void update(std::int64_t stageSteps, double time) override { m_bar->update(stageSteps, time); }
+  void endStage(double time) override { m_bar->finish(time); }
+
+ private:
+  std::unique_ptr<ProgressBar> m_bar;
 };
 
 }  // namespace booming::app

@@ -4,14 +4,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <thread>
 
+#include "analysis/band_pass.hpp"
 #include "analysis/spectrum.hpp"
 #include "app/progress.hpp"
 #include "core/protocol.hpp"
-#include "scene/scene.hpp"
-#include "sound/sonify.hpp"
-#include "ui/imgui_gl.hpp"
-#include "ui/spectrum_panel.hpp"
 #include "io/h5md.hpp"
 #include "io/text_file.hpp"
 #include "render/camera.hpp"
@@ -19,6 +21,11 @@
 #include "render/gl_context.hpp"
 #include "render/sphere_renderer.hpp"
 #include "render/video_encoder.hpp"
+#include "run/runner.hpp"
+#include "scene/scene.hpp"
+#include "sound/sonify.hpp"
+#include "ui/imgui_gl.hpp"
+#include "ui/spectrum_panel.hpp"
 
 namespace booming::app {
 
@@ -28,205 +35,202 @@ namespace {
 
 // The colour range follows the bulk of the bed, not its fastest grains: a few grains bouncing on the surface
 // would otherwise take the whole scale and leave the in-phase motion of the bulk white.
+// The mode filter leaves little but the mode, whose amplitude grows towards the surface: a higher percentile
+// keeps the top layers from saturating, so the growth stays visible.
 constexpr double kPercentile = 0.8;
+constexpr double kModePercentile = 0.95;
+constexpr double kGravity = 9.81;  // m/s^2, for the physical units of the panel and the sound
 
-double valueOf(render::ColourMode mode, std::size_t i, const std::vector<float>& x, const std::vector<float>& v) {
+// The value that colours grain i (the mode filter colours by vz, band-passed by the caller).
+float valueOf(render::ColourMode mode, std::size_t i, const std::vector<float>& x, const std::vector<float>& v) {
   switch (mode) {
-    case render::ColourMode::VerticalVelocity: return v[3 * i + 2];
+    case render::ColourMode::VerticalVelocity:
+    case render::ColourMode::ModeFilter: return v[3 * i + 2];
     case render::ColourMode::DownslopeVelocity: return v[3 * i];
     case render::ColourMode::Speed: return std::sqrt(v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] + v[3 * i + 2] * v[3 * i + 2]);
     case render::ColourMode::Height: return x[3 * i + 2];
-    case render::ColourMode::MobileFixed: return 0.0;
+    case render::ColourMode::MobileFixed: return 0.0f;
   }
-  return 0.0;
+  return 0.0f;
 }
 
-}  // namespace
-
-int renderRun(const RenderOptions& o) {
-  int width = 0, height = 0;
-  if (std::sscanf(o.size.c_str(), "%dx%d", &width, &height) != 2) {
-    throw render::RenderError("--size must be WIDTHxHEIGHT, e.g. 1280x720, not '" + o.size + "'");
+double percentileOf(const std::vector<float>& values, const std::vector<std::uint8_t>& fixed, std::vector<double>& scratch,
+                    double percentile) {
+  scratch.clear();
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!fixed[i]) scratch.push_back(std::abs(values[i]));
   }
-  const render::CameraPreset preset = render::parseCameraPreset(o.camera);
-  const render::ColourMode mode = render::parseColourMode(o.colour);
-  const io::TrajectoryReader trajectory(o.dir / "trajectory.h5");
-  if (trajectory.frames() == 0) throw render::RenderError((o.dir / "trajectory.h5").string() + " holds no frames");
-  const fs::path out = o.output.empty() ? o.dir / "video.mp4" : o.output;
-  if (fs::exists(out) && !o.force) {
-    throw render::RenderError(out.string() + " exists: choose another -o or pass --force to replace it");
-  }
-  const std::size_t n = trajectory.grains();
-  const auto& fixed = trajectory.fixed();
-  std::vector<float> x, v;
+  return render::robustRange(scratch, percentile);
+}
 
-  // Colour range: a fixed --range, or an envelope that follows the bed's agitation: the 80th percentile of
-  // |value| per frame, maximised over a window of +-2 mode periods (so the in-phase flashing of the mode
-  // keeps its contrast while it decays, and a single frame near the turning point is not rescaled).
-  double top = 1.0;
-  trajectory.frame(0, x, v);
-  for (std::size_t i = 0; i < n; ++i) top = std::max(top, static_cast<double>(x[3 * i + 2]) + trajectory.radius()[i]);
-  std::vector<double> percentile(trajectory.frames(), 1.0);
-  if (!o.range && mode != render::ColourMode::Height) {
-    std::vector<double> magnitudes;
-    for (std::size_t k = 0; k < trajectory.frames(); ++k) {
-      trajectory.frame(k, x, v);
-      magnitudes.clear();
-      for (std::size_t i = 0; i < n; ++i) {
-        if (!fixed[i]) magnitudes.push_back(std::abs(valueOf(mode, i, x, v)));
-      }
-      percentile[k] = render::robustRange(std::move(magnitudes), kPercentile);
-    }
-  }
+// The series behind the panel, growing with the run.
+struct Series {
+  std::vector<double> time, vz, ke;
+};
 
-  const auto& times = trajectory.times();
-  const double frameDt = times.size() > 1 ? (times.back() - times.front()) / static_cast<double>(times.size() - 1) : 0.0;
-  std::optional<double> modeFrequency = io::readJsonNumber(o.dir / "analysis.json", "refined_frequency");
-  if (!modeFrequency) modeFrequency = io::readJsonNumber(o.dir / "summary.json", "chain_mode_frequency");
-  double framesPerPeriod = 0.0;
-  if (modeFrequency && *modeFrequency > 0.0 && frameDt > 0.0) {
-    framesPerPeriod = 1.0 / (*modeFrequency * frameDt);
-    if (framesPerPeriod < 8.0) {
-      fmt::print(stderr, "warning: {:.1f} frames per period of the mode at f = {:.3f} sqrt(g/d): the video under-"
-                         "resolves it (8 or more wanted); lower output.frame_interval\n",
-                 framesPerPeriod, *modeFrequency);
-    }
-  }
+// Running spectra of the series up to a time: what the panel shows and where the mode filter centres.
+struct RunningSpectra {
+  std::vector<double> frequency, powerVz, powerKe;
+  double peakVz = 0.0, peakKe = 0.0;
+};
 
-  const auto window = static_cast<std::ptrdiff_t>(std::ceil(2.0 * std::max(framesPerPeriod, 4.0)));
-  auto rangeAt = [&](std::size_t k) {
-    if (o.range) return *o.range;
-    if (mode == render::ColourMode::Height) return top;
-    const auto from = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, static_cast<std::ptrdiff_t>(k) - window));
-    const auto to = std::min(percentile.size(), k + static_cast<std::size_t>(window) + 1);
-    return *std::max_element(percentile.begin() + static_cast<std::ptrdiff_t>(from),
-                             percentile.begin() + static_cast<std::ptrdiff_t>(to));
-  };
-  double rangeMin = 1e300, rangeMax = 0.0;
+RunningSpectra runningSpectra(const Series& s, std::size_t m, double chain) {
+  RunningSpectra r;
+  if (m < 256) return r;
+  const std::vector<double> vz(s.vz.begin(), s.vz.begin() + static_cast<std::ptrdiff_t>(m));
+  const std::vector<double> ke(s.ke.begin(), s.ke.begin() + static_cast<std::ptrdiff_t>(m));
+  const double dt = (s.time[m - 1] - s.time[0]) / static_cast<double>(m - 1);
+  const std::size_t segment = analysis::segmentLengthFor(m, 6);
+  const analysis::Spectrum sv = analysis::welch(vz, dt, segment);
+  const analysis::Spectrum se = analysis::welch(ke, dt, segment);
+  r.frequency = sv.frequency;
+  r.powerVz = sv.power;
+  r.powerKe = se.power;
+  r.peakVz = analysis::findPeak(sv, 0.1 * chain, 2.4 * chain).frequency;
+  r.peakKe = analysis::findPeak(se, 0.2 * chain, 2.4 * chain).frequency;
+  return r;
+}
 
-  // The spectrum panel: the series up to each frame, and the run's parameters from its state.
-  const bool panel = o.panel && fs::exists(o.dir / "series.h5") && fs::exists(o.dir / "state.h5");
-  io::SeriesColumn vzSeries, keSeries;
-  ui::SpectrumPanelData panelData;
+// What a video shows besides the grains: the run's parameters for the panel's text.
+struct RunFacts {
   std::string sceneLine, stiffnessLine;
-  if (panel) {
-    vzSeries = io::readSeries(o.dir / "series.h5", "vz_bed");
-    keSeries = io::readSeries(o.dir / "series.h5", "ke_translational");
-    const io::SavedState state = io::readState(o.dir / "state.h5");
-    const scene::Scene s = scene::parseScene(state.scene, (o.dir / "state.h5").string());
-    const double layers = core::layerCount(state.particles, state.box);
-    panelData.chain = core::chainModeFrequency(s.kn, std::max(1.0, layers));
-    panelData.maxFrequency = 2.5 * panelData.chain;
-    panelData.diameter = o.diameter;
-    panelData.hertzPerUnit = std::sqrt(9.81 / o.diameter);
-    const double newtonsPerMetre = s.kn * 2500.0 * 3.14159265358979 * o.diameter * o.diameter * 9.81 / 6.0;
-    sceneLine = fmt::format("{}: N = {}, nL = {:.1f}, theta = {:g} deg", s.name, state.particles.size(), layers,
-                            s.finalTheta());
-    stiffnessLine = fmt::format("kn = {:g} mg/d = {:.3g} N/m (glass), e_n = {:g}", s.kn, newtonsPerMetre,
-                                s.restitution);
-  }
-  const int panelWidth = panel ? 2 * static_cast<int>(0.2 * width) : 0;
-  const int viewWidth = width - panelWidth;
+  double chain = 0.0;  // sqrt(kn) / (4 nL), sqrt(g/d)
+};
 
-  render::OffscreenContext context(width, height);
-  render::SphereRenderer renderer;
-  std::unique_ptr<ui::ImGuiLayer> imgui;
-  if (panel) imgui = std::make_unique<ui::ImGuiLayer>(width, height, height >= 600 ? 18.0f : 13.0f);
-  const core::Box& box = trajectory.box();
-  const render::Camera camera = render::frameCell(preset, static_cast<float>(box.lx), static_cast<float>(box.ly),
-                                                  static_cast<float>(top), static_cast<float>(viewWidth) / height,
-                                                  o.orbit, o.zoom);
-  render::VideoSettings settings;
-  settings.width = width;
-  settings.height = height;
-  settings.fps = o.fps;
-  std::vector<float> soundtrack;
-  double grainUnits = 0.0;
-  if (o.audio) {
-    if (!fs::exists(o.dir / "series.h5")) {
-      throw render::RenderError((o.dir / "series.h5").string() + " is missing: --audio plays the run's series");
-    }
-    const io::SeriesColumn vz = io::readSeries(o.dir / "series.h5", "vz_bed");
-    // Grains of 4 periods of the mode (or 1 sqrt(d/g) when no frequency is known).
-    grainUnits = modeFrequency && *modeFrequency > 0.0 ? 4.0 / *modeFrequency : 1.0;
-    soundtrack = sound::granularTrack(vz.value, vz.time, times, o.fps, sound::PhysicalScale{o.diameter, 9.81}, grainUnits,
-                                      modeFrequency.value_or(0.0));
-    settings.audio = &soundtrack;
+RunFacts factsOf(const scene::Scene& s, const core::Particles& particles, const core::Box& box) {
+  RunFacts f;
+  const double layers = core::layerCount(particles, box);
+  f.chain = core::chainModeFrequency(s.kn, std::max(1.0, layers));
+  f.sceneLine = fmt::format("{}: N = {}, nL = {:.1f}, theta = {:g} deg", s.name, particles.size(), layers,
+                            s.finalTheta());
+  f.stiffnessLine = fmt::format("kn = {:g} mg/d = {{:.3g}} N/m (glass), e_n = {:g}", s.kn, s.restitution);
+  return f;
+}
+
+std::string colourLabel(render::ColourMode mode, double modeFrequency, double band) {
+  switch (mode) {
+    case render::ColourMode::VerticalVelocity: return "vz (up +), sqrt(gd) (grain colours; base gray)";
+    case render::ColourMode::DownslopeVelocity: return "vx (downslope +), sqrt(gd) (grain colours; base gray)";
+    case render::ColourMode::ModeFilter:
+      return fmt::format("vz band-passed at {:.2f} +- {:.2f} sqrt(g/d), sqrt(gd)", modeFrequency, 0.5 * band * modeFrequency);
+    default: return "";
   }
-  render::VideoEncoder encoder(out, settings);
-  render::SphereBatch batch;
-  batch.xyzr.resize(4 * n);
-  batch.rgba.resize(4 * n);
-  std::vector<std::uint8_t> pixels;
-  render::RenderStyle style;
-  ProgressBar progress("render", static_cast<std::int64_t>(trajectory.frames()), static_cast<std::int64_t>(n));
-  for (std::size_t k = 0; k < trajectory.frames(); ++k) {
-    trajectory.frame(k, x, v);
-    const double range = rangeAt(k);
-    rangeMin = std::min(rangeMin, range);
-    rangeMax = std::max(rangeMax, range);
+}
+
+// Draws the frames of a video: the bed (culled ray-cast impostors) on the right, the spectrum panel on the
+// left, into an OSMesa framebuffer owned here (so it lives on the thread that draws).
+class FrameComposer {
+ public:
+  struct Setup {
+    int width = 1280, height = 720;
+    render::CameraPreset preset = render::CameraPreset::Side;
+    render::ColourMode mode = render::ColourMode::VerticalVelocity;
+    float orbit = 0.0f, zoom = 1.0f;
+    bool panel = true;
+    core::Box box;
+    double top = 1.0;
+    double diameter = 200e-6;  // m
+    double kn = 0.0;           // mg/d
+    RunFacts facts;
+  };
+
+  explicit FrameComposer(const Setup& s)
+      : m_setup(s),
+        m_panelWidth(s.panel ? 2 * static_cast<int>(0.2 * s.width) : 0),
+        m_viewWidth(s.width - m_panelWidth),
+        m_context(s.width, s.height),
+        m_camera(render::frameCell(s.preset, static_cast<float>(s.box.lx), static_cast<float>(s.box.ly),
+                                   static_cast<float>(s.top), static_cast<float>(m_viewWidth) / s.height, s.orbit, s.zoom)) {
+    if (s.panel) m_imgui = std::make_unique<ui::ImGuiLayer>(s.width, s.height, s.height >= 600 ? 18.0f : 13.0f);
+    m_panel.chain = s.facts.chain;
+    m_panel.maxFrequency = 2.5 * s.facts.chain;
+    m_panel.diameter = s.diameter;
+    m_panel.hertzPerUnit = std::sqrt(kGravity / s.diameter);
+    const double newtonsPerMetre = s.kn * 2500.0 * 3.14159265358979 * s.diameter * s.diameter * kGravity / 6.0;
+    m_stiffnessLine = fmt::format(fmt::runtime(s.facts.stiffnessLine), newtonsPerMetre);
+  }
+
+  int panelWidth() const { return m_panelWidth; }
+  std::string description() const { return m_context.description(); }
+
+  // One frame: positions x (3 per grain, d), colour values, radii, fixed flags, the colour range, and the
+  // running spectra for the panel. Returns the RGBA pixels (rows from the top).
+  const std::vector<std::uint8_t>& draw(double time, const std::vector<float>& x, const std::vector<float>& values,
+                                        const std::vector<double>& radius, const std::vector<std::uint8_t>& fixed,
+                                        double range, const RunningSpectra& spectra, const std::string& label) {
+    const std::size_t n = radius.size();
+    m_batch.xyzr.resize(4 * n);
+    m_batch.rgba.resize(4 * n);
+    const render::ColourMode mode = m_setup.mode;
     for (std::size_t i = 0; i < n; ++i) {
-      batch.xyzr[4 * i] = x[3 * i];
-      batch.xyzr[4 * i + 1] = x[3 * i + 1];
-      batch.xyzr[4 * i + 2] = x[3 * i + 2];
-      batch.xyzr[4 * i + 3] = static_cast<float>(trajectory.radius()[i]);
+      m_batch.xyzr[4 * i] = x[3 * i];
+      m_batch.xyzr[4 * i + 1] = x[3 * i + 1];
+      m_batch.xyzr[4 * i + 2] = x[3 * i + 2];
+      m_batch.xyzr[4 * i + 3] = static_cast<float>(radius[i]);
       render::Rgba c = render::kFixedGray;
       if (!fixed[i]) {
-        const double value = valueOf(mode, i, x, v);
         c = mode == render::ColourMode::MobileFixed ? render::Rgba{230, 180, 90, 255}
-            : render::isSigned(mode)                ? render::diverging(value, range)
-                                                    : render::sequential(value, range);
+            : render::isSigned(mode)                ? render::diverging(values[i], range)
+                                                    : render::sequential(values[i], range);
       }
-      std::copy(c.begin(), c.end(), batch.rgba.begin() + static_cast<std::ptrdiff_t>(4 * i));
+      std::copy(c.begin(), c.end(), m_batch.rgba.begin() + static_cast<std::ptrdiff_t>(4 * i));
     }
-    renderer.render(batch, camera, viewWidth, height, style, static_cast<float>(box.lx), static_cast<float>(box.ly),
-                    static_cast<float>(top), panelWidth);
-    if (panel) {
-      std::size_t m = 0;
-      while (m < vzSeries.time.size() && vzSeries.time[m] <= times[k] + 1e-9) ++m;
-      panelData.frequency.clear();
-      panelData.powerVz.clear();
-      panelData.powerKe.clear();
-      panelData.peakVz = panelData.peakKe = 0.0;
-      if (m >= 256) {
-        const std::vector<double> vzPart(vzSeries.value.begin(), vzSeries.value.begin() + static_cast<std::ptrdiff_t>(m));
-        const std::vector<double> kePart(keSeries.value.begin(), keSeries.value.begin() + static_cast<std::ptrdiff_t>(m));
-        const double dt = (vzSeries.time[m - 1] - vzSeries.time[0]) / static_cast<double>(m - 1);
-        const std::size_t segment = analysis::segmentLengthFor(m, 6);
-        const analysis::Spectrum sv = analysis::welch(vzPart, dt, segment);
-        const analysis::Spectrum se = analysis::welch(kePart, dt, segment);
-        panelData.frequency = sv.frequency;
-        panelData.powerVz = sv.power;
-        panelData.powerKe = se.power;
-        panelData.peakVz = analysis::findPeak(sv, 0.1 * panelData.chain, 2.4 * panelData.chain).frequency;
-        panelData.peakKe = analysis::findPeak(se, 0.2 * panelData.chain, 2.4 * panelData.chain).frequency;
-      }
-      panelData.overlay = {fmt::format("t = {:.2f} sqrt(d/g) = {:.4f} s (d = {:.0f} um)", times[k],
-                                       times[k] / panelData.hertzPerUnit, o.diameter * 1e6),
-                           sceneLine, stiffnessLine,
-                           panelData.peakVz > 0.0
-                               ? fmt::format("peak f_v = {:.2f} sqrt(g/d) = {:.0f} Hz", panelData.peakVz,
-                                             panelData.peakVz * panelData.hertzPerUnit)
-                               : std::string("spectrum: collecting samples"),
-                           };
-      panelData.colourRange = render::isSigned(mode) ? range : 0.0;
-      panelData.colourLabel = fmt::format("{}, sqrt(gd) (grain colours; base gray)",
-                                          mode == render::ColourMode::VerticalVelocity ? "vz (up +)" : "vx (downslope +)");
-      imgui->frame([&] {
-        ui::drawSpectrumPanel(ImVec2(0.0f, 0.0f), ImVec2(static_cast<float>(panelWidth), static_cast<float>(height)),
-                              panelData);
+    m_renderer.render(m_batch, m_camera, m_viewWidth, m_setup.height, m_style, static_cast<float>(m_setup.box.lx),
+                      static_cast<float>(m_setup.box.ly), static_cast<float>(m_setup.top), m_panelWidth);
+    if (m_imgui) {
+      m_panel.frequency = spectra.frequency;
+      m_panel.powerVz = spectra.powerVz;
+      m_panel.powerKe = spectra.powerKe;
+      m_panel.peakVz = spectra.peakVz;
+      m_panel.peakKe = spectra.peakKe;
+      m_panel.overlay = {fmt::format("t = {:.2f} sqrt(d/g) = {:.4f} s (d = {:.0f} um)", time,
+                                     time / m_panel.hertzPerUnit, m_setup.diameter * 1e6),
+                         m_setup.facts.sceneLine, m_stiffnessLine,
+                         spectra.peakVz > 0.0 ? fmt::format("peak f_v = {:.2f} sqrt(g/d) = {:.0f} Hz", spectra.peakVz,
+                                                            spectra.peakVz * m_panel.hertzPerUnit)
+                                              : std::string("spectrum: collecting samples")};
+      m_panel.colourRange = render::isSigned(mode) ? range : 0.0;
+      m_panel.colourLabel = label;
+      m_imgui->frame([&] {
+        ui::drawSpectrumPanel(ImVec2(0.0f, 0.0f), ImVec2(static_cast<float>(m_panelWidth), static_cast<float>(m_setup.height)),
+                              m_panel);
       });
     }
-    context.readPixels(pixels);
-    encoder.addFrame(pixels.data());
-    progress.update(static_cast<std::int64_t>(k + 1), times[k]);
+    m_context.readPixels(m_pixels);
+    return m_pixels;
   }
-  encoder.finish();
-  progress.finish(times.back());
 
-  const fs::path sidecar = fs::path(out).replace_extension(".json");
+ private:
+  Setup m_setup;
+  int m_panelWidth;
+  int m_viewWidth;
+  render::OffscreenContext m_context;
+  render::SphereRenderer m_renderer;
+  render::Camera m_camera;
+  render::RenderStyle m_style;
+  std::unique_ptr<ui::ImGuiLayer> m_imgui;
+  ui::SpectrumPanelData m_panel;
+  std::string m_stiffnessLine;
+  render::SphereBatch m_batch;
+  std::vector<std::uint8_t> m_pixels;
+};
+
+struct VideoFacts {
+  fs::path out;
+  std::int64_t frames = 0;
+  double t0 = 0.0, t1 = 0.0, frameDt = 0.0;
+  double modeFrequency = 0.0;
+  double rangeMin = 0.0, rangeMax = 0.0;
+  std::string rangeRule, renderer, audio, source;
+  int panelWidth = 0;
+};
+
+void writeSidecar(const RenderOptions& o, int width, int height, const VideoFacts& v) {
+  const double framesPerPeriod = v.modeFrequency > 0.0 && v.frameDt > 0.0 ? 1.0 / (v.modeFrequency * v.frameDt) : 0.0;
+  const render::ColourMode mode = render::parseColourMode(o.colour);
+  const fs::path sidecar = fs::path(v.out).replace_extension(".json");
   io::writeTextAtomically(sidecar, fmt::format(
-        "{{\n  \"video\": \"{}\",\n  \"frames\": {},\n  \"fps\": {},\n  \"size\": [{}, {}],\n"
+        "{{\n  \"video\": \"{}\",\n  \"source\": \"{}\",\n  \"frames\": {},\n  \"fps\": {},\n  \"size\": [{}, {}],\n"
         "  \"view_columns\": [{}, {}],\n"
         "  \"simulated_time\": [{}, {}],\n  \"simulated_time_per_frame\": {:.6g},\n"
         "  \"simulated_time_per_video_second\": {:.6g},\n  \"mode_frequency\": {},\n"
@@ -235,21 +239,527 @@ int renderRun(const RenderOptions& o) {
         "  \"renderer\": \"{}\",\n"
         "  \"audio\": \"{}\",\n"
         "  \"units\": \"time sqrt(d/g), velocity sqrt(g d), frequency sqrt(g/d)\"\n}}\n",
-        out.filename().string(), trajectory.frames(), o.fps, width, height, panelWidth, width, times.front(),
-        times.back(), frameDt,
-        frameDt * o.fps, modeFrequency.value_or(0.0), framesPerPeriod, o.camera, o.colour, rangeMin, rangeMax,
-        o.range ? "fixed (--range)"
-                : fmt::format("envelope: {:.0f}th percentile of |value| per frame, maximised over +-{} frames", 100 * kPercentile, window),
+        v.out.filename().string(), v.source, v.frames, o.fps, width, height, v.panelWidth, width, v.t0, v.t1, v.frameDt,
+        v.frameDt * o.fps, v.modeFrequency, framesPerPeriod, o.camera, o.colour, v.rangeMin, v.rangeMax, v.rangeRule,
         render::isSigned(mode) ? "diverging: blue -range, white 0, red +range; fixed grains gray"
                                : "sequential: dark blue 0 to yellow range; fixed grains gray",
-        context.description(),
-        o.audio ? fmt::format("AAC mono 48 kHz: vz_bed at the physical scale of d = {:g} m (1 sqrt(g/d) = {:.1f} Hz), "
-                              "Hann grains of {:.3g} sqrt(d/g) around the frame shown, overlap-added with waveform-similarity alignment (WSOLA)",
-                              o.diameter, std::sqrt(9.81 / o.diameter), grainUnits)
-                : std::string("none")));
-  fmt::print("wrote {} ({} frames at {} fps, {:.4g} sqrt(d/g) per video second) and {}\n", out.string(),
-             trajectory.frames(), o.fps, frameDt * o.fps, sidecar.filename().string());
+        v.renderer, v.audio));
+  fmt::print("wrote {} ({} frames at {} fps, {:.4g} sqrt(d/g) per video second) and {}\n", v.out.string(), v.frames,
+             o.fps, v.frameDt * o.fps, sidecar.filename().string());
+}
+
+void warnIfAliased(double modeFrequency, double frameDt) {
+  if (modeFrequency > 0.0 && frameDt > 0.0 && 1.0 / (modeFrequency * frameDt) < 8.0) {
+    fmt::print(stderr, "warning: {:.1f} frames per period of the mode at f = {:.3f} sqrt(g/d): the video under-"
+                       "resolves it (8 or more wanted); lower output.frame_interval\n",
+               1.0 / (modeFrequency * frameDt), modeFrequency);
+  }
+}
+
+std::string audioNote(const RenderOptions& o, double grainUnits) {
+  return o.audio ? fmt::format("AAC mono 48 kHz: vz_bed at the physical scale of d = {:g} m (1 sqrt(g/d) = {:.1f} Hz), "
+                               "Hann grains of {:.3g} sqrt(d/g) around the frame shown, overlap-added with "
+                               "waveform-similarity alignment (WSOLA)",
+                               o.diameter, std::sqrt(kGravity / o.diameter), grainUnits)
+                 : std::string("none");
+}
+
+void parseSize(const RenderOptions& o, int& width, int& height) {
+  if (std::sscanf(o.size.c_str(), "%dx%d", &width, &height) != 2) {
+    throw render::RenderError("--size must be WIDTHxHEIGHT, e.g. 1280x720, not '" + o.size + "'");
+  }
+}
+
+// --- a finished run ----------------------------------------------------------------------------------------
+
+int renderFolder(const RenderOptions& o, const fs::path& dir) {
+  int width = 0, height = 0;
+  parseSize(o, width, height);
+  const render::CameraPreset preset = render::parseCameraPreset(o.camera);
+  const render::ColourMode mode = render::parseColourMode(o.colour);
+  const io::TrajectoryReader trajectory(dir / "trajectory.h5");
+  if (trajectory.frames() == 0) throw render::RenderError((dir / "trajectory.h5").string() + " holds no frames");
+  const fs::path out = o.output.empty() ? dir / "video.mp4" : o.output;
+  if (fs::exists(out) && !o.force) {
+    throw render::RenderError(out.string() + " exists: choose another -o or pass --force to replace it");
+  }
+  const std::size_t n = trajectory.grains();
+  const std::vector<std::uint8_t> fixed(trajectory.fixed().begin(), trajectory.fixed().end());
+  const auto& times = trajectory.times();
+  const std::size_t frames = trajectory.frames();
+  const double frameDt = frames > 1 ? (times.back() - times.front()) / static_cast<double>(frames - 1) : 0.0;
+  std::vector<float> x, v;
+
+  // The run's facts and series (for the panel, the mode's frequency and the sound).
+  const bool haveSeries = fs::exists(dir / "series.h5");
+  Series series;
+  if (haveSeries) {
+    const io::SeriesColumn vz = io::readSeries(dir / "series.h5", "vz_bed");
+    series.time = vz.time;
+    series.vz = vz.value;
+    series.ke = io::readSeries(dir / "series.h5", "ke_translational").value;
+  }
+  const bool panel = o.panel && haveSeries && fs::exists(dir / "state.h5");
+  RunFacts facts;
+  double kn = 0.0;
+  if (fs::exists(dir / "state.h5")) {
+    const io::SavedState state = io::readState(dir / "state.h5");
+    const scene::Scene s = scene::parseScene(state.scene, (dir / "state.h5").string());
+    facts = factsOf(s, state.particles, state.box);
+    kn = s.kn;
+  }
+  std::optional<double> modeFrequency = io::readJsonNumber(dir / "analysis.json", "refined_frequency");
+  if (!modeFrequency && series.time.size() >= 256 && facts.chain > 0.0) {
+    const double f = runningSpectra(series, series.time.size(), facts.chain).peakVz;
+    if (f > 0.0) modeFrequency = f;
+  }
+  if (!modeFrequency) modeFrequency = io::readJsonNumber(dir / "summary.json", "chain_mode_frequency");
+  warnIfAliased(modeFrequency.value_or(0.0), frameDt);
+  if (mode == render::ColourMode::ModeFilter && !(modeFrequency && *modeFrequency > 0.0)) {
+    throw render::RenderError(dir.string() + " has no mode frequency for the mode filter (no analysis.json, "
+                                             "series.h5 or summary.json): run booming analyse first");
+  }
+
+  double top = 1.0;
+  trajectory.frame(0, x, v);
+  for (std::size_t i = 0; i < n; ++i) top = std::max(top, static_cast<double>(x[3 * i + 2]) + trajectory.radius()[i]);
+
+  // Colour values: read as drawn, except for the mode filter, whose zero-phase band-pass needs every frame
+  // of every grain first (frames x grains floats).
+  // The mode filter's centre follows the mode as it drifts (a bed that stops rings lower while it compacts):
+  // the peak of vz_bed over +-4 periods of the run's mode around each frame, searched within a factor 1.6 of
+  // it, smoothed by a running median over 5 frames.
+  std::vector<float> filtered;
+  std::vector<double> centres;
+  if (mode == render::ColourMode::ModeFilter) {
+    const double f = *modeFrequency;
+    centres = series.time.empty() ? std::vector<double>(frames, f)
+                                  : analysis::peakTrack(series.vz, series.time, times, 4.0 / f, 4.0 / f, f / 1.6, 1.6 * f, f);
+    std::vector<double> smooth(centres);
+    for (std::size_t k = 0; k < frames; ++k) {
+      std::vector<double> near(centres.begin() + static_cast<std::ptrdiff_t>(k >= 2 ? k - 2 : 0),
+                               centres.begin() + static_cast<std::ptrdiff_t>(std::min(frames, k + 3)));
+      std::nth_element(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(near.size() / 2), near.end());
+      smooth[k] = near[near.size() / 2];
+    }
+    centres = smooth;
+    filtered.resize(frames * n);
+    for (std::size_t k = 0; k < frames; ++k) {
+      trajectory.frame(k, x, v);
+      for (std::size_t i = 0; i < n; ++i) filtered[k * n + i] = v[3 * i + 2];
+    }
+    std::vector<analysis::BandPassDesign> designs;
+    try {
+      for (double c : centres) designs.push_back(analysis::designBandPass(c, o.modeBand * c, 1.0 / frameDt));
+    } catch (const std::invalid_argument& e) {
+      throw render::RenderError(fmt::format("the mode filter at {:.3f} sqrt(g/d): {} (lower output.frame_interval)",
+                                            *modeFrequency, e.what()));
+    }
+    analysis::filterForwardBackward(designs, filtered, n);
+  }
+  std::vector<float> values(n);
+  const auto valuesAt = [&](std::size_t k) {
+    trajectory.frame(k, x, v);
+    if (mode == render::ColourMode::ModeFilter) {
+      std::copy(filtered.begin() + static_cast<std::ptrdiff_t>(k * n),
+                filtered.begin() + static_cast<std::ptrdiff_t>((k + 1) * n), values.begin());
+    } else {
+      for (std::size_t i = 0; i < n; ++i) values[i] = valueOf(mode, i, x, v);
+    }
+  };
+
+  // Colour range: a fixed --range, or an envelope that follows the bed's agitation: the 80th percentile of
+  // |value| per frame, maximised over a window of +-2 mode periods (so the in-phase flashing of the mode
+  // keeps its contrast while it decays, and a single frame near the turning point is not rescaled).
+  const double framesPerPeriod = modeFrequency && *modeFrequency > 0.0 && frameDt > 0.0 ? 1.0 / (*modeFrequency * frameDt) : 0.0;
+  const auto window = static_cast<std::ptrdiff_t>(std::ceil(2.0 * std::max(framesPerPeriod, 4.0)));
+  std::vector<double> percentile(frames, 1.0), scratch;
+  const double rangePercentile = mode == render::ColourMode::ModeFilter ? kModePercentile : kPercentile;
+  if (!o.range && mode != render::ColourMode::Height) {
+    for (std::size_t k = 0; k < frames; ++k) {
+      valuesAt(k);
+      percentile[k] = percentileOf(values, fixed, scratch, rangePercentile);
+    }
+  }
+  auto rangeAt = [&](std::size_t k) {
+    if (o.range) return *o.range;
+    if (mode == render::ColourMode::Height) return top;
+    const auto from = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, static_cast<std::ptrdiff_t>(k) - window));
+    const auto to = std::min(percentile.size(), k + static_cast<std::size_t>(window) + 1);
+    return *std::max_element(percentile.begin() + static_cast<std::ptrdiff_t>(from),
+                             percentile.begin() + static_cast<std::ptrdiff_t>(to));
+  };
+
+  FrameComposer::Setup setup;
+  setup.width = width;
+  setup.height = height;
+  setup.preset = preset;
+  setup.mode = mode;
+  setup.orbit = o.orbit;
+  setup.zoom = o.zoom;
+  setup.panel = panel;
+  setup.box = trajectory.box();
+  setup.top = top;
+  setup.diameter = o.diameter;
+  setup.kn = kn;
+  setup.facts = facts;
+  FrameComposer composer(setup);
+
+  render::VideoSettings settings;
+  settings.width = width;
+  settings.height = height;
+  settings.fps = o.fps;
+  std::vector<float> soundtrack;
+  double grainUnits = 0.0;
+  if (o.audio) {
+    if (!haveSeries) throw render::RenderError((dir / "series.h5").string() + " is missing: --audio plays the run's series");
+    // Grains of 4 periods of the mode (or 1 sqrt(d/g) when no frequency is known).
+    grainUnits = modeFrequency && *modeFrequency > 0.0 ? 4.0 / *modeFrequency : 1.0;
+    soundtrack = sound::granularTrack(series.vz, series.time, times, o.fps, sound::PhysicalScale{o.diameter, kGravity},
+                                      grainUnits, modeFrequency.value_or(0.0));
+    settings.audio = &soundtrack;
+  }
+  render::VideoEncoder encoder(out, settings);
+  std::string label = colourLabel(mode, modeFrequency.value_or(0.0), o.modeBand);
+  VideoFacts facts2;
+  facts2.rangeMin = 1e300;
+  ProgressBar progress("render", static_cast<std::int64_t>(frames), static_cast<std::int64_t>(n));
+  std::size_t m = 0;
+  for (std::size_t k = 0; k < frames; ++k) {
+    valuesAt(k);
+    const double range = rangeAt(k);
+    facts2.rangeMin = std::min(facts2.rangeMin, range);
+    facts2.rangeMax = std::max(facts2.rangeMax, range);
+    while (m < series.time.size() && series.time[m] <= times[k] + 1e-9) ++m;
+    const RunningSpectra spectra = panel ? runningSpectra(series, m, facts.chain) : RunningSpectra{};
+    if (!centres.empty()) label = colourLabel(mode, centres[k], o.modeBand);
+    encoder.addFrame(composer.draw(times[k], x, values, trajectory.radius(), fixed, range, spectra, label).data());
+    progress.update(static_cast<std::int64_t>(k + 1), times[k]);
+  }
+  encoder.finish();
+  progress.finish(times.back());
+
+  facts2.out = out;
+  facts2.source = dir.string();
+  facts2.frames = static_cast<std::int64_t>(frames);
+  facts2.t0 = times.front();
+  facts2.t1 = times.back();
+  facts2.frameDt = frameDt;
+  facts2.modeFrequency = modeFrequency.value_or(0.0);
+  facts2.rangeRule = o.range ? "fixed (--range)"
+                             : fmt::format("envelope: {:.0f}th percentile of |value| per frame, maximised over +-{} frames",
+                                           100 * rangePercentile, window);
+  if (mode == render::ColourMode::ModeFilter) {
+    const auto [lo, hi] = std::minmax_element(centres.begin(), centres.end());
+    facts2.rangeRule += fmt::format("; values: vz band-passed (2nd order, forward-backward, zero phase) around the "
+                                    "mode tracked over +-4 periods ({:.4g} to {:.4g} sqrt(g/d)), bandwidth {:.2g} of it",
+                                    *lo, *hi, o.modeBand);
+  }
+  facts2.renderer = composer.description();
+  facts2.audio = audioNote(o, grainUnits);
+  facts2.panelWidth = composer.panelWidth();
+  writeSidecar(o, width, height, facts2);
   return 0;
+}
+
+// --- a scene, simulated and rendered at once ---------------------------------------------------------------
+
+// A frame handed from the simulation thread to the render thread, with the series rows since the last one.
+struct LiveFrame {
+  double time = 0.0;
+  std::vector<float> x, v;
+  std::vector<std::uint8_t> fixed;
+  Series rows;
+  bool last = false;
+  // With the first frame only (the render thread makes no HDF5 call: Debian's HDF5 is not thread-safe).
+  std::vector<double> radius;
+  core::Box box;
+  RunFacts facts;
+};
+
+// The render thread's side of the pipeline: a bounded queue (the engine waits when the renderer falls
+// behind, so every frame is drawn), and the first error of the render thread, rethrown on the engine's.
+class FrameQueue {
+ public:
+  void push(LiveFrame f) {
+    std::unique_lock lock(m_mutex);
+    m_changed.wait(lock, [&] { return m_queue.size() < kDepth || m_error; });
+    if (m_error) std::rethrow_exception(m_error);
+    m_queue.push_back(std::move(f));
+    m_changed.notify_all();
+  }
+  LiveFrame pop() {
+    std::unique_lock lock(m_mutex);
+    m_changed.wait(lock, [&] { return !m_queue.empty(); });
+    LiveFrame f = std::move(m_queue.front());
+    m_queue.pop_front();
+    m_changed.notify_all();
+    return f;
+  }
+  void fail(std::exception_ptr e) {
+    const std::lock_guard lock(m_mutex);
+    m_error = e;
+    m_queue.clear();
+    m_changed.notify_all();
+  }
+  std::exception_ptr error() {
+    const std::lock_guard lock(m_mutex);
+    return m_error;
+  }
+
+ private:
+  static constexpr std::size_t kDepth = 4;
+  std::mutex m_mutex;
+  std::condition_variable m_changed;
+  std::deque<LiveFrame> m_queue;
+  std::exception_ptr m_error;
+};
+
+class PipelineObserver : public run::RunObserver {
+ public:
+  PipelineObserver(FrameQueue& queue, const scene::Scene& scene) : m_queue(queue), m_scene(scene) {}
+  void sample(double time, const core::BedSample& row) override {
+    m_rows.time.push_back(time);
+    m_rows.vz.push_back(row.vzBed);
+    m_rows.ke.push_back(row.keTranslational);
+  }
+  void frame(double time, const core::Particles& p, const core::Box& box) override {
+    LiveFrame f;
+    f.time = time;
+    const std::size_t n = p.size();
+    f.x.resize(3 * n);
+    f.v.resize(3 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+      // Positions wrapped into the cell, as trajectory.h5 stores them.
+      f.x[3 * i] = static_cast<float>(p.x[i] - box.lx * std::floor(p.x[i] / box.lx));
+      f.x[3 * i + 1] = static_cast<float>(p.y[i] - box.ly * std::floor(p.y[i] / box.ly));
+      f.x[3 * i + 2] = static_cast<float>(p.z[i]);
+      f.v[3 * i] = static_cast<float>(p.vx[i]);
+      f.v[3 * i + 1] = static_cast<float>(p.vy[i]);
+      f.v[3 * i + 2] = static_cast<float>(p.vz[i]);
+    }
+    f.fixed = p.fixed;
+    if (m_first) {
+      f.radius = p.radius;
+      f.box = box;
+      f.facts = factsOf(m_scene, p, box);
+      m_first = false;
+    }
+    f.rows = std::move(m_rows);
+    m_rows = Series{};
+    m_queue.push(std::move(f));
+  }
+
+ private:
+  FrameQueue& m_queue;
+  const scene::Scene& m_scene;
+  Series m_rows;
+  bool m_first = true;
+};
+
+int renderScene(const RenderOptions& o) {
+  int width = 0, height = 0;
+  parseSize(o, width, height);
+  const render::CameraPreset preset = render::parseCameraPreset(o.camera);
+  const render::ColourMode mode = render::parseColourMode(o.colour);
+  scene::Scene s = scene::loadScene(scene::resolveScenePath(o.source));
+  for (const auto& a : o.overrides) scene::applyOverride(s, a);
+  scene::validate(s, "the scene after --set");
+  if (o.threads > 0) s.threads = o.threads;
+  if (scene::expandSweep(s).size() > 1) {
+    throw render::RenderError("the scene '" + s.name + "' is a sweep: run it with booming run, then render each "
+                              "point's folder");
+  }
+  const fs::path dir = o.runDir.empty() ? fs::path("recordings") / s.name : o.runDir;
+  const fs::path out = o.output.empty() ? dir / "video.mp4" : o.output;
+  std::vector<fs::path> existing;
+  for (const auto& f : run::outputFiles()) {
+    if (fs::exists(dir / f)) existing.push_back(dir / f);
+  }
+  if (fs::exists(out)) existing.push_back(out);
+  if (!existing.empty() && !o.force) {
+    throw render::RenderError(existing.front().string() + " exists: choose another folder with --run-dir (and -o), "
+                              "render the finished run with booming render " + dir.string() + ", or pass --force");
+  }
+  if (!(s.frameInterval > 0.0)) {
+    throw render::RenderError("the scene '" + s.name + "' writes no frames: set output.frame_interval (e.g. --set "
+                              "output.frame_interval=0.025, 8 or more frames per period of the mode)");
+  }
+  StageProgress progress;
+  run::Runner runner(s, dir, &progress);  // every parameter is checked before anything is written
+  fs::create_directories(dir);
+  for (const auto& f : run::outputFiles()) fs::remove(dir / f);
+
+  FrameQueue queue;
+  PipelineObserver observer(queue, s);
+  // On few cores the engine and the renderer (llvmpipe's and x264's threads) would contend: while a video is
+  // drawn the run stage uses one engine thread fewer than the machine has (measured on 2 cores: 19.6 s for
+  // what takes 11 s to simulate and 15 s to render one after the other).
+  const int cores = static_cast<int>(std::max(2u, std::thread::hardware_concurrency()));
+  runner.setObserver(&observer, o.threads > 0 ? o.threads : std::min(static_cast<int>(s.threads), cores - 1));
+  VideoFacts facts;
+  double renderBusy = 0.0;
+
+  // The render thread: its own OSMesa context, composer and encoder. The first frame fixes the framing.
+  std::thread renderThread([&] {
+    try {
+      LiveFrame first = queue.pop();
+      if (first.last) return;
+      const RunFacts runFacts = first.facts;
+      const std::vector<double> radius = first.radius;
+      const std::size_t n = radius.size();
+      double top = 1.0;
+      for (std::size_t i = 0; i < n; ++i) top = std::max(top, static_cast<double>(first.x[3 * i + 2]) + radius[i]);
+      FrameComposer::Setup setup;
+      setup.width = width;
+      setup.height = height;
+      setup.preset = preset;
+      setup.mode = mode;
+      setup.orbit = o.orbit;
+      setup.zoom = o.zoom;
+      setup.panel = o.panel;
+      setup.box = first.box;
+      setup.top = top;
+      setup.diameter = o.diameter;
+      setup.kn = s.kn;
+      setup.facts = runFacts;
+      FrameComposer composer(setup);
+      render::VideoSettings settings;
+      settings.width = width;
+      settings.height = height;
+      settings.fps = o.fps;
+      settings.lateAudio = o.audio;
+      render::VideoEncoder encoder(out, settings);
+
+      // Live versions of the offline rules: the colour envelope looks back only (+-2 periods becomes the last
+      // 4), and the mode filter is causal, centred on the running spectrum's peak (the chain model's until
+      // the spectrum has samples), its design following the peak as it moves.
+      const double frameDt = s.frameInterval;
+      Series series;
+      std::vector<double> frameTimes, percentiles, scratch;
+      std::vector<float> values(n);
+      analysis::BandPassBank bank(n);
+      double centre = 0.0;
+      facts.rangeMin = 1e300;
+      std::string label = colourLabel(mode, runFacts.chain, o.modeBand);
+      double peak = 0.0;
+      for (LiveFrame f = std::move(first); !f.last; f = queue.pop()) {
+        const auto busyFrom = std::chrono::steady_clock::now();
+        series.time.insert(series.time.end(), f.rows.time.begin(), f.rows.time.end());
+        series.vz.insert(series.vz.end(), f.rows.vz.begin(), f.rows.vz.end());
+        series.ke.insert(series.ke.end(), f.rows.ke.begin(), f.rows.ke.end());
+        const bool needSpectra = o.panel || mode == render::ColourMode::ModeFilter;
+        const RunningSpectra spectra = needSpectra ? runningSpectra(series, series.time.size(), runFacts.chain) : RunningSpectra{};
+        if (spectra.peakVz > 0.0) peak = spectra.peakVz;
+        double local = peak;  // the mode filter's centre: the peak of the last 8 periods (causal)
+        if (mode == render::ColourMode::ModeFilter && peak > 0.0) {
+          local = analysis::peakTrack(series.vz, series.time, {f.time}, 8.0 / peak, 0.0, peak / 1.6, 1.6 * peak, peak)[0];
+        }
+        for (std::size_t i = 0; i < n; ++i) values[i] = valueOf(mode, i, f.x, f.v);
+        if (mode == render::ColourMode::ModeFilter) {
+          const double want = std::min(local > 0.0 ? local : runFacts.chain, 0.4 / frameDt);
+          if (std::abs(want - centre) > 0.02 * want) {
+            centre = want;
+            bank.setDesign(analysis::designBandPass(centre, o.modeBand * centre, 1.0 / frameDt));
+            label = colourLabel(mode, centre, o.modeBand);
+          }
+          bank.step(values.data());
+        }
+        percentiles.push_back(percentileOf(values, f.fixed, scratch,
+                                           mode == render::ColourMode::ModeFilter ? kModePercentile : kPercentile));
+        const double periodFrames = 1.0 / (std::max(peak > 0.0 ? peak : runFacts.chain, 1e-6) * frameDt);
+        const auto window = static_cast<std::size_t>(std::ceil(4.0 * std::max(periodFrames, 4.0)));
+        double range = o.range.value_or(0.0);
+        if (!o.range) {
+          range = mode == render::ColourMode::Height
+                      ? top
+                      : *std::max_element(percentiles.end() - static_cast<std::ptrdiff_t>(std::min(window, percentiles.size())),
+                                          percentiles.end());
+        }
+        facts.rangeMin = std::min(facts.rangeMin, range);
+        facts.rangeMax = std::max(facts.rangeMax, range);
+        encoder.addFrame(composer.draw(f.time, f.x, values, radius, f.fixed, range,
+                                       o.panel ? spectra : RunningSpectra{}, label).data());
+        frameTimes.push_back(f.time);
+        renderBusy += std::chrono::duration<double>(std::chrono::steady_clock::now() - busyFrom).count();
+      }
+      std::vector<float> soundtrack;
+      double grainUnits = 0.0;
+      if (o.audio) {
+        grainUnits = peak > 0.0 ? 4.0 / peak : 1.0;
+        soundtrack = sound::granularTrack(series.vz, series.time, frameTimes, o.fps,
+                                          sound::PhysicalScale{o.diameter, kGravity}, grainUnits, peak);
+      }
+      encoder.finish(o.audio ? &soundtrack : nullptr);
+      facts.out = out;
+      facts.source = "scene " + s.name + " (simulated and rendered in one pipeline)";
+      facts.frames = static_cast<std::int64_t>(frameTimes.size());
+      facts.t0 = frameTimes.front();
+      facts.t1 = frameTimes.back();
+      facts.frameDt = frameTimes.size() > 1 ? (facts.t1 - facts.t0) / static_cast<double>(frameTimes.size() - 1) : 0.0;
+      facts.modeFrequency = peak;
+      facts.rangeRule = o.range ? "fixed (--range)"
+                                : fmt::format("live envelope: {:.0f}th percentile of |value| per frame, maximised over the "
+                                              "last 4 mode periods",
+                                              mode == render::ColourMode::ModeFilter ? 100 * kModePercentile : 100 * kPercentile);
+      if (mode == render::ColourMode::ModeFilter) {
+        facts.rangeRule += fmt::format("; values: vz band-passed (2nd order, causal) at the peak of the last 8 periods, "
+                                       "bandwidth {:.2g} of it", o.modeBand);
+      }
+      facts.renderer = composer.description();
+      facts.audio = audioNote(o, grainUnits);
+      facts.panelWidth = composer.panelWidth();
+    } catch (...) {
+      queue.fail(std::current_exception());
+    }
+  });
+
+  const auto started = std::chrono::steady_clock::now();
+  try {
+    const run::RunResult result = runner.run();
+    LiveFrame end;
+    end.last = true;
+    queue.push(std::move(end));
+    renderThread.join();
+    if (auto e = queue.error()) std::rethrow_exception(e);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    double runStage = 0.0;
+    for (const auto& st : result.stages) {
+      if (st.name == "run") runStage = st.wallSeconds;
+    }
+    fmt::print("pipeline: {} frames drawn and encoded beside the simulation: render thread busy {:.1f} s; "
+               "run stage {:.1f} s; whole job {:.1f} s\n",
+               facts.frames, renderBusy, runStage, wall);
+  } catch (...) {
+    if (renderThread.joinable()) {
+      LiveFrame end;
+      end.last = true;
+      try {
+        queue.push(std::move(end));
+      } catch (...) {
+      }
+      renderThread.join();
+    }
+    throw;
+  }
+  warnIfAliased(facts.modeFrequency, facts.frameDt);
+  writeSidecar(o, width, height, facts);
+  return 0;
+}
+
+}  // namespace
+
+int renderCommand(const RenderOptions& o) {
+  const fs::path source(o.source);
+  if (fs::is_directory(source)) {
+    if (!fs::exists(source / "trajectory.h5")) {
+      throw render::RenderError(source.string() + " holds no trajectory.h5: run a scene with output.frame_interval > 0, "
+                                                  "or render a scene directly (booming render SCENE)");
+    }
+    if (!o.overrides.empty()) throw render::RenderError("--set applies to a scene, not to a finished run's folder");
+    return renderFolder(o, source);
+  }
+  return renderScene(o);
 }
 
 }  // namespace booming::app

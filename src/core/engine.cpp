@@ -194,6 +194,12 @@ void Engine::finalThenInitialIntegrate() {
   halfKick<Update::KickKickDrift>(m_particles, m_config.dt, m_config.threads);
 }
 
+void Engine::setThreads(int threads) {
+  if (threads < 1) throw ParameterError("threads must be at least 1");
+  m_config.threads = threads;
+  m_backend->setThreads(threads);
+}
+
 void Engine::setFloor(std::optional<double> floorZ) {
   if (floorZ == m_config.floorZ) return;
   m_config.floorZ = floorZ;

@@ -74,6 +74,8 @@ class ForceBackend {
   // Elastic energy stored in the contacts of the last force computation (normal springs, and tangential
   // springs of Hooke contacts), m g d.
   virtual double elasticEnergy(const Particles& particles, const ContactParams& contact) const = 0;
+  // Worker threads from the next computation on (results do not depend on it).
+  virtual void setThreads(int /*threads*/) {}
 };
 
 class Engine {
@@ -105,6 +107,8 @@ class Engine {
   void setContact(const ContactParams& contact);
   void setTimeStep(double dt);
   void setFloor(std::optional<double> floorZ);
+  // Worker threads from the next step on (the results are the same for every count).
+  void setThreads(int threads);
   // Gives direct access to the grains; the neighbour list is rebuilt and forces recomputed before the next
   // step. Contact history is kept by grain id.
   Particles& editParticles();

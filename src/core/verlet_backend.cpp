@@ -45,6 +45,7 @@ std::vector<std::size_t> evenSplit(std::size_t n, int parts) {
 class VerletBackend final : public ForceBackend {
  public:
   VerletBackend(double skin, int threads) : m_skin(skin), m_threads(threads) {}
+  void setThreads(int threads) override { m_threads = std::max(1, threads); }
 
   void compute(Particles& p, const Box& box, const ContactParams& contact, const Eigen::Vector3d& gravity,
                double dt, bool updateHistory) override {

@@ -67,6 +67,8 @@ struct Runner::Impl {
   scene::Scene scene;
   fs::path out;
   ProgressSink* progress = nullptr;
+  RunObserver* follower = nullptr;
+  int followerThreads = 0;
   std::unique_ptr<core::Engine> engine;
   std::mt19937_64 rng;
   std::string stage = "pour";
@@ -289,15 +291,19 @@ struct Runner::Impl {
       trajectory = std::make_unique<io::TrajectoryWriter>(out / "trajectory.h5", engine->particles(), engine->box(),
                                                           resumedRunStage, static_cast<std::size_t>(frames));
     }
+    if (followerThreads > 0) engine->setThreads(followerThreads);
     timed("run", total, [&] {
       while (stageStep < total) {
         const std::int64_t n = std::min(sampleSteps, total - stageStep);
         engine->run(n, [&](const core::Engine& e) { observer->accumulate(e.particles()); });
         stageStep += n;
-        series->append(engine->stepCount(), engine->time(), observer->take());
+        const core::BedSample row = observer->take();
+        series->append(engine->stepCount(), engine->time(), row);
+        if (follower) follower->sample(engine->time(), row);
         ++seriesRows;
         if (trajectory && seriesRows % frameEvery == 0) {
           trajectory->append(engine->stepCount(), engine->time(), engine->particles());
+          if (follower) follower->frame(engine->time(), engine->particles(), engine->box());
           ++frames;
         }
         fixFallen();
@@ -311,6 +317,7 @@ struct Runner::Impl {
         maybeCheckpoint();
       }
     });
+    if (followerThreads > 0) engine->setThreads(static_cast<int>(scene.threads));
   }
 
   RunResult runAll() {
@@ -477,5 +484,10 @@ Runner::~Runner() = default;
 RunResult Runner::run() { return m_impl->runAll(); }
 
 const scene::Scene& Runner::scene() const { return m_impl->scene; }
+
+void Runner::setObserver(RunObserver* observer, int runStageThreads) {
+  m_impl->follower = observer;
+  m_impl->followerThreads = runStageThreads;
+}
 
 }  // namespace booming::run

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "core/observables.hpp"
+#include "core/engine.hpp"
 #include "scene/scene.hpp"
 
 namespace booming::run {
@@ -27,6 +29,17 @@ class ProgressSink {
   virtual void beginStage(const std::string& stage, std::int64_t totalSteps, std::int64_t grains) = 0;
   virtual void update(std::int64_t stageSteps, double time) = 0;
   virtual void endStage(double time) = 0;
+};
+
+// Sees the measured run as it is written (on the simulation thread: copy what must outlive the call).
+// This is how a live consumer (a video pipeline, an explorer) follows a run without reading its files.
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  // One row of series.h5 at `time` (sqrt(d/g)).
+  virtual void sample(double time, const core::BedSample& row) = 0;
+  // One frame of trajectory.h5 at `time`.
+  virtual void frame(double time, const core::Particles& particles, const core::Box& box) = 0;
 };
 
 struct StageReport {
@@ -66,6 +79,9 @@ class Runner {
   // Runs every remaining stage, writes summary.json, and returns what was done.
   RunResult run();
   const scene::Scene& scene() const;
+  // Follows the run stage (not owned; null: none). Set before run(). runStageThreads > 0 runs the engine
+  // with that many threads during the run stage (a live consumer on the other cores), the same results.
+  void setObserver(RunObserver* observer, int runStageThreads = 0);
 
  private:
   struct Impl;

@@ -53,3 +53,31 @@ set +e
 "$booming" render "$work/run" --camera sideways --force > /dev/null 2>&1; code=$?
 [ $code -eq 2 ] || { echo "FAILED: a bad camera exited $code"; exit 1; }
 echo "render: video and sidecar ok"
+# The same small scene simulated and rendered in one pipeline (booming render SCENE): the run's folder is
+# complete, the video has a frame per trajectory frame, an AAC track as long as it, and a sidecar that names
+# the pipeline; rendering the finished folder afterwards gives the same frame count. A scene that writes no
+# frames is refused (exit 2) before anything runs.
+small=(--set grains.count=600 --set box.lx=8 --set box.ly=8 --set pour.time=4 --set tilt.time=2 --set run.time=1
+       --set output.frame_interval=0.05)
+"$booming" render teaching-demo "${small[@]}" --run-dir "$work/live" --size 320x180 --audio > "$work/live.log" 2>&1 ||
+  { cat "$work/live.log"; echo "FAILED: booming render SCENE"; exit 1; }
+for f in state.h5 series.h5 trajectory.h5 summary.json video.mp4 video.json; do
+  [ -f "$work/live/$f" ] || { echo "FAILED: the pipeline left no $f"; exit 1; }
+done
+live=$(ffprobe -v error -select_streams v -count_frames -show_entries stream=nb_read_frames -of csv=p=0 "$work/live/video.mp4")
+liveaudio=$(ffprobe -v error -select_streams a -show_entries stream=codec_name -of csv=p=0 "$work/live/video.mp4")
+echo "pipeline: $live frames, audio $liveaudio; $(grep pipeline: "$work/live.log")"
+[ "$live" = 20 ] && [ "$liveaudio" = aac ] || { echo "FAILED: expected 20 frames and an AAC track"; exit 1; }
+grep -q '"source": "scene teaching-demo (simulated and rendered in one pipeline)"' "$work/live/video.json" ||
+  { echo "FAILED: the sidecar does not name the pipeline"; exit 1; }
+"$booming" render "$work/live" -o "$work/live/again.mp4" --size 320x180 --color mode > /dev/null 2>&1
+again=$(ffprobe -v error -select_streams v -count_frames -show_entries stream=nb_read_frames -of csv=p=0 "$work/live/again.mp4")
+[ "$again" = "$live" ] || { echo "FAILED: the folder renders $again frames, the pipeline $live"; exit 1; }
+grep -q 'band-passed' "$work/live/again.json" || { echo "FAILED: the mode filter's sidecar"; exit 1; }
+set +e
+"$booming" render teaching-demo --set output.frame_interval=0 --run-dir "$work/none" > "$work/none.log" 2>&1
+code=$?
+set -e
+[ "$code" = 2 ] && grep -q "output.frame_interval" "$work/none.log" && [ ! -e "$work/none" ] ||
+  { cat "$work/none.log"; echo "FAILED: a scene without frames: exit $code"; exit 1; }
+echo "render SCENE: ok"

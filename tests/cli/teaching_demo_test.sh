@@ -3,7 +3,7 @@
 # peak at least 10 times its background, and the vertical velocities of a layer near the bottom and a layer
 # near the top are coherent (>= 0.8) at that frequency; and in its video (decoded back from the MP4) the
 # slabs of the bed flash at that frequency within 5%, in phase, more strongly upward
-# (bench/video_shows_mode.py).
+# (bench/video_shows_mode.py); and in its mode-filtered video (--color mode) in phase over every slab.
 set -euo pipefail
 booming=$1
 work=$(mktemp -d)
@@ -22,3 +22,8 @@ PY
 /usr/bin/python3 "$(dirname "$0")/../../bench/video_shows_mode.py" "$work/demo" > "$work/visible.json" ||
   { cat "$work/visible.json"; echo "FAILED: the mode is not visible in the video"; exit 1; }
 /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(f\"video: slabs at {[round(s['frequency'],3) for s in d['slabs']]} vs f_v {d['f_v_series']:.3f}, phase spread {d['phase_spread_deg']:.1f} deg, amplitude grows upward: {d['amplitude_grows_upward']}\")" "$work/visible.json"
+"$booming" render "$work/demo" --size 640x360 --color mode -o "$work/demo/mode.mp4" > "$work/render.log" 2>&1 ||
+  { cat "$work/render.log"; exit 1; }
+/usr/bin/python3 "$(dirname "$0")/../../bench/video_shows_mode.py" "$work/demo" "$work/demo/mode.mp4" --mode-filter \
+  > "$work/mode.json" || { cat "$work/mode.json"; echo "FAILED: the mode filter does not show the mode"; exit 1; }
+/usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(f\"mode filter: slabs at {[round(s['frequency'],3) for s in d['slabs']]} vs f_v {d['f_v_series']:.3f}, phase spread over all slabs {d['phase_spread_deg']:.1f} deg, amplitudes {[round(s['amplitude'],2) for s in d['slabs']]}\")" "$work/mode.json"

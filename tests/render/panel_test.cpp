@@ -1,6 +1,6 @@
 // The spectrum panel, drawn by Dear ImGui into an OSMesa frame: for a synthetic tone at 5 sqrt(g/d) the
 // spectrum's peak is found there and its marker (red) is drawn at the pixel column of 5 on the axis; the
-// chain model's marker (green) at its own frequency.
+// chain model's marker (green) at its own frequency; the Hz axis (amber) is drawn.
 
 #include <gtest/gtest.h>
 
@@ -69,6 +69,15 @@ TEST(SpectrumPanel, PeakMarkerSitsAtTheTonesFrequency) {
   }
   EXPECT_TRUE(red) << "no red peak marker at column " << peakColumn << " (row " << row << ")";
   EXPECT_TRUE(green) << "no green chain marker at column " << chainColumn;
+  // The second frequency axis, in Hz for the chosen grain diameter, is drawn in amber under each plot.
+  std::size_t amber = 0;
+  for (int r = 0; r < kH; ++r) {
+    for (int c = 0; c < kW; ++c) {
+      const auto p = pixel(c, r);
+      amber += p[0] > 240 && p[1] > 194 && p[1] < 208 && p[2] > 110 && p[2] < 132;
+    }
+  }
+  EXPECT_GT(amber, 200u) << "no Hz axis";
 }
 
 TEST(Plot, NiceTicksAreRoundNumbers) {

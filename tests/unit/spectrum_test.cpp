@@ -70,5 +70,21 @@ TEST(Spectrum, RefusesSegmentsThatDoNotFit) {
   EXPECT_THROW(findPeak(s, 100.0, 200.0), std::invalid_argument);
 }
 
+TEST(PeakTrack, FollowsADriftingTone) {
+  // A tone whose frequency rises linearly from 4 to 6 over 40 time units (phase = 2 pi (4 t + t^2 / 40)):
+  // the track, over windows of +-2 units, is the instantaneous frequency within 1%.
+  const double dt = 0.0025;
+  std::vector<double> t, x;
+  for (double s = 0.0; s < 40.0; s += dt) {
+    t.push_back(s);
+    x.push_back(std::sin(2.0 * 3.14159265358979 * (4.0 * s + s * s / 40.0)));
+  }
+  const std::vector<double> at = {5.0, 20.0, 35.0};
+  const std::vector<double> track = peakTrack(x, t, at, 2.0, 2.0, 2.0, 10.0, -1.0);
+  for (std::size_t k = 0; k < at.size(); ++k) EXPECT_NEAR(track[k], 4.0 + at[k] / 20.0, 0.01 * track[k]) << at[k];
+  // Outside the record the fallback stands.
+  EXPECT_EQ(peakTrack(x, t, {100.0}, 2.0, 2.0, 2.0, 10.0, -1.0)[0], -1.0);
+}
+
 }  // namespace
 }  // namespace booming::analysis
