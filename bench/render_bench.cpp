@@ -4,6 +4,7 @@
 //   render_bench DATA|--grains N [--size 1280x720] [--frames 60] [--video out.mp4] [--png out.ppm]
 //                [--write-data bed.data]   (the generated bed as a LAMMPS data file, for LAMMPS's renderer)
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -70,12 +71,18 @@ int main(int argc, char** argv) {
     renderer.render(batch, camera, width, height, style, float(box.lx), float(box.ly), float(top));
     context.readPixels(pixels);
   }
+  // Draw-only: the best of three blocks of `frames` (llvmpipe sometimes stalls a block while it compiles
+  // shader variants in the background).
+  double renderSeconds = 1e300;
   auto t0 = std::chrono::steady_clock::now();
-  for (int f = 0; f < frames; ++f) {
-    renderer.render(batch, camera, width, height, style, float(box.lx), float(box.ly), float(top));
-    context.readPixels(pixels);
+  for (int block = 0; block < 3; ++block) {
+    t0 = std::chrono::steady_clock::now();
+    for (int f = 0; f < frames; ++f) {
+      renderer.render(batch, camera, width, height, style, float(box.lx), float(box.ly), float(top));
+      context.readPixels(pixels);
+    }
+    renderSeconds = std::min(renderSeconds, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
-  const double renderSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   render::VideoSettings settings;
   settings.width = width;
   settings.height = height;

@@ -54,12 +54,15 @@ void main() {
   if (disc < 0.0) discard;
   vec3 hit = d * (b - sqrt(disc));
   vec3 n = (hit - vCentre) / vRadius;
-  vec4 clip = proj * vec4(hit, 1.0);
-  gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;
-  vec3 light = normalize(vec3(0.35, 0.6, 0.72));
+  // Window depth of the hit: for a perspective projection clip.z / clip.w = -proj[2][2] - proj[3][2] / z.
+  gl_FragDepth = 0.5 * (-proj[2][2] - proj[3][2] / hit.z) + 0.5;
+  const vec3 light = vec3(0.3498, 0.5997, 0.7197);  // normalize(0.35, 0.6, 0.72)
   float facing = max(dot(n, -d), 0.0);
   float diffuse = max(dot(n, light), 0.0);
-  float specular = pow(max(dot(n, normalize(light - d)), 0.0), 48.0);
+  // Specular power 48 by squaring (x^32 x^16), cheaper than pow's exp2(log2) on llvmpipe.
+  float s1 = max(dot(n, normalize(light - d)), 0.0);
+  float s2 = s1 * s1, s4 = s2 * s2, s8 = s4 * s4, s16 = s8 * s8;
+  float specular = s16 * s16 * s16;
   float rim = 0.5 + 0.5 * facing;  // darker towards the outline: touching spheres stay apart
   vec3 c = vColour * (0.42 + 0.58 * diffuse) * rim + 0.12 * specular;
   if (facing < outline) c *= 0.3;

@@ -63,6 +63,7 @@ if(BOOMING_BUILD_APP)
   add_executable(booming
     app/main.cpp
     app/progress.cpp
+    app/hertz_command.cpp
   )
   if(BOOMING_BUILD_RENDER)
     target_sources(booming PRIVATE app/render_command.cpp)

@@ -54,6 +54,8 @@ if(BOOMING_BUILD_APP)
     add_test(NAME cli.teaching_demo_shows_the_mode COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/teaching_demo_test.sh
                                                           $<TARGET_FILE:booming>)
     set_tests_properties(cli.teaching_demo_shows_the_mode PROPERTIES LABELS physics PROCESSORS 2)
+    add_test(NAME cli.hertz COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/hertz_test.sh $<TARGET_FILE:booming>)
+    set_tests_properties(cli.hertz PROPERTIES LABELS unit)
     add_test(NAME cli.render_video COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_video_test.sh $<TARGET_FILE:booming>)
     set_tests_properties(cli.render_video PROPERTIES LABELS render PROCESSORS 2)
   endif()

@@ -8,6 +8,7 @@ add_library(booming_ui
   imgui_gl.cpp
   plot.cpp
   spectrum_panel.cpp
+  figure.cpp
   ${IMGUI_OPENGL3_BACKEND}
 )
 set_source_files_properties(${IMGUI_OPENGL3_BACKEND} PROPERTIES

@@ -25,6 +25,7 @@
 #include "render/gl_context.hpp"
 #include "render/video_encoder.hpp"
 #endif
+#include "app/hertz_command.hpp"
 #include "core/engine.hpp"
 #include "io/export.hpp"
 #include "io/h5md.hpp"
@@ -441,6 +442,22 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1e-7, 1.0));
 #endif
 
+  app::HertzOptions hertzOptions;
+  auto* hertzCmd = cli.add_subcommand("hertz", "The paper's Hertz estimate for real grains: K, kn d/mg, kn in N/m, the "
+                                               "overlap, the chain model's Hz and the softening for the dunes' Hz");
+  hertzCmd->add_option("--diameter", hertzOptions.diameter, "Grain diameter d, m")->capture_default_str()->check(CLI::PositiveNumber);
+  hertzCmd->add_option("--layers", hertzOptions.layers, "Depth of the bed nL = H/d")->capture_default_str()->check(CLI::PositiveNumber);
+  hertzCmd->add_option("--young", hertzOptions.material.young, "Young's modulus E, Pa (glass)")->capture_default_str()->check(CLI::PositiveNumber);
+  hertzCmd->add_option("--poisson", hertzOptions.material.poisson, "Poisson ratio nu")->capture_default_str()->check(CLI::Range(-0.99, 0.49));
+  hertzCmd->add_option("--density", hertzOptions.material.density, "Grain density rho, kg/m^3")->capture_default_str()->check(CLI::PositiveNumber);
+  hertzCmd->add_option("--gravity", hertzOptions.material.gravity, "g, m/s^2 (the paper's 10)")->capture_default_str()->check(CLI::PositiveNumber);
+  hertzCmd->add_option("--contact", hertzOptions.contact, "paper (Eq. 1, sphere on flat) | sphere-sphere")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"paper", "sphere-sphere"}));
+  hertzCmd->add_option("--dunes", hertzOptions.dunes, "The singing dunes' frequency to compare with, Hz")->capture_default_str();
+  hertzCmd->add_flag("--json", hertzOptions.json, "Print JSON");
+  hertzCmd->add_option("--plot", hertzOptions.plot, "Write the paper's Fig. 4 (kn d/mg against d) as PNG");
+
   SonifyOptions sonifyOptions;
   auto* sonifyCmd = cli.add_subcommand("sonify", "Hear the bed at the physical scale of a grain diameter: WAV or FLAC");
   sonifyCmd->add_option("dir", sonifyOptions.dir, "A run folder (series.h5)")->required();
@@ -505,6 +522,7 @@ int main(int argc, char** argv) {
     if (exportCmd->parsed()) return exportState(exportOptions);
     if (analyseCmd->parsed()) return analyseRun(analyseDir, analyseWindow, analyseForce);
     if (sonifyCmd->parsed()) return sonifyRun(sonifyOptions);
+    if (hertzCmd->parsed()) return app::hertzCommand(hertzOptions);
 #ifdef BOOMING_WITH_RENDER
     if (renderCmd->parsed()) {
       if (threadsOption->count() > 0) renderOptions.threads = threads;

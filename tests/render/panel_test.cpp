@@ -1,14 +1,20 @@
 // The spectrum panel, drawn by Dear ImGui into an OSMesa frame: for a synthetic tone at 5 sqrt(g/d) the
 // spectrum's peak is found there and its marker (red) is drawn at the pixel column of 5 on the axis; the
-// chain model's marker (green) at its own frequency; the Hz axis (amber) is drawn.
+// chain model's marker (green) at its own frequency; the Hz axis (amber) is drawn; a PNG figure holds its
+// curve where its axes put it.
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <filesystem>
+#include <unistd.h>
 
 #include "analysis/spectrum.hpp"
 #include "render/gl_context.hpp"
 #include "ui/imgui_gl.hpp"
+#include "render/video_encoder.hpp"
+#include "ui/figure.hpp"
 #include "ui/plot.hpp"
 #include "ui/spectrum_panel.hpp"
 
@@ -78,6 +84,38 @@ TEST(SpectrumPanel, PeakMarkerSitsAtTheTonesFrequency) {
     }
   }
   EXPECT_GT(amber, 200u) << "no Hz axis";
+}
+
+TEST(Figure, APngPlotHasItsSizeAndItsCurveWhereTheAxesPutIt) {
+  // A log-log line y = x^2 drawn in pure green into a 400x300 figure: the PNG decodes (libav, as any reader
+  // would) to 400x300 with the curve's colour at the pixel where the plot maps (0.01, 1e-4), and the
+  // background elsewhere.
+  const auto path = std::filesystem::temp_directory_path() / ("booming_figure_" + std::to_string(::getpid()) + ".png");
+  std::vector<double> x, y;
+  for (double v = 1e-3; v <= 1.0001; v *= 1.05) {
+    x.push_back(v);
+    y.push_back(v * v);
+  }
+  ImVec2 onCurve, offCurve;
+  writeFigure(path, 400, 300, [&](ImVec2 size) {
+    Plot plot(ImGui::GetForegroundDrawList(), ImVec2(0, 0), size, Axis{1e-3, 1.0, true, "x"}, Axis{1e-6, 1.0, true, "y"}, "y = x^2");
+    plot.line(x, y, IM_COL32(0, 255, 0, 255), 3.0f);
+    onCurve = plot.toScreen(0.01, 1e-4);
+    offCurve = plot.toScreen(0.01, 0.5);
+  });
+  const render::DecodedVideo png = render::decodeVideo(path, true);
+  std::filesystem::remove(path);
+  ASSERT_EQ(png.width, 400);
+  ASSERT_EQ(png.height, 300);
+  ASSERT_EQ(png.rgba.size(), 1u);
+  const auto at = [&](ImVec2 p) {
+    const std::size_t k = 4 * (static_cast<std::size_t>(p.y) * 400 + static_cast<std::size_t>(p.x));
+    return std::array<int, 3>{png.rgba[0][k], png.rgba[0][k + 1], png.rgba[0][k + 2]};
+  };
+  const auto on = at(onCurve), off = at(offCurve);
+  EXPECT_GT(on[1], 200);
+  EXPECT_LT(on[0], 80);
+  EXPECT_LT(off[1], 80) << "the curve is not only where it belongs";
 }
 
 TEST(Plot, NiceTicksAreRoundNumbers) {
