@@ -46,6 +46,7 @@ add_library(booming_analysis
   analysis/bed_modes.cpp
   analysis/hertz.cpp
   analysis/band_pass.cpp
+  analysis/fit.cpp
 )
 target_include_directories(booming_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(booming_analysis PUBLIC booming_io booming_scene PRIVATE PkgConfig::FFTW3 fmt::fmt booming_options)
@@ -64,6 +65,7 @@ if(BOOMING_BUILD_APP)
     app/main.cpp
     app/progress.cpp
     app/hertz_command.cpp
+    app/analysis_outputs.cpp
   )
   if(BOOMING_BUILD_RENDER)
     target_sources(booming PRIVATE app/render_command.cpp)

@@ -14,6 +14,7 @@ add_executable(booming_unit_tests
   unit/sonify_test.cpp
   unit/hertz_test.cpp
   unit/band_pass_test.cpp
+  unit/fit_test.cpp
 )
 target_link_libraries(booming_unit_tests PRIVATE booming_core booming_io booming_scene booming_analysis booming_sound
                                                  GTest::gtest_main

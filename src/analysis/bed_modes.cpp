@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <stdexcept>
 
 #include "analysis/spectrum.hpp"
@@ -16,15 +17,30 @@ namespace booming::analysis {
 namespace fs = std::filesystem;
 
 std::string BedModeReport::json() const {
+  std::string shape;
+  for (const Layer& l : modeShape) {
+    shape += fmt::format("{}\n    {{\"z\": {:.4g}, \"amplitude\": {:.4g}, \"phase_deg\": {:.4g}, \"coherence\": {:.4g}, "
+                         "\"quarter_wave\": {:.4g}}}",
+                         shape.empty() ? "" : ",", l.z, l.amplitude, l.phase, l.coherence, l.quarterWave);
+  }
+  const std::string more = fmt::format(
+      "  \"frequency_uncertainty\": {:.3g},\n  \"amplitude\": {:.6g},\n  \"band_rms\": {:.6g},\n"
+      "  \"amplitude_used\": \"amplitude (least-squares sinusoid of vz_bed at refined_frequency), sqrt(g d)\",\n"
+      "  \"ke_frequency\": {:.6g},\n  \"ke_frequency_uncertainty\": {:.3g},\n  \"ke_amplitude\": {:.6g},\n"
+      "  \"ke_over_vz_frequency\": {:.4f},\n  \"base_height\": {:.4g},\n  \"surface_height\": {:.4g},\n"
+      "  \"mode_shape_deviation\": {:.4g},\n  \"mode_shape\": [{}\n  ],\n",
+      frequencyUncertainty, amplitude, bandRms, keFrequency, keFrequencyUncertainty, keAmplitude, keOverVz, baseHeight,
+      surfaceHeight, modeShapeDeviation, shape);
   return fmt::format(
       "{{\n  \"from\": {},\n  \"samples\": {},\n  \"sample_interval\": {:.6g},\n  \"segment\": {},\n"
       "  \"resolution\": {:.6g},\n  \"layers\": {:.4f},\n  \"kn\": {},\n  \"chain_frequency\": {:.6g},\n"
       "  \"stop_time\": {},\n  \"peak_frequency\": {:.6g},\n  \"refined_frequency\": {:.6g},\n"
       "  \"peak_over_chain\": {:.4f},\n  \"peak_ratio\": {:.4g},\n"
-      "  \"coherence_bottom_top\": {:.4f},\n  \"bottom_layer\": {},\n  \"top_layer\": {},\n"
-      "  \"units\": \"frequencies in cycles per sqrt(d/g)\"\n}}\n",
+      "  \"coherence_bottom_top\": {:.4f},\n  \"bottom_layer\": {},\n  \"top_layer\": {},\n{}"
+      "  \"units\": \"frequencies in cycles per sqrt(d/g), velocities sqrt(g d), energies m g d per grain, heights d\"\n}}\n",
       from, samples, sampleInterval, segment, resolution, layers, kn, chainFrequency, stopTime, peakFrequency,
-      refinedFrequency, chainFrequency > 0 ? refinedFrequency / chainFrequency : 0.0, peakRatio, coherence, bottomLayer, topLayer);
+      refinedFrequency, chainFrequency > 0 ? refinedFrequency / chainFrequency : 0.0, peakRatio, coherence, bottomLayer,
+      topLayer, more);
 }
 
 BedModeReport analyseBed(const fs::path& dir, const AnalysisWindow& window) {
@@ -100,7 +116,65 @@ BedModeReport analyseBed(const fs::path& dir, const AnalysisWindow& window) {
     bottom[t] = layers.value[(first + t) * bins + r.bottomLayer];
     top[t] = layers.value[(first + t) * bins + r.topLayer];
   }
-  r.coherence = coherence(bottom, top, r.sampleInterval, r.segment)[peak.index];
+  r.coherenceSpectrum = coherence(bottom, top, r.sampleInterval, r.segment);
+  r.coherence = r.coherenceSpectrum[peak.index];
+
+  // The peak's uncertainty and the oscillation's size.
+  const double fmin = std::max(0.1 * r.chainFrequency, r.peakFrequency - s.resolution);
+  const double fmax = std::min(3.0 * r.chainFrequency, r.peakFrequency + s.resolution);
+  r.frequencyUncertainty = estimatePeak(x, r.sampleInterval, fmin, fmax).uncertainty;
+  r.amplitude = fitSinusoid(x, r.sampleInterval, r.refinedFrequency).amplitude;
+  r.bandRms = analysis::bandRms(s, 0.8 * r.refinedFrequency, 1.2 * r.refinedFrequency);
+  r.vzSpectrum = s;
+  r.time.assign(vz.time.begin() + static_cast<std::ptrdiff_t>(first), vz.time.begin() + static_cast<std::ptrdiff_t>(end));
+  r.vz = x;
+
+  // The kinetic energy.
+  const io::SeriesColumn ke = io::readSeries(dir / "series.h5", "ke_translational");
+  r.ke.assign(ke.value.begin() + static_cast<std::ptrdiff_t>(first), ke.value.begin() + static_cast<std::ptrdiff_t>(end));
+  r.keSpectrum = welch(r.ke, r.sampleInterval, r.segment);
+  const Peak kePeak = findPeak(r.keSpectrum, 0.5 * r.refinedFrequency, 2.5 * r.refinedFrequency);
+  const PeakEstimate keEstimate =
+      estimatePeak(r.ke, r.sampleInterval, std::max(0.5 * r.refinedFrequency, kePeak.frequency - s.resolution),
+                   std::min(2.5 * r.refinedFrequency, kePeak.frequency + s.resolution));
+  r.keFrequency = keEstimate.frequency;
+  r.keFrequencyUncertainty = keEstimate.uncertainty;
+  r.keAmplitude = fitSinusoid(r.ke, r.sampleInterval, r.keFrequency).amplitude;
+  r.keOverVz = r.keFrequency / r.refinedFrequency;
+
+  // The mode shape against the top layer, and the quarter wave between the base and the surface.
+  for (std::size_t i = 0; i < state.particles.size(); ++i) {
+    if (state.particles.fixed[i]) r.baseHeight = std::max(r.baseHeight, state.particles.z[i] + state.particles.radius[i]);
+  }
+  std::vector<double> tops;
+  for (std::size_t i = 0; i < state.particles.size(); ++i) {
+    if (!state.particles.fixed[i]) tops.push_back(state.particles.z[i] + state.particles.radius[i]);
+  }
+  if (!tops.empty()) {
+    const auto k99 = static_cast<std::ptrdiff_t>(0.99 * static_cast<double>(tops.size() - 1));
+    std::nth_element(tops.begin(), tops.begin() + k99, tops.end());
+    r.surfaceHeight = tops[static_cast<std::size_t>(k99)];
+  }
+  const double width = scene.layerWidth;
+  double deviation = 0.0;
+  for (std::size_t b = r.bottomLayer; b <= r.topLayer; ++b) {
+    std::vector<double> layer(r.samples);
+    for (std::size_t t = 0; t < r.samples; ++t) layer[t] = layers.value[(first + t) * bins + b];
+    const CrossSpectrum c = crossSpectrum(layer, top, r.sampleInterval, r.segment);
+    const std::complex<double> h = c.xy[peak.index] / c.yy[peak.index];
+    BedModeReport::Layer l;
+    l.z = (static_cast<double>(b) + 0.5) * width;
+    l.amplitude = std::abs(h);
+    l.phase = std::arg(h) * 180.0 / 3.14159265358979323846;
+    l.coherence = c.coherence(peak.index);
+    const double height = r.surfaceHeight - r.baseHeight;
+    l.quarterWave = height > 0.0 ? std::sin(0.5 * 3.14159265358979323846 * std::clamp((l.z - r.baseHeight) / height, 0.0, 1.0)) /
+                                       std::sin(0.5 * 3.14159265358979323846 * std::clamp(((static_cast<double>(r.topLayer) + 0.5) * width - r.baseHeight) / height, 1e-6, 1.0))
+                                 : 0.0;
+    deviation += (l.amplitude - l.quarterWave) * (l.amplitude - l.quarterWave);
+    r.modeShape.push_back(l);
+  }
+  r.modeShapeDeviation = r.modeShape.empty() ? 0.0 : std::sqrt(deviation / static_cast<double>(r.modeShape.size()));
   return r;
 }
 

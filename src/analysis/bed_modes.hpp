@@ -7,6 +7,9 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
+
+#include "analysis/spectrum.hpp"
 
 namespace booming::analysis {
 
@@ -26,6 +29,35 @@ struct BedModeReport {
   double coherence = 0.0;        // bottom-top layer coherence at the peak
   std::size_t bottomLayer = 0;   // layer bins used (index k: k w <= z < (k+1) w)
   std::size_t topLayer = 0;
+  // The peak's uncertainty: the standard error of the refined frequency over 4 consecutive pieces.
+  double frequencyUncertainty = 0.0;
+  // The oscillation's size two ways: the least-squares sinusoid of vz_bed at the refined frequency (the
+  // amplitude the report uses), and the r.m.s. of vz_bed within +-20% of it (band-integrated PSD), sqrt(gd).
+  double amplitude = 0.0;
+  double bandRms = 0.0;
+  // The kinetic energy per mobile grain (ke_translational): its peak between 0.5 and 2.5 f_v, the ratio to
+  // f_v (2 for a harmonic vibration about rest, 1 when a mean motion beats with it) and its amplitude, mg d.
+  double keFrequency = 0.0;
+  double keFrequencyUncertainty = 0.0;
+  double keAmplitude = 0.0;
+  double keOverVz = 0.0;
+  // Mode shape: each filled layer's vz against the top layer's at the peak (cross-spectrum), next to the
+  // quarter wave sin(pi (z - base) / (2 (surface - base))) of a bed fixed below and free above.
+  struct Layer {
+    double z = 0.0;          // bin centre, d
+    double amplitude = 0.0;  // |S_kt| / S_tt: relative to the top layer
+    double phase = 0.0;      // degrees by which the layer leads the top
+    double coherence = 0.0;
+    double quarterWave = 0.0;
+  };
+  std::vector<Layer> modeShape;
+  double baseHeight = 0.0;     // top of the fixed base (highest fixed grain's top), d
+  double surfaceHeight = 0.0;  // 99th percentile of the mobile grains' tops, d
+  double modeShapeDeviation = 0.0;  // r.m.s. of amplitude - quarter wave over the layers
+  // What the plots and spectrum.h5 show (not in the JSON).
+  Spectrum vzSpectrum, keSpectrum;
+  std::vector<double> time, vz, ke;  // the analysed window
+  std::vector<double> coherenceSpectrum;  // bottom-top, per bin of vzSpectrum
   std::string json() const;
 };
 

@@ -122,6 +122,129 @@ Spectrum welch(const std::vector<double>& x, double dt, std::size_t n) {
   return s;
 }
 
+double CrossSpectrum::coherence(std::size_t k) const {
+  const double d = xx[k] * yy[k];
+  return d > 0.0 ? std::norm(xy[k]) / d : 0.0;
+}
+
+CrossSpectrum crossSpectrum(const std::vector<double>& x, const std::vector<double>& y, double dt, std::size_t n) {
+  if (x.size() != y.size()) throw std::invalid_argument("cross spectrum: the two series differ in length");
+  checkArguments(x.size(), dt, n);
+  RealFft fx(n);
+  RealFft fy(n);
+  const std::vector<double> window = hann(n);
+  double windowPower = 0.0;
+  for (double w : window) windowPower += w * w;
+  CrossSpectrum c;
+  c.xx.assign(n / 2 + 1, 0.0);
+  c.yy.assign(n / 2 + 1, 0.0);
+  c.xy.assign(n / 2 + 1, {0.0, 0.0});
+  const std::size_t segments = forEachSegment(x.size(), n, [&](std::size_t start) {
+    load(fx, x, start, window);
+    load(fy, y, start, window);
+    fx.run();
+    fy.run();
+    for (std::size_t k = 0; k <= n / 2; ++k) {
+      const auto a = fx.output(k);
+      const auto b = fy.output(k);
+      c.xx[k] += std::norm(a);
+      c.yy[k] += std::norm(b);
+      c.xy[k] += a * std::conj(b);
+    }
+  });
+  const double scale = dt / (windowPower * static_cast<double>(segments));
+  c.frequency.resize(n / 2 + 1);
+  for (std::size_t k = 0; k <= n / 2; ++k) {
+    const double f = scale * ((k == 0 || 2 * k == n) ? 1.0 : 2.0);
+    c.xx[k] *= f;
+    c.yy[k] *= f;
+    c.xy[k] *= f;
+    c.frequency[k] = static_cast<double>(k) / (static_cast<double>(n) * dt);
+  }
+  return c;
+}
+
+SinusoidFit fitSinusoid(const std::vector<double>& x, double dt, double frequency) {
+  if (x.size() < 8) throw std::invalid_argument("sinusoid fit: fewer than 8 samples");
+  // Normal equations of the four basis functions (cos, sin, 1, t), t centred for conditioning.
+  const double w = 2.0 * kPi * frequency;
+  const double mid = 0.5 * dt * static_cast<double>(x.size() - 1);
+  double m[4][4] = {{0}};
+  double r[4] = {0};
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double t = dt * static_cast<double>(i);
+    const double basis[4] = {std::cos(w * t), std::sin(w * t), 1.0, t - mid};
+    for (int a = 0; a < 4; ++a) {
+      r[a] += basis[a] * x[i];
+      for (int b = 0; b < 4; ++b) m[a][b] += basis[a] * basis[b];
+    }
+  }
+  // Gaussian elimination with partial pivoting (4 x 4).
+  int order[4] = {0, 1, 2, 3};
+  for (int c = 0; c < 4; ++c) {
+    int best = c;
+    for (int k = c + 1; k < 4; ++k) {
+      if (std::abs(m[k][c]) > std::abs(m[best][c])) best = k;
+    }
+    std::swap(m[c], m[best]);
+    std::swap(r[c], r[best]);
+    std::swap(order[c], order[best]);
+    if (std::abs(m[c][c]) < 1e-300) throw std::invalid_argument("sinusoid fit: singular (frequency 0 or Nyquist?)");
+    for (int k = c + 1; k < 4; ++k) {
+      const double f = m[k][c] / m[c][c];
+      for (int b = c; b < 4; ++b) m[k][b] -= f * m[c][b];
+      r[k] -= f * r[c];
+    }
+  }
+  double coef[4];
+  for (int c = 3; c >= 0; --c) {
+    double v = r[c];
+    for (int b = c + 1; b < 4; ++b) v -= m[c][b] * coef[b];
+    coef[c] = v / m[c][c];
+  }
+  SinusoidFit fit;
+  fit.amplitude = std::hypot(coef[0], coef[1]);
+  fit.phase = std::atan2(-coef[1], coef[0]);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double t = dt * static_cast<double>(i);
+    const double e = x[i] - (coef[0] * std::cos(w * t) + coef[1] * std::sin(w * t) + coef[2] + coef[3] * (t - mid));
+    sum += e * e;
+  }
+  fit.residual = std::sqrt(sum / static_cast<double>(x.size()));
+  return fit;
+}
+
+double bandRms(const Spectrum& s, double fmin, double fmax) {
+  double sum = 0.0;
+  for (std::size_t k = 0; k < s.frequency.size(); ++k) {
+    if (s.frequency[k] >= fmin && s.frequency[k] <= fmax) sum += s.power[k] * s.resolution;
+  }
+  return std::sqrt(sum);
+}
+
+PeakEstimate estimatePeak(const std::vector<double>& x, double dt, double fmin, double fmax, std::size_t pieces) {
+  PeakEstimate e;
+  e.frequency = refinedPeakFrequency(x, dt, fmin, fmax);
+  const std::size_t length = x.size() / std::max<std::size_t>(pieces, 2);
+  std::vector<double> found;
+  for (std::size_t p = 0; length >= 64 && p + 1 <= x.size() / length && p < pieces; ++p) {
+    const std::vector<double> part(x.begin() + static_cast<std::ptrdiff_t>(p * length),
+                                   x.begin() + static_cast<std::ptrdiff_t>((p + 1) * length));
+    found.push_back(refinedPeakFrequency(part, dt, std::max(fmin, 0.7 * e.frequency), std::min(fmax, 1.3 * e.frequency)));
+  }
+  e.pieces = found.size();
+  if (found.size() >= 2) {
+    double mean = 0.0, var = 0.0;
+    for (double f : found) mean += f;
+    mean /= static_cast<double>(found.size());
+    for (double f : found) var += (f - mean) * (f - mean);
+    var /= static_cast<double>(found.size() - 1);
+    e.uncertainty = std::sqrt(var / static_cast<double>(found.size()));
+  }
+  return e;
+}
+
 std::vector<double> coherence(const std::vector<double>& x, const std::vector<double>& y, double dt, std::size_t n) {
   if (x.size() != y.size()) throw std::invalid_argument("coherence: the two series differ in length");
   checkArguments(x.size(), dt, n);
@@ -165,18 +288,27 @@ double refinedPeakFrequency(const std::vector<double>& x, double dt, double fmin
   fft.run();
   const double resolution = 1.0 / (static_cast<double>(padded) * dt);
   double best = -1.0;
-  double frequency = 0.0;
+  std::size_t at = 0;
   for (std::size_t k = 1; k <= padded / 2; ++k) {
     const double f = static_cast<double>(k) * resolution;
     if (f < fmin || f > fmax) continue;
     const double p = std::norm(fft.output(k));
     if (p > best) {
       best = p;
-      frequency = f;
+      at = k;
     }
   }
   if (best < 0.0) throw std::invalid_argument("spectrum: no frequency in the band");
-  return frequency;
+  // Between grid points: the vertex of the parabola through the log powers of the maximum and its
+  // neighbours (the padded Hann peak is close to a Gaussian, so this is nearly exact).
+  double offset = 0.0;
+  if (at > 1 && at < padded / 2) {
+    const double l = std::log(std::norm(fft.output(at - 1)) + 1e-300), c = std::log(best + 1e-300),
+                 r = std::log(std::norm(fft.output(at + 1)) + 1e-300);
+    const double curvature = l - 2.0 * c + r;
+    if (curvature < 0.0) offset = std::clamp(0.5 * (l - r) / curvature, -0.5, 0.5);
+  }
+  return (static_cast<double>(at) + offset) * resolution;
 }
 
 std::vector<double> peakTrack(const std::vector<double>& x, const std::vector<double>& time, const std::vector<double>& at,

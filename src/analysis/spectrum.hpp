@@ -4,6 +4,7 @@
 // (cycles per sqrt(d/g) for a run's series).
 
 #include <cstddef>
+#include <complex>
 #include <vector>
 
 namespace booming::analysis {
@@ -45,6 +46,39 @@ double refinedPeakFrequency(const std::vector<double>& x, double dt, double fmin
 // in [fmin, fmax]; `fallback` where the window holds fewer than 64 samples.
 std::vector<double> peakTrack(const std::vector<double>& x, const std::vector<double>& time, const std::vector<double>& at,
                               double before, double after, double fmin, double fmax, double fallback);
+
+// Welch cross-spectral densities of two series of equal length on the same segmentation as welch(): per
+// bin, Sxy = <X Y*>, Sxx, Syy (one-sided, same scale as welch). x's response relative to y at bin k is
+// Sxy / Syy: its modulus the amplitude ratio, its argument the phase by which x leads y.
+struct CrossSpectrum {
+  std::vector<double> frequency;
+  std::vector<std::complex<double>> xy;
+  std::vector<double> xx, yy;
+  double coherence(std::size_t k) const;
+};
+CrossSpectrum crossSpectrum(const std::vector<double>& x, const std::vector<double>& y, double dt, std::size_t segmentLength);
+
+// The least-squares sinusoid a cos(2 pi f t) + b sin(2 pi f t) + c + e t over the samples x_i at t = i dt:
+// amplitude sqrt(a^2 + b^2), phase atan2(-b, a) (of cos(2 pi f t + phase)), and the r.m.s. residual.
+struct SinusoidFit {
+  double amplitude = 0.0;
+  double phase = 0.0;      // radians
+  double residual = 0.0;   // r.m.s. of x minus the fit
+};
+SinusoidFit fitSinusoid(const std::vector<double>& x, double dt, double frequency);
+
+// sqrt of the PSD integrated over [fmin, fmax]: the r.m.s. of the signal in that band.
+double bandRms(const Spectrum& spectrum, double fmin, double fmax);
+
+// The refined peak frequency of the whole series (refinedPeakFrequency) and its uncertainty: the standard
+// error of the same estimate over `pieces` consecutive non-overlapping pieces of the series (their scatter
+// over sqrt(pieces)), searched within +-30% of the whole series' peak.
+struct PeakEstimate {
+  double frequency = 0.0;
+  double uncertainty = 0.0;
+  std::size_t pieces = 0;
+};
+PeakEstimate estimatePeak(const std::vector<double>& x, double dt, double fmin, double fmax, std::size_t pieces = 4);
 
 // The highest bin with fmin <= f <= fmax. Throws std::invalid_argument when the band holds no bin.
 Peak findPeak(const Spectrum& spectrum, double fmin, double fmax);

@@ -25,6 +25,7 @@
 #include "render/gl_context.hpp"
 #include "render/video_encoder.hpp"
 #endif
+#include "app/analysis_outputs.hpp"
 #include "app/hertz_command.hpp"
 #include "core/engine.hpp"
 #include "io/export.hpp"
@@ -133,12 +134,20 @@ int analyseRun(const fs::path& dir, const analysis::AnalysisWindow& window, bool
     throw UsageError(fmt::format("{} exists: pass --force to replace it", out.string()));
   }
   io::writeTextAtomically(out, r.json());
+  app::writeSpectrumFile(dir / "spectrum.h5", r);
+  const auto plots = app::writeAnalysisPlots(dir, r);
   fmt::print("lowest mode over t = {:.2f} .. {:.2f}: f = {:.4f} sqrt(g/d) ({:.3f} x the chain model's {:.4f}; "
              "Welch bin {:.3f} of width {:.3f}), peak {:.1f} x background, bottom-top coherence {:.3f} (layers {} "
              "and {}); wrote {}\n",
              r.from, r.from + r.sampleInterval * static_cast<double>(r.samples - 1), r.refinedFrequency,
              r.refinedFrequency / r.chainFrequency, r.chainFrequency, r.peakFrequency, r.resolution, r.peakRatio,
              r.coherence, r.bottomLayer, r.topLayer, out.string());
+  fmt::print("  amplitude {:.3g} sqrt(gd) (sinusoid fit; band r.m.s. {:.3g}), f = {:.4f} +- {:.4f}; kinetic energy at "
+             "{:.4f} = {:.3f} f_v; mode shape {:.3f} r.m.s. off the quarter wave; also wrote spectrum.h5",
+             r.amplitude, r.bandRms, r.refinedFrequency, r.frequencyUncertainty, r.keFrequency, r.keOverVz,
+             r.modeShapeDeviation);
+  for (const auto& p : plots) fmt::print(", {}", p.filename().string());
+  fmt::print("\n");
   return 0;
 }
 
@@ -402,6 +411,7 @@ int main(int argc, char** argv) {
   bool analyseForce = false;
   auto* analyseCmd = cli.add_subcommand("analyse", "The bed's lowest vertical mode from a run's series.h5: "
                                                    "peak frequency, peak over background, bottom-top coherence");
+  analyseCmd->alias("analyze");
   analyseCmd->add_option("dir", analyseDir, "A run folder")->required();
   analyseCmd->add_option("--from", analyseWindow.from, "Analyse samples from this time on, sqrt(d/g)");
   analyseCmd->add_option("--after-stop", analyseWindow.afterStop,

@@ -1,0 +1,181 @@
+#include "app/analysis_outputs.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "io/h5.hpp"
+
+#ifdef BOOMING_WITH_RENDER
+#include "ui/figure.hpp"
+#include "ui/plot.hpp"
+#endif
+
+namespace booming::app {
+
+namespace fs = std::filesystem;
+
+void writeSpectrumFile(const fs::path& path, const analysis::BedModeReport& r) {
+  const fs::path temporary = path.string() + ".tmp";
+  {
+    io::h5::File file(temporary, io::h5::Mode::Create);
+    io::h5::Handle spectra = io::h5::requireGroup(file.id(), "spectra");
+    io::h5::writeDataset(spectra.id(), "frequency", r.vzSpectrum.frequency);
+    io::h5::writeDataset(spectra.id(), "psd_vz_bed", r.vzSpectrum.power);
+    io::h5::writeDataset(spectra.id(), "psd_ke_translational", r.keSpectrum.power);
+    io::h5::writeDataset(spectra.id(), "coherence_bottom_top", r.coherenceSpectrum);
+    io::h5::writeAttribute(spectra.id(), "units", std::string("frequency sqrt(g/d); PSD (unit)^2 per sqrt(g/d); Welch, Hann, "
+                                                              "half overlap, linear detrend"));
+    io::h5::writeAttribute(spectra.id(), "segment", static_cast<std::int64_t>(r.segment));
+    io::h5::Handle window = io::h5::requireGroup(file.id(), "window");
+    io::h5::writeDataset(window.id(), "time", r.time);
+    io::h5::writeDataset(window.id(), "vz_bed", r.vz);
+    io::h5::writeDataset(window.id(), "ke_translational", r.ke);
+    io::h5::Handle shape = io::h5::requireGroup(file.id(), "mode_shape");
+    std::vector<double> z, amplitude, phase, coherence, quarter;
+    for (const auto& l : r.modeShape) {
+      z.push_back(l.z);
+      amplitude.push_back(l.amplitude);
+      phase.push_back(l.phase);
+      coherence.push_back(l.coherence);
+      quarter.push_back(l.quarterWave);
+    }
+    io::h5::writeDataset(shape.id(), "z", z);
+    io::h5::writeDataset(shape.id(), "amplitude", amplitude);
+    io::h5::writeDataset(shape.id(), "phase_deg", phase);
+    io::h5::writeDataset(shape.id(), "coherence", coherence);
+    io::h5::writeDataset(shape.id(), "quarter_wave", quarter);
+    io::h5::writeAttribute(shape.id(), "frequency", r.refinedFrequency);
+    io::h5::writeAttribute(shape.id(), "meaning", std::string("each layer's vz against the top layer's at the peak: "
+                                                               "|S_kt|/S_tt and arg S_kt (degrees)"));
+  }
+  fs::rename(temporary, path);
+}
+
+#ifdef BOOMING_WITH_RENDER
+namespace {
+
+constexpr ImU32 kVz = IM_COL32(120, 190, 255, 255);
+constexpr ImU32 kKe = IM_COL32(255, 190, 90, 255);
+constexpr ImU32 kPeak = IM_COL32(255, 90, 90, 255);
+constexpr ImU32 kChain = IM_COL32(160, 230, 140, 255);
+constexpr ImU32 kText = IM_COL32(235, 235, 235, 255);
+
+ui::Axis fitted(const std::vector<double>& v, std::size_t from, std::size_t to, const std::string& label) {
+  double lo = 1e300, hi = -1e300;
+  for (std::size_t i = from; i < to && i < v.size(); ++i) {
+    lo = std::min(lo, v[i]);
+    hi = std::max(hi, v[i]);
+  }
+  if (!(hi > lo)) hi = lo + 1.0;
+  const double pad = 0.05 * (hi - lo);
+  return ui::Axis{lo - pad, hi + pad, false, label};
+}
+
+ui::Axis powerAxis(const std::vector<double>& f, const std::vector<double>& p, double fmax, const std::string& label) {
+  double hi = 0.0;
+  for (std::size_t k = 1; k < f.size(); ++k) {
+    if (f[k] <= fmax) hi = std::max(hi, p[k]);
+  }
+  if (!(hi > 0.0)) hi = 1.0;
+  const double top = std::pow(10.0, std::ceil(std::log10(hi)));
+  return ui::Axis{top * 1e-7, top, true, label};
+}
+
+}  // namespace
+
+std::vector<fs::path> writeAnalysisPlots(const fs::path& dir, const analysis::BedModeReport& r) {
+  std::vector<fs::path> written;
+  // Kinetic energy against time, with an inset of 4 periods at the peak's largest swing.
+  const fs::path ke = dir / "ke_time.png";
+  ui::writeFigure(ke, 960, 540, [&](ImVec2 size) {
+    ImDrawList* list = ImGui::GetForegroundDrawList();
+    ui::Plot plot(list, ImVec2(10, 10), ImVec2(size.x - 20, size.y - 20),
+                  ui::Axis{r.time.front(), r.time.back(), false, "time, sqrt(d/g)"},
+                  fitted(r.ke, 0, r.ke.size(), ""), "kinetic energy per mobile grain (translational), m g d");
+    plot.line(r.time, r.ke, kKe, 1.5f);
+    // The inset: the 4 periods after the sample where |vz_bed| peaks.
+    const auto peak = static_cast<std::size_t>(
+        std::max_element(r.vz.begin(), r.vz.end(), [](double a, double b) { return std::abs(a) < std::abs(b); }) - r.vz.begin());
+    const double span = 4.0 / std::max(r.refinedFrequency, 1e-6);
+    std::size_t to = peak;
+    while (to < r.time.size() && r.time[to] < r.time[peak] + span) ++to;
+    const std::size_t from = peak;
+    if (to > from + 8) {
+      const ImVec2 at(size.x * 0.45f, size.y * 0.12f), inset(size.x * 0.5f, size.y * 0.45f);
+      list->AddRectFilled(at, ImVec2(at.x + inset.x, at.y + inset.y), IM_COL32(16, 17, 20, 255));
+      const std::vector<double> t(r.time.begin() + static_cast<std::ptrdiff_t>(from), r.time.begin() + static_cast<std::ptrdiff_t>(to));
+      const std::vector<double> e(r.ke.begin() + static_cast<std::ptrdiff_t>(from), r.ke.begin() + static_cast<std::ptrdiff_t>(to));
+      ui::Plot zoom(list, at, inset, ui::Axis{t.front(), t.back(), false, ""}, fitted(e, 0, e.size(), ""),
+                    fmt::format("zoom: 4 periods of f_v = {:.3f} from t = {:.2f}", r.refinedFrequency, t.front()));
+      zoom.line(t, e, kKe, 2.0f);
+    }
+  });
+  written.push_back(ke);
+
+  // Spectra of vz_bed and of the kinetic energy, peak and chain model marked.
+  const fs::path spectra = dir / "spectra.png";
+  const double fmax = std::max(2.5 * r.chainFrequency, 3.0 * r.refinedFrequency);
+  ui::writeFigure(spectra, 960, 720, [&](ImVec2 size) {
+    ImDrawList* list = ImGui::GetForegroundDrawList();
+    const float h = 0.5f * (size.y - 30);
+    ui::Plot a(list, ImVec2(10, 10), ImVec2(size.x - 20, h), ui::Axis{0.0, fmax, false, "frequency, sqrt(g/d)"},
+               powerAxis(r.vzSpectrum.frequency, r.vzSpectrum.power, fmax, ""),
+               fmt::format("PSD of the bed's mean vz: peak {:.3f} +- {:.3f}, {:.0f} x background, amplitude {:.3g} sqrt(gd)",
+                           r.refinedFrequency, r.frequencyUncertainty, r.peakRatio, r.amplitude));
+    a.line(r.vzSpectrum.frequency, r.vzSpectrum.power, kVz);
+    a.marker(r.refinedFrequency, kPeak, fmt::format("f_v {:.3f}", r.refinedFrequency), false, 0.0f);
+    a.marker(r.chainFrequency, kChain, fmt::format("chain sqrt(kn)/(4 nL) = {:.3f}", r.chainFrequency), true, 1.1f);
+    ui::Plot b(list, ImVec2(10, 20 + h), ImVec2(size.x - 20, h), ui::Axis{0.0, fmax, false, "frequency, sqrt(g/d)"},
+               powerAxis(r.keSpectrum.frequency, r.keSpectrum.power, fmax, ""),
+               fmt::format("PSD of the kinetic energy: peak {:.3f} +- {:.3f} = {:.2f} f_v (2 for a harmonic vibration about rest)",
+                           r.keFrequency, r.keFrequencyUncertainty, r.keOverVz));
+    b.line(r.keSpectrum.frequency, r.keSpectrum.power, kKe);
+    b.marker(r.keFrequency, kPeak, fmt::format("f_KE {:.3f}", r.keFrequency), false, 0.0f);
+    b.marker(2.0 * r.refinedFrequency, kText, "2 f_v", true, 1.1f);
+    b.marker(r.chainFrequency, kChain, "chain", true, 2.2f);
+  });
+  written.push_back(spectra);
+
+  // Mode shape: amplitude and phase against height, the quarter wave beside.
+  const fs::path shape = dir / "mode_shape.png";
+  ui::writeFigure(shape, 960, 540, [&](ImVec2 size) {
+    ImDrawList* list = ImGui::GetForegroundDrawList();
+    std::vector<double> z, amplitude, phase, quarter, zFine, quarterFine;
+    for (const auto& l : r.modeShape) {
+      z.push_back(l.z);
+      amplitude.push_back(l.amplitude);
+      phase.push_back(l.phase);
+    }
+    const double zTop = r.modeShape.empty() ? 1.0 : r.modeShape.back().z;
+    const double height = r.surfaceHeight - r.baseHeight;
+    const double norm = std::sin(0.5 * 3.14159265358979 * std::clamp((zTop - r.baseHeight) / height, 1e-6, 1.0));
+    for (double zz = r.baseHeight; zz <= r.surfaceHeight + 1e-9; zz += 0.05) {
+      zFine.push_back(zz);
+      quarterFine.push_back(std::sin(0.5 * 3.14159265358979 * (zz - r.baseHeight) / height) / norm);
+    }
+    const float w = 0.5f * (size.x - 30);
+    // Height on the vertical axis, as in a bed.
+    ui::Plot a(list, ImVec2(10, 10), ImVec2(w, size.y - 20), ui::Axis{0.0, 1.15, false, "amplitude relative to the top layer"},
+               ui::Axis{0.0, r.surfaceHeight + 0.5, false, ""},
+               fmt::format("height z (d) against amplitude at f = {:.3f}", r.refinedFrequency));
+    a.line(quarterFine, zFine, kChain, 2.0f);
+    for (std::size_t k = 0; k < z.size(); ++k) {
+      const ImVec2 p = a.toScreen(amplitude[k], z[k]);
+      list->AddCircleFilled(p, 5.0f, kVz);
+    }
+    a.legend({{"measured (layers)", kVz}, {"sin(pi (z - base) / 2H)", kChain}});
+    ui::Plot b(list, ImVec2(20 + w, 10), ImVec2(w, size.y - 20), ui::Axis{-90.0, 90.0, false, "phase against the top layer, degrees"},
+               ui::Axis{0.0, r.surfaceHeight + 0.5, false, ""}, fmt::format("phase (0: in phase); amplitude {:.3f} r.m.s. off the quarter wave", r.modeShapeDeviation));
+    for (std::size_t k = 0; k < z.size(); ++k) list->AddCircleFilled(b.toScreen(phase[k], z[k]), 5.0f, kVz);
+    b.line({0.0, 0.0}, {0.0, r.surfaceHeight + 0.5}, kChain, 1.0f);
+  });
+  written.push_back(shape);
+  return written;
+}
+#else
+std::vector<fs::path> writeAnalysisPlots(const fs::path&, const analysis::BedModeReport&) { return {}; }
+#endif
+
+}  // namespace booming::app
