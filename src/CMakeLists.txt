@@ -66,7 +66,14 @@ if(BOOMING_BUILD_APP)
     app/progress.cpp
     app/hertz_command.cpp
     app/analysis_outputs.cpp
+    app/sweep_command.cpp
   )
+  # Sweeps spread their points over MPI ranks when launched by mpirun (Open MPI from Debian).
+  find_package(MPI COMPONENTS C)
+  if(MPI_C_FOUND)
+    target_link_libraries(booming PRIVATE MPI::MPI_C)
+    target_compile_definitions(booming PRIVATE BOOMING_WITH_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+  endif()
   if(BOOMING_BUILD_RENDER)
     target_sources(booming PRIVATE app/render_command.cpp)
     target_link_libraries(booming PRIVATE booming_render booming_ui booming_sound)

@@ -27,9 +27,10 @@ std::string BedModeReport::json() const {
       "  \"frequency_uncertainty\": {:.3g},\n  \"amplitude\": {:.6g},\n  \"band_rms\": {:.6g},\n"
       "  \"amplitude_used\": \"amplitude (least-squares sinusoid of vz_bed at refined_frequency), sqrt(g d)\",\n"
       "  \"ke_frequency\": {:.6g},\n  \"ke_frequency_uncertainty\": {:.3g},\n  \"ke_amplitude\": {:.6g},\n"
-      "  \"ke_over_vz_frequency\": {:.4f},\n  \"base_height\": {:.4g},\n  \"surface_height\": {:.4g},\n"
+      "  \"ke_over_vz_frequency\": {:.4f},\n  \"ke_prominence_at_f_v\": {:.4g},\n  \"ke_prominence_at_2f_v\": {:.4g},\n  \"base_height\": {:.4g},\n  \"surface_height\": {:.4g},\n"
       "  \"mode_shape_deviation\": {:.4g},\n  \"mode_shape\": [{}\n  ],\n",
-      frequencyUncertainty, amplitude, bandRms, keFrequency, keFrequencyUncertainty, keAmplitude, keOverVz, baseHeight,
+      frequencyUncertainty, amplitude, bandRms, keFrequency, keFrequencyUncertainty, keAmplitude, keOverVz,
+      keProminenceAtFv, keProminenceAt2Fv, baseHeight,
       surfaceHeight, modeShapeDeviation, shape);
   return fmt::format(
       "{{\n  \"from\": {},\n  \"samples\": {},\n  \"sample_interval\": {:.6g},\n  \"segment\": {},\n"
@@ -133,10 +134,16 @@ BedModeReport analyseBed(const fs::path& dir, const AnalysisWindow& window) {
   const io::SeriesColumn ke = io::readSeries(dir / "series.h5", "ke_translational");
   r.ke.assign(ke.value.begin() + static_cast<std::ptrdiff_t>(first), ke.value.begin() + static_cast<std::ptrdiff_t>(end));
   r.keSpectrum = welch(r.ke, r.sampleInterval, r.segment);
-  const Peak kePeak = findPeak(r.keSpectrum, 0.5 * r.refinedFrequency, 2.5 * r.refinedFrequency);
+  // The kinetic energy oscillates at 2 f_v about rest (KE ~ v^2) and at f_v when a mean motion V beats with
+  // the vibration (KE ~ V v): its peak is sought near both, and the more prominent one (over its
+  // background) is taken; both prominences are reported.
+  const Peak keNearFv = findPeak(r.keSpectrum, 0.8 * r.refinedFrequency, 1.2 * r.refinedFrequency);
+  const Peak keNear2Fv = findPeak(r.keSpectrum, 1.7 * r.refinedFrequency, 2.3 * r.refinedFrequency);
+  r.keProminenceAtFv = keNearFv.ratio;
+  r.keProminenceAt2Fv = keNear2Fv.ratio;
+  const Peak kePeak = keNear2Fv.ratio > keNearFv.ratio ? keNear2Fv : keNearFv;
   const PeakEstimate keEstimate =
-      estimatePeak(r.ke, r.sampleInterval, std::max(0.5 * r.refinedFrequency, kePeak.frequency - s.resolution),
-                   std::min(2.5 * r.refinedFrequency, kePeak.frequency + s.resolution));
+      estimatePeak(r.ke, r.sampleInterval, kePeak.frequency - s.resolution, kePeak.frequency + s.resolution);
   r.keFrequency = keEstimate.frequency;
   r.keFrequencyUncertainty = keEstimate.uncertainty;
   r.keAmplitude = fitSinusoid(r.ke, r.sampleInterval, r.keFrequency).amplitude;

@@ -35,12 +35,14 @@ struct BedModeReport {
   // amplitude the report uses), and the r.m.s. of vz_bed within +-20% of it (band-integrated PSD), sqrt(gd).
   double amplitude = 0.0;
   double bandRms = 0.0;
-  // The kinetic energy per mobile grain (ke_translational): its peak between 0.5 and 2.5 f_v, the ratio to
+  // The kinetic energy per mobile grain (ke_translational): its peak near f_v or 2 f_v, the ratio to
   // f_v (2 for a harmonic vibration about rest, 1 when a mean motion beats with it) and its amplitude, mg d.
   double keFrequency = 0.0;
   double keFrequencyUncertainty = 0.0;
   double keAmplitude = 0.0;
   double keOverVz = 0.0;
+  double keProminenceAtFv = 0.0;   // the KE spectrum's peak over its background near f_v ...
+  double keProminenceAt2Fv = 0.0;  // ... and near 2 f_v
   // Mode shape: each filled layer's vz against the top layer's at the peak (cross-spectrum), next to the
   // quarter wave sin(pi (z - base) / (2 (surface - base))) of a bed fixed below and free above.
   struct Layer {

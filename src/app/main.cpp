@@ -27,6 +27,7 @@
 #endif
 #include "app/analysis_outputs.hpp"
 #include "app/hertz_command.hpp"
+#include "app/sweep_command.hpp"
 #include "core/engine.hpp"
 #include "io/export.hpp"
 #include "io/h5md.hpp"
@@ -452,6 +453,18 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1e-7, 1.0));
 #endif
 
+  app::SweepOptions sweepOptions;
+  auto* sweepCmd = cli.add_subcommand("sweep", "Run and analyse every point of a scene's [sweep]; one results table "
+                                               "(sweep.csv, sweep.h5) with fitted power laws (fits.json, sweep.png). "
+                                               "Reruns skip done points; mpirun -n K spreads them");
+  sweepCmd->add_option("scene", sweepOptions.scene, "A scene with a [sweep] (shipped name or TOML file)")->required();
+  sweepCmd->add_option("--set", sweepOptions.overrides, "Override a key (repeatable)");
+  sweepCmd->add_option("-o,--output", sweepOptions.output, "Output folder (default recordings/<scene.name>/)");
+  sweepCmd->add_flag("--force", sweepOptions.force, "Rerun the points already done");
+  sweepCmd->add_option("--from", sweepOptions.window.from, "Analyse each run from this time on, sqrt(d/g)");
+  sweepCmd->add_option("--after-stop", sweepOptions.window.afterStop, "Analyse each run from this long after its flow stopped");
+  sweepCmd->add_option("--length", sweepOptions.window.length, "Length of each analysed window, sqrt(d/g)");
+
   app::HertzOptions hertzOptions;
   auto* hertzCmd = cli.add_subcommand("hertz", "The paper's Hertz estimate for real grains: K, kn d/mg, kn in N/m, the "
                                                "overlap, the chain model's Hz and the softening for the dunes' Hz");
@@ -533,6 +546,10 @@ int main(int argc, char** argv) {
     if (analyseCmd->parsed()) return analyseRun(analyseDir, analyseWindow, analyseForce);
     if (sonifyCmd->parsed()) return sonifyRun(sonifyOptions);
     if (hertzCmd->parsed()) return app::hertzCommand(hertzOptions);
+    if (sweepCmd->parsed()) {
+      if (threadsOption->count() > 0) sweepOptions.threads = threads;
+      return app::sweepCommand(sweepOptions);
+    }
 #ifdef BOOMING_WITH_RENDER
     if (renderCmd->parsed()) {
       if (threadsOption->count() > 0) renderOptions.threads = threads;

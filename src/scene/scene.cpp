@@ -77,6 +77,7 @@ const std::vector<Key>& registry() {
       {"output.layer_width", &Scene::layerWidth, "d", "bin height of the layer-averaged vertical velocity", 0, 100, true},
       {"sweep.key", &Scene::sweepKey, "", "a numeric key to vary, one run per value in <output>/<key>-<value>/"},
       {"sweep.values", &Scene::sweepValues, "", "the values of sweep.key, e.g. [2e4, 2e5, 2e6]"},
+      {"sweep.seeds", &Scene::sweepSeeds, "", "run every point once per seed (scene.seed), e.g. [1, 2, 3]: error bars"},
   };
   return keys;
 }
@@ -414,6 +415,10 @@ void validate(const Scene& s, const std::string& source) {
     if (s.sweepValues.empty()) fail("sweep.key is set but sweep.values is empty: give the values, e.g. [2e4, 2e5]");
     for (const auto& run : expandSweep(s)) validate(run.scene, source + " (" + run.folder + ")");
   }
+  for (double seed : s.sweepSeeds) {
+    if (!(seed >= 0.0) || seed != std::floor(seed)) fail(fmt::format("sweep.seeds holds {}: seeds are whole numbers >= 0", seed));
+  }
+  if (!s.sweepSeeds.empty() && s.sweepKey == "scene.seed") fail("sweep.key = \"scene.seed\" and sweep.seeds both vary the seed: keep one");
   if (s.startFrom() == StartFrom::Pour) {
     const double perLayer = std::floor(s.lx / s.spacing) * std::floor(s.ly / s.spacing);
     if (perLayer < 1.0) fail("the box is narrower than one lattice spacing: raise box.lx and box.ly or lower pour.spacing");
@@ -453,18 +458,38 @@ std::string toToml(const Scene& scene) {
 }
 
 std::vector<SweepRun> expandSweep(const Scene& scene) {
-  if (scene.sweepValues.empty()) return {{"", scene}};
+  if (scene.sweepValues.empty() && scene.sweepSeeds.empty()) return {{"", scene, 0.0, scene.seed}};
+  std::vector<SweepRun> points;
+  if (scene.sweepValues.empty()) {
+    Scene s = scene;
+    s.sweepSeeds.clear();
+    points.push_back({"", s, 0.0, scene.seed});
+  } else {
+    const std::string leaf = scene.sweepKey.substr(scene.sweepKey.find('.') + 1);
+    for (double v : scene.sweepValues) {
+      SweepRun r{fmt::format("{}-{}", leaf, v), scene, v, scene.seed};
+      r.scene.sweepKey.clear();
+      r.scene.sweepValues.clear();
+      r.scene.sweepSeeds.clear();
+      const Key* k = findKey(scene.sweepKey);
+      const bool integer = k && std::holds_alternative<std::int64_t Scene::*>(k->field);
+      applyOverride(r.scene, fmt::format("{}={}", scene.sweepKey, integer ? fmt::format("{}", std::llround(v)) : fmt::format("{:e}", v)));
+      r.scene.name = scene.name + "/" + r.folder;
+      points.push_back(std::move(r));
+    }
+  }
+  if (scene.sweepSeeds.empty()) return points;
   std::vector<SweepRun> runs;
-  const std::string leaf = scene.sweepKey.substr(scene.sweepKey.find('.') + 1);
-  for (double v : scene.sweepValues) {
-    SweepRun r{fmt::format("{}-{}", leaf, v), scene};
-    r.scene.sweepKey.clear();
-    r.scene.sweepValues.clear();
-    const Key* k = findKey(scene.sweepKey);
-    const bool integer = k && std::holds_alternative<std::int64_t Scene::*>(k->field);
-    applyOverride(r.scene, fmt::format("{}={}", scene.sweepKey, integer ? fmt::format("{}", std::llround(v)) : fmt::format("{:e}", v)));
-    r.scene.name = scene.name + "/" + r.folder;
-    runs.push_back(std::move(r));
+  for (const SweepRun& p : points) {
+    for (double seed : scene.sweepSeeds) {
+      SweepRun r = p;
+      r.seed = std::llround(seed);
+      r.scene.seed = r.seed;
+      const std::string sub = fmt::format("seed-{}", r.seed);
+      r.folder = p.folder.empty() ? sub : p.folder + "/" + sub;
+      r.scene.name = scene.name + "/" + r.folder;
+      runs.push_back(std::move(r));
+    }
   }
   return runs;
 }

@@ -73,6 +73,7 @@ struct Scene {
   // [sweep]
   std::string sweepKey;               // a numeric key varied over sweep.values, one run per value
   std::vector<double> sweepValues;
+  std::vector<double> sweepSeeds;     // an ensemble: every point once per seed (scene.seed), for error bars
 
   StartFrom startFrom() const;
   // The final inclination in degrees (theta, or repose_angle + theta_above_repose).
@@ -106,9 +107,12 @@ std::vector<std::string> shippedScenes();
 
 // The runs of a sweep (one scene per sweep value, sweep cleared, named after the value), or the scene
 // itself. `folder` is the run's sub-folder ("" for a single run), e.g. "kn-2e+04".
+// With sweep.seeds, every point runs once per seed, in <folder>/seed-<s>/.
 struct SweepRun {
   std::string folder;
   Scene scene;
+  double value = 0.0;       // the swept key's value (0 without a sweep key)
+  std::int64_t seed = 0;    // the run's scene.seed
 };
 std::vector<SweepRun> expandSweep(const Scene& scene);
 
