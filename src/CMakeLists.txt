@@ -67,6 +67,8 @@ if(BOOMING_BUILD_APP)
     app/hertz_command.cpp
     app/analysis_outputs.cpp
     app/sweep_command.cpp
+    app/study.cpp
+    app/reproduce_command.cpp
   )
   # Sweeps spread their points over MPI ranks when launched by mpirun (Open MPI from Debian).
   find_package(MPI COMPONENTS C)

@@ -27,6 +27,7 @@
 #endif
 #include "app/analysis_outputs.hpp"
 #include "app/hertz_command.hpp"
+#include "app/reproduce_command.hpp"
 #include "app/sweep_command.hpp"
 #include "core/engine.hpp"
 #include "io/export.hpp"
@@ -465,6 +466,15 @@ int main(int argc, char** argv) {
   sweepCmd->add_option("--after-stop", sweepOptions.window.afterStop, "Analyse each run from this long after its flow stopped");
   sweepCmd->add_option("--length", sweepOptions.window.length, "Length of each analysed window, sqrt(d/g)");
 
+  app::ReproduceOptions reproduceOptions;
+  auto* reproduceCmd = cli.add_subcommand("reproduce", "The paper's study beside its statements: "
+                                                       "recordings/reproduce/report.md with plots (resumable)");
+  reproduceCmd->add_flag("--quick", reproduceOptions.quick,
+                         "From the shipped steady states, 3 stiffnesses, 3 depths, 40 sqrt(d/g) records (~12 minutes)");
+  reproduceCmd->add_option("-o,--output", reproduceOptions.output, "Output folder")->capture_default_str();
+  reproduceCmd->add_flag("--force", reproduceOptions.force, "Rerun the points already done");
+  reproduceCmd->add_option("--diameter", reproduceOptions.diameter, "Grain diameter d for the Hz, m")->capture_default_str();
+
   app::HertzOptions hertzOptions;
   auto* hertzCmd = cli.add_subcommand("hertz", "The paper's Hertz estimate for real grains: K, kn d/mg, kn in N/m, the "
                                                "overlap, the chain model's Hz and the softening for the dunes' Hz");
@@ -546,6 +556,10 @@ int main(int argc, char** argv) {
     if (analyseCmd->parsed()) return analyseRun(analyseDir, analyseWindow, analyseForce);
     if (sonifyCmd->parsed()) return sonifyRun(sonifyOptions);
     if (hertzCmd->parsed()) return app::hertzCommand(hertzOptions);
+    if (reproduceCmd->parsed()) {
+      if (threadsOption->count() > 0) reproduceOptions.threads = threads;
+      return app::reproduceCommand(reproduceOptions);
+    }
     if (sweepCmd->parsed()) {
       if (threadsOption->count() > 0) sweepOptions.threads = threads;
       return app::sweepCommand(sweepOptions);

@@ -12,6 +12,7 @@
 #include "analysis/fit.hpp"
 #include "app/analysis_outputs.hpp"
 #include "app/progress.hpp"
+#include "app/study.hpp"
 #include "io/h5.hpp"
 #include "io/text_file.hpp"
 #include "run/runner.hpp"
@@ -93,29 +94,7 @@ double number(const fs::path& file, const std::string& key) { return io::readJso
 
 // Runs (or resumes, or skips) one point and returns its row.
 std::vector<double> runPoint(const scene::SweepRun& run, const fs::path& dir, const SweepOptions& o, std::string& problem) {
-  const bool done = fs::exists(dir / "summary.json") && fs::exists(dir / "analysis.json");
-  if (!done || o.force) {
-    StageProgress progress;
-    if (!o.force && fs::exists(dir / "state.h5") && !fs::exists(dir / "summary.json")) {
-      fmt::print("sweep: {} resumes from its checkpoint\n", run.folder);
-      run::Runner::resume(dir, &progress, run.scene.threads)->run();
-    } else {
-      run::Runner runner(run.scene, dir, &progress);
-      fs::create_directories(dir);
-      for (const auto& f : run::outputFiles()) fs::remove(dir / f);
-      fs::remove(dir / "analysis.json");
-      runner.run();
-    }
-    try {
-      const analysis::BedModeReport r = analysis::analyseBed(dir, o.window);
-      io::writeTextAtomically(dir / "analysis.json", r.json());
-      writeSpectrumFile(dir / "spectrum.h5", r);
-    } catch (const std::exception& e) {
-      problem = e.what();
-    }
-  } else {
-    fmt::print("sweep: {} is done (summary.json, analysis.json): skipped\n", run.folder);
-  }
+  problem = runAndAnalyse(run.scene, dir, o.window, o.force, "sweep: " + run.folder);
   const fs::path a = dir / "analysis.json", s = dir / "summary.json";
   const bool ok = problem.empty() && fs::exists(a);
   return {run.value,

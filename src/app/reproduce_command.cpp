@@ -1,0 +1,362 @@
+#include "app/reproduce_command.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "analysis/fit.hpp"
+#include "analysis/hertz.hpp"
+#include "app/analysis_outputs.hpp"
+#include "app/study.hpp"
+#include "io/h5md.hpp"
+#include "io/text_file.hpp"
+#include "scene/scene.hpp"
+
+#ifdef BOOMING_WITH_RENDER
+#include "ui/figure.hpp"
+#include "ui/plot.hpp"
+#endif
+
+namespace booming::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A study's settings: the quick one from shipped steady states, or the paper's from the protocol.
+struct Plan {
+  bool quick = true;
+  std::vector<double> kn;          // the stiffness series at theta = 20 (N = 8000)
+  std::vector<double> grains;      // the depth series at theta = 20
+  double depthKn = 2e4;            // the depth series' kn
+  std::vector<double> sigma = {0.05, 0.2};
+  int bisection = 5;
+  double record = 40.0;            // sqrt(d/g)
+  double bisectionRecord = 20.0;
+  double ramp = 10.0;
+};
+
+Plan planFor(bool quick) {
+  Plan p;
+  p.quick = quick;
+  if (quick) {
+    p.kn = {2e4, 6.3e4, 2e5};
+    p.grains = {8000, 12000, 16000};
+  } else {
+    p.kn = {2e4, 6.3e4, 2e5, 6.3e5, 2e6};
+    p.grains = {8000, 12000, 16000, 24000, 32000};
+    p.depthKn = 2e6;
+    p.bisection = 8;
+    p.record = 200.0;
+    p.bisectionRecord = 100.0;
+  }
+  return p;
+}
+
+std::string stateName(double grains, double sigma) {
+  if (sigma > 0.0) return sigma < 0.1 ? "sigma005" : "sigma02";
+  return fmt::format("n{}", static_cast<long>(grains));
+}
+
+// One point: the paper's defaults with `sets`; in the quick plan from the shipped steady state of (grains,
+// sigma) at kn = 2e4, ramped to the point's kn and held at its theta for the ramp time.
+scene::Scene pointScene(const Plan& plan, const std::string& name, double grains, double sigma, double kn, double theta,
+                        double record, int threads) {
+  scene::Scene s;
+  std::vector<std::string> sets = {fmt::format("grains.count={}", static_cast<long>(grains)), fmt::format("grains.sigma={}", sigma),
+                                   fmt::format("contact.kn={:e}", kn), "pour.kn=2e4", fmt::format("run.theta={}", theta),
+                                   fmt::format("run.time={}", record), fmt::format("ramp.time={}", plan.ramp),
+                                   "output.checkpoint_interval=50"};
+  if (plan.quick) {
+    const fs::path state = scene::sceneDirectory().parent_path() / "reproduce" / (stateName(grains, sigma) + ".h5");
+    if (!fs::exists(state)) {
+      throw std::invalid_argument(state.string() + " is missing: reproduce --quick starts from the shipped steady "
+                                                   "states; make them with scripts/prepare-reproduce");
+    }
+    sets.insert(sets.end(), {"start.from=state", "start.file=" + state.string(), "start.stage=ramp"});
+  }
+  for (const auto& a : sets) scene::applyOverride(s, a);
+  if (threads > 0) s.threads = threads;
+  s.name = "reproduce/" + name;
+  scene::validate(s, "reproduce point " + name);
+  return s;
+}
+
+double num(const fs::path& dir, const std::string& key) {
+  return io::readJsonNumber(dir / "analysis.json", key).value_or(std::nan(""));
+}
+double summaryNum(const fs::path& dir, const std::string& key) {
+  return io::readJsonNumber(dir / "summary.json", key).value_or(std::nan(""));
+}
+
+// Is the bed still flowing at the end of its record? Mean |vx_bed| over the last 2 sqrt(d/g) against the
+// analysis' stop threshold 1e-2 sqrt(gd).
+double finalSpeed(const fs::path& dir) {
+  const io::SeriesColumn vx = io::readSeries(dir / "series.h5", "vx_bed");
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < vx.time.size(); ++k) {
+    if (vx.time[k] >= vx.time.back() - 2.0) {
+      sum += std::abs(vx.value[k]);
+      ++n;
+    }
+  }
+  return n ? sum / static_cast<double>(n) : std::nan("");
+}
+
+// Relative change of the mean vx_bed between the record's two halves: the steadiness of its flow.
+double drift(const fs::path& dir) {
+  const io::SeriesColumn vx = io::readSeries(dir / "series.h5", "vx_bed");
+  const std::size_t h = vx.value.size() / 2;
+  double a = 0.0, b = 0.0;
+  for (std::size_t k = 0; k < h; ++k) a += vx.value[k] / static_cast<double>(h);
+  for (std::size_t k = h; k < 2 * h; ++k) b += vx.value[k] / static_cast<double>(h);
+  return std::abs(a) > 1e-12 ? (b - a) / a : 0.0;
+}
+
+std::string verdict(bool ok) { return ok ? "agrees" : "**disagrees**"; }
+
+std::string exponentText(const analysis::PowerLaw& p) { return fmt::format("{:.3f} +- {:.3f}", p.exponent, p.exponentError); }
+
+}  // namespace
+
+int reproduceCommand(const ReproduceOptions& o) {
+  const Plan plan = planFor(o.quick);
+  const fs::path root = o.output;
+  fs::create_directories(root);
+  const auto started = std::chrono::steady_clock::now();
+  const analysis::AnalysisWindow whole;
+  std::vector<std::string> problems;
+  int step = 0;
+  const int total = static_cast<int>(plan.kn.size() + plan.grains.size() - 1 + plan.sigma.size() + 1) + plan.bisection;
+  auto run = [&](const std::string& name, const scene::Scene& s) {
+    ++step;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    fmt::print("reproduce: {} ({} of {}; {:.0f} s so far)\n", name, step, total, elapsed);
+    const std::string problem = runAndAnalyse(s, root / name, whole, o.force, "reproduce: " + name);
+    if (!problem.empty()) problems.push_back(name + ": " + problem);
+  };
+
+  // 1. Stiffness: kn series at theta = 20, N = 8000.
+  std::vector<std::string> knRuns;
+  for (double kn : plan.kn) {
+    const std::string name = fmt::format("kn-{:g}", kn);
+    run(name, pointScene(plan, name, 8000, 0.0, kn, 20.0, plan.record, o.threads));
+    knRuns.push_back(name);
+  }
+  // 2. Depth: N series at theta = 20 (the kn series' point at N = 8000 serves when the kn matches).
+  std::vector<std::string> depthRuns;
+  for (double n : plan.grains) {
+    std::string name = fmt::format("kn-{:g}", plan.depthKn);
+    if (n != 8000 || std::find(plan.kn.begin(), plan.kn.end(), plan.depthKn) == plan.kn.end()) {
+      name = fmt::format("n-{:g}", n);
+      run(name, pointScene(plan, name, n, 0.0, plan.depthKn, 20.0, plan.record, o.threads));
+    }
+    depthRuns.push_back(name);
+  }
+  // 3. Polydispersity at kn = 2e4.
+  std::vector<std::string> sigmaRuns;
+  for (double sg : plan.sigma) {
+    const std::string name = fmt::format("sigma-{:g}", sg);
+    run(name, pointScene(plan, name, 8000, sg, 2e4, 20.0, plan.record, o.threads));
+    sigmaRuns.push_back(name);
+  }
+  // 4. A bed at rest: the protocol with a final theta = 0.
+  run("theta-0", pointScene(plan, "theta-0", 8000, 0.0, 2e4, 0.0, plan.record, o.threads));
+  // 5. The angle of repose: bisection on theta between a bed that stops and one that flows.
+  double lo = 15.0, hi = 25.0;
+  std::vector<std::pair<double, double>> tried;  // theta, final speed
+  for (int k = 0; k < plan.bisection; ++k) {
+    const double theta = 0.5 * (lo + hi);
+    const std::string name = fmt::format("repose-{:.4f}", theta);
+    run(name, pointScene(plan, name, 8000, 0.0, 2e4, theta, plan.bisectionRecord, o.threads));
+    const double v = finalSpeed(root / name);
+    tried.push_back({theta, v});
+    (v < 1e-2 ? lo : hi) = theta;
+  }
+  const double repose = 0.5 * (lo + hi), reposeError = 0.5 * (hi - lo);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+
+  // --- the measurements ----------------------------------------------------------------------------------
+  std::vector<double> kn, fKn, fKnErr, aKn;
+  for (std::size_t k = 0; k < knRuns.size(); ++k) {
+    const fs::path d = root / knRuns[k];
+    kn.push_back(plan.kn[k]);
+    fKn.push_back(num(d, "refined_frequency"));
+    fKnErr.push_back(std::max(num(d, "frequency_uncertainty"), 1e-6));
+    aKn.push_back(num(d, "amplitude"));
+  }
+  std::vector<double> nl, fN, fNErr;
+  for (const auto& name : depthRuns) {
+    const fs::path d = root / name;
+    nl.push_back(summaryNum(d, "layers"));
+    fN.push_back(num(d, "refined_frequency"));
+    fNErr.push_back(std::max(num(d, "frequency_uncertainty"), 1e-6));
+  }
+  const auto fit = [](const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& e) {
+    try {
+      return analysis::fitPowerLaw(x, y, e);
+    } catch (const std::invalid_argument&) {
+      return analysis::PowerLaw{};
+    }
+  };
+  const analysis::PowerLaw fOfKn = fit(kn, fKn, fKnErr);
+  const analysis::PowerLaw aOfKn = fit(kn, aKn, {});
+  const analysis::PowerLaw fOfN = fit(nl, fN, fNErr);
+  const fs::path shapeRun = root / knRuns.back();
+  const double shapeDeviation = num(shapeRun, "mode_shape_deviation");
+  const double restF = num(root / "theta-0", "refined_frequency"), restChain = num(root / "theta-0", "chain_frequency");
+  const double sigmaSmall = num(root / sigmaRuns[0], "peak_ratio"), sigmaLarge = num(root / sigmaRuns[1], "peak_ratio");
+  const double knTop = plan.kn.back();
+  const fs::path top = root / knRuns.back();
+  // The measured prefactor C of f = C sqrt(kn) / nL over every kn and depth point (the chain model: 1/4).
+  std::vector<double> prefactors;
+  for (std::size_t k = 0; k < knRuns.size(); ++k) prefactors.push_back(fKn[k] * summaryNum(root / knRuns[k], "layers") / std::sqrt(plan.kn[k]));
+  for (std::size_t k = 0; k < depthRuns.size(); ++k) prefactors.push_back(fN[k] * nl[k] / std::sqrt(plan.depthKn));
+  double c = 0.0;
+  for (double p : prefactors) c += p / static_cast<double>(prefactors.size());
+  // The paper's chain of argument at d, with both Hertz prefactors.
+  const analysis::Material glass;
+  const double unitHz = std::sqrt(glass.gravity / o.diameter);
+  const double kPaper = analysis::hertzK(glass, analysis::HertzContact::Paper);
+  const double kSpheres = analysis::hertzK(glass, analysis::HertzContact::SphereSphere);
+  const double knPaper = analysis::hertzStiffness(kPaper, 500.0, o.diameter);
+  const double knSpheres = analysis::hertzStiffness(kSpheres, 500.0, o.diameter);
+  const double fPaper = c * std::sqrt(knPaper) / 500.0 * unitHz, fSpheres = c * std::sqrt(knSpheres) / 500.0 * unitHz;
+
+  // --- plots -------------------------------------------------------------------------------------------------
+#ifdef BOOMING_WITH_RENDER
+  writeAnalysisPlots(shapeRun, analysis::analyseBed(shapeRun, whole));
+  const auto scaling = [&](const fs::path& path, const std::string& title, const std::string& xLabel,
+                           const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& e,
+                           const analysis::PowerLaw& law, double expected) {
+    ui::writeFigure(path, 960, 480, [&](ImVec2 size) {
+      ImDrawList* list = ImGui::GetForegroundDrawList();
+      const auto [x0, x1] = std::minmax_element(x.begin(), x.end());
+      const auto [y0, y1] = std::minmax_element(y.begin(), y.end());
+      const ui::Axis ax{std::pow(10.0, std::floor(std::log10(*x0 * 0.7))), std::pow(10.0, std::ceil(std::log10(*x1 * 1.4))), true, xLabel};
+      const ui::Axis ay{std::pow(10.0, std::floor(std::log10(*y0 * 0.5))), std::pow(10.0, std::ceil(std::log10(*y1 * 2.0))), true, ""};
+      ui::Plot plot(list, ImVec2(10, 10), ImVec2(size.x - 20, size.y - 20), ax, ay,
+                    fmt::format("{}: exponent {} (paper {:g})", title, exponentText(law), expected));
+      std::vector<double> lx, fitted, paper;
+      for (double v = ax.min; v <= ax.max * 1.0001; v *= std::pow(ax.max / ax.min, 0.02)) {
+        lx.push_back(v);
+        fitted.push_back(law.prefactor * std::pow(v, law.exponent));
+        paper.push_back(y[0] * std::pow(v / x[0], expected));
+      }
+      plot.line(lx, fitted, IM_COL32(120, 190, 255, 255), 2.0f);
+      plot.line(lx, paper, IM_COL32(160, 230, 140, 255), 1.5f);
+      for (std::size_t k = 0; k < x.size(); ++k) {
+        list->AddCircleFilled(plot.toScreen(x[k], y[k]), 5.0f, IM_COL32(255, 190, 90, 255));
+        if (!e.empty()) list->AddLine(plot.toScreen(x[k], y[k] - e[k]), plot.toScreen(x[k], y[k] + e[k]), IM_COL32(255, 190, 90, 255), 2.0f);
+      }
+      plot.legend({{"measured", IM_COL32(255, 190, 90, 255)}, {"fit", IM_COL32(120, 190, 255, 255)},
+                   {fmt::format("paper's exponent {:g}", expected), IM_COL32(160, 230, 140, 255)}});
+    });
+  };
+  scaling(root / "frequency_kn.png", "f_v against kn d/mg", "kn d/mg", kn, fKn, fKnErr, fOfKn, 0.5);
+  scaling(root / "amplitude_kn.png", "amplitude of vz_bed against kn d/mg", "kn d/mg", kn, aKn, {}, aOfKn, -1.0);
+  scaling(root / "frequency_depth.png", "f_v against nL", "nL", nl, fN, fNErr, fOfN, -1.0);
+  ui::writeFigure(root / "repose.png", 960, 400, [&](ImVec2 size) {
+    ui::Plot plot(ImGui::GetForegroundDrawList(), ImVec2(10, 10), ImVec2(size.x - 20, size.y - 20),
+                  ui::Axis{14.0, 26.0, false, "theta, degrees"}, ui::Axis{1e-4, 10.0, true, ""},
+                  fmt::format("bisection: mean |vx_bed| over the last 2 sqrt(d/g); angle of repose {:.2f} +- {:.2f}", repose, reposeError));
+    for (const auto& [theta, v] : tried) {
+      ImGui::GetForegroundDrawList()->AddCircleFilled(plot.toScreen(theta, std::max(v, 1e-4)), 6.0f,
+                                                      v < 1e-2 ? IM_COL32(120, 190, 255, 255) : IM_COL32(255, 110, 110, 255));
+    }
+    plot.line({14.0, 26.0}, {1e-2, 1e-2}, IM_COL32(200, 200, 200, 255), 1.0f);
+    plot.marker(repose, IM_COL32(160, 230, 140, 255), "repose", true, 0.0f);
+  });
+#endif
+
+  // --- the report --------------------------------------------------------------------------------------------
+  const double fTopRatio = num(top, "peak_ratio"), cohTop = num(top, "coherence_bottom_top");
+  std::string table;
+  const auto row = [&](const std::string& statement, const std::string& measured, const std::string& v) {
+    table += fmt::format("| {} | {} | {} |\n", statement, measured, v);
+  };
+  row(fmt::format("Oscillations near the angle of repose: theta = 19.5-20 deg, kn d/mg = 2e6, N = 8000{}",
+                  plan.quick ? " (quick: kn d/mg = 2e5)" : ""),
+      fmt::format("theta = 20, kn = {:g}: peak {:.1f} x background at f_v = {:.3f} sqrt(g/d), bottom-top coherence {:.3f}",
+                  knTop, fTopRatio, num(top, "refined_frequency"), cohTop),
+      verdict(fTopRatio >= 10.0 && cohTop >= 0.8));
+  row("f proportional to kn^(1/2)", fmt::format("exponent {} over kn d/mg = {:g} .. {:g}", exponentText(fOfKn), kn.front(), kn.back()),
+      verdict(std::abs(fOfKn.exponent - 0.5) <= 2.0 * fOfKn.exponentError + 0.02));
+  row("amplitude proportional to kn^(-1)", fmt::format("exponent {} (least-squares sinusoid of vz_bed)", exponentText(aOfKn)),
+      verdict(std::abs(aOfKn.exponent + 1.0) <= 2.0 * aOfKn.exponentError + 0.05));
+  row(fmt::format("f proportional to 1/nL (N = 8000 to 32000{})", plan.quick ? "; quick: 8000 to 16000 at kn = 2e4" : ", kn = 2e6"),
+      fmt::format("exponent {} over nL = {:.1f} .. {:.1f}", exponentText(fOfN), nl.front(), nl.back()),
+      verdict(std::abs(fOfN.exponent + 1.0) <= 2.0 * fOfN.exponentError + 0.02));
+  row("the mode is the lowest one: a quarter wave sin(pi z / 2H), in phase",
+      fmt::format("at kn = {:g}: r.m.s. {:.3f} off the quarter wave (amplitudes relative to the top layer); see {}/mode_shape.png",
+                  knTop, shapeDeviation, knRuns.back()),
+      verdict(shapeDeviation <= 0.1));
+  row("a bed at rest (final theta = 0) vibrates at the chain model's f = sqrt(kn)/(4 nL)",
+      fmt::format("f_v = {:.3f} against {:.3f}: ratio {:.2f}", restF, restChain, restF / restChain),
+      verdict(std::abs(restF / restChain - 1.0) <= 0.2));
+  row("oscillations gone at sigma = 0.2 (prominence < 2), present at sigma = 0.05 (>= 10), equal records",
+      fmt::format("prominence {:.1f} at sigma = 0.05, {:.1f} at sigma = 0.2 ({:g} sqrt(d/g) each)", sigmaSmall, sigmaLarge, plan.record),
+      verdict(sigmaSmall >= 10.0 && sigmaLarge < 2.0));
+  row("angle of repose of the default bed: 19.1 deg (the paper's)",
+      fmt::format("{:.2f} +- {:.2f} deg ({} bisection steps, kn = 2e4; stopped: |vx_bed| < 1e-2 sqrt(gd) at the end of {:g} sqrt(d/g))",
+                  repose, reposeError, plan.bisection, plan.bisectionRecord),
+      verdict(std::abs(repose - 19.1) <= reposeError + 0.5));
+  row("sqrt(g/d) = 220 Hz at d = 200 um", fmt::format("{:.1f} Hz (g = {:g})", unitHz, glass.gravity), verdict(std::abs(unitHz - 220) < 5));
+  row("Hertz: kn d/mg = 5.4e7 at nL = 500, d = 200 um; overlap 2.76 nm",
+      fmt::format("{:.3g} (paper prefactor) / {:.3g} (sphere-sphere); overlap {:.3g} / {:.3g} nm", knPaper, knSpheres,
+                  analysis::hertzOverlap(kPaper, 500, o.diameter) * 1e9, analysis::hertzOverlap(kSpheres, 500, o.diameter) * 1e9),
+      verdict(std::abs(knPaper / 5.4e7 - 1.0) < 0.02));
+  row("carried to H/d = 500 with Hertz stiffness, the mode is far above the ~90 Hz of singing dunes; much softer contacts would be needed",
+      fmt::format("f = C sqrt(kn)/nL with the measured C = {:.3f} (chain model 0.25): {:.0f} Hz (paper prefactor), {:.0f} Hz "
+                  "(sphere-sphere); softer by {:.0f} / {:.0f} to reach 90 Hz",
+                  c, fPaper, fSpheres, std::pow(fPaper / 90.0, 2), std::pow(fSpheres / 90.0, 2)),
+      verdict(fPaper > 90.0));
+
+  std::string runs;
+  for (const auto& entry : fs::directory_iterator(root)) {
+    if (!entry.is_directory() || !fs::exists(entry.path() / "summary.json")) continue;
+    const fs::path d = entry.path();
+    runs += fmt::format("| {} | {:.0f} | {:.2f} | {:g} | {:g} | {:.4g} | {:.3g} | {:.3g} | {:+.3f} | {:.1f} |\n", d.filename().string(),
+                        summaryNum(d, "grains"), summaryNum(d, "layers"), summaryNum(d, "kn"), summaryNum(d, "final_theta_deg"),
+                        num(d, "refined_frequency"), num(d, "peak_ratio"), num(d, "amplitude"), drift(d),
+                        summaryNum(d, "wall_seconds"));
+  }
+  std::string notes;
+  for (const auto& p : problems) notes += "- analysis failed for " + p + "\n";
+  const std::string report = fmt::format(
+      "# The paper, reproduced{}\n\n"
+      "Made by `booming reproduce{}` in {:.0f} s on this machine. {} Frequencies in sqrt(g/d), amplitudes in sqrt(g d).\n"
+      "Every statement of the paper beside what we measured; where they disagree the table says so, and no number "
+      "was tuned to agree. Agreement: within two standard errors (plus 0.02 on an exponent for the unfitted "
+      "systematic), or the paper's own thresholds.\n\n"
+      "| the paper says | we measured | |\n| --- | --- | --- |\n{}\n"
+      "![frequency against kn](frequency_kn.png)\n![amplitude against kn](amplitude_kn.png)\n"
+      "![frequency against depth](frequency_depth.png)\n![mode shape]({}/mode_shape.png)\n![angle of repose](repose.png)\n\n"
+      "## The runs\n\nEach from {}; the record analysed whole (its series.h5: Welch spectrum of vz_bed, sub-bin "
+      "peak with the standard error over 4 pieces, least-squares sinusoid amplitude, cross-spectral mode shape). "
+      "Steadiness: the relative change of the mean vx_bed between the record's halves (drift; a bed at rest "
+      "shows noise).\n\n"
+      "| run | N | nL | kn d/mg | theta | f_v | peak/background | amplitude | drift | wall s |\n"
+      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n{}\n{}",
+      plan.quick ? " (quick)" : "", plan.quick ? " --quick" : "", wall,
+      plan.quick ? "Quick: from the shipped steady states (assets/reproduce, 300 sqrt(d/g) at theta = 20 and kn d/mg = 2e4 "
+                   "after the protocol; scripts/prepare-reproduce), kn ramped to each point's value over 10 sqrt(d/g) at "
+                   "its theta, records of 40 sqrt(d/g)."
+                 : "Full: every point prepared by the protocol, the paper's records.",
+      table, knRuns.back(),
+      plan.quick ? "a shipped steady state, ramped for 10 sqrt(d/g) to its kn and theta" : "the protocol (pour, 30 deg, ramp)",
+      runs, notes.empty() ? "" : "## Problems\n\n" + notes);
+  io::writeTextAtomically(root / "report.md", report);
+  fmt::print("wrote {} ({:.0f} s)\n", (root / "report.md").string(), wall);
+  return 0;
+}
+
+}  // namespace booming::app
