@@ -331,6 +331,16 @@ int reproduceCommand(const ReproduceOptions& o) {
   }
   std::string notes;
   for (const auto& p : problems) notes += "- analysis failed for " + p + "\n";
+  std::string states;
+  if (plan.quick) {
+    for (const char* name : {"n8000", "n12000", "n16000", "sigma005", "sigma02"}) {
+      const fs::path j = scene::sceneDirectory().parent_path() / "reproduce" / (std::string(name) + ".json");
+      const double vx = io::readJsonNumber(j, "last_mean_vx_bed").value_or(std::nan(""));
+      const double change = io::readJsonNumber(j, "last_change").value_or(std::nan(""));
+      states += fmt::format("| {} | {:.3f} | {:+.1f}% | {} |\n", name, vx, 100.0 * change,
+                            std::abs(change) < 0.02 || std::abs(vx) < 1e-2 ? "steady" : "**not steady**");
+    }
+  }
   const std::string report = fmt::format(
       "# The paper, reproduced{}\n\n"
       "Made by `booming reproduce{}` in {:.0f} s on this machine. {} Frequencies in sqrt(g/d), amplitudes in sqrt(g d).\n"
@@ -345,7 +355,7 @@ int reproduceCommand(const ReproduceOptions& o) {
       "Steadiness: the relative change of the mean vx_bed between the record's halves (drift; a bed at rest "
       "shows noise).\n\n"
       "| run | N | nL | kn d/mg | theta | f_v | peak/background | amplitude | drift | wall s |\n"
-      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n{}\n{}",
+      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n{}\n{}{}",
       plan.quick ? " (quick)" : "", plan.quick ? " --quick" : "", wall,
       plan.quick ? "Quick: from the shipped steady states (assets/reproduce, 300 sqrt(d/g) at theta = 20 and kn d/mg = 2e4 "
                    "after the protocol; scripts/prepare-reproduce), kn ramped to each point's value over 10 sqrt(d/g) at "
@@ -353,7 +363,14 @@ int reproduceCommand(const ReproduceOptions& o) {
                  : "Full: every point prepared by the protocol, the paper's records.",
       table, knRuns.back(),
       plan.quick ? "a shipped steady state, ramped for 10 sqrt(d/g) to its kn and theta" : "the protocol (pour, 30 deg, ramp)",
-      runs, notes.empty() ? "" : "## Problems\n\n" + notes);
+      runs,
+      states.empty() ? ""
+                     : "## The shipped states\n\nThe criterion: the mean vx_bed of the last two 25 sqrt(d/g) windows of the "
+                       "preparation (300 sqrt(d/g) at theta = 20 after the tilt) within 2%, or a bed at rest. A state that is not "
+                       "steady still decelerates: its points measure a slowing flow, and the paper's steady-state statements are "
+                       "tested only approximately.\n\n| state | last mean vx_bed | change per 25 sqrt(d/g) | |\n"
+                       "| --- | --- | --- | --- |\n" + states + "\n",
+      notes.empty() ? "" : "## Problems\n\n" + notes);
   io::writeTextAtomically(root / "report.md", report);
   fmt::print("wrote {} ({:.0f} s)\n", (root / "report.md").string(), wall);
   return 0;

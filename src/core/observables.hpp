@@ -28,8 +28,8 @@ class BedObserver {
   BedObserver(const Particles& particles, double layerWidth);
   // The same bins and top layer as an earlier observer (resuming a run).
   BedObserver(std::size_t layers, double layerWidth, double surface);
-  // Adds the current state to the running average.
-  void accumulate(const Particles& particles);
+  // Adds the current state to the running average (on `threads` threads; the same sums for any count).
+  void accumulate(const Particles& particles, int threads = 1);
   std::size_t accumulated() const { return m_steps; }
   // The average since the last call (or construction); resets the running sums.
   BedSample take();
@@ -47,6 +47,8 @@ class BedObserver {
   BedSample m_sum;
   std::vector<double> m_binSum;
   std::vector<double> m_binCount;
+  std::vector<double> m_partial;      // per chunk of grains (scratch)
+  std::vector<double> m_partialBins;
 };
 
 }  // namespace booming::core

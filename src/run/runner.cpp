@@ -295,7 +295,7 @@ struct Runner::Impl {
     timed("run", total, [&] {
       while (stageStep < total) {
         const std::int64_t n = std::min(sampleSteps, total - stageStep);
-        engine->run(n, [&](const core::Engine& e) { observer->accumulate(e.particles()); });
+        engine->run(n, [&](const core::Engine& e) { observer->accumulate(e.particles(), e.config().threads); });
         stageStep += n;
         const core::BedSample row = observer->take();
         series->append(engine->stepCount(), engine->time(), row);
