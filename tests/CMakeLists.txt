@@ -60,6 +60,8 @@ if(BOOMING_BUILD_APP)
     add_test(NAME cli.render_video COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_video_test.sh $<TARGET_FILE:booming>)
     set_tests_properties(cli.render_video PROPERTIES LABELS render PROCESSORS 2)
   endif()
+  add_test(NAME cli.reproduce_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/reproduce_smoke_test.sh $<TARGET_FILE:booming>)
+  set_tests_properties(cli.reproduce_smoke PROPERTIES LABELS physics PROCESSORS 2)
   add_test(NAME cli.sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_test.sh $<TARGET_FILE:booming>)
   set_tests_properties(cli.sweep PROPERTIES LABELS physics PROCESSORS 2)
   add_test(NAME cli.export_opens_in_lammps COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_lammps_test.sh

@@ -137,8 +137,12 @@ BedModeReport analyseBed(const fs::path& dir, const AnalysisWindow& window) {
   // The kinetic energy oscillates at 2 f_v about rest (KE ~ v^2) and at f_v when a mean motion V beats with
   // the vibration (KE ~ V v): its peak is sought near both, and the more prominent one (over its
   // background) is taken; both prominences are reported.
-  const Peak keNearFv = findPeak(r.keSpectrum, 0.8 * r.refinedFrequency, 1.2 * r.refinedFrequency);
-  const Peak keNear2Fv = findPeak(r.keSpectrum, 1.7 * r.refinedFrequency, 2.3 * r.refinedFrequency);
+  // (Each window at least a bin either side, for short records.)
+  const auto near = [&](double centre, double half) {
+    return findPeak(r.keSpectrum, std::min(centre - half, centre - s.resolution), std::max(centre + half, centre + s.resolution));
+  };
+  const Peak keNearFv = near(r.refinedFrequency, 0.2 * r.refinedFrequency);
+  const Peak keNear2Fv = near(2.0 * r.refinedFrequency, 0.3 * r.refinedFrequency);
   r.keProminenceAtFv = keNearFv.ratio;
   r.keProminenceAt2Fv = keNear2Fv.ratio;
   const Peak kePeak = keNear2Fv.ratio > keNearFv.ratio ? keNear2Fv : keNearFv;

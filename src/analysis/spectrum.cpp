@@ -231,7 +231,11 @@ PeakEstimate estimatePeak(const std::vector<double>& x, double dt, double fmin, 
   for (std::size_t p = 0; length >= 64 && p + 1 <= x.size() / length && p < pieces; ++p) {
     const std::vector<double> part(x.begin() + static_cast<std::ptrdiff_t>(p * length),
                                    x.begin() + static_cast<std::ptrdiff_t>((p + 1) * length));
-    found.push_back(refinedPeakFrequency(part, dt, std::max(fmin, 0.7 * e.frequency), std::min(fmax, 1.3 * e.frequency)));
+    try {
+      found.push_back(refinedPeakFrequency(part, dt, std::max(fmin, 0.7 * e.frequency), std::min(fmax, 1.3 * e.frequency)));
+    } catch (const std::invalid_argument&) {
+      // a piece too short for the band: it gives no estimate
+    }
   }
   e.pieces = found.size();
   if (found.size() >= 2) {

@@ -471,6 +471,8 @@ int main(int argc, char** argv) {
                                                        "recordings/reproduce/report.md with plots (resumable)");
   reproduceCmd->add_flag("--quick", reproduceOptions.quick,
                          "From the shipped steady states, 3 stiffnesses, 3 depths, 40 sqrt(d/g) records (~12 minutes)");
+  reproduceCmd->add_flag("--smoke", reproduceOptions.smoke,
+                         "The study's machinery on beds of a few hundred grains in about a minute (a check, not the paper)");
   reproduceCmd->add_option("-o,--output", reproduceOptions.output, "Output folder")->capture_default_str();
   reproduceCmd->add_flag("--force", reproduceOptions.force, "Rerun the points already done");
   reproduceCmd->add_option("--diameter", reproduceOptions.diameter, "Grain diameter d for the Hz, m")->capture_default_str();

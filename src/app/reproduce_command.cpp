@@ -33,6 +33,7 @@ constexpr double kPi = 3.14159265358979323846;
 // A study's settings: the quick one from shipped steady states, or the paper's from the protocol.
 struct Plan {
   bool quick = true;
+  bool smoke = false;
   std::vector<double> kn;          // the stiffness series at theta = 20 (N = 8000)
   std::vector<double> grains;      // the depth series at theta = 20
   double depthKn = 2e4;            // the depth series' kn
@@ -43,10 +44,17 @@ struct Plan {
   double ramp = 10.0;
 };
 
-Plan planFor(bool quick) {
+Plan planFor(bool quick, bool smoke) {
   Plan p;
-  p.quick = quick;
-  if (quick) {
+  p.quick = quick && !smoke;
+  p.smoke = smoke;
+  if (smoke) {
+    p.kn = {2e4, 8e4, 3.2e5};
+    p.grains = {400, 600, 800};
+    p.bisection = 2;
+    p.record = 4.0;
+    p.bisectionRecord = 3.0;
+  } else if (quick) {
     p.kn = {2e4, 6.3e4, 2e5};
     p.grains = {8000, 12000, 16000};
   } else {
@@ -74,7 +82,11 @@ scene::Scene pointScene(const Plan& plan, const std::string& name, double grains
                                    fmt::format("contact.kn={:e}", kn), "pour.kn=2e4", fmt::format("run.theta={}", theta),
                                    fmt::format("run.time={}", record), fmt::format("ramp.time={}", plan.ramp),
                                    "output.checkpoint_interval=50"};
-  if (plan.quick) {
+  if (plan.smoke) {
+    // Beds of a few hundred grains on 8 d x 8 d, poured and tilted briefly: every stage, few seconds each.
+    sets.insert(sets.end(), {"box.lx=8", "box.ly=8", "pour.time=4", "tilt.time=2"});
+    if (grains == 8000) sets[0] = "grains.count=400";
+  } else if (plan.quick) {
     const fs::path state = scene::sceneDirectory().parent_path() / "reproduce" / (stateName(grains, sigma) + ".h5");
     if (!fs::exists(state)) {
       throw std::invalid_argument(state.string() + " is missing: reproduce --quick starts from the shipped steady "
@@ -123,12 +135,15 @@ double drift(const fs::path& dir) {
 
 std::string verdict(bool ok) { return ok ? "agrees" : "**disagrees**"; }
 
-std::string exponentText(const analysis::PowerLaw& p) { return fmt::format("{:.3f} +- {:.3f}", p.exponent, p.exponentError); }
+std::string exponentText(const analysis::PowerLaw& p) {
+  if (p.points == 0) return "not fitted (fewer than 2 measured points)";
+  return fmt::format("{:.3f} +- {:.3f} ({} points)", p.exponent, p.exponentError, p.points);
+}
 
 }  // namespace
 
 int reproduceCommand(const ReproduceOptions& o) {
-  const Plan plan = planFor(o.quick);
+  const Plan plan = planFor(o.quick, o.smoke);
   const fs::path root = o.output;
   fs::create_directories(root);
   const auto started = std::chrono::steady_clock::now();
@@ -155,7 +170,8 @@ int reproduceCommand(const ReproduceOptions& o) {
   std::vector<std::string> depthRuns;
   for (double n : plan.grains) {
     std::string name = fmt::format("kn-{:g}", plan.depthKn);
-    if (n != 8000 || std::find(plan.kn.begin(), plan.kn.end(), plan.depthKn) == plan.kn.end()) {
+    const double base = plan.smoke ? 400 : 8000;
+    if (n != base || std::find(plan.kn.begin(), plan.kn.end(), plan.depthKn) == plan.kn.end()) {
       name = fmt::format("n-{:g}", n);
       run(name, pointScene(plan, name, n, 0.0, plan.depthKn, 20.0, plan.record, o.threads));
     }
@@ -200,9 +216,17 @@ int reproduceCommand(const ReproduceOptions& o) {
     fN.push_back(num(d, "refined_frequency"));
     fNErr.push_back(std::max(num(d, "frequency_uncertainty"), 1e-6));
   }
+  // Fits over the points that were measured (a failed analysis leaves NaN); none (points = 0) with too few.
   const auto fit = [](const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& e) {
+    std::vector<double> gx, gy, ge;
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      if (!(x[k] > 0.0) || !(y[k] > 0.0) || (!e.empty() && !(e[k] > 0.0))) continue;
+      gx.push_back(x[k]);
+      gy.push_back(y[k]);
+      if (!e.empty()) ge.push_back(e[k]);
+    }
     try {
-      return analysis::fitPowerLaw(x, y, e);
+      return analysis::fitPowerLaw(gx, gy, ge);
     } catch (const std::invalid_argument&) {
       return analysis::PowerLaw{};
     }
@@ -221,7 +245,14 @@ int reproduceCommand(const ReproduceOptions& o) {
   for (std::size_t k = 0; k < knRuns.size(); ++k) prefactors.push_back(fKn[k] * summaryNum(root / knRuns[k], "layers") / std::sqrt(plan.kn[k]));
   for (std::size_t k = 0; k < depthRuns.size(); ++k) prefactors.push_back(fN[k] * nl[k] / std::sqrt(plan.depthKn));
   double c = 0.0;
-  for (double p : prefactors) c += p / static_cast<double>(prefactors.size());
+  std::size_t measured = 0;
+  for (double p : prefactors) {
+    if (std::isfinite(p) && p > 0.0) {
+      c += p;
+      ++measured;
+    }
+  }
+  c = measured ? c / static_cast<double>(measured) : std::nan("");
   // The paper's chain of argument at d, with both Hertz prefactors.
   const analysis::Material glass;
   const double unitHz = std::sqrt(glass.gravity / o.diameter);
@@ -235,8 +266,16 @@ int reproduceCommand(const ReproduceOptions& o) {
 #ifdef BOOMING_WITH_RENDER
   writeAnalysisPlots(shapeRun, analysis::analyseBed(shapeRun, whole));
   const auto scaling = [&](const fs::path& path, const std::string& title, const std::string& xLabel,
-                           const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& e,
+                           const std::vector<double>& xAll, const std::vector<double>& yAll, const std::vector<double>& eAll,
                            const analysis::PowerLaw& law, double expected) {
+    std::vector<double> x, y, e;  // the measured points only
+    for (std::size_t k = 0; k < xAll.size(); ++k) {
+      if (!(xAll[k] > 0.0) || !(yAll[k] > 0.0)) continue;
+      x.push_back(xAll[k]);
+      y.push_back(yAll[k]);
+      if (!eAll.empty()) e.push_back(eAll[k]);
+    }
+    if (x.empty()) return;
     ui::writeFigure(path, 960, 480, [&](ImVec2 size) {
       ImDrawList* list = ImGui::GetForegroundDrawList();
       const auto [x0, x1] = std::minmax_element(x.begin(), x.end());
@@ -251,7 +290,7 @@ int reproduceCommand(const ReproduceOptions& o) {
         fitted.push_back(law.prefactor * std::pow(v, law.exponent));
         paper.push_back(y[0] * std::pow(v / x[0], expected));
       }
-      plot.line(lx, fitted, IM_COL32(120, 190, 255, 255), 2.0f);
+      if (law.points > 0) plot.line(lx, fitted, IM_COL32(120, 190, 255, 255), 2.0f);
       plot.line(lx, paper, IM_COL32(160, 230, 140, 255), 1.5f);
       for (std::size_t k = 0; k < x.size(); ++k) {
         list->AddCircleFilled(plot.toScreen(x[k], y[k]), 5.0f, IM_COL32(255, 190, 90, 255));
@@ -289,12 +328,12 @@ int reproduceCommand(const ReproduceOptions& o) {
                   knTop, fTopRatio, num(top, "refined_frequency"), cohTop),
       verdict(fTopRatio >= 10.0 && cohTop >= 0.8));
   row("f proportional to kn^(1/2)", fmt::format("exponent {} over kn d/mg = {:g} .. {:g}", exponentText(fOfKn), kn.front(), kn.back()),
-      verdict(std::abs(fOfKn.exponent - 0.5) <= 2.0 * fOfKn.exponentError + 0.02));
+      fOfKn.points ? verdict(std::abs(fOfKn.exponent - 0.5) <= 2.0 * fOfKn.exponentError + 0.02) : "not measured");
   row("amplitude proportional to kn^(-1)", fmt::format("exponent {} (least-squares sinusoid of vz_bed)", exponentText(aOfKn)),
-      verdict(std::abs(aOfKn.exponent + 1.0) <= 2.0 * aOfKn.exponentError + 0.05));
+      aOfKn.points ? verdict(std::abs(aOfKn.exponent + 1.0) <= 2.0 * aOfKn.exponentError + 0.05) : "not measured");
   row(fmt::format("f proportional to 1/nL (N = 8000 to 32000{})", plan.quick ? "; quick: 8000 to 16000 at kn = 2e4" : ", kn = 2e6"),
       fmt::format("exponent {} over nL = {:.1f} .. {:.1f}", exponentText(fOfN), nl.front(), nl.back()),
-      verdict(std::abs(fOfN.exponent + 1.0) <= 2.0 * fOfN.exponentError + 0.02));
+      fOfN.points ? verdict(std::abs(fOfN.exponent + 1.0) <= 2.0 * fOfN.exponentError + 0.02) : "not measured");
   row("the mode is the lowest one: a quarter wave sin(pi z / 2H), in phase",
       fmt::format("at kn = {:g}: r.m.s. {:.3f} off the quarter wave (amplitudes relative to the top layer); see {}/mode_shape.png",
                   knTop, shapeDeviation, knRuns.back()),
@@ -342,7 +381,7 @@ int reproduceCommand(const ReproduceOptions& o) {
     }
   }
   const std::string report = fmt::format(
-      "# The paper, reproduced{}\n\n"
+      "# The paper, reproduced{}\n\n{}"
       "Made by `booming reproduce{}` in {:.0f} s on this machine. {} Frequencies in sqrt(g/d), amplitudes in sqrt(g d).\n"
       "Every statement of the paper beside what we measured; where they disagree the table says so, and no number "
       "was tuned to agree. Agreement: within two standard errors (plus 0.02 on an exponent for the unfitted "
@@ -356,7 +395,9 @@ int reproduceCommand(const ReproduceOptions& o) {
       "shows noise).\n\n"
       "| run | N | nL | kn d/mg | theta | f_v | peak/background | amplitude | drift | wall s |\n"
       "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n{}\n{}{}",
-      plan.quick ? " (quick)" : "", plan.quick ? " --quick" : "", wall,
+      plan.smoke ? " (smoke test)" : plan.quick ? " (quick)" : "",
+      plan.smoke ? "**A smoke test of the machinery on beds of a few hundred grains: not the paper's numbers.**\n\n" : "",
+      plan.smoke ? " --smoke" : plan.quick ? " --quick" : "", wall,
       plan.quick ? "Quick: from the shipped steady states (assets/reproduce, 300 sqrt(d/g) at theta = 20 and kn d/mg = 2e4 "
                    "after the protocol; scripts/prepare-reproduce), kn ramped to each point's value over 10 sqrt(d/g) at "
                    "its theta, records of 40 sqrt(d/g)."

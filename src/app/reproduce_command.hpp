@@ -13,6 +13,7 @@ namespace booming::app {
 
 struct ReproduceOptions {
   bool quick = false;
+  bool smoke = false;        // the study's machinery end to end on beds of 500 grains in about a minute (a check, not the paper)
   std::filesystem::path output = "recordings/reproduce";
   bool force = false;        // rerun the points already done
   int threads = 0;           // engine threads (0: the scenes' 2)

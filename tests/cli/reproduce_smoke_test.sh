@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# booming reproduce --smoke: the study's machinery end to end on beds of a few hundred grains (its numbers
+# are not the paper's, and the test asserts none of them): report.md has a verdict for each of the paper's
+# 11 statements and a row per run, the plots are PNG files, and a rerun skips every point.
+set -euo pipefail
+booming=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+"$booming" reproduce --smoke -o "$work/r" > "$work/log" 2>&1 || { tail -30 "$work/log"; exit 1; }
+/usr/bin/python3 - "$work/r" <<'PY'
+import os, sys
+root = sys.argv[1]
+lines = open(root + "/report.md").read().splitlines()
+start = lines.index("| the paper says | we measured | |")
+statements = []
+for line in lines[start + 2:]:
+    if not line.startswith("|"):
+        break
+    statements.append(line)
+verdicts = [s.rsplit("|", 2)[1].strip() for s in statements]
+ok = len(statements) == 11 and all(v in ("agrees", "**disagrees**", "not measured") for v in verdicts)
+runs = [l for l in lines if l.startswith("| kn-") or l.startswith("| n-") or l.startswith("| sigma-") or
+        l.startswith("| theta-") or l.startswith("| repose-")]
+ok = ok and len(runs) == 10
+for png in ["frequency_kn.png", "amplitude_kn.png", "frequency_depth.png", "repose.png"]:
+    data = open(os.path.join(root, png), "rb").read(8)
+    ok = ok and data == b"\x89PNG\r\n\x1a\n"
+print(f"reproduce --smoke: {len(statements)} statements ({verdicts.count('agrees')} agree), {len(runs)} runs, plots: "
+      + ("ok" if ok else "FAILED"))
+sys.exit(0 if ok else 1)
+PY
+"$booming" reproduce --smoke -o "$work/r" > "$work/again" 2>&1
+[ "$(grep -c skipped "$work/again")" = 10 ] || { cat "$work/again"; echo "FAILED: the rerun did not skip the 10 points"; exit 1; }
+echo "rerun: every point skipped"
