@@ -345,8 +345,12 @@ int reproduceCommand(const ReproduceOptions& o) {
       fmt::format("prominence {:.1f} at sigma = 0.05, {:.1f} at sigma = 0.2 ({:g} sqrt(d/g) each)", sigmaSmall, sigmaLarge, plan.record),
       verdict(sigmaSmall >= 10.0 && sigmaLarge < 2.0));
   row("angle of repose of the default bed: 19.1 deg (the paper's)",
-      fmt::format("{:.2f} +- {:.2f} deg ({} bisection steps, kn = 2e4; stopped: |vx_bed| < 1e-2 sqrt(gd) at the end of {:g} sqrt(d/g))",
-                  repose, reposeError, plan.bisection, plan.bisectionRecord),
+      fmt::format("{:.2f} +- {:.2f} deg ({} bisection steps in [15, 25] deg, the ends assumed, not run; kn = 2e4; stopped: "
+                  "|vx_bed| < 1e-2 sqrt(gd) at the end of {:g} sqrt(d/g) after the ramp, starting from the prepared flow{})",
+                  repose, reposeError, plan.bisection, plan.bisectionRecord,
+                  std::all_of(tried.begin(), tried.end(), [](const auto& t) { return t.second >= 1e-2; })
+                      ? ": no step stopped, so this is an upper bound set by the record's length, not an angle of repose"
+                      : ""),
       verdict(std::abs(repose - 19.1) <= reposeError + 0.5));
   row("sqrt(g/d) = 220 Hz at d = 200 um", fmt::format("{:.1f} Hz (g = {:g})", unitHz, glass.gravity), verdict(std::abs(unitHz - 220) < 5));
   row("Hertz: kn d/mg = 5.4e7 at nL = 500, d = 200 um; overlap 2.76 nm",
@@ -360,9 +364,11 @@ int reproduceCommand(const ReproduceOptions& o) {
       verdict(fPaper > 90.0));
 
   std::string runs;
+  double runWall = 0.0;
   for (const auto& entry : fs::directory_iterator(root)) {
     if (!entry.is_directory() || !fs::exists(entry.path() / "summary.json")) continue;
     const fs::path d = entry.path();
+    runWall += summaryNum(d, "wall_seconds");
     runs += fmt::format("| {} | {:.0f} | {:.2f} | {:g} | {:g} | {:.4g} | {:.3g} | {:.3g} | {:+.3f} | {:.1f} |\n", d.filename().string(),
                         summaryNum(d, "grains"), summaryNum(d, "layers"), summaryNum(d, "kn"), summaryNum(d, "final_theta_deg"),
                         num(d, "refined_frequency"), num(d, "peak_ratio"), num(d, "amplitude"), drift(d),
@@ -382,7 +388,8 @@ int reproduceCommand(const ReproduceOptions& o) {
   }
   const std::string report = fmt::format(
       "# The paper, reproduced{}\n\n{}"
-      "Made by `booming reproduce{}` in {:.0f} s on this machine. {} Frequencies in sqrt(g/d), amplitudes in sqrt(g d).\n"
+      "Made by `booming reproduce{}`: its runs took {:.0f} s of simulation on this machine (this invocation {:.0f} s; "
+      "a rerun skips what is done). {} Frequencies in sqrt(g/d), amplitudes in sqrt(g d).\n"
       "Every statement of the paper beside what we measured; where they disagree the table says so, and no number "
       "was tuned to agree. Agreement: within two standard errors (plus 0.02 on an exponent for the unfitted "
       "systematic), or the paper's own thresholds.\n\n"
@@ -397,7 +404,7 @@ int reproduceCommand(const ReproduceOptions& o) {
       "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n{}\n{}{}",
       plan.smoke ? " (smoke test)" : plan.quick ? " (quick)" : "",
       plan.smoke ? "**A smoke test of the machinery on beds of a few hundred grains: not the paper's numbers.**\n\n" : "",
-      plan.smoke ? " --smoke" : plan.quick ? " --quick" : "", wall,
+      plan.smoke ? " --smoke" : plan.quick ? " --quick" : "", runWall, wall,
       plan.quick ? "Quick: from the shipped steady states (assets/reproduce, 300 sqrt(d/g) at theta = 20 and kn d/mg = 2e4 "
                    "after the protocol; scripts/prepare-reproduce), kn ramped to each point's value over 10 sqrt(d/g) at "
                    "its theta, records of 40 sqrt(d/g)."
