@@ -250,32 +250,10 @@ PeakEstimate estimatePeak(const std::vector<double>& x, double dt, double fmin, 
 }
 
 std::vector<double> coherence(const std::vector<double>& x, const std::vector<double>& y, double dt, std::size_t n) {
-  if (x.size() != y.size()) throw std::invalid_argument("coherence: the two series differ in length");
-  checkArguments(x.size(), dt, n);
-  RealFft fx(n);
-  RealFft fy(n);
-  const std::vector<double> window = hann(n);
-  std::vector<double> sxx(n / 2 + 1, 0.0), syy(n / 2 + 1, 0.0);
-  std::vector<std::complex<double>> sxy(n / 2 + 1);
-  forEachSegment(x.size(), n, [&](std::size_t start) {
-    load(fx, x, start, window);
-    load(fy, y, start, window);
-    fx.run();
-    fy.run();
-    for (std::size_t k = 0; k <= n / 2; ++k) {
-      const auto a = fx.output(k);
-      const auto b = fy.output(k);
-      sxx[k] += std::norm(a);
-      syy[k] += std::norm(b);
-      sxy[k] += a * std::conj(b);
-    }
-  });
-  std::vector<double> c(n / 2 + 1, 0.0);
-  for (std::size_t k = 0; k <= n / 2; ++k) {
-    const double denominator = sxx[k] * syy[k];
-    c[k] = denominator > 0.0 ? std::norm(sxy[k]) / denominator : 0.0;
-  }
-  return c;
+  const CrossSpectrum c = crossSpectrum(x, y, dt, n);
+  std::vector<double> out(c.xx.size());
+  for (std::size_t k = 0; k < out.size(); ++k) out[k] = c.coherence(k);
+  return out;
 }
 
 double refinedPeakFrequency(const std::vector<double>& x, double dt, double fmin, double fmax, std::size_t padding) {

@@ -215,6 +215,25 @@ class FrameComposer {
   std::vector<std::uint8_t> m_pixels;
 };
 
+// The composer's setup from the command's options and what the source knows.
+FrameComposer::Setup composerSetup(const RenderOptions& o, int width, int height, bool panel, const core::Box& box,
+                                   double top, double kn, const RunFacts& facts) {
+  FrameComposer::Setup setup;
+  setup.width = width;
+  setup.height = height;
+  setup.preset = render::parseCameraPreset(o.camera);
+  setup.mode = render::parseColourMode(o.colour);
+  setup.orbit = o.orbit;
+  setup.zoom = o.zoom;
+  setup.panel = panel;
+  setup.box = box;
+  setup.top = top;
+  setup.diameter = o.diameter;
+  setup.kn = kn;
+  setup.facts = facts;
+  return setup;
+}
+
 struct VideoFacts {
   fs::path out;
   std::int64_t frames = 0;
@@ -275,7 +294,7 @@ void parseSize(const RenderOptions& o, int& width, int& height) {
 int renderFolder(const RenderOptions& o, const fs::path& dir) {
   int width = 0, height = 0;
   parseSize(o, width, height);
-  const render::CameraPreset preset = render::parseCameraPreset(o.camera);
+  render::parseCameraPreset(o.camera);  // a bad --camera fails before any work
   const render::ColourMode mode = render::parseColourMode(o.colour);
   const io::TrajectoryReader trajectory(dir / "trajectory.h5");
   if (trajectory.frames() == 0) throw render::RenderError((dir / "trajectory.h5").string() + " holds no frames");
@@ -390,20 +409,7 @@ int renderFolder(const RenderOptions& o, const fs::path& dir) {
                              percentile.begin() + static_cast<std::ptrdiff_t>(to));
   };
 
-  FrameComposer::Setup setup;
-  setup.width = width;
-  setup.height = height;
-  setup.preset = preset;
-  setup.mode = mode;
-  setup.orbit = o.orbit;
-  setup.zoom = o.zoom;
-  setup.panel = panel;
-  setup.box = trajectory.box();
-  setup.top = top;
-  setup.diameter = o.diameter;
-  setup.kn = kn;
-  setup.facts = facts;
-  FrameComposer composer(setup);
+  FrameComposer composer(composerSetup(o, width, height, panel, trajectory.box(), top, kn, facts));
 
   render::VideoSettings settings;
   settings.width = width;
@@ -560,7 +566,7 @@ class PipelineObserver : public run::RunObserver {
 int renderScene(const RenderOptions& o) {
   int width = 0, height = 0;
   parseSize(o, width, height);
-  const render::CameraPreset preset = render::parseCameraPreset(o.camera);
+  render::parseCameraPreset(o.camera);  // a bad --camera fails before any work
   const render::ColourMode mode = render::parseColourMode(o.colour);
   scene::Scene s = scene::loadScene(scene::resolveScenePath(o.source));
   for (const auto& a : o.overrides) scene::applyOverride(s, a);
@@ -610,20 +616,7 @@ int renderScene(const RenderOptions& o) {
       const std::size_t n = radius.size();
       double top = 1.0;
       for (std::size_t i = 0; i < n; ++i) top = std::max(top, static_cast<double>(first.x[3 * i + 2]) + radius[i]);
-      FrameComposer::Setup setup;
-      setup.width = width;
-      setup.height = height;
-      setup.preset = preset;
-      setup.mode = mode;
-      setup.orbit = o.orbit;
-      setup.zoom = o.zoom;
-      setup.panel = o.panel;
-      setup.box = first.box;
-      setup.top = top;
-      setup.diameter = o.diameter;
-      setup.kn = s.kn;
-      setup.facts = runFacts;
-      FrameComposer composer(setup);
+      FrameComposer composer(composerSetup(o, width, height, o.panel, first.box, top, s.kn, runFacts));
       render::VideoSettings settings;
       settings.width = width;
       settings.height = height;
