@@ -74,6 +74,33 @@ void printResult(const run::RunResult& r, const fs::path& out) {
              out.string(), r.grains, r.mobile, r.layers, r.chainFrequency, r.samples, r.frames, r.wallSeconds);
 }
 
+// The cost of a scene, stated before it runs: the time step each stiffness needs and the work it adds up to.
+void printCost(const scene::Scene& s) {
+  const double lightest = std::pow(1.0 - s.sigma, 3.0);
+  const core::TimeStepChoice final = s.timeStepAt(s.kn, lightest);
+  const double prepDt = s.timeStepAt(s.preparationKn(), lightest).dt;
+  const bool fromPour = s.startFrom() == scene::StartFrom::Pour;
+  const double prepTime = fromPour ? s.pourTime + s.tiltTime : 0.0;
+  const double rampTime = fromPour || s.stage == "ramp" ? s.rampTime : 0.0;
+  const double steps = prepTime / prepDt + rampTime / std::sqrt(prepDt * final.dt) +
+                       (s.runSteps > 0 ? static_cast<double>(s.runSteps) : s.runTime / final.dt);
+  const double grainSteps = steps * static_cast<double>(s.count);
+  // grain-steps/s on 2 cores: 2e7 is typical of the small flowing beds (the teaching demo); the dense 32,000-grain
+  // chute benchmark runs at 4.9e7 (docs/performance.md).
+  constexpr double kRate = 2e7;
+  std::string tc = final.collisionTime > 0.0
+                       ? fmt::format(", t_c = {:.3g} ({}t_c/dt = {:.0f})", final.collisionTime,
+                                     s.law == "hooke" ? "" : fmt::format("impacts at {:g} sqrt(gd), ", s.impactSpeed),
+                                     final.stepsPerCollision)
+                       : "";
+  fmt::print("cost: {} contacts, kn = {:.4g} mg/d{}; dt = {:.3g} sqrt(d/g){}: {:.3g} steps, {:.3g} grain-steps, "
+             "about {} at {:.0e} grain-steps/s (the stated time may end early)\n",
+             s.law, s.kn, s.material() ? fmt::format(" ({} at d = {:g} m)", s.materialName, s.diameter) : "", final.dt,
+             tc, steps, grainSteps, app::formatDuration(grainSteps / kRate), kRate);
+  if (final.warning) fmt::print("warning: {}\n", *final.warning);
+  std::fflush(stdout);
+}
+
 int runScene(const SceneRunOptions& o, int threads, bool threadsGiven) {
   StageProgress progress;
   if (!o.resume.empty()) {
@@ -107,6 +134,7 @@ int runScene(const SceneRunOptions& o, int threads, bool threadsGiven) {
     const fs::path out = root / r.folder;
     if (runs.size() > 1) fmt::print("sweep: {} ({} of {})\n", r.folder, &r - runs.data() + 1, runs.size());
     run::Runner runner(r.scene, out, &progress);  // every parameter is checked before anything is written
+    printCost(r.scene);
     fs::create_directories(out);
     for (const auto& f : run::outputFiles()) fs::remove(out / f);
     printResult(runner.run(), out);

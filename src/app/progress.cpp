@@ -7,6 +7,14 @@
 
 namespace booming::app {
 
+std::string formatDuration(double seconds) {
+  if (seconds < 120.0) return fmt::format("{:.0f} s", seconds);
+  if (seconds < 7200.0) return fmt::format("{:.1f} min", seconds / 60.0);
+  if (seconds < 2.0 * 86400.0) return fmt::format("{:.1f} h", seconds / 3600.0);
+  return fmt::format("{:.1f} days", seconds / 86400.0);
+}
+
+
 ProgressBar::ProgressBar(std::string stage, std::int64_t totalSteps, std::int64_t grains)
     : m_stage(std::move(stage)),
       m_total(std::max<std::int64_t>(1, totalSteps)),

@@ -11,6 +11,9 @@
 
 namespace booming::app {
 
+// "42 s", "7.5 min", "3.2 h", "2.1 days".
+std::string formatDuration(double seconds);
+
 class ProgressBar {
  public:
   ProgressBar(std::string stage, std::int64_t totalSteps, std::int64_t grains);

@@ -67,9 +67,10 @@ class BruteForceBackend final : public ForceBackend {
         // at v_i + w_i x (-r_i n), that of j at v_j + w_j x (r_j n) (LAMMPS: lever arms are the radii).
         const Vec vtr = vt + normal.cross(ri * wi + rj * wj);
         const double overlap = radsum - r;
-        const double hertz = k.law == NormalLaw::Hertz ? std::sqrt(overlap * ri * rj / radsum) : 1.0;
+        const double reff = ri * rj / radsum;
+        const double hertz = tangentialScale(k, overlap, reff);
         // Signed normal force along +normal (repulsive when positive).
-        const double fnormal = hertz * (k.kn * overlap - meff * k.gammaN * vn);
+        const double fnormal = normalContactForce(k, overlap, vn, reff, meff);
 
         if (updateHistory) shear += vtr * dt;
         const double shearLength = shear.norm();
@@ -87,7 +88,7 @@ class BruteForceBackend final : public ForceBackend {
           }
         }
         touching[key] = ordered ? shear : Vec(-shear);
-        m_elastic += 0.5 * k.kn * overlap * overlap * (k.law == NormalLaw::Hertz ? 0.8 * hertz : 1.0);
+        m_elastic += normalElasticEnergy(k, overlap, reff);
         if (k.law == NormalLaw::Hooke) m_elastic += 0.5 * k.kt * shear.squaredNorm();
 
         const Vec force = fnormal * normal + ft;

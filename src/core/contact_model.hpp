@@ -2,6 +2,7 @@
 // Contact law parameters and every constant derived from them (gamma_n from e_n, t_c, dt).
 // Units: stiffness mg/d, damping rate sqrt(g/d) (per unit effective mass), time sqrt(d/g).
 
+#include <cmath>
 #include <optional>
 #include <string>
 
@@ -10,6 +11,13 @@ namespace booming::core {
 enum class NormalLaw {
   Hooke,  // LAMMPS gran/hooke/history: F_n = kn delta - m_eff gamma_n v_n
   Hertz,  // LAMMPS gran/hertz/history: the Hooke forces (normal and tangential) times sqrt(delta R_eff)
+  // A soft surface layer in parallel with a Hertzian core (the paper's closing hypothesis): a linear spring
+  // ks (with its own dashpot) from first touch, joined by the Hertz force of the core once the layer is
+  // compressed by delta_s:
+  //   F_n = ks delta - m_eff gs v_n + H(delta - delta_s) sqrt(R_eff dc) (kn dc - m_eff gamma_n v_n),
+  //   dc = delta - delta_s,
+  // and the tangential force is the Hooke one scaled by ks/kn + sqrt(R_eff dc) (kt/kn held).
+  SoftHertz,
 };
 
 struct ContactParams {
@@ -19,7 +27,92 @@ struct ContactParams {
   double gammaN = 0.0;          // normal damping per unit effective mass, sqrt(g/d)
   double gammaT = 0.0;          // tangential damping per unit effective mass, sqrt(g/d)
   double mu = 0.5;              // Coulomb friction coefficient
+  // SoftHertz only: the surface layer's stiffness ks (mg/d), its thickness delta_s (d) and damping gs.
+  double softKn = 0.0;
+  double softOverlap = 0.0;
+  double softGammaN = 0.0;
 };
+
+// The normal force of one contact at overlap `overlap` > 0 (d), normal relative velocity `vn` (negative when
+// approaching), reduced radius `reff` and effective mass `meff`, along the normal (repulsive when positive).
+// Inline so that floors, the reference backend and the tests share the engine's law term by term.
+inline double normalContactForce(const ContactParams& c, double overlap, double vn, double reff, double meff) {
+  switch (c.law) {
+    case NormalLaw::Hooke:
+      return c.kn * overlap - meff * c.gammaN * vn;
+    case NormalLaw::Hertz:
+      return std::sqrt(overlap * reff) * (c.kn * overlap - meff * c.gammaN * vn);
+    case NormalLaw::SoftHertz: {
+      double force = c.softKn * overlap - meff * c.softGammaN * vn;
+      const double core = overlap - c.softOverlap;
+      if (core > 0.0) force += std::sqrt(core * reff) * (c.kn * core - meff * c.gammaN * vn);
+      return force;
+    }
+  }
+  return 0.0;
+}
+
+// The factor on the Hooke tangential force (kt shear + m_eff gamma_t v_t) at this overlap.
+inline double tangentialScale(const ContactParams& c, double overlap, double reff) {
+  switch (c.law) {
+    case NormalLaw::Hooke:
+      return 1.0;
+    case NormalLaw::Hertz:
+      return std::sqrt(overlap * reff);
+    case NormalLaw::SoftHertz: {
+      const double core = overlap - c.softOverlap;
+      return c.softKn / c.kn + (core > 0.0 ? std::sqrt(core * reff) : 0.0);
+    }
+  }
+  return 1.0;
+}
+
+// The elastic energy of the normal spring at this overlap (mgd).
+inline double normalElasticEnergy(const ContactParams& c, double overlap, double reff) {
+  switch (c.law) {
+    case NormalLaw::Hooke:
+      return 0.5 * c.kn * overlap * overlap;
+    case NormalLaw::Hertz:
+      return 0.4 * c.kn * std::sqrt(reff * overlap) * overlap * overlap;
+    case NormalLaw::SoftHertz: {
+      const double core = overlap - c.softOverlap;
+      return 0.5 * c.softKn * overlap * overlap +
+             (core > 0.0 ? 0.4 * c.kn * std::sqrt(reff * core) * core * core : 0.0);
+    }
+  }
+  return 0.0;
+}
+
+// A head-on collision of two grains (reduced radius reff, effective mass meff) meeting at relative speed
+// `speed`, integrated numerically (RK4, 4000+ steps per contact) until they separate.
+struct CollisionOutcome {
+  double duration = 0.0;     // contact time t_c, sqrt(d/g)
+  double restitution = 0.0;  // outgoing over incoming speed
+  double maxOverlap = 0.0;   // d
+};
+CollisionOutcome simulateCollision(const ContactParams& params, double meff, double reff, double speed);
+
+// gamma_n that gives the restitution `restitution` to a head-on impact at `speed` (bisection on the
+// simulated collision; for Hooke it equals dampingForRestitution). For SoftHertz, gs (params.softGammaN)
+// is kept and gamma_n of the core is found.
+double dampingForRestitutionAt(ContactParams params, double restitution, double meff, double reff, double speed);
+
+// Young's modulus, Poisson ratio and density of a grain material, SI units.
+struct Material {
+  std::string name;
+  double young = 0.0;    // Pa
+  double poisson = 0.0;
+  double density = 0.0;  // kg/m^3
+};
+// glass: the paper's values (E = 50 GPa, nu = 0.2, rho = 2400 kg/m^3);
+// quartz: E = 94.5 GPa, nu = 0.074, rho = 2650 kg/m^3 (from the bulk and shear moduli of alpha-quartz,
+// K = 37 GPa and G = 44 GPa, Mavko et al., The Rock Physics Handbook).
+// Throws ParameterError naming the presets for any other name.
+Material materialPreset(const std::string& name);
+// The gran/hertz/history kn (F = kn sqrt(R_eff delta) delta) of two spheres of this material, in the units
+// mg/d of grains of diameter `diameter` (m) under gravity `gravity` (m/s^2):
+//   F = 4/3 E* sqrt(R_eff) delta^{3/2},  E* = E / (2 (1 - nu^2))  =>  kn d / mg = 4 E / (pi (1 - nu^2) rho g d).
+double hertzStiffnessOf(const Material& material, double diameter, double gravity = 9.81);
 
 // Validation error with a message that names the parameter and the fix.
 struct ParameterError : std::exception {
@@ -65,10 +158,17 @@ struct TimeStepChoice {
   std::optional<std::string> warning;  // set when t_c / dt < 20
 };
 
-// Chooses dt = t_c / stepsPerCollision for the lightest pair of mobile grains (m_eff = lightestMass / 2),
-// or checks an explicit dt. Hertzian contacts have no single t_c: they need an explicit dt. Throws ParameterError when t_c / dt < 5, with a message naming the fix.
+// Impacts at this relative speed (sqrt(gd)) set the collision time of the nonlinear laws, which have no single
+// t_c: a Hertzian contact lasts t_c ~ v^{-1/5}, so faster impacts are resolved with fewer steps (a pour's
+// impacts at 10 sqrt(gd) get 0.63 of the steps).
+inline constexpr double kReferenceImpactSpeed = 1.0;
+
+// Chooses dt = t_c / stepsPerCollision for the lightest pair of mobile grains (m_eff = lightestMass / 2,
+// R_eff = smallestRadius / 2), or checks an explicit dt. For Hertz and SoftHertz t_c is that of a head-on
+// impact at `impactSpeed`. Throws ParameterError when t_c / dt < 5, with a message naming the fix.
 TimeStepChoice chooseTimeStep(const ContactParams& params, double lightestMass,
                               std::optional<double> explicitDt = std::nullopt,
-                              double stepsPerCollision = kDefaultStepsPerCollision);
+                              double stepsPerCollision = kDefaultStepsPerCollision, double smallestRadius = 0.5,
+                              double impactSpeed = kReferenceImpactSpeed);
 
 }  // namespace booming::core

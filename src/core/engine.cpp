@@ -77,9 +77,8 @@ void Engine::computeForces(bool updateHistory) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double overlap = floor + p.radius[i] - p.z[i];
     if (overlap <= 0.0 || p.fixed[i]) continue;
-    double force = c.kn * overlap - c.gammaN * p.mass[i] * p.vz[i];
-    if (c.law == NormalLaw::Hertz) force *= std::sqrt(overlap * p.radius[i]);
-    p.fz[i] += force;
+    // A flat floor is a sphere of infinite radius and mass: R_eff = r_i, m_eff = m_i.
+    p.fz[i] += normalContactForce(c, overlap, p.vz[i], p.radius[i], p.mass[i]);
   }
 }
 
@@ -216,7 +215,8 @@ void Engine::setContact(const ContactParams& contact) {
   validate(contact);
   const ContactParams& c = m_config.contact;
   if (contact.law == c.law && contact.kn == c.kn && contact.kt == c.kt && contact.gammaN == c.gammaN &&
-      contact.gammaT == c.gammaT && contact.mu == c.mu) {
+      contact.gammaT == c.gammaT && contact.mu == c.mu && contact.softKn == c.softKn &&
+      contact.softOverlap == c.softOverlap && contact.softGammaN == c.softGammaN) {
     return;
   }
   m_config.contact = contact;
@@ -263,10 +263,7 @@ double Engine::elasticEnergy() const {
     for (std::size_t i = 0; i < p.size(); ++i) {
       const double overlap = *m_config.floorZ + p.radius[i] - p.z[i];
       if (overlap <= 0.0 || p.fixed[i]) continue;
-      // Hooke: kn delta^2 / 2; Hertz (force kn sqrt(R) delta^1.5): 2/5 kn sqrt(R) delta^2.5.
-      energy += m_config.contact.law == NormalLaw::Hertz
-                    ? 0.4 * m_config.contact.kn * std::sqrt(p.radius[i] * overlap) * overlap * overlap
-                    : 0.5 * m_config.contact.kn * overlap * overlap;
+      energy += normalElasticEnergy(m_config.contact, overlap, p.radius[i]);
     }
   }
   return energy;

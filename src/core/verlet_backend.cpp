@@ -53,10 +53,16 @@ class VerletBackend final : public ForceBackend {
       rebuild(p, box);
     }
     findContacts(p);
-    if (contact.law == NormalLaw::Hooke) {
-      computeContactForces<NormalLaw::Hooke>(p, contact, dt, updateHistory);
-    } else {
-      computeContactForces<NormalLaw::Hertz>(p, contact, dt, updateHistory);
+    switch (contact.law) {
+      case NormalLaw::Hooke:
+        computeContactForces<NormalLaw::Hooke>(p, contact, dt, updateHistory);
+        break;
+      case NormalLaw::Hertz:
+        computeContactForces<NormalLaw::Hertz>(p, contact, dt, updateHistory);
+        break;
+      case NormalLaw::SoftHertz:
+        computeContactForces<NormalLaw::SoftHertz>(p, contact, dt, updateHistory);
+        break;
     }
     scatterForces(p, gravity);
   }
@@ -100,11 +106,10 @@ class VerletBackend final : public ForceBackend {
       const double dz = p.z[i] - p.z[j] - m_imageZ[m_pairImage[s]];
       const double radsum = p.radius[i] + p.radius[j];
       const double overlap = radsum - std::sqrt(dx * dx + dy * dy + dz * dz);
-      if (k.law == NormalLaw::Hertz) {
-        sum += 0.4 * k.kn * std::sqrt(overlap * p.radius[i] * p.radius[j] / radsum) * overlap * overlap;
-      } else {
-        sum += 0.5 * k.kn * overlap * overlap +
-               0.5 * k.kt * (m_shearX[c] * m_shearX[c] + m_shearY[c] * m_shearY[c] + m_shearZ[c] * m_shearZ[c]);
+      sum += normalElasticEnergy(k, overlap, p.radius[i] * p.radius[j] / radsum);
+      // The tangential spring stores kt s^2 / 2 only for the Hooke law (a scaled spring is path dependent).
+      if (k.law == NormalLaw::Hooke) {
+        sum += 0.5 * k.kt * (m_shearX[c] * m_shearX[c] + m_shearY[c] * m_shearY[c] + m_shearZ[c] * m_shearZ[c]);
       }
     }
     return sum;
@@ -609,6 +614,10 @@ class VerletBackend final : public ForceBackend {
     const double gammaN = contact.gammaN;
     const double gammaT = contact.gammaT;
     const double mu = contact.mu;
+    const double softKn = contact.softKn;
+    const double softOverKn = contact.softKn / contact.kn;
+    const double softOverlap = contact.softOverlap;
+    const double softGammaN = contact.softGammaN;
     const double gammaTOverKt = kt > 0.0 ? gammaT / kt : 0.0;
     const double step = updateHistory ? dt : 0.0;
     const double project = updateHistory ? 1.0 : 0.0;
@@ -688,6 +697,14 @@ class VerletBackend final : public ForceBackend {
         if constexpr (Law == NormalLaw::Hertz) {
           scale = std::sqrt((radsum - r) * reffs[k]);
           ccel *= scale;
+        }
+        if constexpr (Law == NormalLaw::SoftHertz) {
+          const double overlap = radsum - r;
+          const double core = std::max(overlap - softOverlap, 0.0);
+          const double coreScale = std::sqrt(core * reffs[k]);
+          ccel = softKn * overlap * rinv - meff * softGammaN * vnnr * rsqinv +
+                 coreScale * (kn * core * rinv - damp);
+          scale = softOverKn + coreScale;
         }
 
         // Tangential relative velocity at the contact point, rotations included.

@@ -89,8 +89,7 @@ struct Runner::Impl {
   std::chrono::steady_clock::time_point lastFlush = std::chrono::steady_clock::now();
 
   double dtFor(double stiffness) const {
-    if (scene.dt) return *scene.dt * std::sqrt(scene.kn / stiffness);
-    return core::chooseTimeStep(scene.contactAt(stiffness), lightest, std::nullopt, scene.tcOverDt).dt;
+    return scene.timeStepAt(stiffness, lightest).dt;
   }
 
   core::EngineConfig configFor(double stiffness, bool floor) const {

@@ -44,15 +44,24 @@ const std::vector<Key>& registry() {
       {"grains.sigma", &Scene::sigma, "", "polydispersity: diameters uniform in [d(1-sigma), d(1+sigma)]", 0, 0.5},
       {"box.lx", &Scene::lx, "d", "periodic length down the slope (x)", 0, 1e4, true},
       {"box.ly", &Scene::ly, "d", "periodic length across the slope (y)", 0, 1e4, true},
-      {"contact.law", &Scene::law, "", "normal force law", -kInf, kInf, false, {"hooke", "hertz"}},
-      {"contact.kn", &Scene::kn, "mg/d", "normal stiffness (the paper: 2e4 to 2e6)", 0, 1e12, true},
+      {"contact.law", &Scene::law, "", "normal force law: linear, Hertz (LAMMPS gran/hertz/history), or a soft surface layer then Hertz", -kInf, kInf, false, {"hooke", "hertz", "soft-hertz"}},
+      {"contact.kn", &Scene::kn, "mg/d", "normal stiffness (the paper: 2e4 to 2e6; Hertz: F = kn sqrt(R_eff delta) delta; set by material.name)", 0, 1e15, true},
+      {"contact.soft_kn", &Scene::softKn, "mg/d", "soft-hertz: stiffness ks of the soft surface layer, from first touch", 0, 1e15},
+      {"contact.soft_overlap", &Scene::softOverlap, "d", "soft-hertz: thickness delta_s of the layer; the Hertz core joins beyond it", 0, 0.5},
+      {"contact.impact_speed", &Scene::impactSpeed, "sqrt(gd)", "hertz, soft-hertz: e_n and t_c (hence dt) hold for impacts at this speed", 0, 1e3, true},
       {"contact.restitution", &Scene::restitution, "", "normal restitution e_n of two mobile grains; sets gamma_n", 0, 1, true},
       {"contact.gamma_n", &Scene::gammaN, "sqrt(g/d)", "normal damping per unit effective mass (overrides restitution)", 0, 1e9},
       {"contact.kt_over_kn", &Scene::ktOverKn, "", "tangential stiffness kt / kn (the paper: 2/7)", 0, 10},
       {"contact.gamma_t", &Scene::gammaT, "sqrt(g/d)", "tangential damping per unit effective mass", 0, 1e9},
       {"contact.mu", &Scene::mu, "", "Coulomb friction coefficient", 0, 100},
+      {"material.name", &Scene::materialName, "", "real grains: kn from Young's modulus, Poisson ratio and density at diameter d (needs hertz or soft-hertz)", -kInf, kInf, false, {"", "glass", "quartz", "custom"}},
+      {"material.diameter", &Scene::diameter, "m", "grain diameter d of the material's kn", 0, 1, true},
+      {"material.young", &Scene::young, "Pa", "Young's modulus E (overrides the preset)", 0, 1e13, true},
+      {"material.poisson", &Scene::poisson, "", "Poisson ratio nu (overrides the preset)", -1, 0.5, true},
+      {"material.density", &Scene::density, "kg/m^3", "grain density rho (overrides the preset)", 0, 1e5, true},
+      {"material.gravity", &Scene::gravity, "m/s^2", "gravity g of the units mg/d", 0, 1e3, true},
       {"integration.tc_over_dt", &Scene::tcOverDt, "steps", "time steps per collision time t_c (>= 5, >= 20 advised)", 5, 1e6},
-      {"integration.dt", &Scene::dt, "sqrt(d/g)", "explicit time step (overrides tc_over_dt; required for hertz)", 0, 1, true},
+      {"integration.dt", &Scene::dt, "sqrt(d/g)", "explicit time step (overrides tc_over_dt)", 0, 1, true},
       {"integration.skin", &Scene::skin, "d", "Verlet list skin", 0, 5},
       {"integration.threads", &Scene::threads, "", "worker threads (results do not depend on it)", 1, 256},
       {"start.from", &Scene::from, "", "initial state: pour (the protocol), lammps-data or state (a state.h5)", -kInf, kInf, false, {"pour", "lammps-data", "state"}},
@@ -301,17 +310,86 @@ double Scene::finalTheta() const {
   return theta;
 }
 
+core::NormalLaw Scene::normalLaw() const {
+  if (law == "hertz") return core::NormalLaw::Hertz;
+  if (law == "soft-hertz") return core::NormalLaw::SoftHertz;
+  return core::NormalLaw::Hooke;
+}
+
 core::ContactParams Scene::contactAt(double stiffness) const {
   core::ContactParams c;
-  c.law = law == "hertz" ? core::NormalLaw::Hertz : core::NormalLaw::Hooke;
+  c.law = normalLaw();
   c.kn = stiffness;
   c.kt = ktOverKn * stiffness;
   const double scale = std::sqrt(stiffness / kn);
-  c.gammaN = gammaN ? *gammaN * scale : core::dampingForRestitution(stiffness, restitution, 1.0);
   c.gammaT = gammaT * scale;
   c.mu = mu;
+  // Grains of diameter 1 (mass 1, m_eff 1/2, R_eff 1/4) meeting at contact.impact_speed.
+  constexpr double kMeff = 0.5, kReff = 0.25;
+  if (c.law == core::NormalLaw::SoftHertz) {
+    // The layer follows a kn ramp in proportion; its dashpot gives it e_n alone, and the core's gamma_n is
+    // that of the plain Hertz contact with e_n at the impact speed.
+    c.softKn = softKn * stiffness / kn;
+    c.softOverlap = softOverlap;
+    c.softGammaN = core::dampingForRestitution(c.softKn, restitution, 1.0);
+  }
+  if (gammaN) {
+    c.gammaN = *gammaN * scale;
+  } else if (c.law == core::NormalLaw::Hooke) {
+    c.gammaN = core::dampingForRestitution(stiffness, restitution, 1.0);
+  } else {
+    core::ContactParams hertz = c;
+    hertz.law = core::NormalLaw::Hertz;
+    c.gammaN = core::dampingForRestitutionAt(hertz, restitution, kMeff, kReff, impactSpeed);
+  }
   return c;
 }
+
+std::optional<core::Material> Scene::material() const {
+  if (materialName.empty()) return std::nullopt;
+  core::Material m;
+  if (materialName == "custom") {
+    if (!young || !poisson || !density) {
+      throw SceneError("material.name = \"custom\" needs material.young, material.poisson and material.density");
+    }
+    m.name = "custom";
+  } else {
+    m = core::materialPreset(materialName);
+  }
+  if (young) m.young = *young;
+  if (poisson) m.poisson = *poisson;
+  if (density) m.density = *density;
+  return m;
+}
+
+core::TimeStepChoice Scene::timeStepAt(double stiffness, double lightestMass) const {
+  // An explicit dt follows a kn ramp as t_c ~ kn^{-1/2}. The lightest grain is also the smallest (one
+  // density): radius cbrt(m) / 2. The step rule (t_c/dt >= 5) holds for explicit steps too.
+  const std::optional<double> explicitDt = dt ? std::optional<double>(*dt * std::sqrt(kn / stiffness)) : std::nullopt;
+  return core::chooseTimeStep(contactAt(stiffness), lightestMass, explicitDt, tcOverDt, 0.5 * std::cbrt(lightestMass),
+                              impactSpeed);
+}
+
+namespace {
+
+// material.name sets contact.kn (the Hertz kn of two spheres of that material at diameter d).
+void resolveMaterial(Scene& s, const std::string& where) {
+  const auto m = s.material();
+  if (!m) return;
+  if (s.law == "hooke") {
+    throw SceneError(fmt::format("{}: material.name = \"{}\" gives a Hertzian stiffness, but contact.law = \"hooke\": "
+                                 "set contact.law = \"hertz\" (or \"soft-hertz\"); for the paper's linear estimate "
+                                 "at a depth use `booming hertz --layers N`",
+                                 where, s.materialName));
+  }
+  try {
+    s.kn = core::hertzStiffnessOf(*m, s.diameter, s.gravity);
+  } catch (const core::ParameterError& e) {
+    throw SceneError(fmt::format("{}: {}", where, e.what()));
+  }
+}
+
+}  // namespace
 
 Scene parseScene(const std::string& text, const std::string& source) {
   toml::table root;
@@ -322,6 +400,14 @@ Scene parseScene(const std::string& text, const std::string& source) {
   }
   Scene scene;
   applyTable(scene, root, source);
+  const double givenKn = scene.kn;
+  const bool knGiven = root.at_path("contact.kn").is_number();
+  resolveMaterial(scene, source);
+  if (knGiven && scene.material() && std::abs(givenKn / scene.kn - 1.0) > 1e-9) {
+    throw SceneError(fmt::format("{}: contact.kn = {} disagrees with material.name = \"{}\" at d = {} m (kn = {:.6g}): "
+                                 "drop one of them",
+                                 source, givenKn, scene.materialName, scene.diameter, scene.kn));
+  }
   validate(scene, source);
   return scene;
 }
@@ -367,7 +453,13 @@ void applyOverride(Scene& scene, const std::string& assignment) {
     // A bare word is a string: --set scene.name=demo.
     parsed = toml::table{{"v", value}};
   }
+  if (k->name == "contact.kn" && !scene.materialName.empty()) {
+    throw SceneError(fmt::format("{}: contact.kn is set by material.name = \"{}\" (and material.diameter): clear "
+                                 "material.name (--set material.name=\"\") to give kn yourself",
+                                 where, scene.materialName));
+  }
   assign(scene, *k, *parsed.get("v"), where);
+  resolveMaterial(scene, where);
 }
 
 void validate(const Scene& s, const std::string& source) {
@@ -397,8 +489,15 @@ void validate(const Scene& s, const std::string& source) {
   if (s.startFrom() == StartFrom::Pour && !s.stage.empty() && s.stage != "pour") {
     fail("start.stage is only for a run that starts from a saved state (start.from = \"state\")");
   }
-  if (s.law == "hertz" && !s.dt) {
-    fail("contact.law = \"hertz\" has no single collision time: set integration.dt explicitly");
+  if (s.law == "soft-hertz" && !(s.softKn > 0.0)) {
+    fail("contact.law = \"soft-hertz\" needs the layer's stiffness contact.soft_kn > 0 (mg/d) and its thickness "
+         "contact.soft_overlap (d)");
+  }
+  try {
+    // Every derived constant (gamma_n, t_c, dt) is computable, and dt resolves a collision in >= 5 steps.
+    s.timeStepAt(s.kn, std::pow(1.0 - s.sigma, 3.0));
+  } catch (const core::ParameterError& e) {
+    fail(e.what());
   }
   if (s.prepareKn && s.rampTime < 10.0 && *s.prepareKn != s.kn) {
     fail(fmt::format("ramp.time = {} is too short: a kn ramp from pour.kn to contact.kn takes at least 10 sqrt(d/g) "

@@ -31,13 +31,23 @@ struct Scene {
   double lx = 20.0;  // d, down the slope (periodic)
   double ly = 10.0;  // d, across (periodic)
   // [contact]
-  std::string law = "hooke";          // hooke | hertz
-  double kn = 2e5;                    // mg/d
+  std::string law = "hooke";          // hooke | hertz | soft-hertz
+  double kn = 2e5;                    // mg/d (Hertz: F = kn sqrt(R_eff delta) delta); set by material.name
+  double softKn = 0.0;                // soft-hertz: the surface layer's linear stiffness ks, mg/d
+  double softOverlap = 0.0;           // soft-hertz: the layer's thickness delta_s, d
+  double impactSpeed = 1.0;           // sqrt(gd): e_n and t_c of the nonlinear laws hold at this impact speed
   double restitution = 0.88;          // e_n of two mobile grains; sets gamma_n unless gamma_n is given
   std::optional<double> gammaN;       // sqrt(g/d) per unit effective mass
   double ktOverKn = 2.0 / 7.0;        // kt / kn
   double gammaT = 0.0;                // sqrt(g/d) per unit effective mass
   double mu = 0.5;
+  // [material]
+  std::string materialName;           // "" (kn as given) | glass | quartz | custom: kn from E, nu, rho and d
+  double diameter = 200e-6;           // m, the grain diameter d that the material's kn is for
+  std::optional<double> young;        // Pa (overrides the preset; custom needs young, poisson, density)
+  std::optional<double> poisson;
+  std::optional<double> density;      // kg/m^3
+  double gravity = 9.81;              // m/s^2
   // [integration]
   double tcOverDt = 50.0;             // steps per collision time (>= 5; < 20 warns)
   std::optional<double> dt;           // sqrt(d/g), overrides tc_over_dt
@@ -82,6 +92,11 @@ struct Scene {
   // gamma_n is given, in which case it is scaled by sqrt(kn / contact.kn) to keep e_n.
   core::ContactParams contactAt(double kn) const;
   core::ContactParams contact() const { return contactAt(kn); }
+  core::NormalLaw normalLaw() const;
+  // The material named by material.name with its overrides (empty name: none). Throws SceneError.
+  std::optional<core::Material> material() const;
+  // The time step at normal stiffness `kn` for grains whose lightest has mass `lightestMass` (m of d = 1).
+  core::TimeStepChoice timeStepAt(double kn, double lightestMass) const;
   // The stiffness of the preparation stages (pour and tilt).
   double preparationKn() const { return prepareKn.value_or(kn); }
 };

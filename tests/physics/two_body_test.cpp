@@ -19,9 +19,15 @@ struct Collision {
   double worstCoulombRatio = 0.0;  // max over steps of |f_t| / (mu |f_n|)
 };
 
+Collision collideWithStep(const ContactParams& contact, double dt, double spin);
+
 // Grain 1 at x = 5 - 0.5 - gap moving +x at v/2, grain 2 mirrored; optional spins about y of +/- w give the
 // surfaces a relative tangential (z) velocity 2 r w at the contact without translation.
 Collision collide(const ContactParams& contact, double stepsPerCollision, double spin) {
+  return collideWithStep(contact, collisionTime(contact.kn, contact.gammaN, 0.5) / stepsPerCollision, spin);
+}
+
+Collision collideWithStep(const ContactParams& contact, double dt, double spin) {
   Box box{10.0, 10.0, 10.0};
   Particles p;
   const double gap = 1e-3;
@@ -34,8 +40,7 @@ Collision collide(const ContactParams& contact, double stepsPerCollision, double
   EngineConfig config;
   config.contact = contact;
   config.gravity.setZero();
-  const double tc = collisionTime(contact.kn, contact.gammaN, 0.5);
-  config.dt = tc / stepsPerCollision;
+  config.dt = dt;
   config.skin = 0.05;
   Engine engine(p, box, config);
   engine.setup();
@@ -86,6 +91,30 @@ TEST(TwoBody, HeadOnRestitutionAndContactTimeMatchTheDampedOscillator) {
       EXPECT_NEAR(c.duration, tc, 0.01 * tc) << "kn " << kn << " e " << e;
     }
   }
+}
+
+TEST(TwoBody, HertzAndSoftLayerCollisionsInTheEngineMatchTheIntegratedContactLaw) {
+  // The engine (velocity Verlet, the vectorised kernel) against an independent RK4 integration of the same
+  // normal law (core::simulateCollision), for Hertz and for a soft layer thinner than the impact's overlap.
+  ContactParams hertz;
+  hertz.law = NormalLaw::Hertz;
+  hertz.kn = 1e8;
+  hertz.kt = 2.0 / 7.0 * hertz.kn;
+  hertz.mu = 0.5;
+  hertz.gammaN = dampingForRestitutionAt(hertz, 0.88, 0.5, 0.25, 1.0);
+  ContactParams soft = hertz;
+  soft.law = NormalLaw::SoftHertz;
+  soft.softKn = 2e4;
+  soft.softGammaN = dampingForRestitution(soft.softKn, 0.88, 1.0);
+  soft.softOverlap = 2e-3;
+  for (const ContactParams& c : {hertz, soft}) {
+    const CollisionOutcome expected = simulateCollision(c, 0.5, 0.25, 1.0);
+    const Collision got = collideWithStep(c, expected.duration / 200.0, 0.0);
+    EXPECT_NEAR(got.restitution, expected.restitution, 0.003 * expected.restitution);
+    EXPECT_NEAR(got.duration, expected.duration, 0.01 * expected.duration);
+  }
+  EXPECT_NEAR(simulateCollision(hertz, 0.5, 0.25, 1.0).restitution, 0.88, 1e-6);
+  EXPECT_GT(simulateCollision(soft, 0.5, 0.25, 1.0).maxOverlap, soft.softOverlap);
 }
 
 TEST(TwoBody, ObliqueSlidingImpulseRatioMatchesTheCoulombLawOnTheWholeNormalForce) {

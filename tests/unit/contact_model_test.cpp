@@ -69,3 +69,116 @@ TEST(ContactModel, TimeStepRuleRefusesBelowFiveWarnsBelowTwenty) {
   // The lightest pair sets t_c: lighter grains need smaller steps.
   EXPECT_LT(chooseTimeStep(p, 0.5).dt, byDefault.dt);
 }
+
+// --- nonlinear laws: the numerical head-on collision against closed forms --------------------------------
+
+TEST(ContactModel, SimulatedCollisionOfTheLinearLawIsTheDampedOscillator) {
+  for (double e : {0.5, 0.88, 1.0}) {
+    const ContactParams c = paperContact(2e5, e);
+    const CollisionOutcome o = simulateCollision(c, 0.5, 0.25, 1.0);
+    EXPECT_NEAR(o.duration, collisionTime(c.kn, c.gammaN, 0.5), 1e-6 * o.duration) << "e " << e;
+    EXPECT_NEAR(o.restitution, e, 1e-6) << "e " << e;
+  }
+}
+
+TEST(ContactModel, UndampedHertzCollisionMatchesTheHertzImpactFormulas) {
+  // m x'' = -k x^{3/2} (k = kn sqrt(R_eff)): x_max = (5 m v^2 / (4 k))^{2/5}, t_c = 2.9432 x_max / v
+  // (Johnson, Contact Mechanics, ch. 11), so t_c ~ kn^{-2/5} v^{-1/5}.
+  for (double kn : {1e7, 1.4e10}) {
+    for (double v : {0.1, 1.0, 10.0}) {
+      ContactParams c;
+      c.law = NormalLaw::Hertz;
+      c.kn = kn;
+      c.kt = 2.0 / 7.0 * kn;
+      const CollisionOutcome o = simulateCollision(c, 0.5, 0.25, v);
+      const double xmax = std::pow(1.25 * 0.5 * v * v / (kn * 0.5), 0.4);
+      EXPECT_NEAR(o.maxOverlap, xmax, 1e-6 * xmax);
+      EXPECT_NEAR(o.duration, 2.9432 * xmax / v, 2e-4 * o.duration) << "kn " << kn << " v " << v;
+      EXPECT_NEAR(o.restitution, 1.0, 1e-6);
+    }
+  }
+}
+
+TEST(ContactModel, HertzDampingGivesTheRestitutionAtTheStatedImpactSpeedOnly) {
+  ContactParams c;
+  c.law = NormalLaw::Hertz;
+  c.kn = 1e9;
+  c.kt = 2.0 / 7.0 * c.kn;
+  c.gammaN = dampingForRestitutionAt(c, 0.88, 0.5, 0.25, 1.0);
+  EXPECT_NEAR(simulateCollision(c, 0.5, 0.25, 1.0).restitution, 0.88, 1e-6);
+  // LAMMPS's Hertz dashpot (sqrt(delta R) m gamma v_n) dissipates a fraction that grows with the impact speed
+  // (the damping ratio scales as v^{1/5}): slower impacts restitute more.
+  EXPECT_GT(simulateCollision(c, 0.5, 0.25, 0.1).restitution, 0.89);
+  EXPECT_LT(simulateCollision(c, 0.5, 0.25, 10.0).restitution, 0.87);
+}
+
+TEST(ContactModel, SoftLayerIsLinearWithinTheLayerAndJoinsHertzContinuouslyBeyond) {
+  ContactParams c;
+  c.law = NormalLaw::SoftHertz;
+  c.kn = 1e9;
+  c.kt = 2.0 / 7.0 * c.kn;
+  c.softKn = 2e4;
+  c.softGammaN = dampingForRestitution(c.softKn, 0.88, 1.0);
+  // A layer thicker than the impact's overlap: the collision is the linear one of stiffness ks.
+  c.softOverlap = 0.1;
+  CollisionOutcome o = simulateCollision(c, 0.5, 0.25, 1.0);
+  EXPECT_LT(o.maxOverlap, c.softOverlap);
+  EXPECT_NEAR(o.duration, collisionTime(c.softKn, c.softGammaN, 0.5), 1e-6 * o.duration);
+  EXPECT_NEAR(o.restitution, 0.88, 1e-6);
+  // A thin layer: the core stiffens the contact, so it is shorter; the force is continuous at delta_s and the
+  // stiffness never drops.
+  c.softOverlap = 1e-3;
+  o = simulateCollision(c, 0.5, 0.25, 1.0);
+  EXPECT_GT(o.maxOverlap, c.softOverlap);
+  EXPECT_LT(o.duration, 0.5 * collisionTime(c.softKn, c.softGammaN, 0.5));
+  const double below = normalContactForce(c, c.softOverlap * (1.0 - 1e-9), 0.0, 0.25, 0.5);
+  const double above = normalContactForce(c, c.softOverlap * (1.0 + 1e-9), 0.0, 0.25, 0.5);
+  EXPECT_NEAR(below, above, 1e-6 * above);
+  double previous = 0.0;
+  for (double x = 1e-5; x < 1e-2; x *= 1.1) {
+    const double stiffness = (normalContactForce(c, x * 1.001, 0.0, 0.25, 0.5) - normalContactForce(c, x, 0.0, 0.25, 0.5)) / (x * 0.001);
+    EXPECT_GE(stiffness, previous * (1.0 - 1e-3)) << "overlap " << x;
+    previous = stiffness;
+  }
+  // Its elastic energy is the work of its elastic force.
+  double work = 0.0;
+  const double x1 = 5e-3;
+  for (int i = 0; i < 100000; ++i) {
+    const double x = (i + 0.5) * x1 / 100000;
+    work += normalContactForce(c, x, 0.0, 0.25, 0.5) * x1 / 100000;
+  }
+  EXPECT_NEAR(normalElasticEnergy(c, x1, 0.25), work, 1e-6 * work);
+}
+
+TEST(ContactModel, MaterialStiffnessIsTheHertzLawInTheUnitsOfTheGrains) {
+  // F = 4/3 E* sqrt(R_eff) delta^{3/2} in SI, E* = E / (2 (1 - nu^2)), R_eff = d / 4, against the engine's
+  // F / (mg) = kn sqrt(R_eff/d delta/d) delta/d for one overlap.
+  const Material glass = materialPreset("glass");
+  EXPECT_EQ(glass.young, 50e9);
+  const double d = 200e-6, g = 9.81, delta = 1e-8;
+  const double mass = glass.density * 3.14159265358979 / 6.0 * d * d * d;
+  const double estar = glass.young / (2.0 * (1.0 - glass.poisson * glass.poisson));
+  const double force = 4.0 / 3.0 * estar * std::sqrt(d / 4.0) * std::pow(delta, 1.5);
+  const double kn = hertzStiffnessOf(glass, d, g);
+  EXPECT_NEAR(kn * std::sqrt(0.25 * delta / d) * delta / d, force / (mass * g), 1e-9 * force / (mass * g));
+  EXPECT_NEAR(kn, 1.408e10, 0.001e10);
+  // Quartz is stiffer; smaller grains are stiffer in these units (kn ~ 1/d).
+  EXPECT_GT(hertzStiffnessOf(materialPreset("quartz"), d, g), kn);
+  EXPECT_NEAR(hertzStiffnessOf(glass, d / 2, g), 2.0 * kn, 1e-9 * kn);
+  EXPECT_THROW(materialPreset("granite"), ParameterError);
+}
+
+TEST(ContactModel, NonlinearLawsGetTheirStepFromTheImpactAndTheSameStepRule) {
+  ContactParams c;
+  c.law = NormalLaw::Hertz;
+  c.kn = 1e9;
+  c.kt = 2.0 / 7.0 * c.kn;
+  const TimeStepChoice choice = chooseTimeStep(c, 1.0);
+  EXPECT_NEAR(choice.collisionTime, simulateCollision(c, 0.5, 0.25, 1.0).duration, 1e-12);
+  EXPECT_NEAR(choice.stepsPerCollision, 50.0, 1e-9);
+  // Faster impacts are shorter: at 10 sqrt(gd), t_c is 10^{-1/5} of it.
+  EXPECT_NEAR(chooseTimeStep(c, 1.0, std::nullopt, 50.0, 0.5, 10.0).collisionTime, choice.collisionTime * std::pow(10.0, -0.2),
+              1e-3 * choice.collisionTime);
+  EXPECT_TRUE(chooseTimeStep(c, 1.0, choice.collisionTime / 10.0).warning.has_value());
+  EXPECT_THROW(chooseTimeStep(c, 1.0, choice.collisionTime / 4.0), ParameterError);
+}

@@ -160,6 +160,41 @@ TEST(NeighborList, VerletForcesEqualBruteForceAcrossImagesAndRebuildsWithHistory
   }
 }
 
+TEST(NeighborList, VerletForcesEqualBruteForceForTheNonlinearLaws) {
+  // The vectorised kernel's Hertz and soft-layer branches against the reference backend's shared law.
+  for (NormalLaw law : {NormalLaw::Hertz, NormalLaw::SoftHertz}) {
+    Box box;
+    const Particles start = randomPacking(4, box, 0.1);
+    const auto configFor = [&](NeighborMethod method) {
+      EngineConfig config = frictionalConfig(method, 0.05);
+      config.contact.law = law;
+      config.contact.kn = 4e5;
+      config.contact.kt = 2.0 / 7.0 * config.contact.kn;
+      config.contact.gammaN = 40.0;
+      config.contact.softKn = 2e3;
+      config.contact.softOverlap = 0.005;
+      config.contact.softGammaN = 5.0;
+      config.dt = chooseTimeStep(config.contact, 0.6, std::nullopt, 50.0, 0.42).dt;
+      return config;
+    };
+    Engine fast(start, box, configFor(NeighborMethod::VerletList));
+    Engine reference(start, box, configFor(NeighborMethod::BruteForce));
+    fast.setup();
+    reference.setup();
+    for (int s = 0; s < 200; ++s) {
+      reference.restoreState(fast.particles(), fast.history(), fast.stepCount(), fast.time());
+      fast.run(1);
+      reference.run(1);
+      const Comparison c = compare(fast, reference);
+      ASSERT_LT(c.force, 1e-12) << "law " << static_cast<int>(law) << " step " << s;
+      ASSERT_LT(c.torque, 1e-12) << "law " << static_cast<int>(law) << " step " << s;
+      ASSERT_EQ(fast.stats().contacts, reference.stats().contacts);
+    }
+    EXPECT_GT(fast.stats().contacts, start.size() / 2);
+    EXPECT_NEAR(fast.elasticEnergy(), reference.elasticEnergy(), 1e-12 * std::max(1.0, reference.elasticEnergy()));
+  }
+}
+
 TEST(NeighborList, PeriodicImagesTouchAcrossEveryFace) {
   // Two grains on opposite faces of the box, overlapping only through the periodic image.
   for (int axis = 0; axis < 3; ++axis) {

@@ -105,14 +105,39 @@ TEST(SceneErrors, OutOfRangeNamesTheRange) {
   EXPECT_NE(e.find("bad.toml:2"), std::string::npos) << e;
   EXPECT_NE(e.find("contact.restitution = 1.5 is out of range"), std::string::npos) << e;
   EXPECT_NE(errorOf("[integration]\ntc_over_dt = 4\n").find("integration.tc_over_dt"), std::string::npos);
-  EXPECT_NE(errorOf("[contact]\nkn = -1\n").find("(0, 1e+12]"), std::string::npos);
+  EXPECT_NE(errorOf("[contact]\nkn = -1\n").find("(0, 1e+15]"), std::string::npos);
 }
 
 TEST(SceneErrors, InconsistentCombinationsAreRefused) {
   EXPECT_NE(errorOf("[run]\ntheta = \"repose + 1\"\n").find("run.repose_angle is not set"), std::string::npos);
   EXPECT_NE(errorOf("[start]\nfrom = \"state\"\n").find("needs start.file"), std::string::npos);
-  EXPECT_NE(errorOf("[contact]\nlaw = \"hertz\"\n").find("set integration.dt"), std::string::npos);
+  EXPECT_NE(errorOf("[contact]\nlaw = \"soft-hertz\"\n").find("needs the layer's stiffness contact.soft_kn"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[material]\nname = \"glass\"\n").find("set contact.law = \"hertz\""), std::string::npos);
+  EXPECT_NE(errorOf("[contact]\nlaw = \"hertz\"\nkn = 3e5\n[material]\nname = \"glass\"\n").find("drop one of them"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[contact]\nlaw = \"hertz\"\n[material]\nname = \"custom\"\nyoung = 1e9\n").find("needs material.young"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[contact]\nkn = 2e5\n[integration]\ndt = 0.002\n").find("too coarse"), std::string::npos);
   EXPECT_NE(errorOf("[pour]\nkn = 2e4\n[ramp]\ntime = 2\n").find("at least 10"), std::string::npos);
+}
+
+TEST(Scene, MaterialSetsTheHertzStiffnessAndNonlinearLawsChooseTheirStep) {
+  Scene s = parseScene("[contact]\nlaw = \"hertz\"\n[material]\nname = \"glass\"\ndiameter = 200e-6\n", "t");
+  EXPECT_NEAR(s.kn, booming::core::hertzStiffnessOf(booming::core::materialPreset("glass"), 200e-6, 9.81), 1e-6 * s.kn);
+  // The printed scene reads back to the same stiffness (contact.kn agrees with the material).
+  EXPECT_NEAR(parseScene(toToml(s), "round trip").kn, s.kn, 1e-9 * s.kn);
+  applyOverride(s, "material.diameter=100e-6");
+  EXPECT_NEAR(s.kn, 2.0 * booming::core::hertzStiffnessOf(booming::core::materialPreset("glass"), 200e-6, 9.81), 1e-6 * s.kn);
+  EXPECT_THROW(applyOverride(s, "contact.kn=1e6"), SceneError);
+  const booming::core::TimeStepChoice step = s.timeStepAt(s.kn, 1.0);
+  EXPECT_NEAR(step.stepsPerCollision, 50.0, 1e-9);
+  // e_n holds for an impact at contact.impact_speed.
+  const booming::core::ContactParams c = s.contact();
+  EXPECT_NEAR(booming::core::simulateCollision(c, 0.5, 0.25, s.impactSpeed).restitution, s.restitution, 1e-6);
+  // The soft layer's own dashpot restitutes e_n for impacts within it.
+  Scene soft = parseScene("[contact]\nlaw = \"soft-hertz\"\nkn = 1e9\nsoft_kn = 2e4\nsoft_overlap = 0.1\n", "t");
+  EXPECT_NEAR(booming::core::simulateCollision(soft.contact(), 0.5, 0.25, 1.0).restitution, 0.88, 1e-6);
 }
 
 TEST(SceneErrors, BadOverrideNamesTheAssignment) {
