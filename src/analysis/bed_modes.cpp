@@ -53,7 +53,7 @@ BedModeReport analyseBed(const fs::path& dir, const AnalysisWindow& window) {
   BedModeReport r;
   r.kn = scene.kn;
   r.layers = core::layerCount(state.particles, state.box);
-  r.chainFrequency = core::chainModeFrequency(r.kn, std::max(1.0, r.layers));
+  r.chainFrequency = core::chainModeFrequency(scene.contact(), std::max(1.0, r.layers));
 
   const io::SeriesColumn vz = io::readSeries(dir / "series.h5", "vz_bed");
   const io::SeriesColumn vx = io::readSeries(dir / "series.h5", "vx_bed");

@@ -30,6 +30,7 @@
 #include "app/reproduce_command.hpp"
 #include "app/sweep_command.hpp"
 #include "core/engine.hpp"
+#include "core/protocol.hpp"
 #include "io/export.hpp"
 #include "io/h5md.hpp"
 #include "io/lammps_data.hpp"
@@ -253,37 +254,55 @@ int sonifyRun(const SonifyOptions& o) {
                           "scale of d\",\n  \"partials\": [{}],\n  \"partials_hz\": [{:.6g}],\n  \"from_frequency\": {:.6g},\n", list,
                           partials.front().frequency, mode.refinedFrequency);
   } else {
-    // The paper's argument: the measured frequency carried by f ~ sqrt(kn) / nL to a real bed's depth and
-    // to a stiffness (the Hertz estimate for glass at this diameter and depth, softened by a factor).
+    // The paper's argument: the measured frequency carried by the chain model of the run's own contact law
+    // (f ~ sqrt(kn) / nL for linear springs, kn^{1/3} nL^{-5/6} for Hertz) to a real bed's depth and to a
+    // stiffness (for linear springs the paper's Hertz estimate for glass at this diameter and depth; for the
+    // Hertz and soft-layer laws glass itself at this diameter), softened by a factor.
     const analysis::BedModeReport mode = analysis::analyseBed(o.dir, {});
+    const scene::Scene simulated = scene::parseScene(io::readState(o.dir / "state.h5").scene, (o.dir / "state.h5").string());
+    const bool linear = simulated.law == "hooke";
     analysis::Material glass;
     const double k = analysis::hertzK(glass, o.contact == "sphere-sphere" ? analysis::HertzContact::SphereSphere
                                                                         : analysis::HertzContact::Paper);
     double knTarget = mode.kn;
     std::string hypothesis;
     if (o.stiffness == "hertz") {
-      knTarget = analysis::hertzStiffness(k, o.layers, o.diameter) / o.softer;
-      hypothesis = o.softer == 1.0
-                       ? fmt::format("Hertz contacts of glass ({} prefactor): kn d/mg = {:.3g}", o.contact, knTarget)
-                       : fmt::format("contacts {:g} times softer than Hertz glass ({} prefactor): kn d/mg = {:.3g}",
-                                     o.softer, o.contact, knTarget);
+      knTarget = (linear ? analysis::hertzStiffness(k, o.layers, o.diameter)
+                         : core::hertzStiffnessOf(core::materialPreset("glass"), o.diameter, o.gravity)) /
+                 o.softer;
+      const std::string what = linear ? fmt::format("Hertz contacts of glass linearised at this depth ({} prefactor): kn d/mg = {:.3g}", o.contact, knTarget)
+                                      : fmt::format("{} contacts of glass (E = 50 GPa, nu = 0.2, rho = 2400): Hertz kn = {:.3g}", simulated.law, knTarget);
+      hypothesis = o.softer == 1.0 ? what : fmt::format("{:g} times softer than {}", o.softer, what);
     } else if (o.stiffness == "simulated") {
       knTarget = mode.kn / o.softer;
-      hypothesis = fmt::format("the simulated stiffness kn d/mg = {:.3g}", knTarget);
+      hypothesis = fmt::format("the simulated stiffness kn = {:.3g}", knTarget);
     } else {
       knTarget = std::stod(o.stiffness) / o.softer;
-      hypothesis = fmt::format("a given stiffness kn d/mg = {:.3g}", knTarget);
+      hypothesis = fmt::format("a given stiffness kn = {:.3g}", knTarget);
     }
-    const double target = analysis::extrapolateFrequency(mode.refinedFrequency, mode.kn, mode.layers, knTarget, o.layers);
+    double target = 0.0;
+    std::string law;
+    if (linear) {
+      target = analysis::extrapolateFrequency(mode.refinedFrequency, mode.kn, mode.layers, knTarget, o.layers);
+      law = "f_target = f sqrt(kn_target / kn) nL / nL_target";
+    } else {
+      core::ContactParams from = simulated.contact();
+      core::ContactParams to = simulated.contactAt(knTarget);
+      target = mode.refinedFrequency * core::chainModeFrequency(to, o.layers) /
+               core::chainModeFrequency(from, std::max(1.0, mode.layers));
+      law = fmt::format("f_target = f chain(kn_target, nL_target) / chain(kn, nL), the chain model of the {} law "
+                        "(contact j carries j mg; {:.4g} / {:.4g})",
+                        simulated.law, core::chainModeFrequency(to, o.layers), core::chainModeFrequency(from, std::max(1.0, mode.layers)));
+    }
     samples = sound::synthesise({{scale.hertz(target), 1.0}}, o.duration);
     details = fmt::format(
         "\"hypothesis\": \"{} at nL = {:g} layers, d = {:g} m\",\n  \"measured_frequency\": {:.6g},\n"
-        "  \"measured_kn\": {:g},\n  \"measured_layers\": {:.4g},\n  \"target_kn\": {:.6g},\n"
+        "  \"measured_law\": \"{}\",\n  \"measured_kn\": {:g},\n  \"measured_layers\": {:.4g},\n  \"target_kn\": {:.6g},\n"
         "  \"target_layers\": {:g},\n  \"hertz_K\": {:.6g},\n  \"hertz_overlap_m\": {:.4g},\n"
         "  \"target_frequency\": {:.6g},\n  \"partials_hz\": [{:.6g}],\n"
-        "  \"law\": \"f_target = f sqrt(kn_target / kn) nL / nL_target\",\n",
-        hypothesis, o.layers, o.diameter, mode.refinedFrequency, mode.kn, mode.layers, knTarget, o.layers, k,
-        analysis::hertzOverlap(k, o.layers, o.diameter), target, scale.hertz(target));
+        "  \"law\": \"{}\",\n",
+        hypothesis, o.layers, o.diameter, mode.refinedFrequency, simulated.law, mode.kn, mode.layers, knTarget, o.layers, k,
+        analysis::hertzOverlap(k, o.layers, o.diameter), target, scale.hertz(target), law);
     fmt::print("extrapolated: {} at nL = {:g}: {:.3f} sqrt(g/d) = {:.1f} Hz (measured {:.3f} at kn = {:g}, nL = {:.2f})\n",
                hypothesis, o.layers, target, scale.hertz(target), mode.refinedFrequency, mode.kn, mode.layers);
   }

@@ -100,7 +100,7 @@ struct RunFacts {
 RunFacts factsOf(const scene::Scene& s, const core::Particles& particles, const core::Box& box) {
   RunFacts f;
   const double layers = core::layerCount(particles, box);
-  f.chain = core::chainModeFrequency(s.kn, std::max(1.0, layers));
+  f.chain = core::chainModeFrequency(s.contact(), std::max(1.0, layers));
   f.sceneLine = fmt::format("{}: N = {}, nL = {:.1f}, theta = {:g} deg", s.name, particles.size(), layers,
                             s.finalTheta());
   f.stiffnessLine = fmt::format("kn = {:g} mg/d = {{:.3g}} N/m (glass), e_n = {:g}", s.kn, s.restitution);

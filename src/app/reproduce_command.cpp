@@ -13,6 +13,8 @@
 #include "analysis/hertz.hpp"
 #include "app/analysis_outputs.hpp"
 #include "app/study.hpp"
+#include "core/protocol.hpp"
+#include "core/contact_model.hpp"
 #include "io/h5md.hpp"
 #include "io/text_file.hpp"
 #include "scene/scene.hpp"
@@ -42,6 +44,11 @@ struct Plan {
   double record = 40.0;            // sqrt(d/g)
   double bisectionRecord = 20.0;
   double ramp = 10.0;
+  // Beyond the paper (issue 9): beds at rest with Hertz contacts (assets/scenes/hertz-depth.toml) over
+  // depth, and with a soft surface layer (soft-layer.toml) over its thickness delta_s.
+  std::vector<double> hertzGrains = {500, 1000, 2000};
+  std::vector<double> softOverlaps = {4e-3, 1.6e-2};
+  double softGrains = 1000;
 };
 
 Plan planFor(bool quick, bool smoke) {
@@ -54,6 +61,9 @@ Plan planFor(bool quick, bool smoke) {
     p.bisection = 2;
     p.record = 4.0;
     p.bisectionRecord = 3.0;
+    p.hertzGrains = {300, 600};
+    p.softOverlaps = {1.6e-2};
+    p.softGrains = 300;
   } else if (quick) {
     p.kn = {2e4, 6.3e4, 2e5};
     p.grains = {8000, 12000, 16000};
@@ -64,6 +74,9 @@ Plan planFor(bool quick, bool smoke) {
     p.bisection = 8;
     p.record = 200.0;
     p.bisectionRecord = 100.0;
+    p.hertzGrains = {500, 1000, 2000, 4000, 8000};
+    p.softOverlaps = {0.0, 1e-3, 2e-3, 4e-3, 8e-3, 1.6e-2};
+    p.softGrains = 2000;
   }
   return p;
 }
@@ -95,6 +108,23 @@ scene::Scene pointScene(const Plan& plan, const std::string& name, double grains
     sets.insert(sets.end(), {"start.from=state", "start.file=" + state.string(), "start.stage=ramp"});
   }
   for (const auto& a : sets) scene::applyOverride(s, a);
+  if (threads > 0) s.threads = threads;
+  s.name = "reproduce/" + name;
+  scene::validate(s, "reproduce point " + name);
+  return s;
+}
+
+// A point of the beyond-the-paper section: a shipped scene (its sweep cleared) with overrides.
+scene::Scene shippedPoint(const Plan& plan, const std::string& sceneName, const std::string& name,
+                          const std::vector<std::string>& sets, int threads) {
+  scene::Scene s = scene::loadScene(scene::resolveScenePath(sceneName));
+  s.sweepKey.clear();
+  s.sweepValues.clear();
+  s.sweepSeeds.clear();
+  for (const auto& a : sets) scene::applyOverride(s, a);
+  if (plan.smoke) {
+    for (const char* a : {"pour.time=4", "tilt.time=2", "ramp.time=1", "run.time=4"}) scene::applyOverride(s, a);
+  }
   if (threads > 0) s.threads = threads;
   s.name = "reproduce/" + name;
   scene::validate(s, "reproduce point " + name);
@@ -150,7 +180,9 @@ int reproduceCommand(const ReproduceOptions& o) {
   const analysis::AnalysisWindow whole;
   std::vector<std::string> problems;
   int step = 0;
-  const int total = static_cast<int>(plan.kn.size() + plan.grains.size() - 1 + plan.sigma.size() + 1) + plan.bisection;
+  const int total = static_cast<int>(plan.kn.size() + plan.grains.size() - 1 + plan.sigma.size() + 1 +
+                                     plan.hertzGrains.size() + plan.softOverlaps.size()) +
+                    plan.bisection;
   auto run = [&](const std::string& name, const scene::Scene& s) {
     ++step;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -198,6 +230,20 @@ int reproduceCommand(const ReproduceOptions& o) {
     (v < 1e-2 ? lo : hi) = theta;
   }
   const double repose = 0.5 * (lo + hi), reposeError = 0.5 * (hi - lo);
+  // 6. Beyond the paper: Hertz contacts over depth, a soft surface layer over its thickness (beds at rest).
+  std::vector<std::string> hertzRuns, softRuns;
+  for (double n : plan.hertzGrains) {
+    const std::string name = fmt::format("hertz-n-{:g}", n);
+    run(name, shippedPoint(plan, "hertz-depth", name, {fmt::format("grains.count={}", static_cast<long>(n))}, o.threads));
+    hertzRuns.push_back(name);
+  }
+  for (double ds : plan.softOverlaps) {
+    const std::string name = fmt::format("soft-{:g}", ds);
+    run(name, shippedPoint(plan, "soft-layer", name,
+                           {fmt::format("grains.count={}", static_cast<long>(plan.softGrains)), fmt::format("contact.soft_overlap={:e}", ds)},
+                           o.threads));
+    softRuns.push_back(name);
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
   // --- the measurements ----------------------------------------------------------------------------------
@@ -262,12 +308,57 @@ int reproduceCommand(const ReproduceOptions& o) {
   const double knSpheres = analysis::hertzStiffness(kSpheres, 500.0, o.diameter);
   const double fPaper = c * std::sqrt(knPaper) / 500.0 * unitHz, fSpheres = c * std::sqrt(knSpheres) / 500.0 * unitHz;
 
+  // Beyond the paper: the Hertz beds over depth, each against the chain model of its own law, and the deepest
+  // carried by that chain model to glass at d and H/d = 500; the soft layer over delta_s.
+  std::vector<double> hnl, hf, hfErr, hRatio;
+  for (const auto& name : hertzRuns) {
+    const fs::path d = root / name;
+    hnl.push_back(summaryNum(d, "layers"));
+    hf.push_back(num(d, "refined_frequency"));
+    hfErr.push_back(std::max(num(d, "frequency_uncertainty"), 1e-6));
+    hRatio.push_back(num(d, "refined_frequency") / num(d, "chain_frequency"));
+  }
+  const analysis::PowerLaw fOfHertzDepth = fit(hnl, hf, hfErr);
+  const scene::Scene hertzScene = shippedPoint(plan, "hertz-depth", "hertz", {}, 0);
+  const double glassKn = core::hertzStiffnessOf(core::materialPreset("glass"), o.diameter, glass.gravity);
+  const core::ContactParams hertzSimulated = hertzScene.contact(), hertzGlass = hertzScene.contactAt(glassKn);
+  std::size_t deepest = 0;
+  for (std::size_t k = 0; k < hf.size(); ++k) {
+    if (std::isfinite(hf[k]) && hnl[k] > hnl[deepest]) deepest = k;
+  }
+  const double hertzChain500 = core::chainModeFrequency(hertzGlass, 500.0);
+  const double hertz500 = hf.empty() ? std::nan("")
+                                     : hf[deepest] * hertzChain500 / core::chainModeFrequency(hertzSimulated, hnl[deepest]) * unitHz;
+  const double hertz500Measured = hf.empty() || fOfHertzDepth.points == 0
+                                      ? std::nan("")
+                                      : hf[deepest] * std::cbrt(glassKn / hertzScene.kn) * std::pow(500.0 / hnl[deepest], fOfHertzDepth.exponent) * unitHz;
+  const scene::Scene softScene = shippedPoint(plan, "soft-layer", "soft", {fmt::format("grains.count={}", static_cast<long>(plan.softGrains))}, 0);
+  std::vector<double> sds, sf, sChain, snl;
+  for (std::size_t k = 0; k < softRuns.size(); ++k) {
+    const fs::path d = root / softRuns[k];
+    sds.push_back(plan.softOverlaps[k]);
+    sf.push_back(num(d, "refined_frequency"));
+    sChain.push_back(num(d, "chain_frequency"));
+    snl.push_back(summaryNum(d, "layers"));
+  }
+  // The thickest layer's bed, if its deepest chain contact (load nL mg) stays within the layer, is a linear
+  // bed of stiffness ks: its C = f nL / sqrt(ks) gives the ks that sounds 90 Hz at nL = 500, and that bed
+  // needs a layer at least as thick as its own deepest overlap 500 mg / ks.
+  const double ks = softScene.softKn;
+  const double cSoft = sf.empty() ? std::nan("") : sf.back() * snl.back() / std::sqrt(ks);
+  const bool withinLayer = !sds.empty() && snl.back() / ks < sds.back();
+  const double ksFor90 = std::pow(90.0 / unitHz * 500.0 / cSoft, 2.0);
+  const double grainMass = glass.density * kPi / 6.0 * std::pow(o.diameter, 3.0);
+  const double ksFor90Si = ksFor90 * grainMass * glass.gravity / o.diameter;  // N/m
+  const double layerFor90Nm = 500.0 / ksFor90 * o.diameter * 1e9;
+  const double hertzContactSi = analysis::hertzStiffness(kPaper, 500.0, o.diameter) * grainMass * glass.gravity / o.diameter;
+
   // --- plots -------------------------------------------------------------------------------------------------
 #ifdef BOOMING_WITH_RENDER
   writeAnalysisPlots(shapeRun, analysis::analyseBed(shapeRun, whole));
   const auto scaling = [&](const fs::path& path, const std::string& title, const std::string& xLabel,
                            const std::vector<double>& xAll, const std::vector<double>& yAll, const std::vector<double>& eAll,
-                           const analysis::PowerLaw& law, double expected) {
+                           const analysis::PowerLaw& law, double expected, const std::string& expectedName) {
     std::vector<double> x, y, e;  // the measured points only
     for (std::size_t k = 0; k < xAll.size(); ++k) {
       if (!(xAll[k] > 0.0) || !(yAll[k] > 0.0)) continue;
@@ -283,7 +374,7 @@ int reproduceCommand(const ReproduceOptions& o) {
       const ui::Axis ax{std::pow(10.0, std::floor(std::log10(*x0 * 0.7))), std::pow(10.0, std::ceil(std::log10(*x1 * 1.4))), true, xLabel};
       const ui::Axis ay{std::pow(10.0, std::floor(std::log10(*y0 * 0.5))), std::pow(10.0, std::ceil(std::log10(*y1 * 2.0))), true, ""};
       ui::Plot plot(list, ImVec2(10, 10), ImVec2(size.x - 20, size.y - 20), ax, ay,
-                    fmt::format("{}: exponent {} (paper {:g})", title, exponentText(law), expected));
+                    fmt::format("{}: exponent {} ({} {:.3g})", title, exponentText(law), expectedName, expected));
       std::vector<double> lx, fitted, paper;
       for (double v = ax.min; v <= ax.max * 1.0001; v *= std::pow(ax.max / ax.min, 0.02)) {
         lx.push_back(v);
@@ -297,12 +388,38 @@ int reproduceCommand(const ReproduceOptions& o) {
         if (!e.empty()) list->AddLine(plot.toScreen(x[k], y[k] - e[k]), plot.toScreen(x[k], y[k] + e[k]), IM_COL32(255, 190, 90, 255), 2.0f);
       }
       plot.legend({{"measured", IM_COL32(255, 190, 90, 255)}, {"fit", IM_COL32(120, 190, 255, 255)},
-                   {fmt::format("paper's exponent {:g}", expected), IM_COL32(160, 230, 140, 255)}});
+                   {fmt::format("{} {:.3g}", expectedName, expected), IM_COL32(160, 230, 140, 255)}});
     });
   };
-  scaling(root / "frequency_kn.png", "f_v against kn d/mg", "kn d/mg", kn, fKn, fKnErr, fOfKn, 0.5);
-  scaling(root / "amplitude_kn.png", "amplitude of vz_bed against kn d/mg", "kn d/mg", kn, aKn, {}, aOfKn, -1.0);
-  scaling(root / "frequency_depth.png", "f_v against nL", "nL", nl, fN, fNErr, fOfN, -1.0);
+  scaling(root / "frequency_kn.png", "f_v against kn d/mg", "kn d/mg", kn, fKn, fKnErr, fOfKn, 0.5, "paper");
+  scaling(root / "amplitude_kn.png", "amplitude of vz_bed against kn d/mg", "kn d/mg", kn, aKn, {}, aOfKn, -1.0, "paper");
+  scaling(root / "frequency_depth.png", "f_v against nL", "nL", nl, fN, fNErr, fOfN, -1.0, "paper");
+  scaling(root / "hertz_depth.png", "Hertz contacts, bed at rest: f_v against nL", "nL", hnl, hf, hfErr, fOfHertzDepth,
+          -5.0 / 6.0, "Hertz argument");
+  if (!sf.empty()) {
+    ui::writeFigure(root / "soft_layer.png", 960, 440, [&](ImVec2 size) {
+      ImDrawList* list = ImGui::GetForegroundDrawList();
+      const double xMax = std::max(1e-3, *std::max_element(sds.begin(), sds.end()) * 1.15);
+      double yMax = 0.0;
+      for (std::size_t k = 0; k < sf.size(); ++k) yMax = std::max({yMax, std::isfinite(sf[k]) ? sf[k] : 0.0, sChain[k]});
+      ui::Plot plot(list, ImVec2(10, 10), ImVec2(size.x - 20, size.y - 20), ui::Axis{0.0, xMax, false, "delta_s, d"},
+                    ui::Axis{0.0, yMax * 1.2, false, ""},
+                    fmt::format("soft layer (ks = {:g}) on a Hertz core (kn = {:g}), nL = {:.0f}, at rest: f_v against delta_s", ks,
+                                softScene.kn, snl.empty() ? 0.0 : snl.back()));
+      std::vector<double> cx, cy;
+      core::ContactParams c = softScene.contact();
+      for (int k = 0; k <= 40; ++k) {
+        c.softOverlap = xMax * k / 40.0;
+        cx.push_back(c.softOverlap);
+        cy.push_back(core::chainModeFrequency(c, snl.empty() ? 1.0 : snl.back()));
+      }
+      plot.line(cx, cy, IM_COL32(160, 230, 140, 255), 1.5f);
+      for (std::size_t k = 0; k < sf.size(); ++k) {
+        if (std::isfinite(sf[k])) list->AddCircleFilled(plot.toScreen(sds[k], sf[k]), 6.0f, IM_COL32(255, 190, 90, 255));
+      }
+      plot.legend({{"measured", IM_COL32(255, 190, 90, 255)}, {"chain model of the law", IM_COL32(160, 230, 140, 255)}});
+    });
+  }
   ui::writeFigure(root / "repose.png", 960, 400, [&](ImVec2 size) {
     ui::Plot plot(ImGui::GetForegroundDrawList(), ImVec2(10, 10), ImVec2(size.x - 20, size.y - 20),
                   ui::Axis{14.0, 26.0, false, "theta, degrees"}, ui::Axis{1e-4, 10.0, true, ""},
@@ -363,6 +480,53 @@ int reproduceCommand(const ReproduceOptions& o) {
                   c, fPaper, fSpheres, std::pow(fPaper / 90.0, 2), std::pow(fSpheres / 90.0, 2)),
       verdict(fPaper > 90.0));
 
+  // Beyond the paper (issue 9).
+  std::string beyond;
+  const auto beyondRow = [&](const std::string& statement, const std::string& measured, const std::string& v) {
+    beyond += fmt::format("| {} | {} | {} |\n", statement, measured, v);
+  };
+  const auto range = [](const std::vector<double>& v) {
+    double a = INFINITY, b = -INFINITY;
+    for (double x : v) {
+      if (std::isfinite(x)) a = std::min(a, x), b = std::max(b, x);
+    }
+    return std::make_pair(a, b);
+  };
+  beyondRow("Hertz contacts: the paper's Hertz argument predicts f ~ nL^(-5/6) (contact stiffness ~ load^(1/3)), not 1/nL",
+            fOfHertzDepth.points
+                ? fmt::format("exponent {} over nL = {:.1f} .. {:.1f} (Hertz kn = {:g}, beds at rest); 1/nL is {:.1f} standard errors away, "
+                              "-5/6 {:.1f}",
+                              exponentText(fOfHertzDepth), range(hnl).first, range(hnl).second, hertzScene.kn,
+                              std::abs(fOfHertzDepth.exponent + 1.0) / fOfHertzDepth.exponentError,
+                              std::abs(fOfHertzDepth.exponent + 5.0 / 6.0) / fOfHertzDepth.exponentError)
+                : "not measured",
+            fOfHertzDepth.points ? verdict(std::abs(fOfHertzDepth.exponent + 5.0 / 6.0) <= 2.0 * fOfHertzDepth.exponentError + 0.02)
+                                 : "not measured");
+  beyondRow("the Hertz bed rings at its chain model (contact j carries j mg; f ~ kn^(1/3) nL^(-5/6))",
+            fmt::format("measured / chain {:.2f} .. {:.2f} (the linear bed at rest: {:.2f})", range(hRatio).first, range(hRatio).second,
+                        restF / restChain),
+            "measured");
+  beyondRow("real glass (Hertz, E = 50 GPa) at d = 200 um and H/d = 500: far above ~90 Hz?",
+            fmt::format("{:.0f} Hz by the Hertz chain model from the nL = {:.1f} bed ({:.0f} Hz with the measured depth exponent and "
+                        "f ~ kn^(1/3)); to reach 90 Hz the Hertz kn must be {:.0f} times lower (f ~ kn^(1/3)), i.e. E of {:.2g} GPa",
+                        hertz500, hnl.empty() ? 0.0 : hnl[deepest], hertz500Measured, std::pow(hertz500 / 90.0, 3.0),
+                        50.0 / std::pow(hertz500 / 90.0, 3.0)),
+            verdict(hertz500 > 90.0));
+  std::string softText;
+  for (std::size_t k = 0; k < sf.size(); ++k) softText += fmt::format("{}delta_s = {:g}: {:.3f} (chain {:.3f})", k ? "; " : "", sds[k], sf[k], sChain[k]);
+  beyondRow(fmt::format("a soft surface layer (ks = {:g} on a Hertz core kn = {:g}) lowers the mode towards the layer's linear chain as it thickens", ks, softScene.kn),
+            softText.empty() ? "not measured" : softText,
+            sf.size() >= 2 && sf.front() > sf.back() ? "agrees" : (sf.size() >= 2 ? "**disagrees**" : "measured"));
+  beyondRow("the soft layer that would sound ~90 Hz at d = 200 um, H/d = 500",
+            std::isfinite(cSoft)
+                ? fmt::format("from the thickest layer's bed ({}; C = f nL / sqrt(ks) = {:.3f}): ks d/mg = {:.3g} ({:.3g} N/m, against "
+                              "{:.3g} N/m for Hertz glass linearised at that depth), in a layer at least {:.0f} nm thick (the chain's "
+                              "deepest overlap under 500 grains)",
+                              withinLayer ? "it rests within its layer" : "**its deepest contacts reach the core: C is only an estimate**",
+                              cSoft, ksFor90, ksFor90Si, hertzContactSi, layerFor90Nm)
+                : "not measured",
+            "measured");
+
   std::string runs;
   double runWall = 0.0;
   for (const auto& entry : fs::directory_iterator(root)) {
@@ -396,6 +560,13 @@ int reproduceCommand(const ReproduceOptions& o) {
       "| the paper says | we measured | |\n| --- | --- | --- |\n{}\n"
       "![frequency against kn](frequency_kn.png)\n![amplitude against kn](amplitude_kn.png)\n"
       "![frequency against depth](frequency_depth.png)\n![mode shape]({}/mode_shape.png)\n![angle of repose](repose.png)\n\n"
+      "## Beyond the paper: Hertz contacts and a soft surface layer\n\n"
+      "The paper simulates linear springs and argues with the Hertz law on paper; here the Hertz law (LAMMPS "
+      "gran/hertz/history) and a soft linear layer in parallel with a Hertz core are simulated (beds at rest on a 10 d x 5 d "
+      "base after the protocol, assets/scenes/hertz-depth.toml and soft-layer.toml; e_n = 0.88 for impacts at 1 sqrt(gd)). "
+      "Each bed is compared with the chain model of its own law; the extrapolations use the same chain model with glass "
+      "at d = {:g} m.\n\n| statement | we measured | |\n| --- | --- | --- |\n{}\n"
+      "![Hertz beds against depth](hertz_depth.png)\n![soft layer](soft_layer.png)\n\n"
       "## The runs\n\nEach from {}; the record analysed whole (its series.h5: Welch spectrum of vz_bed, sub-bin "
       "peak with the standard error over 4 pieces, least-squares sinusoid amplitude, cross-spectral mode shape). "
       "Steadiness: the relative change of the mean vx_bed between the record's halves (drift; a bed at rest "
@@ -409,7 +580,7 @@ int reproduceCommand(const ReproduceOptions& o) {
                    "after the protocol; scripts/prepare-reproduce), kn ramped to each point's value over 10 sqrt(d/g) at "
                    "its theta, records of 40 sqrt(d/g)."
                  : "Full: every point prepared by the protocol, the paper's records.",
-      table, knRuns.back(),
+      table, knRuns.back(), o.diameter, beyond,
       plan.quick ? "a shipped steady state, ramped for 10 sqrt(d/g) to its kn and theta" : "the protocol (pour, 30 deg, ramp)",
       runs,
       states.empty() ? ""

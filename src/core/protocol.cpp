@@ -1,9 +1,13 @@
 #include "core/protocol.hpp"
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/packing.hpp"
+#include "core/units.hpp"
 
 namespace booming::core {
 
@@ -64,5 +68,33 @@ double layerCount(const Particles& p, const Box& box) {
 }
 
 double chainModeFrequency(double kn, double layers) { return std::sqrt(kn) / (4.0 * layers); }
+
+double chainModeFrequency(const ContactParams& contact, double layers) {
+  if (contact.law == NormalLaw::Hooke) return chainModeFrequency(contact.kn, layers);
+  constexpr double kReff = 0.25;
+  const auto force = [&](double overlap) { return normalContactForce(contact, overlap, 0.0, kReff, 0.5); };
+  const int n = std::max(1, static_cast<int>(std::lround(layers)));
+  // Stiffness of contact j (from the top, j = 1..n) at the overlap that carries j.
+  std::vector<double> k(static_cast<std::size_t>(n) + 1, 0.0);
+  for (int j = 1; j <= n; ++j) {
+    double lo = 0.0, hi = 1e-12;
+    while (force(hi) < j) hi *= 2.0;
+    for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (force(mid) < j ? lo : hi) = mid;
+    }
+    const double delta = 0.5 * (lo + hi), h = 1e-6 * delta;
+    k[static_cast<std::size_t>(j)] = (force(delta + h) - force(delta - h)) / (2.0 * h);
+  }
+  // Grain i (i = 1 top .. n bottom) sits on contact i and carries contact i - 1 above it; the bottom contact n
+  // joins grain n to the fixed base.
+  Eigen::MatrixXd stiffness = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    stiffness(i, i) = k[static_cast<std::size_t>(i) + 1] + (i > 0 ? k[static_cast<std::size_t>(i)] : 0.0);
+    if (i > 0) stiffness(i, i - 1) = stiffness(i - 1, i) = -k[static_cast<std::size_t>(i)];
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(stiffness, Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, solver.eigenvalues().minCoeff())) / (2.0 * kPi);
+}
 
 }  // namespace booming::core

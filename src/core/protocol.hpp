@@ -36,4 +36,12 @@ double layerCount(const Particles& particles, const Box& box);
 // the top: f = sqrt(kn) / (4 nL) (cycles per sqrt(d/g)), valid for nL >> 1.
 double chainModeFrequency(double kn, double layers);
 
+// The same chain for any contact law (the paper's argument carried to Hertz and soft-layer contacts): contact
+// j from the top carries the weight of j grains (j mg, gravity along the chain), so its stiffness is the law's
+// dF/d delta at the static overlap of that load: for Hertz 1.5 kn^{2/3} R_eff^{1/3} (j mg)^{1/3}, so that
+// f ~ kn^{1/3} nL^{-5/6}. The lowest mode of that chain (masses 1, fixed below, free above; round(nL) grains,
+// nL >= 1) by the eigenvalues of its stiffness matrix, cycles per sqrt(d/g). For the Hooke law it is the
+// formula above (the discrete chain is lower by about 1/(2 nL): 1.2% at nL = 40). R_eff = 1/4 (grains of d = 1).
+double chainModeFrequency(const ContactParams& contact, double layers);
+
 }  // namespace booming::core

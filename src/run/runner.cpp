@@ -261,7 +261,7 @@ struct Runner::Impl {
   double sampleIntervalFor() const {
     if (scene.sampleInterval > 0.0) return scene.sampleInterval;
     const double layers = std::max(1.0, core::layerCount(engine->particles(), engine->box()));
-    return 1.0 / (40.0 * core::chainModeFrequency(scene.kn, layers));
+    return 1.0 / (40.0 * core::chainModeFrequency(scene.contact(), layers));
   }
 
   void measure() {
@@ -343,7 +343,7 @@ struct Runner::Impl {
     result.grains = static_cast<std::int64_t>(engine->particles().size());
     result.mobile = static_cast<std::int64_t>(core::mobileCount(engine->particles()));
     result.layers = core::layerCount(engine->particles(), engine->box());
-    result.chainFrequency = core::chainModeFrequency(scene.kn, std::max(1.0, result.layers));
+    result.chainFrequency = core::chainModeFrequency(scene.contact(), std::max(1.0, result.layers));
     result.sampleInterval = sampleIntervalFor();
     result.samples = seriesRows;
     result.frames = frames;

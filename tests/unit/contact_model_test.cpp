@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/contact_model.hpp"
+#include "core/protocol.hpp"
 
 using namespace booming::core;
 
@@ -181,4 +182,35 @@ TEST(ContactModel, NonlinearLawsGetTheirStepFromTheImpactAndTheSameStepRule) {
               1e-3 * choice.collisionTime);
   EXPECT_TRUE(chooseTimeStep(c, 1.0, choice.collisionTime / 10.0).warning.has_value());
   EXPECT_THROW(chooseTimeStep(c, 1.0, choice.collisionTime / 4.0), ParameterError);
+}
+
+TEST(ChainModel, HertzChainScalesAsKnToTheThirdAndDepthToMinusFiveSixths) {
+  // Contact j carries j mg: its Hertz stiffness ~ (kn^2 j)^{1/3}, so the chain's mode ~ kn^{1/3} nL^{-5/6}
+  // (the paper's argument), approached from above as the top contacts' softness matters less.
+  ContactParams c;
+  c.law = NormalLaw::Hertz;
+  c.kn = 1e7;
+  c.kt = 2.0 / 7.0 * c.kn;
+  const double f40 = chainModeFrequency(c, 40.0);
+  ContactParams stiffer = c;
+  stiffer.kn = 1e9;
+  EXPECT_NEAR(chainModeFrequency(stiffer, 40.0) / f40, std::pow(100.0, 1.0 / 3.0), 1e-6);
+  const double slope = std::log(chainModeFrequency(c, 640.0) / chainModeFrequency(c, 320.0)) / std::log(2.0);
+  EXPECT_NEAR(slope, -5.0 / 6.0, 0.005);
+  // The linear law's chain is the closed form; a soft layer thicker than every overlap is a uniform discrete
+  // chain, whose lowest mode is known exactly: omega = 2 sqrt(k) sin(pi / (2 (2 N + 1))).
+  EXPECT_DOUBLE_EQ(chainModeFrequency(paperContact(2e5), 40.0), std::sqrt(2e5) / 160.0);
+  ContactParams soft = c;
+  soft.law = NormalLaw::SoftHertz;
+  soft.softKn = 2e4;
+  soft.softOverlap = 0.5;
+  const double uniform = std::sqrt(2e4) / 3.141592653589793 * std::sin(3.141592653589793 / (2.0 * 81.0));
+  EXPECT_NEAR(chainModeFrequency(soft, 40.0), uniform, 1e-9 * uniform);
+  // A thinner layer lets the Hertz core carry the deep contacts: the bed rings higher, up to the Hertz chain.
+  soft.softOverlap = 1e-3;
+  const double thin = chainModeFrequency(soft, 40.0);
+  EXPECT_GT(thin, std::sqrt(2e4) / 160.0 * 1.2);
+  soft.softOverlap = 0.0;
+  EXPECT_GT(chainModeFrequency(soft, 40.0), thin);
+  EXPECT_GT(chainModeFrequency(soft, 40.0), f40);
 }
