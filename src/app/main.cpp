@@ -366,6 +366,7 @@ struct DataRunOptions {
   std::string law = "hooke";
   fs::path output;
   bool force = false;
+  bool energyAudit = false;
 };
 
 int runDataFile(const DataRunOptions& o, int threads) {
@@ -381,6 +382,7 @@ int runDataFile(const DataRunOptions& o, int threads) {
   config.skin = o.skin;
   config.gravity = core::chuteGravity(o.theta);
   config.threads = threads;
+  config.energyAudit = o.energyAudit;
   if (!o.output.empty() && fs::exists(o.output) && !o.force) {
     throw UsageError(fmt::format("{} exists: choose another -o or pass --force", o.output.string()));
   }
@@ -403,6 +405,13 @@ int runDataFile(const DataRunOptions& o, int threads) {
   fmt::print("wall {:.3f} s  {:.4e} atom-steps/s  threads {}  rebuilds {}  pairs {}  contacts {}\n", wall,
              static_cast<double>(o.steps) * static_cast<double>(engine.particles().size()) / wall, threads,
              engine.stats().rebuilds, engine.stats().pairs, engine.stats().contacts);
+  if (o.energyAudit) {
+    const core::EnergyLedger l = engine.energyLedger();
+    fmt::print("energy (m g d): gravity {:.8g} = kinetic + elastic change {:.8g} + dashpots {:.8g} + tangential {:.8g} + "
+               "residual {:.3e} ({:.2e} of the energy that flowed and is held)\n",
+               l.gravity, l.kinetic + l.normalElastic - l.start, l.normalDamping, l.tangential, l.residual(),
+               l.residual() / l.scale());
+  }
   if (!o.output.empty()) {
     io::writeLammpsData(o.output, engine.particles(), engine.box(), data.zlo, data.zhi,
                         fmt::format("booming run-data {} after {} steps", o.data.string(), o.steps));
@@ -416,6 +425,7 @@ namespace {
 
 // Bad input (a scene, a file, an option, a parameter) exits with 2; anything else that fails, with 1.
 int exitCodeFor(const std::exception& e) {
+  if (dynamic_cast<const run::WatchdogError*>(&e)) return 3;  // the run stopped itself: cause and fix named
   const bool badInput = dynamic_cast<const core::ParameterError*>(&e) || dynamic_cast<const io::FormatError*>(&e) ||
                         dynamic_cast<const scene::SceneError*>(&e) || dynamic_cast<const sound::SoundError*>(&e) ||
                         dynamic_cast<const UsageError*>(&e) || dynamic_cast<const std::invalid_argument*>(&e)
@@ -592,6 +602,7 @@ int main(int argc, char** argv) {
   dataCmd->add_option("--law", data.law, "Contact law")->check(CLI::IsMember({"hooke", "hertz"}));
   dataCmd->add_option("-o,--output", data.output, "Write the final state as a LAMMPS data file");
   dataCmd->add_flag("--force", data.force, "Replace an existing output file");
+  dataCmd->add_flag("--energy-audit", data.energyAudit, "Keep the energy ledger and print the balance");
 
   try {
     cli.parse(argc, argv);

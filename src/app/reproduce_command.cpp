@@ -310,15 +310,18 @@ int reproduceCommand(const ReproduceOptions& o) {
 
   // Beyond the paper: the Hertz beds over depth, each against the chain model of its own law, and the deepest
   // carried by that chain model to glass at d and H/d = 500; the soft layer over delta_s.
-  std::vector<double> hnl, hf, hfErr, hRatio;
+  std::vector<double> hnl, hf, hfErr, hRatio, hChain;
   for (const auto& name : hertzRuns) {
     const fs::path d = root / name;
     hnl.push_back(summaryNum(d, "layers"));
     hf.push_back(num(d, "refined_frequency"));
     hfErr.push_back(std::max(num(d, "frequency_uncertainty"), 1e-6));
     hRatio.push_back(num(d, "refined_frequency") / num(d, "chain_frequency"));
+    hChain.push_back(num(d, "chain_frequency"));
   }
   const analysis::PowerLaw fOfHertzDepth = fit(hnl, hf, hfErr);
+  // The Hertz chain's own exponent over the same depths (it reaches -5/6 only deep down).
+  const analysis::PowerLaw chainOfHertzDepth = fit(hnl, hChain, {});
   const scene::Scene hertzScene = shippedPoint(plan, "hertz-depth", "hertz", {}, 0);
   const double glassKn = core::hertzStiffnessOf(core::materialPreset("glass"), o.diameter, glass.gravity);
   const core::ContactParams hertzSimulated = hertzScene.contact(), hertzGlass = hertzScene.contactAt(glassKn);
@@ -494,14 +497,15 @@ int reproduceCommand(const ReproduceOptions& o) {
   };
   beyondRow("Hertz contacts: the paper's Hertz argument predicts f ~ nL^(-5/6) (contact stiffness ~ load^(1/3)), not 1/nL",
             fOfHertzDepth.points
-                ? fmt::format("exponent {} over nL = {:.1f} .. {:.1f} (Hertz kn = {:g}, beds at rest); 1/nL is {:.1f} standard errors away, "
-                              "-5/6 {:.1f}",
+                ? fmt::format("exponent {} over nL = {:.1f} .. {:.1f} (Hertz kn = {:g}, beds at rest); the Hertz chain model over "
+                              "the same depths {:.3f} (-5/6 asymptotically); 1/nL is {:.0f} standard errors away",
                               exponentText(fOfHertzDepth), range(hnl).first, range(hnl).second, hertzScene.kn,
-                              std::abs(fOfHertzDepth.exponent + 1.0) / fOfHertzDepth.exponentError,
-                              std::abs(fOfHertzDepth.exponent + 5.0 / 6.0) / fOfHertzDepth.exponentError)
+                              chainOfHertzDepth.exponent, std::abs(fOfHertzDepth.exponent + 1.0) / fOfHertzDepth.exponentError)
                 : "not measured",
-            fOfHertzDepth.points ? verdict(std::abs(fOfHertzDepth.exponent + 5.0 / 6.0) <= 2.0 * fOfHertzDepth.exponentError + 0.02)
-                                 : "not measured");
+            fOfHertzDepth.points && chainOfHertzDepth.points
+                ? verdict(std::abs(fOfHertzDepth.exponent - chainOfHertzDepth.exponent) <= 2.0 * fOfHertzDepth.exponentError + 0.02 &&
+                          std::abs(fOfHertzDepth.exponent + 1.0) > 3.0 * fOfHertzDepth.exponentError)
+                : "not measured");
   beyondRow("the Hertz bed rings at its chain model (contact j carries j mg; f ~ kn^(1/3) nL^(-5/6))",
             fmt::format("measured / chain {:.2f} .. {:.2f} (the linear bed at rest: {:.2f})", range(hRatio).first, range(hRatio).second,
                         restF / restChain),

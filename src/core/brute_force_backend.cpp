@@ -18,8 +18,10 @@ using Vec = Eigen::Vector3d;
 class BruteForceBackend final : public ForceBackend {
  public:
   void compute(Particles& p, const Box& box, const ContactParams& k, const Eigen::Vector3d& gravity, double dt,
-               bool updateHistory) override {
+               bool updateHistory, bool audit) override {
     const std::size_t n = p.size();
+    m_audit.clear();
+    m_audited = audit;
     for (std::size_t i = 0; i < n; ++i) {
       const Vec f = p.mass[i] * gravity;
       p.fx[i] = f.x();
@@ -28,6 +30,7 @@ class BruteForceBackend final : public ForceBackend {
       p.tx[i] = p.ty[i] = p.tz[i] = 0.0;
     }
     std::map<std::pair<std::int64_t, std::int64_t>, Vec> touching;
+    m_box = box;
     m_contacts = 0;
     m_elastic = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -91,6 +94,10 @@ class BruteForceBackend final : public ForceBackend {
         m_elastic += normalElasticEnergy(k, overlap, reff);
         if (k.law == NormalLaw::Hooke) m_elastic += 0.5 * k.kt * shear.squaredNorm();
 
+        if (audit) {
+          const double dashpotForce = fnormal - normalContactForce(k, overlap, 0.0, reff, meff);
+          m_audit.push_back({i, j, -dashpotForce, ft, overlap});
+        }
         const Vec force = fnormal * normal + ft;
         const Vec lever = normal.cross(ft);
         p.fx[i] += force.x();
@@ -116,6 +123,29 @@ class BruteForceBackend final : public ForceBackend {
     }
   }
 
+  void contactWork(const Particles& p, const std::vector<double>& u, double dt, ContactWork& work) const override {
+    const std::size_t n = p.size();
+    work = ContactWork{};
+    if (!m_audited) return;
+    for (const AuditRecord& a : m_audit) {
+      Vec del(p.x[a.i] - p.x[a.j], p.y[a.i] - p.y[a.j], p.z[a.i] - p.z[a.j]);
+      del.x() -= m_box.lx * std::round(del.x() / m_box.lx);
+      del.y() -= m_box.ly * std::round(del.y() / m_box.ly);
+      if (m_box.periodicZ()) del.z() -= m_box.lz * std::round(del.z() / m_box.lz);
+      const Vec normal = del.normalized();
+      // The step's final velocities (returning Vec, not an Eigen expression of destroyed temporaries).
+      const auto velocity = [&](std::size_t k) -> Vec { return Vec(u[k], u[n + k], u[2 * n + k]); };
+      const auto spin = [&](std::size_t k) -> Vec { return Vec(u[3 * n + k], u[4 * n + k], u[5 * n + k]); };
+      const Vec vr = velocity(a.i) - velocity(a.j);
+      const Vec wi = spin(a.i), wj = spin(a.j);
+      const double vn = vr.dot(normal);
+      const Vec vtr = vr + normal.cross(p.radius[a.i] * wi + p.radius[a.j] * wj);
+      work.normalDamping += a.damping * vn * dt;
+      work.tangential -= a.tangential.dot(vtr) * dt;
+      work.maxOverlap = std::max(work.maxOverlap, a.overlap);
+    }
+  }
+
   std::vector<ContactHistory> history(const Particles&) const override {
     std::vector<ContactHistory> out;
     for (const auto& [key, shear] : m_history) {
@@ -136,7 +166,26 @@ class BruteForceBackend final : public ForceBackend {
     }
   }
 
-  double elasticEnergy(const Particles&, const ContactParams&) const override { return m_elastic; }
+  double elasticEnergy(const Particles& p, const ContactParams& k, bool includeTangential) const override {
+    // Recomputed from the positions with the given law (the reference backend: every pair).
+    double sum = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      for (std::size_t j = i + 1; j < p.size(); ++j) {
+        if (p.fixed[i] && p.fixed[j]) continue;
+        Vec del(p.x[i] - p.x[j], p.y[i] - p.y[j], p.z[i] - p.z[j]);
+        del.x() -= m_box.lx * std::round(del.x() / m_box.lx);
+        del.y() -= m_box.ly * std::round(del.y() / m_box.ly);
+        if (m_box.periodicZ()) del.z() -= m_box.lz * std::round(del.z() / m_box.lz);
+        const double radsum = p.radius[i] + p.radius[j];
+        if (del.squaredNorm() >= radsum * radsum) continue;
+        sum += normalElasticEnergy(k, radsum - del.norm(), p.radius[i] * p.radius[j] / radsum);
+      }
+    }
+    if (includeTangential && k.law == NormalLaw::Hooke) {
+      for (const auto& [key, shear] : m_history) sum += 0.5 * k.kt * shear.squaredNorm();
+    }
+    return sum;
+  }
 
   EngineStats stats() const override {
     EngineStats s;
@@ -148,6 +197,15 @@ class BruteForceBackend final : public ForceBackend {
   std::map<std::pair<std::int64_t, std::int64_t>, Vec> m_history;
   std::size_t m_contacts = 0;
   double m_elastic = 0.0;
+  Box m_box;
+  struct AuditRecord {
+    std::size_t i, j;
+    double damping;  // the dashpot's force against the normal motion
+    Vec tangential;  // the tangential force on i
+    double overlap;
+  };
+  std::vector<AuditRecord> m_audit;
+  bool m_audited = false;
 };
 
 }  // namespace

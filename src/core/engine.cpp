@@ -66,10 +66,57 @@ Engine::~Engine() = default;
 void Engine::setup() {
   computeForces(false);
   m_forcesCurrent = true;
+  if (m_config.energyAudit) {
+    const double now = translationalKineticEnergy() + rotationalKineticEnergy() + normalEnergy(m_config.contact);
+    if (!m_ledgerStarted) {
+      m_ledger = EnergyLedger{};
+      m_ledger.start = now;
+      m_ledgerStarted = true;
+    } else if (m_pendingEdit) {
+      // The grains were edited (fixed, removed, moved): the energy that changed counts as put in.
+      m_ledger.parameters += now - *m_pendingEdit;
+    }
+    m_pendingEdit.reset();
+  }
+}
+
+double Engine::normalEnergy(const ContactParams& contact) const {
+  double energy = m_backend->elasticEnergy(m_particles, contact, false);
+  if (m_config.floorZ) {
+    const Particles& p = m_particles;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double overlap = *m_config.floorZ + p.radius[i] - p.z[i];
+      if (overlap > 0.0 && !p.fixed[i]) energy += normalElasticEnergy(contact, overlap, p.radius[i]);
+    }
+  }
+  return energy;
+}
+
+EnergyLedger Engine::energyLedger() const {
+  if (!m_config.energyAudit) throw std::logic_error("the energy ledger needs EngineConfig::energyAudit");
+  EnergyLedger l = m_ledger;
+  l.settled = !m_pendingEdit && m_forcesCurrent && m_backend->energyReady() && m_ledgerStarted;
+  l.kinetic = translationalKineticEnergy() + rotationalKineticEnergy();
+  l.normalElastic = normalEnergy(m_config.contact);
+  l.tangentialElastic = elasticEnergy() - l.normalElastic;
+  return l;
+}
+
+void Engine::resetEnergyLedger() {
+  m_ledgerStarted = false;
+  m_pendingEdit.reset();
+  // Without a current contact list (a deferred rebuild) the ledger starts after the next step instead.
+  if (m_forcesCurrent && m_config.energyAudit && m_backend->energyReady()) {
+    m_ledger = EnergyLedger{};
+    m_ledger.start = translationalKineticEnergy() + rotationalKineticEnergy() + normalEnergy(m_config.contact);
+    m_ledgerStarted = true;
+  }
 }
 
 void Engine::computeForces(bool updateHistory) {
-  m_backend->compute(m_particles, m_box, m_config.contact, m_config.gravity, m_config.dt, updateHistory);
+  const bool audit = m_config.energyAudit && updateHistory && m_ledgerStarted;
+  m_backend->compute(m_particles, m_box, m_config.contact, m_config.gravity, m_config.dt, updateHistory, audit);
+  if (audit) m_floorDashpot.clear();
   if (!m_config.floorZ) return;
   const double floor = *m_config.floorZ;
   const ContactParams& c = m_config.contact;
@@ -78,8 +125,74 @@ void Engine::computeForces(bool updateHistory) {
     const double overlap = floor + p.radius[i] - p.z[i];
     if (overlap <= 0.0 || p.fixed[i]) continue;
     // A flat floor is a sphere of infinite radius and mass: R_eff = r_i, m_eff = m_i.
-    p.fz[i] += normalContactForce(c, overlap, p.vz[i], p.radius[i], p.mass[i]);
+    const double force = normalContactForce(c, overlap, p.vz[i], p.radius[i], p.mass[i]);
+    p.fz[i] += force;
+    if (audit) m_floorDashpot.push_back({i, normalContactForce(c, overlap, 0.0, p.radius[i], p.mass[i]) - force, overlap});
   }
+}
+
+void Engine::auditStep() {
+  if (!m_config.energyAudit || !m_ledgerStarted) return;
+  const Particles& p = m_particles;
+  const double halfDt = 0.5 * m_config.dt;
+  // The step's final velocities v_n = v + dt f / 2m and w_n (before the final half kick, which makes them),
+  // and gravity's power m g . v_n, in fixed blocks of grains summed in order (the same for any thread count).
+  const double gx = m_config.gravity.x(), gy = m_config.gravity.y(), gz = m_config.gravity.z();
+  constexpr std::int64_t kBlock = 2048;
+  const std::int64_t n = static_cast<std::int64_t>(p.size()), blocks = (n + kBlock - 1) / kBlock;
+  m_finalVelocity.resize(6 * static_cast<std::size_t>(n));
+  m_blockPower.assign(static_cast<std::size_t>(blocks), 0.0);
+  double* __restrict ux = m_finalVelocity.data();
+  double* __restrict uy = ux + n;
+  double* __restrict uz = uy + n;
+  double* __restrict ox = uz + n;
+  double* __restrict oy = ox + n;
+  double* __restrict oz = oy + n;
+  double* __restrict sums = m_blockPower.data();
+  const double* __restrict mass = p.mass.data();
+  const double* __restrict radius = p.radius.data();
+  const double* __restrict vx = p.vx.data();
+  const double* __restrict vy = p.vy.data();
+  const double* __restrict vz = p.vz.data();
+  const double* __restrict wx = p.wx.data();
+  const double* __restrict wy = p.wy.data();
+  const double* __restrict wz = p.wz.data();
+  const double* __restrict fx = p.fx.data();
+  const double* __restrict fy = p.fy.data();
+  const double* __restrict fz = p.fz.data();
+  const double* __restrict tx = p.tx.data();
+  const double* __restrict ty = p.ty.data();
+  const double* __restrict tz = p.tz.data();
+#pragma omp parallel for schedule(static) num_threads(m_config.threads)
+  for (std::int64_t b = 0; b < blocks; ++b) {
+    double sum = 0.0;
+    const std::int64_t end = std::min(n, (b + 1) * kBlock);
+#pragma omp simd reduction(+ : sum)
+    for (std::int64_t i = b * kBlock; i < end; ++i) {
+      const double h = halfDt / mass[i];
+      const double a = h / (kInertiaFactor * radius[i] * radius[i]);
+      ux[i] = vx[i] + h * fx[i];
+      uy[i] = vy[i] + h * fy[i];
+      uz[i] = vz[i] + h * fz[i];
+      ox[i] = wx[i] + a * tx[i];
+      oy[i] = wy[i] + a * ty[i];
+      oz[i] = wz[i] + a * tz[i];
+      sum += mass[i] * (gx * ux[i] + gy * uy[i] + gz * uz[i]);
+    }
+    sums[b] = sum;
+  }
+  double power = 0.0;
+  for (std::int64_t b = 0; b < blocks; ++b) power += sums[b];
+  ContactWork work;
+  m_backend->contactWork(m_particles, m_finalVelocity, m_config.dt, work);
+  for (const FloorDashpot& f : m_floorDashpot) {
+    work.normalDamping += f.resistance * uz[f.grain] * m_config.dt;
+    work.maxOverlap = std::max(work.maxOverlap, f.overlap);
+  }
+  m_ledger.gravity += power * m_config.dt;
+  m_ledger.normalDamping += work.normalDamping;
+  m_ledger.tangential += work.tangential;
+  m_ledger.maxOverlap = work.maxOverlap;
 }
 
 void Engine::run(std::int64_t steps) {
@@ -87,9 +200,16 @@ void Engine::run(std::int64_t steps) {
     setup();
   }
   if (steps <= 0) return;
+  if (m_config.energyAudit && !m_ledgerStarted) {
+    const std::int64_t before = m_step;
+    startLedgerIfNeeded();
+    steps -= m_step - before;
+    if (steps == 0) return;
+  }
   initialIntegrate();
   for (std::int64_t s = 0; s < steps; ++s) {
     computeForces(true);
+    auditStep();
     if (s + 1 < steps) {
       finalThenInitialIntegrate();  // this step's final half kick and the next step's first half
     } else {
@@ -104,9 +224,18 @@ void Engine::run(std::int64_t steps, const std::function<void(const Engine&)>& o
   if (!m_forcesCurrent) {
     setup();
   }
+  if (steps > 0 && m_config.energyAudit && !m_ledgerStarted) {
+    const std::int64_t before = m_step;
+    startLedgerIfNeeded();
+    if (m_step != before) {
+      observe(*this);
+      --steps;
+    }
+  }
   for (std::int64_t s = 0; s < steps; ++s) {
     initialIntegrate();
     computeForces(true);
+    auditStep();
     finalIntegrate();
     ++m_step;
     m_time += m_config.dt;
@@ -201,7 +330,9 @@ void Engine::setThreads(int threads) {
 
 void Engine::setFloor(std::optional<double> floorZ) {
   if (floorZ == m_config.floorZ) return;
+  const double before = m_config.energyAudit && m_ledgerStarted ? normalEnergy(m_config.contact) : 0.0;
   m_config.floorZ = floorZ;
+  if (m_config.energyAudit && m_ledgerStarted) m_ledger.parameters += normalEnergy(m_config.contact) - before;
   m_forcesCurrent = false;
 }
 
@@ -219,6 +350,10 @@ void Engine::setContact(const ContactParams& contact) {
       contact.softOverlap == c.softOverlap && contact.softGammaN == c.softGammaN) {
     return;
   }
+  if (m_config.energyAudit && m_ledgerStarted) {
+    // The stored normal energy jumps with the law (a kn ramp): energy put in by the change.
+    m_ledger.parameters += normalEnergy(contact) - normalEnergy(m_config.contact);
+  }
   m_config.contact = contact;
   m_forcesCurrent = false;
 }
@@ -231,6 +366,9 @@ void Engine::setTimeStep(double dt) {
 }
 
 Particles& Engine::editParticles() {
+  if (m_config.energyAudit && m_ledgerStarted && !m_pendingEdit) {
+    m_pendingEdit = translationalKineticEnergy() + rotationalKineticEnergy() + normalEnergy(m_config.contact);
+  }
   // Keep the history by grain id across whatever the caller does to the arrays.
   m_backend->setHistory(m_particles, m_backend->history(m_particles));
   m_forcesCurrent = false;
@@ -245,6 +383,24 @@ void Engine::restoreState(Particles particles, const std::vector<ContactHistory>
   m_step = step;
   m_time = time;
   m_forcesCurrent = true;
+  // The ledger restarts one step after a restore (the neighbour list, hence the stored energy, is rebuilt
+  // by that step's force pass; the saved forces are kept bit for bit).
+  m_ledgerStarted = false;
+  m_pendingEdit.reset();
+}
+
+void Engine::startLedgerIfNeeded() {
+  if (!m_config.energyAudit || m_ledgerStarted || !m_forcesCurrent) return;
+  if (m_backend->energyReady()) {
+    resetEnergyLedger();
+    return;
+  }
+  initialIntegrate();
+  computeForces(true);
+  finalIntegrate();
+  ++m_step;
+  m_time += m_config.dt;
+  resetEnergyLedger();
 }
 
 std::vector<ContactHistory> Engine::history() const { return m_backend->history(m_particles); }

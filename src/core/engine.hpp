@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -43,6 +44,43 @@ struct EngineConfig {
   // A flat frictionless floor at this height (the pour's floor), d; the grains meet it with the normal law
   // of the contacts (m_eff = the grain's mass, LAMMPS fix wall/gran conventions without friction).
   std::optional<double> floorZ;
+  // Keep the energy ledger (energyLedger()): the contacts' dissipation and work per step and gravity's work.
+  // Costs a few per cent of a step; the forces and trajectory are bit-identical either way.
+  bool energyAudit = false;
+};
+
+// Energy exchanged by the contacts in one audited force pass, m g d.
+struct ContactWork {
+  double normalDamping = 0.0;  // dissipated by the normal dashpots over the step (>= 0)
+  double tangential = 0.0;     // work taken from the motion by the tangential forces (springs, sliding, dashpot)
+  double maxOverlap = 0.0;     // the deepest overlap, d
+};
+
+// The energy balance since the ledger started (construction or resetEnergyLedger()), m g d, all grains:
+//   gravity + parameters = (kinetic + normalElastic) - start + normalDamping + tangential + residual.
+// Every term is measured directly: gravity's work as m g . dx per step, the dashpots' dissipation and the
+// tangential forces' work per contact and step (their springs, the energy lost to sliding and the history
+// dropped when contacts open; tangentialElastic is what the Hooke springs hold now), parameters the jumps
+// of the stored normal energy when contact parameters change. The residual is the integrator's error.
+struct EnergyLedger {
+  double start = 0.0;          // kinetic + normal elastic energy when the ledger started
+  double kinetic = 0.0;        // translational + rotational, now
+  double normalElastic = 0.0;  // normal springs (and the floor), now
+  double tangentialElastic = 0.0;  // Hooke tangential springs, now (part of `tangential`)
+  double gravity = 0.0;        // work done by gravity
+  double parameters = 0.0;     // energy added by changes of the contact law (a kn ramp)
+  double normalDamping = 0.0;
+  double tangential = 0.0;
+  double maxOverlap = 0.0;     // the deepest overlap seen by the last force pass, d
+  bool settled = true;         // false while an edit of the grains awaits its force pass (the balance is then open)
+  double residual() const { return gravity + parameters - (kinetic + normalElastic - start) - normalDamping - tangential; }
+  // The energy that flowed through the grains (not the stock they hold): the scale of the residual.
+  double throughput() const {
+    return std::abs(gravity) + std::abs(parameters) + normalDamping + std::abs(tangential) + 1e-300;
+  }
+  // What the residual is judged against: the energy that flowed plus the energy held now (velocity Verlet's
+  // bounded O(dt^2) error is relative to the held energy, any drift relative to the flow).
+  double scale() const { return throughput() + kinetic + normalElastic; }
 };
 
 // The tangential history of one touching pair: the elastic tangential displacement of grain idA relative
@@ -65,17 +103,28 @@ class ForceBackend {
  public:
   virtual ~ForceBackend() = default;
   // updateHistory = false is LAMMPS's setup pass: forces from the stored history, which stays unchanged.
+  // `audit`: keep what contactWork() needs (an audited step).
   virtual void compute(Particles& particles, const Box& box, const ContactParams& contact,
-                       const Eigen::Vector3d& gravity, double dt, bool updateHistory) = 0;
+                       const Eigen::Vector3d& gravity, double dt, bool updateHistory, bool audit) = 0;
+  // The energy the last audited pass's contact forces exchanged over one step of length dt. Called after the
+  // force pass, before the final half kick: it uses the step's final velocities v_n = v + dt f / 2m (velocity
+  // Verlet: the work of the forces of step n is F_n . v_n dt, which makes the discrete balance close to
+  // O(dt^2)).
+  // `finalVelocity` holds v_n (vx, vy, vz, wx, wy, wz: six arrays of the grains' count, one after another).
+  virtual void contactWork(const Particles& particles, const std::vector<double>& finalVelocity, double dt,
+                           ContactWork& work) const = 0;
   virtual std::vector<ContactHistory> history(const Particles& particles) const = 0;
   // Replaces the history (by grain id); the next compute rebuilds the neighbour list.
   virtual void setHistory(const Particles& particles, const std::vector<ContactHistory>& history) = 0;
   virtual EngineStats stats() const = 0;
   // Elastic energy stored in the contacts of the last force computation (normal springs, and tangential
   // springs of Hooke contacts), m g d.
-  virtual double elasticEnergy(const Particles& particles, const ContactParams& contact) const = 0;
+  virtual double elasticEnergy(const Particles& particles, const ContactParams& contact,
+                               bool includeTangential = true) const = 0;
   // Worker threads from the next computation on (results do not depend on it).
   virtual void setThreads(int /*threads*/) {}
+  // Whether elasticEnergy() can be evaluated now (a deferred rebuild may have dropped the contact list).
+  virtual bool energyReady() const { return true; }
 };
 
 class Engine {
@@ -128,12 +177,19 @@ class Engine {
   Eigen::Vector3d totalMomentum() const;
   // Elastic energy stored in the contacts at the current positions, m g d.
   double elasticEnergy() const;
+  // The energy balance (config().energyAudit; throws std::logic_error otherwise).
+  EnergyLedger energyLedger() const;
+  // Starts the ledger afresh from the current state.
+  void resetEnergyLedger();
 
  private:
   void initialIntegrate();
   void finalIntegrate();
   void finalThenInitialIntegrate();
   void computeForces(bool updateHistory);
+  double normalEnergy(const ContactParams& contact) const;
+  void auditStep();
+  void startLedgerIfNeeded();
 
   Particles m_particles;
   Box m_box;
@@ -142,6 +198,17 @@ class Engine {
   std::int64_t m_step = 0;
   double m_time = 0.0;
   bool m_forcesCurrent = false;
+  EnergyLedger m_ledger;
+  bool m_ledgerStarted = false;
+  std::optional<double> m_pendingEdit;  // kinetic + normal energy before editParticles()
+  struct FloorDashpot {
+    std::size_t grain;
+    double resistance;  // the floor dashpot's force against the grain's normal motion
+    double overlap;
+  };
+  std::vector<FloorDashpot> m_floorDashpot;
+  std::vector<double> m_blockPower;
+  std::vector<double> m_finalVelocity;  // v_n and w_n of every grain for the audit (six arrays)
 };
 
 std::unique_ptr<ForceBackend> makeVerletBackend(double skin, int threads);

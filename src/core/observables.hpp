@@ -4,6 +4,7 @@
 // Units: energies mgd per mobile grain, velocities sqrt(gd), heights d.
 
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "core/particles.hpp"
@@ -18,6 +19,15 @@ struct BedSample {
   double zCom = 0.0;             // centre-of-mass height of the mobile grains
   double vxBed = 0.0;            // mean downslope velocity
   std::vector<double> vzLayers;  // mean vz in bins of height layerWidth from z = 0 (0 for empty bins)
+  // The energy ledger at the sample's end since the run stage began (all grains, m g d; NaN without the
+  // audit): see core::EnergyLedger.
+  double energyGravity = std::numeric_limits<double>::quiet_NaN();
+  double energyParameters = std::numeric_limits<double>::quiet_NaN();
+  double energyKinetic = std::numeric_limits<double>::quiet_NaN();
+  double energyElastic = std::numeric_limits<double>::quiet_NaN();
+  double energyDamping = std::numeric_limits<double>::quiet_NaN();
+  double energyTangential = std::numeric_limits<double>::quiet_NaN();
+  double energyResidual = std::numeric_limits<double>::quiet_NaN();
 };
 
 class BedObserver {

@@ -48,23 +48,94 @@ class VerletBackend final : public ForceBackend {
   void setThreads(int threads) override { m_threads = std::max(1, threads); }
 
   void compute(Particles& p, const Box& box, const ContactParams& contact, const Eigen::Vector3d& gravity,
-               double dt, bool updateHistory) override {
+               double dt, bool updateHistory, bool audit) override {
     if (!m_valid || needsRebuild(p)) {
       rebuild(p, box);
     }
     findContacts(p);
-    switch (contact.law) {
-      case NormalLaw::Hooke:
-        computeContactForces<NormalLaw::Hooke>(p, contact, dt, updateHistory);
-        break;
-      case NormalLaw::Hertz:
-        computeContactForces<NormalLaw::Hertz>(p, contact, dt, updateHistory);
-        break;
-      case NormalLaw::SoftHertz:
-        computeContactForces<NormalLaw::SoftHertz>(p, contact, dt, updateHistory);
-        break;
+    m_audited = audit;
+    if (m_audited) {
+      dispatch<true>(p, contact, dt, updateHistory);
+    } else {
+      dispatch<false>(p, contact, dt, updateHistory);
     }
     scatterForces(p, gravity);
+  }
+
+  template <bool Audit>
+  void dispatch(const Particles& p, const ContactParams& contact, double dt, bool updateHistory) {
+    switch (contact.law) {
+      case NormalLaw::Hooke:
+        computeContactForces<NormalLaw::Hooke, Audit>(p, contact, dt, updateHistory);
+        break;
+      case NormalLaw::Hertz:
+        computeContactForces<NormalLaw::Hertz, Audit>(p, contact, dt, updateHistory);
+        break;
+      case NormalLaw::SoftHertz:
+        computeContactForces<NormalLaw::SoftHertz, Audit>(p, contact, dt, updateHistory);
+        break;
+    }
+  }
+
+  // The work of the last audited pass's contact forces over one step, with the step's final velocities
+  // (summed in contact order: the same for any thread count).
+  void contactWork(const Particles& p, const std::vector<double>& finalVelocity, double dt,
+                   ContactWork& work) const override {
+    work = ContactWork{};
+    if (!m_audited || !m_valid) return;
+    const std::size_t n = p.size();
+    const double* __restrict ux = finalVelocity.data();
+    const double* __restrict uy = ux + n;
+    const double* __restrict uz = uy + n;
+    const double* __restrict ox = uz + n;
+    const double* __restrict oy = ox + n;
+    const double* __restrict oz = oy + n;
+    const std::size_t nc = m_contactSlot.size();
+    // Fixed blocks of contacts summed in order: the same sums for any thread count.
+    constexpr std::size_t kBlock = 1024;
+    const std::int64_t blocks = static_cast<std::int64_t>((nc + kBlock - 1) / kBlock);
+    m_blockSums.assign(3 * static_cast<std::size_t>(blocks), 0.0);
+    double* __restrict sums = m_blockSums.data();
+#pragma omp parallel for schedule(static) num_threads(m_threads)
+    for (std::int64_t b = 0; b < blocks; ++b) {
+      double blockDamping = 0.0, blockTangential = 0.0, blockDeepest = 0.0;
+      const std::size_t end = std::min(nc, static_cast<std::size_t>(b + 1) * kBlock);
+      for (std::size_t c = static_cast<std::size_t>(b) * kBlock; c < end; ++c) {
+        const std::uint32_t s = m_contactSlot[c];
+        const std::uint32_t i = m_pairI[s];
+        const std::uint32_t j = m_pairJ[s];
+        const double dx = p.x[i] - p.x[j] - m_imageX[m_pairImage[s]];
+        const double dy = p.y[i] - p.y[j] - m_imageY[m_pairImage[s]];
+        const double dz = p.z[i] - p.z[j] - m_imageZ[m_pairImage[s]];
+        const double rinv = 1.0 / std::sqrt(dx * dx + dy * dy + dz * dz);
+        const double vr1 = ux[i] - ux[j], vr2 = uy[i] - uy[j], vr3 = uz[i] - uz[j];
+        const double vn = (vr1 * dx + vr2 * dy + vr3 * dz) * rinv;
+        const double ri = p.radius[i], rj = p.radius[j];
+        // Relative velocity of the surfaces at the contact point (the kernel's v_tr; its normal part does no
+        // work against the tangential force).
+        const double wr1 = (ri * ox[i] + rj * ox[j]) * rinv;
+        const double wr2 = (ri * oy[i] + rj * oy[j]) * rinv;
+        const double wr3 = (ri * oz[i] + rj * oz[j]) * rinv;
+        const double vtr1 = vr1 - (dz * wr2 - dy * wr3);
+        const double vtr2 = vr2 - (dx * wr3 - dz * wr1);
+        const double vtr3 = vr3 - (dy * wr1 - dx * wr2);
+        blockDamping += m_auditDamping[c] * vn;
+        blockTangential -= m_auditFx[c] * vtr1 + m_auditFy[c] * vtr2 + m_auditFz[c] * vtr3;
+        blockDeepest = std::max(blockDeepest, m_auditOverlap[c]);
+      }
+      sums[3 * b] = blockDamping;
+      sums[3 * b + 1] = blockTangential;
+      sums[3 * b + 2] = blockDeepest;
+    }
+    double damping = 0.0, tangential = 0.0, deepest = 0.0;
+    for (std::int64_t b = 0; b < blocks; ++b) {
+      damping += sums[3 * b];
+      tangential += sums[3 * b + 1];
+      deepest = std::max(deepest, sums[3 * b + 2]);
+    }
+    work.normalDamping = damping * dt;
+    work.tangential = tangential * dt;
+    work.maxOverlap = deepest;
   }
 
   std::vector<ContactHistory> history(const Particles& p) const override {
@@ -93,7 +164,7 @@ class VerletBackend final : public ForceBackend {
     m_valid = false;
   }
 
-  double elasticEnergy(const Particles& p, const ContactParams& k) const override {
+  double elasticEnergy(const Particles& p, const ContactParams& k, bool includeTangential) const override {
     if (!m_valid) return 0.0;
     const std::size_t nc = m_contactSlot.size();
     double sum = 0.0;
@@ -108,12 +179,14 @@ class VerletBackend final : public ForceBackend {
       const double overlap = radsum - std::sqrt(dx * dx + dy * dy + dz * dz);
       sum += normalElasticEnergy(k, overlap, p.radius[i] * p.radius[j] / radsum);
       // The tangential spring stores kt s^2 / 2 only for the Hooke law (a scaled spring is path dependent).
-      if (k.law == NormalLaw::Hooke) {
+      if (includeTangential && k.law == NormalLaw::Hooke) {
         sum += 0.5 * k.kt * (m_shearX[c] * m_shearX[c] + m_shearY[c] * m_shearY[c] + m_shearZ[c] * m_shearZ[c]);
       }
     }
     return sum;
   }
+
+  bool energyReady() const override { return m_valid; }
 
   EngineStats stats() const override {
     EngineStats s;
@@ -605,10 +678,18 @@ class VerletBackend final : public ForceBackend {
   // inputs of a chunk are gathered into small contiguous arrays (they stay in L1), then the kernel runs over
   // them vectorised (no hardware gathers), writing the shear history in place and the force and torque
   // direction of each contact for the scatter.
-  template <NormalLaw Law>
+  template <NormalLaw Law, bool Audit>
   void computeContactForces(const Particles& p, const ContactParams& contact, double dt, bool updateHistory) {
     const std::size_t nc = m_contactSlot.size();
     m_out.resize(nc);
+    if constexpr (Audit) {
+      for (auto* v : {&m_auditDamping, &m_auditFx, &m_auditFy, &m_auditFz, &m_auditOverlap}) v->resize(nc);
+    }
+    double* __restrict auditDamping = m_auditDamping.data();
+    double* __restrict auditFx = m_auditFx.data();
+    double* __restrict auditFy = m_auditFy.data();
+    double* __restrict auditFz = m_auditFz.data();
+    double* __restrict auditOverlap = m_auditOverlap.data();
     const double kn = contact.kn;
     const double kt = contact.kt;
     const double gammaN = contact.gammaN;
@@ -694,9 +775,11 @@ class VerletBackend final : public ForceBackend {
         const double damp = meff * gammaN * vnnr * rsqinv;
         double ccel = kn * (radsum - r) * rinv - damp;
         double scale = 1.0;
+        double dashpot = meff * gammaN;  // the normal dashpot's coefficient (force per normal speed)
         if constexpr (Law == NormalLaw::Hertz) {
           scale = std::sqrt((radsum - r) * reffs[k]);
           ccel *= scale;
+          dashpot *= scale;
         }
         if constexpr (Law == NormalLaw::SoftHertz) {
           const double overlap = radsum - r;
@@ -705,6 +788,7 @@ class VerletBackend final : public ForceBackend {
           ccel = softKn * overlap * rinv - meff * softGammaN * vnnr * rsqinv +
                  coreScale * (kn * core * rinv - damp);
           scale = softOverKn + coreScale;
+          dashpot = meff * (softGammaN + coreScale * gammaN);
         }
 
         // Tangential relative velocity at the contact point, rotations included.
@@ -742,6 +826,14 @@ class VerletBackend final : public ForceBackend {
         fs2 *= ratio;
         fs3 *= ratio;
 
+        if constexpr (Audit) {
+          // The dashpot's force against the normal motion and the tangential force, kept for contactWork().
+          auditDamping[c0 + k] = dashpot * vnnr * rinv;
+          auditFx[c0 + k] = fs1;
+          auditFy[c0 + k] = fs2;
+          auditFz[c0 + k] = fs3;
+          auditOverlap[c0 + k] = radsum - r;
+        }
         sxa[c0 + k] = s1;
         sya[c0 + k] = s2;
         sza[c0 + k] = s3;
@@ -853,7 +945,8 @@ class VerletBackend final : public ForceBackend {
     std::size_t b = bytesOf(m_cellOf) + bytesOf(m_permuteScratch) + bytesOf(m_cellStart) + bytesOf(m_rowStart) +
                     bytesOf(m_pairI) + bytesOf(m_pairJ) + bytesOf(m_pairImage) + bytesOf(m_holdX) +
                     bytesOf(m_holdY) + bytesOf(m_holdZ) + bytesOf(m_contactSlot) + bytesOf(m_newSlot) +
-                    bytesOf(m_shearX) + bytesOf(m_shearY) + bytesOf(m_shearZ) + bytesOf(m_newShearX) +
+                    bytesOf(m_shearX) + bytesOf(m_shearY) + bytesOf(m_shearZ) + bytesOf(m_newShearX) + bytesOf(m_auditDamping) +
+                    bytesOf(m_auditFx) + bytesOf(m_auditFy) + bytesOf(m_auditFz) + bytesOf(m_auditOverlap) +
                     bytesOf(m_newShearY) + bytesOf(m_newShearZ) + bytesOf(m_historyById) + bytesOf(m_carried) +
                     bytesOf(m_order) + bytesOf(m_pendingHistory);
     for (const auto& v : m_threadPairs) b += bytesOf(v);
@@ -901,6 +994,9 @@ class VerletBackend final : public ForceBackend {
   std::vector<std::vector<std::uint32_t>> m_threadSlots;
   std::vector<std::size_t> m_threadCounts, m_threadOffsets;
   ContactOutput m_out;
+  std::vector<double> m_auditDamping, m_auditFx, m_auditFy, m_auditFz, m_auditOverlap;
+  bool m_audited = false;
+  mutable std::vector<double> m_blockSums;
 
   std::vector<IdHistory> m_historyById;
   std::vector<IndexHistory> m_carried;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 
 #include "io/lammps_data.hpp"
@@ -215,6 +216,13 @@ constexpr SeriesName kScalars[] = {
     {"vz_top", "sqrt(g d)", &core::BedSample::vzTop},
     {"z_com", "d", &core::BedSample::zCom},
     {"vx_bed", "sqrt(g d)", &core::BedSample::vxBed},
+    {"energy_gravity", "m g d, all grains, since the run stage began", &core::BedSample::energyGravity},
+    {"energy_parameters", "m g d, all grains, since the run stage began", &core::BedSample::energyParameters},
+    {"energy_kinetic", "m g d, all grains, now", &core::BedSample::energyKinetic},
+    {"energy_elastic", "m g d, all grains, now (normal springs)", &core::BedSample::energyElastic},
+    {"energy_damping", "m g d, all grains, since the run stage began", &core::BedSample::energyDamping},
+    {"energy_tangential", "m g d, all grains, since the run stage began", &core::BedSample::energyTangential},
+    {"energy_residual", "m g d, all grains: gravity + parameters - (kinetic + elastic - start) - damping - tangential", &core::BedSample::energyResidual},
 };
 
 }  // namespace
@@ -250,8 +258,21 @@ SeriesWriter::SeriesWriter(const fs::path& path, std::size_t layers, double laye
     h5::writeAttribute(e.value.id(), "unit", unitText);
     h5::writeAttribute(e.time.id(), "unit", std::string("sqrt(d/g)"));
     h5::writeAttribute(e.value.id(), "averaging",
-                       std::string("mean over the sampling interval ending at time (every step contributes)"));
-    if (copy) {
+                       std::string(name.rfind("energy_", 0) == 0
+                                       ? "the value at time (the energy ledger; NaN when integration.energy_audit = off)"
+                                       : "mean over the sampling interval ending at time (every step contributes)"));
+    if (copy && !old.count(name) && !old.empty()) {
+      // A series written before this observable existed: NaN rows to keep the columns aligned.
+      const std::size_t width = shape.empty() ? 1 : shape[0];
+      const std::vector<double> nan(width, std::numeric_limits<double>::quiet_NaN());
+      const auto& t = old.begin()->second;
+      for (std::size_t r = 0; r < keepRows && r < t.time.size(); ++r) {
+        e.value.append(nan.data(), 1);
+        e.step.append(&t.step[r], 1);
+        e.time.append(&t.time[r], 1);
+      }
+      m_rows = std::min(keepRows, t.time.size());
+    } else if (copy) {
       const auto& [value, time, step] = old[name];
       const std::size_t width = shape.empty() ? 1 : shape[0];
       const std::size_t rows = std::min({keepRows, time.size(), step.size(), value.size() / width});

@@ -87,6 +87,10 @@ struct Runner::Impl {
   bool resumedRunStage = false;
   std::map<std::string, StageReport> reports;
   std::chrono::steady_clock::time_point lastFlush = std::chrono::steady_clock::now();
+  std::optional<io::SavedState> lastGood;  // the watchdog's last good state
+  double nextGood = 0.0;
+  double stageResidual = std::numeric_limits<double>::quiet_NaN();
+  double stageThroughput = std::numeric_limits<double>::quiet_NaN();
 
   double dtFor(double stiffness) const {
     return scene.timeStepAt(stiffness, lightest).dt;
@@ -98,6 +102,7 @@ struct Runner::Impl {
     c.dt = dtFor(stiffness);
     c.skin = scene.skin;
     c.threads = static_cast<int>(scene.threads);
+    c.energyAudit = scene.energyAudit == "on";
     if (floor) c.floorZ = 0.0;
     return c;
   }
@@ -118,6 +123,12 @@ struct Runner::Impl {
   void checkpoint() {
     if (series) series->flush();
     if (trajectory) trajectory->flush();
+    io::writeState(out / "state.h5", makeState());
+    // The continuing run rebuilds its lists exactly as a run resumed from this file does.
+    engine->requestRebuild();
+  }
+
+  io::SavedState makeState() const {
     io::SavedState s;
     s.particles = engine->particles();
     s.box = engine->box();
@@ -146,12 +157,74 @@ struct Runner::Impl {
       s.numbers["report_" + name + "_kn"] = r.kn;
       s.numbers["report_" + name + "_dt"] = r.dt;
     }
-    io::writeState(out / "state.h5", s);
-    // The continuing run rebuilds its lists exactly as a run resumed from this file does.
-    engine->requestRebuild();
+    return s;
+  }
+
+  // --- the watchdog ------------------------------------------------------------------------------------
+  // After every chunk of steps: a non-finite state, an overlap beyond integration.max_overlap, or an energy
+  // balance off by more than integration.balance_tolerance stops the run, with the cause and the fix, after
+  // writing the last good state (kept every sqrt(d/g) of simulated time) as state.h5.
+  void watch() {
+    const double ke = engine->translationalKineticEnergy() + engine->rotationalKineticEnergy();
+    std::string cause;
+    // Only for the messages: the step's resolution of a collision and the bed's depth.
+    const auto tcOverDtNow = [&] {
+      try {
+        return core::chooseTimeStep(engine->config().contact, lightest, engine->config().dt, scene.tcOverDt,
+                                    0.5 * std::cbrt(lightest), scene.impactSpeed).stepsPerCollision;
+      } catch (const core::ParameterError&) {
+        return 0.0;
+      }
+    };
+    if (!std::isfinite(ke)) {
+      cause = fmt::format("the simulation became non-finite (NaN or Inf) at t = {:.4g} sqrt(d/g) in the {} stage: the time "
+                          "step dt = {:.3g} (t_c/dt = {:.3g}) is too coarse for kn = {:g}; use integration.tc_over_dt >= 20 "
+                          "(the default is 50)",
+                          engine->time(), stage, engine->config().dt, tcOverDtNow(), kn);
+    } else if (engine->config().energyAudit) {
+      const core::EnergyLedger l = engine->energyLedger();
+      const double relative = std::abs(l.residual()) / l.scale();
+      if (!std::isfinite(l.residual()) || !std::isfinite(l.maxOverlap)) {
+        cause = fmt::format("the energy ledger became non-finite at t = {:.4g} sqrt(d/g) in the {} stage: the time step "
+                            "dt = {:.3g} (t_c/dt = {:.3g}) is too coarse for kn = {:g}; use integration.tc_over_dt >= 20",
+                            engine->time(), stage, engine->config().dt, tcOverDtNow(), kn);
+      } else if (l.maxOverlap > scene.maxOverlap) {
+        const double layers = std::max(1.0, core::layerCount(engine->particles(), engine->box()));
+        cause = fmt::format("an overlap of {:.3g} d at t = {:.4g} sqrt(d/g) in the {} stage exceeds integration.max_overlap = "
+                            "{:g} d: kn = {:g} is too soft for this bed (its {:.0f} layers press the deepest contacts by about "
+                            "nL / kn = {:.3g} d) or the impacts too fast for it; raise contact.kn (or integration.max_overlap "
+                            "if such overlaps are intended)",
+                            l.maxOverlap, engine->time(), stage, scene.maxOverlap, kn, layers, layers / kn);
+      } else if (l.settled && relative > scene.balanceTolerance) {
+        cause = fmt::format("the energy balance no longer closes at t = {:.4g} sqrt(d/g) in the {} stage: its residual is "
+                            "{:.3g}% of the energy that flowed and is held (integration.balance_tolerance = {:g}%): the step resolves the "
+                            "contacts too coarsely (t_c/dt = {:.3g}); use integration.tc_over_dt >= {:.0f}",
+                            engine->time(), stage, 100.0 * relative, 100.0 * scene.balanceTolerance, tcOverDtNow(),
+                            std::max(50.0, 2.0 * tcOverDtNow()));
+      }
+      if (l.settled) {
+        stageResidual = l.residual() / l.scale();
+        stageThroughput = l.throughput();
+      }
+    }
+    if (!cause.empty()) {
+      if (series) series->flush();
+      if (trajectory) trajectory->flush();
+      std::string saved = " No good state was kept (the run failed before its first sqrt(d/g)).";
+      if (lastGood) {
+        io::writeState(out / "state.h5", *lastGood);
+        saved = fmt::format(" The last good state (t = {:.4g} sqrt(d/g)) is in {}.", lastGood->time, (out / "state.h5").string());
+      }
+      throw WatchdogError(cause + "." + saved);
+    }
+    if (engine->time() >= nextGood) {
+      lastGood = makeState();
+      nextGood = engine->time() + 1.0;
+    }
   }
 
   void maybeCheckpoint() {
+    watch();
     if (engine->time() + 1e-9 < nextCheckpoint) return;
     const double interval = scene.checkpointInterval;
     nextCheckpoint = (std::floor(engine->time() / interval + 1e-9) + 1.0) * interval;
@@ -181,6 +254,8 @@ struct Runner::Impl {
     const std::int64_t step0 = engine->stepCount();
     const double time0 = engine->time();
     if (progress) progress->beginStage(name, total, static_cast<std::int64_t>(engine->particles().size()));
+    engine->resetEnergyLedger();  // each stage's own balance
+    stageResidual = stageThroughput = std::numeric_limits<double>::quiet_NaN();
     body();
     if (progress) progress->endStage(engine->time());
     StageReport& r = report(name);
@@ -190,6 +265,8 @@ struct Runner::Impl {
     r.kn = kn;
     r.dt = engine->config().dt;
     r.grains = static_cast<std::int64_t>(engine->particles().size());
+    r.energyResidual = stageResidual;
+    r.energyThroughput = stageThroughput;
   }
 
   void pour() {
@@ -296,7 +373,17 @@ struct Runner::Impl {
         const std::int64_t n = std::min(sampleSteps, total - stageStep);
         engine->run(n, [&](const core::Engine& e) { observer->accumulate(e.particles(), e.config().threads); });
         stageStep += n;
-        const core::BedSample row = observer->take();
+        core::BedSample row = observer->take();
+        if (engine->config().energyAudit) {
+          const core::EnergyLedger l = engine->energyLedger();
+          row.energyGravity = l.gravity;
+          row.energyParameters = l.parameters;
+          row.energyKinetic = l.kinetic;
+          row.energyElastic = l.normalElastic;
+          row.energyDamping = l.normalDamping;
+          row.energyTangential = l.tangential;
+          row.energyResidual = l.residual();
+        }
         series->append(engine->stepCount(), engine->time(), row);
         if (follower) follower->sample(engine->time(), row);
         ++seriesRows;
@@ -361,9 +448,11 @@ struct Runner::Impl {
       grainSteps += gs;
       stages += fmt::format(
           "{}    {{\"name\": \"{}\", \"steps\": {}, \"simulated_time\": {}, \"wall_seconds\": {:.3f}, "
-          "\"grain_steps_per_second\": {:.4e}, \"kn\": {}, \"dt\": {}}}",
+          "\"grain_steps_per_second\": {:.4e}, \"kn\": {}, \"dt\": {}, \"energy_residual\": {}, \"energy_throughput\": {}}}",
           stages.empty() ? "" : ",\n", s.name, s.steps, s.simulatedTime, s.wallSeconds,
-          s.wallSeconds > 0 ? gs / s.wallSeconds : 0.0, s.kn, s.dt);
+          s.wallSeconds > 0 ? gs / s.wallSeconds : 0.0, s.kn, s.dt,
+          std::isfinite(s.energyResidual) ? fmt::format("{:.3e}", s.energyResidual) : "null",
+          std::isfinite(s.energyThroughput) ? fmt::format("{:.6g}", s.energyThroughput) : "null");
     }
     std::string outputs;
     for (const auto& f : outputFiles()) {

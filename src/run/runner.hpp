@@ -13,6 +13,8 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -50,6 +52,15 @@ struct StageReport {
   double kn = 0.0;             // at the stage's end, mg/d
   double dt = 0.0;             // at the stage's end, sqrt(d/g)
   std::int64_t grains = 0;
+  // The stage's energy balance (integration.energy_audit): residual over the energy that flowed, and that
+  // energy (m g d, all grains); NaN without the audit.
+  double energyResidual = std::numeric_limits<double>::quiet_NaN();
+  double energyThroughput = std::numeric_limits<double>::quiet_NaN();
+};
+
+// The watchdog stopped the run: the message names the cause and the fix; state.h5 holds the last good state.
+struct WatchdogError : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 struct RunResult {

@@ -53,6 +53,9 @@ struct Scene {
   std::optional<double> dt;           // sqrt(d/g), overrides tc_over_dt
   double skin = 0.1;                  // d
   std::int64_t threads = 2;
+  std::string energyAudit = "on";     // on | off: the energy ledger and its series
+  double maxOverlap = 0.1;            // d: the watchdog stops a run whose deepest overlap exceeds this
+  double balanceTolerance = 0.01;     // the watchdog stops a run whose energy balance is off by more (relative)
   // [start]
   std::string from = "pour";          // pour | lammps-data | state
   std::string file;                   // the data file or state.h5 (relative to the scene file)

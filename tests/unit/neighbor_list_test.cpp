@@ -195,6 +195,28 @@ TEST(NeighborList, VerletForcesEqualBruteForceForTheNonlinearLaws) {
   }
 }
 
+TEST(NeighborList, EnergyLedgersOfBothBackendsAgree) {
+  // The ledger's contact terms computed by the vectorised kernel and by the reference backend, and closing.
+  Box box;
+  const Particles start = randomPacking(5, box, 0.1);
+  EngineConfig a = frictionalConfig(NeighborMethod::VerletList, 0.05);
+  a.energyAudit = true;
+  EngineConfig b = a;
+  b.neighbors = NeighborMethod::BruteForce;
+  Engine fast(start, box, a);
+  Engine reference(start, box, b);
+  fast.run(300);
+  reference.run(300);
+  const EnergyLedger lf = fast.energyLedger(), lr = reference.energyLedger();
+  EXPECT_GT(lf.normalDamping, 0.0);
+  EXPECT_GT(lf.tangential, 0.0);
+  EXPECT_NEAR(lf.normalDamping, lr.normalDamping, 1e-9 * lr.normalDamping);
+  EXPECT_NEAR(lf.tangential, lr.tangential, 1e-9 * std::abs(lr.tangential));
+  EXPECT_NEAR(lf.gravity, lr.gravity, 1e-9 * std::abs(lr.gravity));
+  EXPECT_NEAR(lf.normalElastic, lr.normalElastic, 1e-9 * lr.normalElastic + 1e-12);
+  EXPECT_LT(std::abs(lf.residual()), 1e-3 * lf.throughput());
+}
+
 TEST(NeighborList, PeriodicImagesTouchAcrossEveryFace) {
   // Two grains on opposite faces of the box, overlapping only through the periodic image.
   for (int axis = 0; axis < 3; ++axis) {
