@@ -28,6 +28,7 @@ add_executable(booming_physics_tests
   physics/lammps_cross_code_test.cpp
   physics/protocol_test.cpp
   physics/energy_audit_test.cpp
+  physics/stability_extremes_test.cpp
 )
 target_link_libraries(booming_physics_tests PRIVATE booming_core booming_io booming_run GTest::gtest_main booming_options)
 target_compile_definitions(booming_physics_tests PRIVATE BOOMING_TEST_DATA="${BOOMING_TEST_DATA}")
@@ -50,6 +51,8 @@ if(BOOMING_BUILD_APP)
   add_test(NAME cli.lammps_roundtrip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/lammps_roundtrip_test.sh
                                              $<TARGET_FILE:booming> ${BOOMING_TEST_DATA})
   set_tests_properties(cli.lammps_roundtrip PROPERTIES LABELS physics PROCESSORS 2)
+  add_test(NAME cli.beyond_the_paper COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/beyond_test.sh $<TARGET_FILE:booming>)
+  set_tests_properties(cli.beyond_the_paper PROPERTIES LABELS physics PROCESSORS 2)
   add_test(NAME cli.watchdog COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/watchdog_test.sh $<TARGET_FILE:booming>)
   set_tests_properties(cli.watchdog PROPERTIES LABELS physics PROCESSORS 2)
   add_test(NAME cli.resume_after_kill COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_test.sh $<TARGET_FILE:booming>)

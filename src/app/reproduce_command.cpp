@@ -94,7 +94,7 @@ scene::Scene pointScene(const Plan& plan, const std::string& name, double grains
   std::vector<std::string> sets = {fmt::format("grains.count={}", static_cast<long>(grains)), fmt::format("grains.sigma={}", sigma),
                                    fmt::format("contact.kn={:e}", kn), "pour.kn=2e4", fmt::format("run.theta={}", theta),
                                    fmt::format("run.time={}", record), fmt::format("ramp.time={}", plan.ramp),
-                                   "output.checkpoint_interval=50"};
+                                   "output.checkpoint_interval=50", "integration.energy_audit=off"};
   if (plan.smoke) {
     // Beds of a few hundred grains on 8 d x 8 d, poured and tilted briefly: every stage, few seconds each.
     sets.insert(sets.end(), {"box.lx=8", "box.ly=8", "pour.time=4", "tilt.time=2"});
@@ -122,6 +122,7 @@ scene::Scene shippedPoint(const Plan& plan, const std::string& sceneName, const 
   s.sweepValues.clear();
   s.sweepSeeds.clear();
   for (const auto& a : sets) scene::applyOverride(s, a);
+  scene::applyOverride(s, "integration.energy_audit=off");
   if (plan.smoke) {
     for (const char* a : {"pour.time=4", "tilt.time=2", "ramp.time=1", "run.time=4"}) scene::applyOverride(s, a);
   }
@@ -557,7 +558,8 @@ int reproduceCommand(const ReproduceOptions& o) {
   const std::string report = fmt::format(
       "# The paper, reproduced{}\n\n{}"
       "Made by `booming reproduce{}`: its runs took {:.0f} s of simulation on this machine (this invocation {:.0f} s; "
-      "a rerun skips what is done). {} Frequencies in sqrt(g/d), amplitudes in sqrt(g d).\n"
+      "a rerun skips what is done; the energy ledger is off in these runs, 17% faster, docs/energy.md). {} Frequencies in "
+      "sqrt(g/d), amplitudes in sqrt(g d).\n"
       "Every statement of the paper beside what we measured; where they disagree the table says so, and no number "
       "was tuned to agree. Agreement: within two standard errors (plus 0.02 on an exponent for the unfitted "
       "systematic), or the paper's own thresholds.\n\n"

@@ -102,6 +102,12 @@ EnergyLedger Engine::energyLedger() const {
   return l;
 }
 
+void Engine::restoreEnergyLedger(const EnergyLedger& ledger) {
+  m_ledger = ledger;
+  m_ledgerStarted = m_config.energyAudit;
+  m_pendingEdit.reset();
+}
+
 void Engine::resetEnergyLedger() {
   m_ledgerStarted = false;
   m_pendingEdit.reset();

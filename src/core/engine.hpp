@@ -181,6 +181,9 @@ class Engine {
   EnergyLedger energyLedger() const;
   // Starts the ledger afresh from the current state.
   void resetEnergyLedger();
+  // Continues a saved ledger (its start, gravity, parameters, normalDamping and tangential), after
+  // restoreState() from the checkpoint it was saved with: the resumed run's ledger is the uninterrupted one's.
+  void restoreEnergyLedger(const EnergyLedger& ledger);
 
  private:
   void initialIntegrate();

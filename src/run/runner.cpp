@@ -150,6 +150,16 @@ struct Runner::Impl {
     s.numbers["frames"] = static_cast<double>(frames);
     s.numbers["observer_surface"] = observerSurface;
     s.numbers["observer_bins"] = static_cast<double>(observerBins);
+    if (engine->config().energyAudit) {
+      const core::EnergyLedger l = engine->energyLedger();
+      if (l.settled) {
+        s.numbers["ledger_start"] = l.start;
+        s.numbers["ledger_gravity"] = l.gravity;
+        s.numbers["ledger_parameters"] = l.parameters;
+        s.numbers["ledger_damping"] = l.normalDamping;
+        s.numbers["ledger_tangential"] = l.tangential;
+      }
+    }
     for (const auto& [name, r] : reports) {
       s.numbers["report_" + name + "_steps"] = static_cast<double>(r.steps);
       s.numbers["report_" + name + "_time"] = r.simulatedTime;
@@ -254,7 +264,7 @@ struct Runner::Impl {
     const std::int64_t step0 = engine->stepCount();
     const double time0 = engine->time();
     if (progress) progress->beginStage(name, total, static_cast<std::int64_t>(engine->particles().size()));
-    engine->resetEnergyLedger();  // each stage's own balance
+    if (stageStep == 0) engine->resetEnergyLedger();  // each stage's own balance (a resumed stage continues its own)
     stageResidual = stageThroughput = std::numeric_limits<double>::quiet_NaN();
     body();
     if (progress) progress->endStage(engine->time());
@@ -564,6 +574,15 @@ std::unique_ptr<Runner> Runner::resume(const fs::path& outDir, ProgressSink* pro
   config.gravity = core::chuteGravity(m.thetaOf(m.stage));
   m.engine = std::make_unique<core::Engine>(saved.particles, saved.box, config);
   m.engine->restoreState(std::move(saved.particles), saved.history, saved.step, saved.time);
+  if (saved.numbers.count("ledger_gravity")) {
+    core::EnergyLedger l;
+    l.start = number("ledger_start");
+    l.gravity = number("ledger_gravity");
+    l.parameters = number("ledger_parameters");
+    l.normalDamping = number("ledger_damping");
+    l.tangential = number("ledger_tangential");
+    m.engine->restoreEnergyLedger(l);
+  }
   return std::unique_ptr<Runner>(new Runner(std::move(impl)));
 }
 
