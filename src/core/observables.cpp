@@ -21,14 +21,18 @@ BedObserver::BedObserver(const Particles& p, double layerWidth) : m_width(layerW
   }
   m_topFrom = m_surface - 1.0;
   m_sum.vzLayers.assign(m_bins, 0.0);
+  m_sum.vxLayers.assign(m_bins, 0.0);
   m_binSum.assign(m_bins, 0.0);
+  m_binVx.assign(m_bins, 0.0);
   m_binCount.assign(m_bins, 0.0);
 }
 
 BedObserver::BedObserver(std::size_t layers, double layerWidth, double surface)
     : m_width(layerWidth), m_bins(layers), m_surface(surface), m_topFrom(surface - 1.0) {
   m_sum.vzLayers.assign(m_bins, 0.0);
+  m_sum.vxLayers.assign(m_bins, 0.0);
   m_binSum.assign(m_bins, 0.0);
+  m_binVx.assign(m_bins, 0.0);
   m_binCount.assign(m_bins, 0.0);
 }
 
@@ -40,13 +44,14 @@ void BedObserver::accumulate(const Particles& p, int threads) {
   const std::size_t n = p.size();
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
   m_partial.assign(chunks * kFields, 0.0);
-  m_partialBins.assign(chunks * 2 * m_bins, 0.0);
+  m_partialBins.assign(chunks * 3 * m_bins, 0.0);
   const double invWidth = 1.0 / m_width;
 #pragma omp parallel for schedule(static) num_threads(std::max(1, threads)) if (chunks > 1)
   for (std::size_t c = 0; c < chunks; ++c) {
     double ke = 0.0, rot = 0.0, vz = 0.0, vzTop = 0.0, top = 0.0, mz = 0.0, m = 0.0, vx = 0.0, count = 0.0;
-    double* binSum = m_partialBins.data() + c * 2 * m_bins;
+    double* binSum = m_partialBins.data() + c * 3 * m_bins;
     double* binCount = binSum + m_bins;
+    double* binVx = binCount + m_bins;
     const std::size_t end = std::min(n, (c + 1) * kChunk);
     for (std::size_t i = c * kChunk; i < end; ++i) {
       if (p.fixed[i]) continue;
@@ -68,6 +73,7 @@ void BedObserver::accumulate(const Particles& p, int threads) {
         const std::size_t bin = b < 0.0 ? 0 : std::min(m_bins - 1, static_cast<std::size_t>(b));
         binSum[bin] += p.vz[i];
         binCount[bin] += 1.0;
+        binVx[bin] += p.vx[i];
       }
     }
     double* out = m_partial.data() + c * kFields;
@@ -77,11 +83,13 @@ void BedObserver::accumulate(const Particles& p, int threads) {
   double total[kFields] = {0.0};
   std::fill(m_binSum.begin(), m_binSum.end(), 0.0);
   std::fill(m_binCount.begin(), m_binCount.end(), 0.0);
+  std::fill(m_binVx.begin(), m_binVx.end(), 0.0);
   for (std::size_t c = 0; c < chunks; ++c) {
     for (std::size_t f = 0; f < kFields; ++f) total[f] += m_partial[c * kFields + f];
     for (std::size_t b = 0; b < m_bins; ++b) {
-      m_binSum[b] += m_partialBins[c * 2 * m_bins + b];
-      m_binCount[b] += m_partialBins[c * 2 * m_bins + m_bins + b];
+      m_binSum[b] += m_partialBins[c * 3 * m_bins + b];
+      m_binCount[b] += m_partialBins[c * 3 * m_bins + m_bins + b];
+      m_binVx[b] += m_partialBins[c * 3 * m_bins + 2 * m_bins + b];
     }
   }
   const double count = total[8];
@@ -94,6 +102,7 @@ void BedObserver::accumulate(const Particles& p, int threads) {
   m_sum.vzTop += total[4] > 0.0 ? total[3] / total[4] : 0.0;
   for (std::size_t b = 0; b < m_bins; ++b) {
     m_sum.vzLayers[b] += m_binCount[b] > 0.0 ? m_binSum[b] / m_binCount[b] : 0.0;
+    m_sum.vxLayers[b] += m_binCount[b] > 0.0 ? m_binVx[b] / m_binCount[b] : 0.0;
   }
   ++m_steps;
 }
@@ -108,8 +117,10 @@ BedSample BedObserver::take() {
   out.zCom *= scale;
   out.vxBed *= scale;
   for (double& v : out.vzLayers) v *= scale;
+  for (double& v : out.vxLayers) v *= scale;
   m_sum = BedSample{};
   m_sum.vzLayers.assign(m_bins, 0.0);
+  m_sum.vxLayers.assign(m_bins, 0.0);
   m_steps = 0;
   return out;
 }

@@ -19,6 +19,7 @@ struct BedSample {
   double zCom = 0.0;             // centre-of-mass height of the mobile grains
   double vxBed = 0.0;            // mean downslope velocity
   std::vector<double> vzLayers;  // mean vz in bins of height layerWidth from z = 0 (0 for empty bins)
+  std::vector<double> vxLayers;  // mean vx (downslope) in the same bins: the velocity profile
   // The energy ledger at the sample's end since the run stage began (all grains, m g d; NaN without the
   // audit): see core::EnergyLedger.
   double energyGravity = std::numeric_limits<double>::quiet_NaN();
@@ -57,6 +58,7 @@ class BedObserver {
   BedSample m_sum;
   std::vector<double> m_binSum;
   std::vector<double> m_binCount;
+  std::vector<double> m_binVx;
   std::vector<double> m_partial;      // per chunk of grains (scratch)
   std::vector<double> m_partialBins;
 };

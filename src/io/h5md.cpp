@@ -239,7 +239,7 @@ SeriesWriter::SeriesWriter(const fs::path& path, std::size_t layers, double laye
   std::map<std::string, Column> old;
   if (copy) {
     h5::File previous(path, h5::Mode::ReadOnly);
-    std::vector<std::string> names{"vz_layers"};
+    std::vector<std::string> names{"vz_layers", "vx_layers"};
     for (const auto& scalar : kScalars) names.emplace_back(scalar.name);
     for (const auto& name : names) {
       const std::string group = "observables/" + name;
@@ -289,11 +289,15 @@ SeriesWriter::SeriesWriter(const fs::path& path, std::size_t layers, double laye
   };
   for (const auto& s : kScalars) add(s.name, {}, s.unit);
   add("vz_layers", {layers}, "sqrt(g d)");
-  h5::Handle group = h5::requireGroup(m_file->id(), "observables/vz_layers");
-  h5::writeAttribute(group.id(), "layer_width", layerWidth);
-  h5::writeAttribute(group.id(), "description",
-                     std::string("column k: mean vz of the mobile grains with k w <= z < (k+1) w, w = layer_width "
-                                 "(d); 0 where a bin is empty"));
+  add("vx_layers", {layers}, "sqrt(g d)");
+  for (const char* v : {"vz", "vx"}) {
+    h5::Handle group = h5::requireGroup(m_file->id(), std::string("observables/") + v + "_layers");
+    h5::writeAttribute(group.id(), "layer_width", layerWidth);
+    h5::writeAttribute(group.id(), "description",
+                       fmt::format("column k: mean {} of the mobile grains with k w <= z < (k+1) w, w = layer_width "
+                                   "(d); 0 where a bin is empty",
+                                   v));
+  }
   if (copy) {
     m_file->flush();
     fs::rename(target, path);
@@ -309,12 +313,14 @@ void SeriesWriter::append(std::int64_t step, double time, const core::BedSample&
     e.step.append(&step, 1);
     e.time.append(&time, 1);
   }
-  Element& layers = m_elements.at("vz_layers");
-  std::vector<double> row = sample.vzLayers;
-  row.resize(m_layers, 0.0);
-  layers.value.append(row.data(), 1);
-  layers.step.append(&step, 1);
-  layers.time.append(&time, 1);
+  for (const auto& [name, values] : {std::pair{"vz_layers", &sample.vzLayers}, std::pair{"vx_layers", &sample.vxLayers}}) {
+    Element& layers = m_elements.at(name);
+    std::vector<double> row = *values;
+    row.resize(m_layers, 0.0);
+    layers.value.append(row.data(), 1);
+    layers.step.append(&step, 1);
+    layers.time.append(&time, 1);
+  }
   ++m_rows;
 }
 

@@ -51,6 +51,19 @@ std::string jsonEscape(const std::string& text) {
   return out;
 }
 
+// start.jitter: every mobile grain moved by a uniform random displacement in [-j, j]^3 (scene.seed), so that
+// runs from one saved state form an ensemble (the flow is chaotic: they decorrelate within a few sqrt(d/g)).
+void jitter(core::Particles& p, double amount, std::mt19937_64& rng) {
+  if (!(amount > 0.0)) return;
+  std::uniform_real_distribution<double> shift(-amount, amount);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.fixed[i]) continue;
+    p.x[i] += shift(rng);
+    p.y[i] += shift(rng);
+    p.z[i] += shift(rng);
+  }
+}
+
 double lightestMass(const core::Particles& p) {
   double m = std::numeric_limits<double>::infinity();
   for (double v : p.mass) m = std::min(m, v);
@@ -514,6 +527,7 @@ Runner::Runner(scene::Scene scene, fs::path outDir, ProgressSink* progress) : m_
     }
     case scene::StartFrom::LammpsData: {
       io::LammpsData data = io::readLammpsData(s.file, {static_cast<int>(s.fixedType)});
+      jitter(data.particles, s.jitter, m.rng);
       m.lightest = lightestMass(data.particles);
       m.stage = s.stage.empty() ? "run" : s.stage;
       m.kn = m.stage == "run" ? s.kn : s.preparationKn();

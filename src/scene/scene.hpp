@@ -60,6 +60,7 @@ struct Scene {
   std::string from = "pour";          // pour | lammps-data | state
   std::string file;                   // the data file or state.h5 (relative to the scene file)
   std::int64_t fixedType = 2;         // LAMMPS atom type of the base grains in a data file
+  double jitter = 0.0;                // d: random displacement of the mobile grains of a data file (ensembles)
   std::string stage;                  // "": continue where the state was saved; or pour|tilt|ramp|run
   // [pour]
   double pourTime = 40.0;             // sqrt(d/g), longest pour

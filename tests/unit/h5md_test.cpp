@@ -102,3 +102,35 @@ TEST(H5md, SeriesResumesWithTheCheckpointsRows) {
 
 }  // namespace
 }  // namespace booming::io
+
+TEST(H5md, VelocityProfileBinsTheMobileGrainsByHeightAndIsWrittenWithTheSeries) {
+  // Grains at known heights with vx = 2 z: each 1 d bin's mean vx is twice its grains' mean height; the fixed
+  // grain (vx 100) is left out.
+  booming::core::Particles p;
+  const double heights[] = {0.2, 0.6, 1.5, 2.25, 2.75, 4.5};
+  for (int k = 0; k < 6; ++k) {
+    p.add(k + 1, 1.0 + k, 1.0, heights[k], 0.5, 1.0, false);
+    p.vx[static_cast<std::size_t>(k)] = 2.0 * heights[k];
+  }
+  p.add(7, 9.0, 1.0, 0.4, 0.5, 1.0, true);
+  p.vx[6] = 100.0;
+  booming::core::BedObserver observer(p, 1.0);
+  observer.accumulate(p);
+  const booming::core::BedSample s = observer.take();
+  ASSERT_GE(s.vxLayers.size(), 5u);
+  EXPECT_DOUBLE_EQ(s.vxLayers[0], 0.8);   // (0.4 + 1.2) / 2
+  EXPECT_DOUBLE_EQ(s.vxLayers[1], 3.0);
+  EXPECT_DOUBLE_EQ(s.vxLayers[2], 5.0);   // (4.5 + 5.5) / 2
+  EXPECT_DOUBLE_EQ(s.vxLayers[3], 0.0);   // empty
+  EXPECT_DOUBLE_EQ(s.vxLayers[4], 9.0);
+  const auto dir = std::filesystem::temp_directory_path() / ("booming-vx-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  {
+    booming::io::SeriesWriter writer(dir / "series.h5", observer.layers(), 1.0, false, 0);
+    writer.append(1, 0.1, s);
+  }
+  const booming::io::SeriesColumn column = booming::io::readSeries(dir / "series.h5", "vx_layers");
+  ASSERT_EQ(column.columns, observer.layers());
+  EXPECT_DOUBLE_EQ(column.value[2], 5.0);
+  std::filesystem::remove_all(dir);
+}
