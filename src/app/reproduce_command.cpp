@@ -292,14 +292,14 @@ int reproduceCommand(const ReproduceOptions& o) {
   for (std::size_t k = 0; k < knRuns.size(); ++k) prefactors.push_back(fKn[k] * summaryNum(root / knRuns[k], "layers") / std::sqrt(plan.kn[k]));
   for (std::size_t k = 0; k < depthRuns.size(); ++k) prefactors.push_back(fN[k] * nl[k] / std::sqrt(plan.depthKn));
   double c = 0.0;
-  std::size_t measured = 0;
+  std::size_t prefactorCount = 0;
   for (double p : prefactors) {
     if (std::isfinite(p) && p > 0.0) {
       c += p;
-      ++measured;
+      ++prefactorCount;
     }
   }
-  c = measured ? c / static_cast<double>(measured) : std::nan("");
+  c = prefactorCount ? c / static_cast<double>(prefactorCount) : std::nan("");
   // The paper's chain of argument at d, with both Hertz prefactors.
   const analysis::Material glass;
   const double unitHz = std::sqrt(glass.gravity / o.diameter);
@@ -411,11 +411,11 @@ int reproduceCommand(const ReproduceOptions& o) {
                     fmt::format("soft layer (ks = {:g}) on a Hertz core (kn = {:g}), nL = {:.0f}, at rest: f_v against delta_s", ks,
                                 softScene.kn, snl.empty() ? 0.0 : snl.back()));
       std::vector<double> cx, cy;
-      core::ContactParams c = softScene.contact();
+      core::ContactParams law = softScene.contact();
       for (int k = 0; k <= 40; ++k) {
-        c.softOverlap = xMax * k / 40.0;
-        cx.push_back(c.softOverlap);
-        cy.push_back(core::chainModeFrequency(c, snl.empty() ? 1.0 : snl.back()));
+        law.softOverlap = xMax * k / 40.0;
+        cx.push_back(law.softOverlap);
+        cy.push_back(core::chainModeFrequency(law, snl.empty() ? 1.0 : snl.back()));
       }
       plot.line(cx, cy, IM_COL32(160, 230, 140, 255), 1.5f);
       for (std::size_t k = 0; k < sf.size(); ++k) {

@@ -101,12 +101,9 @@ class VerletBackend final : public ForceBackend {
       double blockDamping = 0.0, blockTangential = 0.0, blockDeepest = 0.0;
       const std::size_t end = std::min(nc, static_cast<std::size_t>(b + 1) * kBlock);
       for (std::size_t c = static_cast<std::size_t>(b) * kBlock; c < end; ++c) {
-        const std::uint32_t s = m_contactSlot[c];
-        const std::uint32_t i = m_pairI[s];
-        const std::uint32_t j = m_pairJ[s];
-        const double dx = p.x[i] - p.x[j] - m_imageX[m_pairImage[s]];
-        const double dy = p.y[i] - p.y[j] - m_imageY[m_pairImage[s]];
-        const double dz = p.z[i] - p.z[j] - m_imageZ[m_pairImage[s]];
+        std::uint32_t i = 0, j = 0;
+        double dx = 0.0, dy = 0.0, dz = 0.0;
+        contactVector(p, c, i, j, dx, dy, dz);
         const double rinv = 1.0 / std::sqrt(dx * dx + dy * dy + dz * dz);
         const double vr1 = ux[i] - ux[j], vr2 = uy[i] - uy[j], vr3 = uz[i] - uz[j];
         const double vn = (vr1 * dx + vr2 * dy + vr3 * dz) * rinv;
@@ -169,12 +166,9 @@ class VerletBackend final : public ForceBackend {
     const std::size_t nc = m_contactSlot.size();
     double sum = 0.0;
     for (std::size_t c = 0; c < nc; ++c) {
-      const std::uint32_t s = m_contactSlot[c];
-      const std::uint32_t i = m_pairI[s];
-      const std::uint32_t j = m_pairJ[s];
-      const double dx = p.x[i] - p.x[j] - m_imageX[m_pairImage[s]];
-      const double dy = p.y[i] - p.y[j] - m_imageY[m_pairImage[s]];
-      const double dz = p.z[i] - p.z[j] - m_imageZ[m_pairImage[s]];
+      std::uint32_t i = 0, j = 0;
+      double dx = 0.0, dy = 0.0, dz = 0.0;
+      contactVector(p, c, i, j, dx, dy, dz);
       const double radsum = p.radius[i] + p.radius[j];
       const double overlap = radsum - std::sqrt(dx * dx + dy * dy + dz * dz);
       sum += normalElasticEnergy(k, overlap, p.radius[i] * p.radius[j] / radsum);
@@ -198,6 +192,17 @@ class VerletBackend final : public ForceBackend {
   }
 
  private:
+  // Contact c's pair (i, j) and separation x_i - x_j across the periodic image of its list entry.
+  void contactVector(const Particles& p, std::size_t c, std::uint32_t& i, std::uint32_t& j, double& dx, double& dy,
+                     double& dz) const {
+    const std::uint32_t s = m_contactSlot[c];
+    i = m_pairI[s];
+    j = m_pairJ[s];
+    dx = p.x[i] - p.x[j] - m_imageX[m_pairImage[s]];
+    dy = p.y[i] - p.y[j] - m_imageY[m_pairImage[s]];
+    dz = p.z[i] - p.z[j] - m_imageZ[m_pairImage[s]];
+  }
+
   struct IdHistory {
     std::int64_t idA;
     std::int64_t idB;
