@@ -32,14 +32,10 @@ class BruteForceBackend final : public ForceBackend {
     std::map<std::pair<std::int64_t, std::int64_t>, Vec> touching;
     m_box = box;
     m_contacts = 0;
-    m_elastic = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t j = i + 1; j < n; ++j) {
         if (p.fixed[i] && p.fixed[j]) continue;
-        Vec del(p.x[i] - p.x[j], p.y[i] - p.y[j], p.z[i] - p.z[j]);
-        del.x() -= box.lx * std::round(del.x() / box.lx);
-        del.y() -= box.ly * std::round(del.y() / box.ly);
-        if (box.periodicZ()) del.z() -= box.lz * std::round(del.z() / box.lz);
+        const Vec del = separation(p, i, j);
         const double radsum = p.radius[i] + p.radius[j];
         if (del.squaredNorm() >= radsum * radsum) continue;
         ++m_contacts;
@@ -91,12 +87,10 @@ class BruteForceBackend final : public ForceBackend {
           }
         }
         touching[key] = ordered ? shear : Vec(-shear);
-        m_elastic += normalElasticEnergy(k, overlap, reff);
-        if (k.law == NormalLaw::Hooke) m_elastic += 0.5 * k.kt * shear.squaredNorm();
 
         if (audit) {
           const double dashpotForce = fnormal - normalContactForce(k, overlap, 0.0, reff, meff);
-          m_audit.push_back({i, j, -dashpotForce, ft, overlap});
+          m_audit.push_back({i, j, -dashpotForce, ft});
         }
         const Vec force = fnormal * normal + ft;
         const Vec lever = normal.cross(ft);
@@ -128,10 +122,7 @@ class BruteForceBackend final : public ForceBackend {
     work = ContactWork{};
     if (!m_audited) return;
     for (const AuditRecord& a : m_audit) {
-      Vec del(p.x[a.i] - p.x[a.j], p.y[a.i] - p.y[a.j], p.z[a.i] - p.z[a.j]);
-      del.x() -= m_box.lx * std::round(del.x() / m_box.lx);
-      del.y() -= m_box.ly * std::round(del.y() / m_box.ly);
-      if (m_box.periodicZ()) del.z() -= m_box.lz * std::round(del.z() / m_box.lz);
+      const Vec del = separation(p, a.i, a.j);
       const Vec normal = del.normalized();
       // The step's final velocities (returning Vec, not an Eigen expression of destroyed temporaries).
       const auto velocity = [&](std::size_t k) -> Vec { return Vec(u[k], u[n + k], u[2 * n + k]); };
@@ -142,7 +133,7 @@ class BruteForceBackend final : public ForceBackend {
       const Vec vtr = vr + normal.cross(p.radius[a.i] * wi + p.radius[a.j] * wj);
       work.normalDamping += a.damping * vn * dt;
       work.tangential -= a.tangential.dot(vtr) * dt;
-      work.maxOverlap = std::max(work.maxOverlap, a.overlap);
+      work.maxOverlap = std::max(work.maxOverlap, p.radius[a.i] + p.radius[a.j] - del.norm());
     }
   }
 
@@ -166,23 +157,20 @@ class BruteForceBackend final : public ForceBackend {
     }
   }
 
-  double elasticEnergy(const Particles& p, const ContactParams& k, bool includeTangential) const override {
+  ContactEnergy elasticEnergy(const Particles& p, const ContactParams& k) const override {
     // Recomputed from the positions with the given law (the reference backend: every pair).
-    double sum = 0.0;
+    ContactEnergy sum;
     for (std::size_t i = 0; i < p.size(); ++i) {
       for (std::size_t j = i + 1; j < p.size(); ++j) {
         if (p.fixed[i] && p.fixed[j]) continue;
-        Vec del(p.x[i] - p.x[j], p.y[i] - p.y[j], p.z[i] - p.z[j]);
-        del.x() -= m_box.lx * std::round(del.x() / m_box.lx);
-        del.y() -= m_box.ly * std::round(del.y() / m_box.ly);
-        if (m_box.periodicZ()) del.z() -= m_box.lz * std::round(del.z() / m_box.lz);
+        const Vec del = separation(p, i, j);
         const double radsum = p.radius[i] + p.radius[j];
         if (del.squaredNorm() >= radsum * radsum) continue;
-        sum += normalElasticEnergy(k, radsum - del.norm(), p.radius[i] * p.radius[j] / radsum);
+        sum.normal += normalElasticEnergy(k, radsum - del.norm(), p.radius[i] * p.radius[j] / radsum);
       }
     }
-    if (includeTangential && k.law == NormalLaw::Hooke) {
-      for (const auto& [key, shear] : m_history) sum += 0.5 * k.kt * shear.squaredNorm();
+    if (k.law == NormalLaw::Hooke) {
+      for (const auto& [key, shear] : m_history) sum.tangential += 0.5 * k.kt * shear.squaredNorm();
     }
     return sum;
   }
@@ -196,13 +184,20 @@ class BruteForceBackend final : public ForceBackend {
  private:
   std::map<std::pair<std::int64_t, std::int64_t>, Vec> m_history;
   std::size_t m_contacts = 0;
-  double m_elastic = 0.0;
+  // x_i - x_j by the minimum image in the box of the last force computation.
+  Vec separation(const Particles& p, std::size_t i, std::size_t j) const {
+    Vec del(p.x[i] - p.x[j], p.y[i] - p.y[j], p.z[i] - p.z[j]);
+    del.x() -= m_box.lx * std::round(del.x() / m_box.lx);
+    del.y() -= m_box.ly * std::round(del.y() / m_box.ly);
+    if (m_box.periodicZ()) del.z() -= m_box.lz * std::round(del.z() / m_box.lz);
+    return del;
+  }
+
   Box m_box;
   struct AuditRecord {
     std::size_t i, j;
     double damping;  // the dashpot's force against the normal motion
     Vec tangential;  // the tangential force on i
-    double overlap;
   };
   std::vector<AuditRecord> m_audit;
   bool m_audited = false;

@@ -80,13 +80,13 @@ void Engine::setup() {
   }
 }
 
-double Engine::normalEnergy(const ContactParams& contact) const {
-  double energy = m_backend->elasticEnergy(m_particles, contact, false);
+ContactEnergy Engine::storedEnergy(const ContactParams& contact) const {
+  ContactEnergy energy = m_backend->elasticEnergy(m_particles, contact);
   if (m_config.floorZ) {
     const Particles& p = m_particles;
     for (std::size_t i = 0; i < p.size(); ++i) {
       const double overlap = *m_config.floorZ + p.radius[i] - p.z[i];
-      if (overlap > 0.0 && !p.fixed[i]) energy += normalElasticEnergy(contact, overlap, p.radius[i]);
+      if (overlap > 0.0 && !p.fixed[i]) energy.normal += normalElasticEnergy(contact, overlap, p.radius[i]);
     }
   }
   return energy;
@@ -97,8 +97,9 @@ EnergyLedger Engine::energyLedger() const {
   EnergyLedger l = m_ledger;
   l.settled = !m_pendingEdit && m_forcesCurrent && m_backend->energyReady() && m_ledgerStarted;
   l.kinetic = translationalKineticEnergy() + rotationalKineticEnergy();
-  l.normalElastic = normalEnergy(m_config.contact);
-  l.tangentialElastic = elasticEnergy() - l.normalElastic;
+  const ContactEnergy held = storedEnergy(m_config.contact);
+  l.normalElastic = held.normal;
+  l.tangentialElastic = held.tangential;
   return l;
 }
 
@@ -133,7 +134,7 @@ void Engine::computeForces(bool updateHistory) {
     // A flat floor is a sphere of infinite radius and mass: R_eff = r_i, m_eff = m_i.
     const double force = normalContactForce(c, overlap, p.vz[i], p.radius[i], p.mass[i]);
     p.fz[i] += force;
-    if (audit) m_floorDashpot.push_back({i, normalContactForce(c, overlap, 0.0, p.radius[i], p.mass[i]) - force, overlap});
+    if (audit) m_floorDashpot.push_back({i, normalContactForce(c, overlap, 0.0, p.radius[i], p.mass[i]) - force});
   }
 }
 
@@ -193,7 +194,7 @@ void Engine::auditStep() {
   m_backend->contactWork(m_particles, m_finalVelocity, m_config.dt, work);
   for (const FloorDashpot& f : m_floorDashpot) {
     work.normalDamping += f.resistance * uz[f.grain] * m_config.dt;
-    work.maxOverlap = std::max(work.maxOverlap, f.overlap);
+    work.maxOverlap = std::max(work.maxOverlap, *m_config.floorZ + p.radius[f.grain] - p.z[f.grain]);
   }
   m_ledger.gravity += power * m_config.dt;
   m_ledger.normalDamping += work.normalDamping;
@@ -419,16 +420,8 @@ void Engine::setHistory(const std::vector<ContactHistory>& history) {
 EngineStats Engine::stats() const { return m_backend->stats(); }
 
 double Engine::elasticEnergy() const {
-  double energy = m_backend->elasticEnergy(m_particles, m_config.contact);
-  if (m_config.floorZ) {
-    const Particles& p = m_particles;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const double overlap = *m_config.floorZ + p.radius[i] - p.z[i];
-      if (overlap <= 0.0 || p.fixed[i]) continue;
-      energy += normalElasticEnergy(m_config.contact, overlap, p.radius[i]);
-    }
-  }
-  return energy;
+  const ContactEnergy held = storedEnergy(m_config.contact);
+  return held.normal + held.tangential;
 }
 
 double Engine::translationalKineticEnergy() const {

@@ -49,6 +49,12 @@ struct EngineConfig {
   bool energyAudit = false;
 };
 
+// Energy held by the contacts' springs, m g d.
+struct ContactEnergy {
+  double normal = 0.0;
+  double tangential = 0.0;  // Hooke contacts only (a scaled tangential spring stores no potential)
+};
+
 // Energy exchanged by the contacts in one audited force pass, m g d.
 struct ContactWork {
   double normalDamping = 0.0;  // dissipated by the normal dashpots over the step (>= 0)
@@ -117,10 +123,9 @@ class ForceBackend {
   // Replaces the history (by grain id); the next compute rebuilds the neighbour list.
   virtual void setHistory(const Particles& particles, const std::vector<ContactHistory>& history) = 0;
   virtual EngineStats stats() const = 0;
-  // Elastic energy stored in the contacts of the last force computation (normal springs, and tangential
-  // springs of Hooke contacts), m g d.
-  virtual double elasticEnergy(const Particles& particles, const ContactParams& contact,
-                               bool includeTangential = true) const = 0;
+  // Elastic energy stored in the contacts of the last force computation at the current positions, with the
+  // law `contact`: the normal springs, and the tangential springs of Hooke contacts, m g d.
+  virtual ContactEnergy elasticEnergy(const Particles& particles, const ContactParams& contact) const = 0;
   // Worker threads from the next computation on (results do not depend on it).
   virtual void setThreads(int /*threads*/) {}
   // Whether elasticEnergy() can be evaluated now (a deferred rebuild may have dropped the contact list).
@@ -190,7 +195,9 @@ class Engine {
   void finalIntegrate();
   void finalThenInitialIntegrate();
   void computeForces(bool updateHistory);
-  double normalEnergy(const ContactParams& contact) const;
+  // The contacts' (and the floor's) stored energy at the current positions with the law `contact`.
+  ContactEnergy storedEnergy(const ContactParams& contact) const;
+  double normalEnergy(const ContactParams& contact) const { return storedEnergy(contact).normal; }
   void auditStep();
   void startLedgerIfNeeded();
 
@@ -207,7 +214,6 @@ class Engine {
   struct FloorDashpot {
     std::size_t grain;
     double resistance;  // the floor dashpot's force against the grain's normal motion
-    double overlap;
   };
   std::vector<FloorDashpot> m_floorDashpot;
   std::vector<double> m_blockPower;

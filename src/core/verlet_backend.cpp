@@ -118,7 +118,7 @@ class VerletBackend final : public ForceBackend {
         const double vtr3 = vr3 - (dy * wr1 - dx * wr2);
         blockDamping += m_auditDamping[c] * vn;
         blockTangential -= m_auditFx[c] * vtr1 + m_auditFy[c] * vtr2 + m_auditFz[c] * vtr3;
-        blockDeepest = std::max(blockDeepest, m_auditOverlap[c]);
+        blockDeepest = std::max(blockDeepest, ri + rj - 1.0 / rinv);
       }
       sums[3 * b] = blockDamping;
       sums[3 * b + 1] = blockTangential;
@@ -161,20 +161,20 @@ class VerletBackend final : public ForceBackend {
     m_valid = false;
   }
 
-  double elasticEnergy(const Particles& p, const ContactParams& k, bool includeTangential) const override {
-    if (!m_valid) return 0.0;
+  ContactEnergy elasticEnergy(const Particles& p, const ContactParams& k) const override {
+    ContactEnergy sum;
+    if (!m_valid) return sum;
     const std::size_t nc = m_contactSlot.size();
-    double sum = 0.0;
     for (std::size_t c = 0; c < nc; ++c) {
       std::uint32_t i = 0, j = 0;
       double dx = 0.0, dy = 0.0, dz = 0.0;
       contactVector(p, c, i, j, dx, dy, dz);
       const double radsum = p.radius[i] + p.radius[j];
       const double overlap = radsum - std::sqrt(dx * dx + dy * dy + dz * dz);
-      sum += normalElasticEnergy(k, overlap, p.radius[i] * p.radius[j] / radsum);
+      sum.normal += normalElasticEnergy(k, overlap, p.radius[i] * p.radius[j] / radsum);
       // The tangential spring stores kt s^2 / 2 only for the Hooke law (a scaled spring is path dependent).
-      if (includeTangential && k.law == NormalLaw::Hooke) {
-        sum += 0.5 * k.kt * (m_shearX[c] * m_shearX[c] + m_shearY[c] * m_shearY[c] + m_shearZ[c] * m_shearZ[c]);
+      if (k.law == NormalLaw::Hooke) {
+        sum.tangential += 0.5 * k.kt * (m_shearX[c] * m_shearX[c] + m_shearY[c] * m_shearY[c] + m_shearZ[c] * m_shearZ[c]);
       }
     }
     return sum;
@@ -688,13 +688,12 @@ class VerletBackend final : public ForceBackend {
     const std::size_t nc = m_contactSlot.size();
     m_out.resize(nc);
     if constexpr (Audit) {
-      for (auto* v : {&m_auditDamping, &m_auditFx, &m_auditFy, &m_auditFz, &m_auditOverlap}) v->resize(nc);
+      for (auto* v : {&m_auditDamping, &m_auditFx, &m_auditFy, &m_auditFz}) v->resize(nc);
     }
     double* __restrict auditDamping = m_auditDamping.data();
     double* __restrict auditFx = m_auditFx.data();
     double* __restrict auditFy = m_auditFy.data();
     double* __restrict auditFz = m_auditFz.data();
-    double* __restrict auditOverlap = m_auditOverlap.data();
     const double kn = contact.kn;
     const double kt = contact.kt;
     const double gammaN = contact.gammaN;
@@ -837,7 +836,6 @@ class VerletBackend final : public ForceBackend {
           auditFx[c0 + k] = fs1;
           auditFy[c0 + k] = fs2;
           auditFz[c0 + k] = fs3;
-          auditOverlap[c0 + k] = radsum - r;
         }
         sxa[c0 + k] = s1;
         sya[c0 + k] = s2;
@@ -951,7 +949,7 @@ class VerletBackend final : public ForceBackend {
                     bytesOf(m_pairI) + bytesOf(m_pairJ) + bytesOf(m_pairImage) + bytesOf(m_holdX) +
                     bytesOf(m_holdY) + bytesOf(m_holdZ) + bytesOf(m_contactSlot) + bytesOf(m_newSlot) +
                     bytesOf(m_shearX) + bytesOf(m_shearY) + bytesOf(m_shearZ) + bytesOf(m_newShearX) + bytesOf(m_auditDamping) +
-                    bytesOf(m_auditFx) + bytesOf(m_auditFy) + bytesOf(m_auditFz) + bytesOf(m_auditOverlap) +
+                    bytesOf(m_auditFx) + bytesOf(m_auditFy) + bytesOf(m_auditFz) +
                     bytesOf(m_newShearY) + bytesOf(m_newShearZ) + bytesOf(m_historyById) + bytesOf(m_carried) +
                     bytesOf(m_order) + bytesOf(m_pendingHistory);
     for (const auto& v : m_threadPairs) b += bytesOf(v);
@@ -999,7 +997,7 @@ class VerletBackend final : public ForceBackend {
   std::vector<std::vector<std::uint32_t>> m_threadSlots;
   std::vector<std::size_t> m_threadCounts, m_threadOffsets;
   ContactOutput m_out;
-  std::vector<double> m_auditDamping, m_auditFx, m_auditFy, m_auditFz, m_auditOverlap;
+  std::vector<double> m_auditDamping, m_auditFx, m_auditFy, m_auditFz;
   bool m_audited = false;
   mutable std::vector<double> m_blockSums;
 

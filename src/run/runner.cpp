@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -187,14 +188,16 @@ struct Runner::Impl {
   // After every chunk of steps: a non-finite state, an overlap beyond integration.max_overlap, or an energy
   // balance off by more than integration.balance_tolerance stops the run, with the cause and the fix, after
   // writing the last good state (kept every sqrt(d/g) of simulated time) as state.h5.
-  void watch() {
-    const double ke = engine->translationalKineticEnergy() + engine->rotationalKineticEnergy();
+  // `known`: the ledger at this moment, when the caller already has it.
+  void watch(const std::optional<core::EnergyLedger>& known = std::nullopt) {
+    const bool audit = engine->config().energyAudit;
+    const std::optional<core::EnergyLedger> ledger = audit ? (known ? known : engine->energyLedger()) : std::nullopt;
+    const double ke = ledger ? ledger->kinetic : engine->translationalKineticEnergy() + engine->rotationalKineticEnergy();
     std::string cause;
     // Only for the messages: the step's resolution of a collision and the bed's depth.
     const auto tcOverDtNow = [&] {
       try {
-        return core::chooseTimeStep(engine->config().contact, lightest, engine->config().dt, scene.tcOverDt,
-                                    0.5 * std::cbrt(lightest), scene.impactSpeed).stepsPerCollision;
+        return scene.stepFor(engine->config().contact, lightest, engine->config().dt).stepsPerCollision;
       } catch (const core::ParameterError&) {
         return 0.0;
       }
@@ -204,8 +207,8 @@ struct Runner::Impl {
                           "step dt = {:.3g} (t_c/dt = {:.3g}) is too coarse for kn = {:g}; use integration.tc_over_dt >= 20 "
                           "(the default is 50)",
                           engine->time(), stage, engine->config().dt, tcOverDtNow(), kn);
-    } else if (engine->config().energyAudit) {
-      const core::EnergyLedger l = engine->energyLedger();
+    } else if (ledger) {
+      const core::EnergyLedger& l = *ledger;
       const double relative = std::abs(l.residual()) / l.scale();
       if (!std::isfinite(l.residual()) || !std::isfinite(l.maxOverlap)) {
         cause = fmt::format("the energy ledger became non-finite at t = {:.4g} sqrt(d/g) in the {} stage: the time step "
@@ -246,8 +249,8 @@ struct Runner::Impl {
     }
   }
 
-  void maybeCheckpoint() {
-    watch();
+  void maybeCheckpoint(const std::optional<core::EnergyLedger>& known = std::nullopt) {
+    watch(known);
     if (engine->time() + 1e-9 < nextCheckpoint) return;
     const double interval = scene.checkpointInterval;
     nextCheckpoint = (std::floor(engine->time() / interval + 1e-9) + 1.0) * interval;
@@ -397,8 +400,10 @@ struct Runner::Impl {
         engine->run(n, [&](const core::Engine& e) { observer->accumulate(e.particles(), e.config().threads); });
         stageStep += n;
         core::BedSample row = observer->take();
+        std::optional<core::EnergyLedger> ledger;
         if (engine->config().energyAudit) {
-          const core::EnergyLedger l = engine->energyLedger();
+          ledger = engine->energyLedger();
+          const core::EnergyLedger& l = *ledger;
           row.energyGravity = l.gravity;
           row.energyParameters = l.parameters;
           row.energyKinetic = l.kinetic;
@@ -423,7 +428,7 @@ struct Runner::Impl {
           lastFlush = now;
         }
         if (progress) progress->update(stageStep, engine->time());
-        maybeCheckpoint();
+        maybeCheckpoint(ledger);
       }
     });
     if (followerThreads > 0) engine->setThreads(static_cast<int>(scene.threads));

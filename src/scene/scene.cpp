@@ -367,11 +367,15 @@ std::optional<core::Material> Scene::material() const {
 }
 
 core::TimeStepChoice Scene::timeStepAt(double stiffness, double lightestMass) const {
-  // An explicit dt follows a kn ramp as t_c ~ kn^{-1/2}. The lightest grain is also the smallest (one
-  // density): radius cbrt(m) / 2. The step rule (t_c/dt >= 5) holds for explicit steps too.
+  // An explicit dt follows a kn ramp as t_c ~ kn^{-1/2}; the step rule (t_c/dt >= 5) holds for it too.
   const std::optional<double> explicitDt = dt ? std::optional<double>(*dt * std::sqrt(kn / stiffness)) : std::nullopt;
-  return core::chooseTimeStep(contactAt(stiffness), lightestMass, explicitDt, tcOverDt, 0.5 * std::cbrt(lightestMass),
-                              impactSpeed);
+  return stepFor(contactAt(stiffness), lightestMass, explicitDt);
+}
+
+core::TimeStepChoice Scene::stepFor(const core::ContactParams& contact, double lightestMass,
+                                    std::optional<double> explicitDt) const {
+  // One density: the lightest grain is also the smallest, of radius cbrt(m) / 2.
+  return core::chooseTimeStep(contact, lightestMass, explicitDt, tcOverDt, 0.5 * std::cbrt(lightestMass), impactSpeed);
 }
 
 namespace {

@@ -101,6 +101,10 @@ struct Scene {
   std::optional<core::Material> material() const;
   // The time step at normal stiffness `kn` for grains whose lightest has mass `lightestMass` (m of d = 1).
   core::TimeStepChoice timeStepAt(double kn, double lightestMass) const;
+  // The step rule for contacts `contact` (the lightest grain, also the smallest: radius cbrt(m) / 2; impacts
+  // at contact.impact_speed): dt from tc_over_dt, or `explicitDt` checked.
+  core::TimeStepChoice stepFor(const core::ContactParams& contact, double lightestMass,
+                               std::optional<double> explicitDt = std::nullopt) const;
   // The stiffness of the preparation stages (pour and tilt).
   double preparationKn() const { return prepareKn.value_or(kn); }
 };

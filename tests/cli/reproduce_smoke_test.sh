@@ -12,20 +12,20 @@ trap 'rm -rf "$work"' EXIT
 import os, sys
 root = sys.argv[1]
 lines = open(root + "/report.md").read().splitlines()
-start = lines.index("| the paper says | we measured | |")
-statements = []
-for line in lines[start + 2:]:
-    if not line.startswith("|"):
-        break
-    statements.append(line)
+def table(header):
+    """The rows of the markdown table under `header` (its header and rule lines skipped)."""
+    rows = []
+    for line in lines[lines.index(header) + 2:]:
+        if not line.startswith("|"):
+            break
+        rows.append(line)
+    return rows
+
+
+statements = table("| the paper says | we measured | |")
 verdicts = [s.rsplit("|", 2)[1].strip() for s in statements]
 ok = len(statements) == 11 and all(v in ("agrees", "**disagrees**", "not measured") for v in verdicts)
-beyond_start = lines.index("| statement | we measured | |")
-beyond = []
-for line in lines[beyond_start + 2:]:
-    if not line.startswith("|"):
-        break
-    beyond.append(line)
+beyond = table("| statement | we measured | |")
 ok = ok and len(beyond) == 5 and all(b.rsplit("|", 2)[1].strip() in ("agrees", "**disagrees**", "not measured", "measured")
                                      for b in beyond)
 runs = [l for l in lines if l.startswith("| kn-") or l.startswith("| n-") or l.startswith("| sigma-") or

@@ -7,6 +7,19 @@
 
 using namespace booming::core;
 
+namespace {
+
+// LAMMPS gran/hertz/history with kt = 2 kn / 7, no damping.
+ContactParams hertzContact(double kn) {
+  ContactParams c;
+  c.law = NormalLaw::Hertz;
+  c.kn = kn;
+  c.kt = 2.0 / 7.0 * kn;
+  return c;
+}
+
+}  // namespace
+
 TEST(ContactModel, DampingForRestitutionMatchesTheIssueCheckValues) {
   // kn = 2e5, m = 1: gamma_n = 51.43, t_c = 4.971e-3 (m_ref = m / 2).
   const double gamma = dampingForRestitution(2e5, 0.88, 1.0);
@@ -87,10 +100,7 @@ TEST(ContactModel, UndampedHertzCollisionMatchesTheHertzImpactFormulas) {
   // (Johnson, Contact Mechanics, ch. 11), so t_c ~ kn^{-2/5} v^{-1/5}.
   for (double kn : {1e7, 1.4e10}) {
     for (double v : {0.1, 1.0, 10.0}) {
-      ContactParams c;
-      c.law = NormalLaw::Hertz;
-      c.kn = kn;
-      c.kt = 2.0 / 7.0 * kn;
+      ContactParams c = hertzContact(kn);
       const CollisionOutcome o = simulateCollision(c, 0.5, 0.25, v);
       const double xmax = std::pow(1.25 * 0.5 * v * v / (kn * 0.5), 0.4);
       EXPECT_NEAR(o.maxOverlap, xmax, 1e-6 * xmax);
@@ -101,10 +111,7 @@ TEST(ContactModel, UndampedHertzCollisionMatchesTheHertzImpactFormulas) {
 }
 
 TEST(ContactModel, HertzDampingGivesTheRestitutionAtTheStatedImpactSpeedOnly) {
-  ContactParams c;
-  c.law = NormalLaw::Hertz;
-  c.kn = 1e9;
-  c.kt = 2.0 / 7.0 * c.kn;
+  ContactParams c = hertzContact(1e9);
   c.gammaN = dampingForRestitutionAt(c, 0.88, 0.5, 0.25, 1.0);
   EXPECT_NEAR(simulateCollision(c, 0.5, 0.25, 1.0).restitution, 0.88, 1e-6);
   // LAMMPS's Hertz dashpot (sqrt(delta R) m gamma v_n) dissipates a fraction that grows with the impact speed
@@ -114,10 +121,8 @@ TEST(ContactModel, HertzDampingGivesTheRestitutionAtTheStatedImpactSpeedOnly) {
 }
 
 TEST(ContactModel, SoftLayerIsLinearWithinTheLayerAndJoinsHertzContinuouslyBeyond) {
-  ContactParams c;
+  ContactParams c = hertzContact(1e9);
   c.law = NormalLaw::SoftHertz;
-  c.kn = 1e9;
-  c.kt = 2.0 / 7.0 * c.kn;
   c.softKn = 2e4;
   c.softGammaN = dampingForRestitution(c.softKn, 0.88, 1.0);
   // A layer thicker than the impact's overlap: the collision is the linear one of stiffness ks.
@@ -170,10 +175,7 @@ TEST(ContactModel, MaterialStiffnessIsTheHertzLawInTheUnitsOfTheGrains) {
 }
 
 TEST(ContactModel, NonlinearLawsGetTheirStepFromTheImpactAndTheSameStepRule) {
-  ContactParams c;
-  c.law = NormalLaw::Hertz;
-  c.kn = 1e9;
-  c.kt = 2.0 / 7.0 * c.kn;
+  ContactParams c = hertzContact(1e9);
   const TimeStepChoice choice = chooseTimeStep(c, 1.0);
   EXPECT_NEAR(choice.collisionTime, simulateCollision(c, 0.5, 0.25, 1.0).duration, 1e-12);
   EXPECT_NEAR(choice.stepsPerCollision, 50.0, 1e-9);
@@ -187,10 +189,7 @@ TEST(ContactModel, NonlinearLawsGetTheirStepFromTheImpactAndTheSameStepRule) {
 TEST(ChainModel, HertzChainScalesAsKnToTheThirdAndDepthToMinusFiveSixths) {
   // Contact j carries j mg: its Hertz stiffness ~ (kn^2 j)^{1/3}, so the chain's mode ~ kn^{1/3} nL^{-5/6}
   // (the paper's argument), approached from above as the top contacts' softness matters less.
-  ContactParams c;
-  c.law = NormalLaw::Hertz;
-  c.kn = 1e7;
-  c.kt = 2.0 / 7.0 * c.kn;
+  ContactParams c = hertzContact(1e7);
   const double f40 = chainModeFrequency(c, 40.0);
   ContactParams stiffer = c;
   stiffer.kn = 1e9;
