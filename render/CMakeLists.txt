@@ -11,6 +11,7 @@ add_library(booming_render
   sphere_renderer.cpp
   video_encoder.cpp
   png.cpp
+  jpeg.cpp
 )
 target_include_directories(booming_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(booming_render PUBLIC Eigen3::Eigen PRIVATE PkgConfig::OSMESA PkgConfig::LIBAV booming_options)

@@ -65,6 +65,14 @@ if(BOOMING_BUILD_APP)
     set_tests_properties(cli.hertz PROPERTIES LABELS unit)
     add_test(NAME cli.render_video COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_video_test.sh $<TARGET_FILE:booming>)
     set_tests_properties(cli.render_video PROPERTIES LABELS render PROCESSORS 2)
+    # The explorer: a window under Xvfb driven by xdotool, a browser (headless Chromium through ChromeDriver),
+    # a scripted demo into a video.
+    add_test(NAME cli.explore_window COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/explore_window_test.sh $<TARGET_FILE:booming>)
+    add_test(NAME cli.explore_browser COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/explore_browser_test.py
+                                              $<TARGET_FILE:booming>)
+    add_test(NAME cli.explore_script COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/explore_script_test.sh $<TARGET_FILE:booming>)
+    set_tests_properties(cli.explore_window cli.explore_browser cli.explore_script PROPERTIES LABELS render PROCESSORS 2
+                         TIMEOUT 300)
   endif()
   add_test(NAME cli.reproduce_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/reproduce_smoke_test.sh $<TARGET_FILE:booming>)
   set_tests_properties(cli.reproduce_smoke PROPERTIES LABELS physics PROCESSORS 2)

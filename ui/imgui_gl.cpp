@@ -29,11 +29,13 @@ ImGuiLayer::~ImGuiLayer() {
   ImGui::DestroyContext();
 }
 
-void ImGuiLayer::frame(const std::function<void()>& build) {
+void ImGuiLayer::frame(const std::function<void()>& build, float deltaSeconds, const std::function<void()>& feed) {
   ImGuiIO& io = ImGui::GetIO();
-  io.DisplaySize = ImVec2(static_cast<float>(m_width), static_cast<float>(m_height));
-  io.DeltaTime = 1.0f / 30.0f;
   ImGui_ImplOpenGL3_NewFrame();
+  if (feed) feed();
+  io.DisplaySize = ImVec2(static_cast<float>(m_width), static_cast<float>(m_height));
+  io.DisplayFramebufferScale = ImVec2(1.0f, 1.0f);
+  io.DeltaTime = deltaSeconds > 0.0f ? deltaSeconds : 1.0f / 30.0f;
   ImGui::NewFrame();
   build();
   ImGui::Render();

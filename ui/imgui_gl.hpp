@@ -16,8 +16,11 @@ class ImGuiLayer {
   ImGuiLayer& operator=(const ImGuiLayer&) = delete;
 
   // Runs one ImGui frame: `build` issues ImGui calls (windows, draw lists), then it is rendered over what
-  // the framebuffer holds.
-  void frame(const std::function<void()>& build);
+  // the framebuffer holds. `feed`, when given, runs just before ImGui's new frame: the place to hand it the
+  // frame's input (a platform backend's NewFrame, or events from elsewhere). The display size stays the
+  // framebuffer's whatever `feed` sets.
+  void frame(const std::function<void()>& build, float deltaSeconds = 1.0f / 30.0f,
+             const std::function<void()>& feed = {});
 
  private:
   int m_width;

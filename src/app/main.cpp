@@ -21,6 +21,7 @@
 #include "analysis/spectrum.hpp"
 #include "app/progress.hpp"
 #ifdef BOOMING_WITH_RENDER
+#include "app/explorer.hpp"
 #include "app/render_command.hpp"
 #include "render/gl_context.hpp"
 #include "render/video_encoder.hpp"
@@ -430,7 +431,7 @@ int exitCodeFor(const std::exception& e) {
                         dynamic_cast<const scene::SceneError*>(&e) || dynamic_cast<const sound::SoundError*>(&e) ||
                         dynamic_cast<const UsageError*>(&e) || dynamic_cast<const std::invalid_argument*>(&e)
 #ifdef BOOMING_WITH_RENDER
-                        || dynamic_cast<const render::RenderError*>(&e)
+                        || dynamic_cast<const render::RenderError*>(&e) || dynamic_cast<const app::ExploreError*>(&e)
 #endif
       ;
   return badInput ? 2 : 1;
@@ -509,6 +510,30 @@ int main(int argc, char** argv) {
   renderCmd->add_option("--diameter", renderOptions.diameter, "Grain diameter d for the panel's Hz and N/m, m")
       ->capture_default_str()
       ->check(CLI::Range(1e-7, 1.0));
+
+  app::ExploreOptions exploreOptions;
+  auto* exploreCmd = cli.add_subcommand(
+      "explore", "The interactive explorer: the bed, its spectrum and controls, live (a window, a browser with --serve, "
+                 "or a scripted demo video with --script)");
+  exploreCmd->add_option("scene", exploreOptions.source, "Scene (shipped name or TOML file)")->capture_default_str();
+  exploreCmd->add_option("--set", exploreOptions.overrides, "Override a scene key (repeatable)");
+  exploreCmd->add_option("--size", exploreOptions.size, "WIDTHxHEIGHT of the frame (even)")->capture_default_str();
+  exploreCmd->add_option("--diameter", exploreOptions.diameter, "Grain diameter d for Hz and the sound, m")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-7, 1.0));
+  exploreCmd->add_option("--serve", exploreOptions.serve,
+                         "Serve the frames to a browser on this port (0: any free port), input back from the page");
+  exploreCmd->add_option("--bind", exploreOptions.bind, "Address to serve on (default localhost only)")->capture_default_str();
+  exploreCmd->add_flag("--window", exploreOptions.window, "A window as well as --serve");
+  exploreCmd->add_flag("--headless", exploreOptions.headless, "No window (with --serve)");
+  exploreCmd->add_option("--script", exploreOptions.script,
+                         "A demo script (TOML: timed actions): runs headless, in lockstep, into a video with sound")
+      ->check(CLI::ExistingFile);
+  exploreCmd->add_option("--state-file", exploreOptions.stateFile, "Rewrite the explorer's state (JSON) here 4 times a second");
+  exploreCmd->add_option("-o,--output", exploreOptions.output, "Folder for records, screenshots, sounds and the prepared bed")
+      ->capture_default_str();
+  exploreCmd->add_option("--quit-after", exploreOptions.quitAfter, "Quit after this many wall seconds (0: when closed)");
+  exploreCmd->add_flag("--force", exploreOptions.force, "A script may replace its video");
 #endif
 
   app::SweepOptions sweepOptions;
@@ -628,6 +653,10 @@ int main(int argc, char** argv) {
     if (renderCmd->parsed()) {
       if (threadsOption->count() > 0) renderOptions.threads = threads;
       return app::renderCommand(renderOptions);
+    }
+    if (exploreCmd->parsed()) {
+      if (threadsOption->count() > 0) exploreOptions.threads = threads;
+      return app::exploreCommand(exploreOptions);
     }
 #endif
     if (dataCmd->parsed()) return runDataFile(data, threads);

@@ -52,8 +52,9 @@ void ProgressBar::draw(std::int64_t done, double time, bool final) {
   const int filled = static_cast<int>(fraction * width);
   const std::string bar = std::string(filled, '#') + std::string(width - filled, '.');
   const std::string text =
-      fmt::format("{:<10} [{}] {:5.1f}%  t = {:8.2f} sqrt(d/g)  {:8.0f} steps/s  {:.2e} grain-steps/s  {}",
-                  m_stage, bar, 100.0 * fraction, time, stepsPerSecond, stepsPerSecond * m_grains,
+      fmt::format("{:<10} [{}] {:5.1f}%  t = {:8.2f} sqrt(d/g)  {}  {}", m_stage, bar, 100.0 * fraction, time,
+                  m_grains > 0 ? fmt::format("{:8.0f} steps/s  {:.2e} grain-steps/s", stepsPerSecond, stepsPerSecond * m_grains)
+                               : fmt::format("{:6.1f} frames/s", stepsPerSecond),
                   final ? fmt::format("done in {:.1f} s", elapsed) : fmt::format("ETA {:.0f} s", eta));
   if (m_terminal) {
     std::fprintf(stderr, "\r%s\033[K%s", text.c_str(), final ? "\n" : "");

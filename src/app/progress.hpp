@@ -16,6 +16,7 @@ std::string formatDuration(double seconds);
 
 class ProgressBar {
  public:
+  // grains = 0: the steps are frames (a frame rate, no grain-steps).
   ProgressBar(std::string stage, std::int64_t totalSteps, std::int64_t grains);
   // Reports that `done` of the total steps are complete at simulated time `time` (sqrt(d/g)).
   void update(std::int64_t done, double time);

@@ -12,6 +12,7 @@
 
 #include "analysis/band_pass.hpp"
 #include "analysis/spectrum.hpp"
+#include "app/live_view.hpp"
 #include "app/progress.hpp"
 #include "core/protocol.hpp"
 #include "io/h5md.hpp"
@@ -32,188 +33,6 @@ namespace booming::app {
 namespace fs = std::filesystem;
 
 namespace {
-
-// The colour range follows the bulk of the bed, not its fastest grains: a few grains bouncing on the surface
-// would otherwise take the whole scale and leave the in-phase motion of the bulk white.
-// The mode filter leaves little but the mode, whose amplitude grows towards the surface: a higher percentile
-// keeps the top layers from saturating, so the growth stays visible.
-constexpr double kPercentile = 0.8;
-constexpr double kModePercentile = 0.95;
-constexpr double kGravity = 9.81;  // m/s^2, for the physical units of the panel and the sound
-
-// The value that colours grain i (the mode filter colours by vz, band-passed by the caller).
-float valueOf(render::ColourMode mode, std::size_t i, const std::vector<float>& x, const std::vector<float>& v) {
-  switch (mode) {
-    case render::ColourMode::VerticalVelocity:
-    case render::ColourMode::ModeFilter: return v[3 * i + 2];
-    case render::ColourMode::DownslopeVelocity: return v[3 * i];
-    case render::ColourMode::Speed: return std::sqrt(v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] + v[3 * i + 2] * v[3 * i + 2]);
-    case render::ColourMode::Height: return x[3 * i + 2];
-    case render::ColourMode::MobileFixed: return 0.0f;
-  }
-  return 0.0f;
-}
-
-double percentileOf(const std::vector<float>& values, const std::vector<std::uint8_t>& fixed, std::vector<double>& scratch,
-                    double percentile) {
-  scratch.clear();
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    if (!fixed[i]) scratch.push_back(std::abs(values[i]));
-  }
-  return render::robustRange(scratch, percentile);
-}
-
-// The series behind the panel, growing with the run.
-struct Series {
-  std::vector<double> time, vz, ke;
-};
-
-// Running spectra of the series up to a time: what the panel shows and where the mode filter centres.
-struct RunningSpectra {
-  std::vector<double> frequency, powerVz, powerKe;
-  double peakVz = 0.0, peakKe = 0.0;
-};
-
-RunningSpectra runningSpectra(const Series& s, std::size_t m, double chain) {
-  RunningSpectra r;
-  if (m < 256) return r;
-  const std::vector<double> vz(s.vz.begin(), s.vz.begin() + static_cast<std::ptrdiff_t>(m));
-  const std::vector<double> ke(s.ke.begin(), s.ke.begin() + static_cast<std::ptrdiff_t>(m));
-  const double dt = (s.time[m - 1] - s.time[0]) / static_cast<double>(m - 1);
-  const std::size_t segment = analysis::segmentLengthFor(m, 6);
-  const analysis::Spectrum sv = analysis::welch(vz, dt, segment);
-  const analysis::Spectrum se = analysis::welch(ke, dt, segment);
-  r.frequency = sv.frequency;
-  r.powerVz = sv.power;
-  r.powerKe = se.power;
-  r.peakVz = analysis::findPeak(sv, 0.1 * chain, 2.4 * chain).frequency;
-  r.peakKe = analysis::findPeak(se, 0.2 * chain, 2.4 * chain).frequency;
-  return r;
-}
-
-// What a video shows besides the grains: the run's parameters for the panel's text.
-struct RunFacts {
-  std::string sceneLine, stiffnessLine;
-  double chain = 0.0;  // sqrt(kn) / (4 nL), sqrt(g/d)
-};
-
-RunFacts factsOf(const scene::Scene& s, const core::Particles& particles, const core::Box& box) {
-  RunFacts f;
-  const double layers = core::layerCount(particles, box);
-  f.chain = core::chainModeFrequency(s.contact(), std::max(1.0, layers));
-  f.sceneLine = fmt::format("{}: N = {}, nL = {:.1f}, theta = {:g} deg", s.name, particles.size(), layers,
-                            s.finalTheta());
-  f.stiffnessLine = fmt::format("kn = {:g} mg/d = {{:.3g}} N/m (glass), e_n = {:g}", s.kn, s.restitution);
-  return f;
-}
-
-std::string colourLabel(render::ColourMode mode, double modeFrequency, double band) {
-  switch (mode) {
-    case render::ColourMode::VerticalVelocity: return "vz (up +), sqrt(gd) (grain colours; base gray)";
-    case render::ColourMode::DownslopeVelocity: return "vx (downslope +), sqrt(gd) (grain colours; base gray)";
-    case render::ColourMode::ModeFilter:
-      return fmt::format("vz band-passed at {:.2f} +- {:.2f} sqrt(g/d), sqrt(gd)", modeFrequency, 0.5 * band * modeFrequency);
-    default: return "";
-  }
-}
-
-// Draws the frames of a video: the bed (culled ray-cast impostors) on the right, the spectrum panel on the
-// left, into an OSMesa framebuffer owned here (so it lives on the thread that draws).
-class FrameComposer {
- public:
-  struct Setup {
-    int width = 1280, height = 720;
-    render::CameraPreset preset = render::CameraPreset::Side;
-    render::ColourMode mode = render::ColourMode::VerticalVelocity;
-    float orbit = 0.0f, zoom = 1.0f;
-    bool panel = true;
-    core::Box box;
-    double top = 1.0;
-    double diameter = 200e-6;  // m
-    double kn = 0.0;           // mg/d
-    RunFacts facts;
-  };
-
-  explicit FrameComposer(const Setup& s)
-      : m_setup(s),
-        m_panelWidth(s.panel ? 2 * static_cast<int>(0.2 * s.width) : 0),
-        m_viewWidth(s.width - m_panelWidth),
-        m_context(s.width, s.height),
-        m_camera(render::frameCell(s.preset, static_cast<float>(s.box.lx), static_cast<float>(s.box.ly),
-                                   static_cast<float>(s.top), static_cast<float>(m_viewWidth) / s.height, s.orbit, s.zoom)) {
-    if (s.panel) m_imgui = std::make_unique<ui::ImGuiLayer>(s.width, s.height, s.height >= 600 ? 18.0f : 13.0f);
-    m_panel.chain = s.facts.chain;
-    m_panel.maxFrequency = 2.5 * s.facts.chain;
-    m_panel.diameter = s.diameter;
-    m_panel.hertzPerUnit = std::sqrt(kGravity / s.diameter);
-    const double newtonsPerMetre = s.kn * 2500.0 * 3.14159265358979 * s.diameter * s.diameter * kGravity / 6.0;
-    m_stiffnessLine = fmt::format(fmt::runtime(s.facts.stiffnessLine), newtonsPerMetre);
-  }
-
-  int panelWidth() const { return m_panelWidth; }
-  std::string description() const { return m_context.description(); }
-
-  // One frame: positions x (3 per grain, d), colour values, radii, fixed flags, the colour range, and the
-  // running spectra for the panel. Returns the RGBA pixels (rows from the top).
-  const std::vector<std::uint8_t>& draw(double time, const std::vector<float>& x, const std::vector<float>& values,
-                                        const std::vector<double>& radius, const std::vector<std::uint8_t>& fixed,
-                                        double range, const RunningSpectra& spectra, const std::string& label) {
-    const std::size_t n = radius.size();
-    m_batch.xyzr.resize(4 * n);
-    m_batch.rgba.resize(4 * n);
-    const render::ColourMode mode = m_setup.mode;
-    for (std::size_t i = 0; i < n; ++i) {
-      m_batch.xyzr[4 * i] = x[3 * i];
-      m_batch.xyzr[4 * i + 1] = x[3 * i + 1];
-      m_batch.xyzr[4 * i + 2] = x[3 * i + 2];
-      m_batch.xyzr[4 * i + 3] = static_cast<float>(radius[i]);
-      render::Rgba c = render::kFixedGray;
-      if (!fixed[i]) {
-        c = mode == render::ColourMode::MobileFixed ? render::Rgba{230, 180, 90, 255}
-            : render::isSigned(mode)                ? render::diverging(values[i], range)
-                                                    : render::sequential(values[i], range);
-      }
-      std::copy(c.begin(), c.end(), m_batch.rgba.begin() + static_cast<std::ptrdiff_t>(4 * i));
-    }
-    m_renderer.render(m_batch, m_camera, m_viewWidth, m_setup.height, m_style, static_cast<float>(m_setup.box.lx),
-                      static_cast<float>(m_setup.box.ly), static_cast<float>(m_setup.top), m_panelWidth);
-    if (m_imgui) {
-      m_panel.frequency = spectra.frequency;
-      m_panel.powerVz = spectra.powerVz;
-      m_panel.powerKe = spectra.powerKe;
-      m_panel.peakVz = spectra.peakVz;
-      m_panel.peakKe = spectra.peakKe;
-      m_panel.overlay = {fmt::format("t = {:.2f} sqrt(d/g) = {:.4f} s (d = {:.0f} um)", time,
-                                     time / m_panel.hertzPerUnit, m_setup.diameter * 1e6),
-                         m_setup.facts.sceneLine, m_stiffnessLine,
-                         spectra.peakVz > 0.0 ? fmt::format("peak f_v = {:.2f} sqrt(g/d) = {:.0f} Hz", spectra.peakVz,
-                                                            spectra.peakVz * m_panel.hertzPerUnit)
-                                              : std::string("spectrum: collecting samples")};
-      m_panel.colourRange = render::isSigned(mode) ? range : 0.0;
-      m_panel.colourLabel = label;
-      m_imgui->frame([&] {
-        ui::drawSpectrumPanel(ImVec2(0.0f, 0.0f), ImVec2(static_cast<float>(m_panelWidth), static_cast<float>(m_setup.height)),
-                              m_panel);
-      });
-    }
-    m_context.readPixels(m_pixels);
-    return m_pixels;
-  }
-
- private:
-  Setup m_setup;
-  int m_panelWidth;
-  int m_viewWidth;
-  render::OffscreenContext m_context;
-  render::SphereRenderer m_renderer;
-  render::Camera m_camera;
-  render::RenderStyle m_style;
-  std::unique_ptr<ui::ImGuiLayer> m_imgui;
-  ui::SpectrumPanelData m_panel;
-  std::string m_stiffnessLine;
-  render::SphereBatch m_batch;
-  std::vector<std::uint8_t> m_pixels;
-};
 
 // The composer's setup from the command's options and what the source knows.
 FrameComposer::Setup composerSetup(const RenderOptions& o, int width, int height, bool panel, const core::Box& box,
@@ -532,18 +351,7 @@ class PipelineObserver : public run::RunObserver {
   void frame(double time, const core::Particles& p, const core::Box& box) override {
     LiveFrame f;
     f.time = time;
-    const std::size_t n = p.size();
-    f.x.resize(3 * n);
-    f.v.resize(3 * n);
-    for (std::size_t i = 0; i < n; ++i) {
-      // Positions wrapped into the cell, as trajectory.h5 stores them.
-      f.x[3 * i] = static_cast<float>(p.x[i] - box.lx * std::floor(p.x[i] / box.lx));
-      f.x[3 * i + 1] = static_cast<float>(p.y[i] - box.ly * std::floor(p.y[i] / box.ly));
-      f.x[3 * i + 2] = static_cast<float>(p.z[i]);
-      f.v[3 * i] = static_cast<float>(p.vx[i]);
-      f.v[3 * i + 1] = static_cast<float>(p.vy[i]);
-      f.v[3 * i + 2] = static_cast<float>(p.vz[i]);
-    }
+    copyGrains(p, box, f.x, f.v);
     f.fixed = p.fixed;
     if (m_first) {
       f.radius = p.radius;
@@ -624,17 +432,13 @@ int renderScene(const RenderOptions& o) {
       settings.lateAudio = o.audio;
       render::VideoEncoder encoder(out, settings);
 
-      // Live versions of the offline rules: the colour envelope looks back only (+-2 periods becomes the last
-      // 4), and the mode filter is causal, centred on the running spectrum's peak (the chain model's until
-      // the spectrum has samples), its design following the peak as it moves.
+      // Live versions of the offline rules (app/live_view.hpp).
       const double frameDt = s.frameInterval;
       Series series;
-      std::vector<double> frameTimes, percentiles, scratch;
+      std::vector<double> frameTimes;
       std::vector<float> values(n);
-      analysis::BandPassBank bank(n);
-      double centre = 0.0;
+      LiveColouring colouring(n, mode, o.modeBand, runFacts.chain, frameDt);
       facts.rangeMin = 1e300;
-      std::string label = colourLabel(mode, runFacts.chain, o.modeBand);
       double peak = 0.0;
       for (LiveFrame f = std::move(first); !f.last; f = queue.pop()) {
         const auto busyFrom = std::chrono::steady_clock::now();
@@ -644,31 +448,8 @@ int renderScene(const RenderOptions& o) {
         const bool needSpectra = o.panel || mode == render::ColourMode::ModeFilter;
         const RunningSpectra spectra = needSpectra ? runningSpectra(series, series.time.size(), runFacts.chain) : RunningSpectra{};
         if (spectra.peakVz > 0.0) peak = spectra.peakVz;
-        double local = peak;  // the mode filter's centre: the peak of the last 8 periods (causal)
-        if (mode == render::ColourMode::ModeFilter && peak > 0.0) {
-          local = analysis::peakTrack(series.vz, series.time, {f.time}, 8.0 / peak, 0.0, peak / 1.6, 1.6 * peak, peak)[0];
-        }
-        for (std::size_t i = 0; i < n; ++i) values[i] = valueOf(mode, i, f.x, f.v);
-        if (mode == render::ColourMode::ModeFilter) {
-          const double want = std::min(local > 0.0 ? local : runFacts.chain, 0.4 / frameDt);
-          if (std::abs(want - centre) > 0.02 * want) {
-            centre = want;
-            bank.setDesign(analysis::designBandPass(centre, o.modeBand * centre, 1.0 / frameDt));
-            label = colourLabel(mode, centre, o.modeBand);
-          }
-          bank.step(values.data());
-        }
-        percentiles.push_back(percentileOf(values, f.fixed, scratch,
-                                           mode == render::ColourMode::ModeFilter ? kModePercentile : kPercentile));
-        const double periodFrames = 1.0 / (std::max(peak > 0.0 ? peak : runFacts.chain, 1e-6) * frameDt);
-        const auto window = static_cast<std::size_t>(std::ceil(4.0 * std::max(periodFrames, 4.0)));
-        double range = o.range.value_or(0.0);
-        if (!o.range) {
-          range = mode == render::ColourMode::Height
-                      ? top
-                      : *std::max_element(percentiles.end() - static_cast<std::ptrdiff_t>(std::min(window, percentiles.size())),
-                                          percentiles.end());
-        }
+        const double range = colouring.colour(f.time, f.x, f.v, f.fixed, series, peak, top, o.range.value_or(0.0), values);
+        const std::string& label = colouring.label();
         facts.rangeMin = std::min(facts.rangeMin, range);
         facts.rangeMax = std::max(facts.rangeMax, range);
         encoder.addFrame(composer.draw(f.time, f.x, values, radius, f.fixed, range,

@@ -1,0 +1,313 @@
+#include "app/explore_sim.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "core/protocol.hpp"
+#include "io/h5md.hpp"
+#include "run/runner.hpp"
+
+namespace booming::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kRampFactor = 1.25;  // at most per kRampEvery, as the protocol's ramp
+constexpr double kRampEvery = 0.25;   // sqrt(d/g)
+constexpr double kModeBand = 0.3;     // the mode filter's bandwidth, relative to its centre
+constexpr double kPublishSeconds = 1.0 / 60.0;
+
+// The preparation's progress, shown by the UI while the bed is made.
+class StatusSink : public run::ProgressSink {
+ public:
+  StatusSink(std::mutex& mutex, SimStatus& status) : m_mutex(mutex), m_status(status) {}
+  void beginStage(const std::string& stage, std::int64_t totalSteps, std::int64_t) override {
+    const std::lock_guard lock(m_mutex);
+    m_status.phase = "preparing the bed: " + stage;
+    m_status.fraction = 0.0;
+    m_total = std::max<std::int64_t>(1, totalSteps);
+  }
+  void update(std::int64_t stageSteps, double) override {
+    const std::lock_guard lock(m_mutex);
+    m_status.fraction = static_cast<double>(stageSteps) / static_cast<double>(m_total);
+  }
+  void endStage(double) override {}
+
+ private:
+  std::mutex& m_mutex;
+  SimStatus& m_status;
+  std::int64_t m_total = 1;
+};
+
+double lightestMass(const core::Particles& p) {
+  double m = 1e300;
+  for (std::size_t i = 0; i < p.size(); ++i) m = std::min(m, p.mass[i]);
+  return p.size() ? m : 1.0;
+}
+
+}  // namespace
+
+Simulation::Simulation(scene::Scene scene, fs::path prepared, int threads)
+    : m_scene(std::move(scene)), m_prepared(std::move(prepared)), m_threads(threads) {
+  m_thread = std::thread([this] { main(); });
+}
+
+Simulation::~Simulation() {
+  {
+    const std::lock_guard lock(m_mutex);
+    m_quit = true;
+  }
+  m_wake.notify_all();
+  if (m_thread.joinable()) m_thread.join();
+}
+
+void Simulation::send(const SimCommand& command) {
+  {
+    const std::lock_guard lock(m_mutex);
+    m_commands.push_back(command);
+  }
+  m_wake.notify_all();
+}
+
+bool Simulation::take(SimSnapshot& into) {
+  const std::lock_guard lock(m_mutex);
+  if (m_latest.sequence == into.sequence) return false;
+  // The rows published since the last take go with it (once); the grains are copied.
+  std::vector<double> time = std::move(m_latest.rowTime), vz = std::move(m_latest.rowVz), ke = std::move(m_latest.rowKe);
+  m_latest.rowTime.clear();
+  m_latest.rowVz.clear();
+  m_latest.rowKe.clear();
+  into = m_latest;
+  into.rowTime = std::move(time);
+  into.rowVz = std::move(vz);
+  into.rowKe = std::move(ke);
+  return true;
+}
+
+SimStatus Simulation::status() const {
+  const std::lock_guard lock(m_mutex);
+  return m_status;
+}
+
+void Simulation::setLimit(double time) {
+  {
+    const std::lock_guard lock(m_mutex);
+    m_limit = time;
+  }
+  m_wake.notify_all();
+}
+
+core::Box Simulation::box() const { return m_engine->box(); }
+std::vector<double> Simulation::radius() const {
+  const std::lock_guard lock(m_mutex);
+  const core::Particles& p = m_engine->particles();
+  std::vector<double> r(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) r[rankOf(p.id[i])] = p.radius[i];
+  return r;
+}
+
+std::size_t Simulation::rankOf(std::int64_t id) const {
+  return static_cast<std::size_t>(std::lower_bound(m_ids.begin(), m_ids.end(), id) - m_ids.begin());
+}
+double Simulation::chainFrequency() const { return m_chain; }
+double Simulation::sampleInterval() const { return m_sample; }
+double Simulation::layers() const { return m_layers; }
+
+void Simulation::prepare() {
+  scene::Scene prep = m_scene;
+  prep.runSteps = 1;
+  prep.frameInterval = 0.0;
+  prep.energyAudit = "off";
+  if (m_threads > 0) prep.threads = m_threads;
+  const fs::path state = m_prepared / "state.h5";
+  bool cached = false;
+  if (fs::exists(state)) {
+    try {
+      const io::SavedState saved = io::readState(state);
+      scene::Scene again = prep;
+      again.threads = scene::parseScene(saved.scene, state.string()).threads;
+      cached = saved.scene == scene::toToml(again) && saved.strings.count("stage") && saved.strings.at("stage") == "done";
+    } catch (const std::exception&) {
+      cached = false;
+    }
+  }
+  if (!cached) {
+    fs::remove_all(m_prepared);  // the explorer's own cache: a different scene's preparation
+    StatusSink sink(m_mutex, m_status);
+    run::Runner runner(prep, m_prepared, &sink);
+    runner.run();
+  }
+  io::SavedState saved = io::readState(state);
+  m_lightest = lightestMass(saved.particles);
+  m_kn = m_targetKn = m_scene.kn;
+  m_theta = m_scene.finalTheta();
+  core::EngineConfig config;
+  config.contact = m_scene.contactAt(m_kn);
+  config.dt = m_scene.timeStepAt(m_kn, m_lightest).dt;
+  config.skin = m_scene.skin;
+  config.threads = m_threads > 0 ? m_threads : static_cast<int>(m_scene.threads);
+  config.gravity = core::chuteGravity(m_theta);
+  auto engine = std::make_unique<core::Engine>(saved.particles, saved.box, config);
+  engine->restoreState(std::move(saved.particles), saved.history, saved.step, saved.time);
+  m_layers = core::layerCount(engine->particles(), engine->box());
+  m_chain = core::chainModeFrequency(m_scene.contact(), std::max(1.0, m_layers));
+  m_sample = m_scene.sampleInterval > 0.0 ? m_scene.sampleInterval : 1.0 / (40.0 * m_chain);
+  m_observer = std::make_unique<core::BedObserver>(engine->particles(), m_scene.layerWidth);
+  m_ids = engine->particles().id;
+  std::sort(m_ids.begin(), m_ids.end());
+  m_bank = analysis::BandPassBank(engine->particles().size());
+  m_vzMode.assign(engine->particles().size(), 0.0f);
+  m_centre = m_chain;
+  m_bank.setDesign(analysis::designBandPass(m_centre, kModeBand * m_centre, 1.0 / m_sample));
+  const std::lock_guard lock(m_mutex);
+  m_engine = std::move(engine);
+}
+
+void Simulation::setStiffness(double kn) {
+  m_kn = kn;
+  m_engine->setContact(m_scene.contactAt(kn));
+  m_engine->setTimeStep(m_scene.timeStepAt(kn, m_lightest).dt);
+}
+
+void Simulation::publish() {
+  const core::Particles& p = m_engine->particles();
+  const std::lock_guard lock(m_mutex);
+  SimSnapshot& s = m_latest;
+  ++s.sequence;
+  s.time = m_engine->time();
+  s.theta = m_theta;
+  s.kn = m_kn;
+  s.targetKn = m_targetKn;
+  s.dt = m_engine->config().dt;
+  s.rate = m_rate;
+  s.playing = m_playing;
+  // Grains in id order (the engine re-sorts them by cell), so that the UI's per-grain arrays line up.
+  const std::size_t n = p.size();
+  s.x.resize(3 * n);
+  s.v.resize(3 * n);
+  s.fixed.resize(n);
+  s.vzMode.resize(n);
+  const core::Box& box = m_engine->box();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = rankOf(p.id[i]);
+    s.x[3 * k] = static_cast<float>(p.x[i] - box.lx * std::floor(p.x[i] / box.lx));
+    s.x[3 * k + 1] = static_cast<float>(p.y[i] - box.ly * std::floor(p.y[i] / box.ly));
+    s.x[3 * k + 2] = static_cast<float>(p.z[i]);
+    s.v[3 * k] = static_cast<float>(p.vx[i]);
+    s.v[3 * k + 1] = static_cast<float>(p.vy[i]);
+    s.v[3 * k + 2] = static_cast<float>(p.vz[i]);
+    s.fixed[k] = p.fixed[i];
+    s.vzMode[k] = m_vzMode[k];
+  }
+  s.modeCentre = m_centre;
+  s.rowTime.insert(s.rowTime.end(), m_rowTime.begin(), m_rowTime.end());
+  s.rowVz.insert(s.rowVz.end(), m_rowVz.begin(), m_rowVz.end());
+  s.rowKe.insert(s.rowKe.end(), m_rowKe.begin(), m_rowKe.end());
+  m_rowTime.clear();
+  m_rowVz.clear();
+  m_rowKe.clear();
+  m_status.ready = true;
+  m_status.phase = "running";
+  m_status.fraction = 1.0;
+}
+
+void Simulation::main() {
+  try {
+    prepare();
+  } catch (const std::exception& e) {
+    const std::lock_guard lock(m_mutex);
+    m_status.error = e.what();
+    m_status.phase = "failed";
+    return;
+  }
+  publish();
+  using Clock = std::chrono::steady_clock;
+  auto lastPublish = Clock::now();
+  auto paceFrom = Clock::now();
+  double paceTime = m_engine->time();
+  std::vector<float> vz(m_vzMode.size());
+  for (;;) {
+    {
+      std::unique_lock lock(m_mutex);
+      for (const SimCommand& c : m_commands) {
+        switch (c.kind) {
+          case SimCommand::Kind::Play: m_playing = true; break;
+          case SimCommand::Kind::Pause: m_playing = false; break;
+          case SimCommand::Kind::Step: m_stepBudget += std::max<std::int64_t>(1, std::llround(c.value)); break;
+          case SimCommand::Kind::Speed: m_speed = std::max(0.0, c.value); break;
+          case SimCommand::Kind::Theta:
+            m_theta = c.value;
+            m_engine->setGravity(core::chuteGravity(m_theta));
+            break;
+          case SimCommand::Kind::Stiffness: m_targetKn = c.value; break;
+          case SimCommand::Kind::ModeCentre:
+            if (c.value > 0.0 && c.value < 0.45 / m_sample && std::abs(c.value - m_centre) > 0.02 * m_centre) {
+              m_centre = c.value;
+              m_bank.setDesign(analysis::designBandPass(m_centre, kModeBand * m_centre, 1.0 / m_sample));
+            }
+            break;
+        }
+        paceFrom = Clock::now();
+        paceTime = m_engine->time();
+      }
+      const bool hadCommands = !m_commands.empty();
+      m_commands.clear();
+      if (m_quit) return;
+      const bool atLimit = m_engine->time() >= m_limit;
+      if ((!m_playing && m_stepBudget == 0) || atLimit) {
+        if (hadCommands) {
+          lock.unlock();
+          publish();
+          continue;
+        }
+        m_wake.wait_for(lock, std::chrono::milliseconds(20));
+        paceFrom = Clock::now();
+        paceTime = m_engine->time();
+        continue;
+      }
+    }
+    // One sampling interval: the ramp's next factor, the steps, the series row, the mode filter.
+    if (m_kn != m_targetKn) {
+      const double factor = std::pow(kRampFactor, m_sample / kRampEvery);
+      setStiffness(m_targetKn > m_kn ? std::min(m_targetKn, m_kn * factor) : std::max(m_targetKn, m_kn / factor));
+    }
+    const double dt = m_engine->config().dt;
+    const auto steps = std::max<std::int64_t>(1, std::llround(m_sample / dt));
+    const auto wallFrom = Clock::now();
+    m_engine->run(steps, [&](const core::Engine& e) { m_observer->accumulate(e.particles(), e.config().threads); });
+    const core::BedSample row = m_observer->take();
+    m_rowTime.push_back(m_engine->time());
+    m_rowVz.push_back(row.vzBed);
+    m_rowKe.push_back(row.keTranslational);
+    const core::Particles& p = m_engine->particles();
+    for (std::size_t i = 0; i < p.size(); ++i) vz[rankOf(p.id[i])] = static_cast<float>(p.vz[i]);
+    m_bank.step(vz.data());
+    m_vzMode = vz;
+    bool fallen = false;
+    for (std::size_t i = 0; i < p.size() && !fallen; ++i) fallen = !p.fixed[i] && p.z[i] - p.radius[i] < m_scene.fixGap;
+    if (fallen) core::fixGrainsNearFloor(m_engine->editParticles(), 0.0, m_scene.fixGap);
+    if (m_stepBudget > 0) --m_stepBudget;
+    const double wall = std::chrono::duration<double>(Clock::now() - wallFrom).count();
+    if (wall > 0.0) m_rate = m_rate > 0.0 ? 0.9 * m_rate + 0.1 * (m_sample / wall) : m_sample / wall;
+    // Pacing: no faster than the chosen speed (simulated time per wall second).
+    if (m_speed > 0.0) {
+      const double ahead = (m_engine->time() - paceTime) / m_speed -
+                           std::chrono::duration<double>(Clock::now() - paceFrom).count();
+      if (ahead > 0.0) {
+        std::unique_lock lock(m_mutex);
+        m_wake.wait_for(lock, std::chrono::duration<double>(ahead), [&] { return m_quit || !m_commands.empty(); });
+      }
+    }
+    const bool limitReached = m_engine->time() >= m_limit;
+    if (limitReached || m_stepBudget == 0 || Clock::now() - lastPublish > std::chrono::duration<double>(kPublishSeconds)) {
+      publish();
+      lastPublish = Clock::now();
+    }
+  }
+}
+
+}  // namespace booming::app

@@ -1,0 +1,39 @@
+#pragma once
+// booming explore: the interactive explorer. Every pixel is drawn offscreen (OSMesa: the bed, the spectrum
+// panel and the Dear ImGui controls, the very pixels a video records), and then presented in one of three
+// ways: an SDL2 window (mouse and keyboard through ImGui's SDL backend), a browser (`--serve PORT`: the
+// frames as JPEG, input posted back by a small page; localhost by default), or nothing at all (a scripted
+// demo, `--script FILE`: timed actions, through the same input and control paths, into a video with sound).
+// The simulation runs on its own thread (app/explore_sim.hpp), so the interface stays responsive.
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace booming::app {
+
+struct ExploreOptions {
+  std::string source = "teaching-demo";  // scene name or TOML file
+  std::vector<std::string> overrides;    // --set key=value
+  std::string size = "960x540";
+  double diameter = 200e-6;              // m: physical units of the panel and the sound
+  std::filesystem::path script;          // a demo script (headless, lockstep, records a video)
+  int serve = -1;                        // a port for the browser view (0: a free one, printed); -1: none
+  std::string bind = "127.0.0.1";
+  bool headless = false;                 // no window (implied by --script; with --serve, no window unless asked)
+  bool window = false;                   // a window even with --serve
+  std::filesystem::path stateFile;       // the explorer's state as JSON, rewritten 4 times a second
+  std::filesystem::path output = "recordings/explore";  // records, screenshots, the preparation cache
+  double quitAfter = 0.0;                // wall seconds (0: until closed)
+  int threads = 0;                       // engine threads (0: one fewer than the cores, at least one)
+  bool force = false;                    // a script may replace its video
+};
+
+// Bad options, a bad script, or no display for a window: the message names the problem and the fix.
+struct ExploreError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+int exploreCommand(const ExploreOptions& options);
+
+}  // namespace booming::app
