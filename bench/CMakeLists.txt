@@ -18,3 +18,13 @@ if(BOOMING_BUILD_FUZZ)
     set_target_properties(${harness} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
   endforeach()
 endif()
+
+add_executable(restitution_bench restitution_bench.cpp)
+target_link_libraries(restitution_bench PRIVATE booming_core booming_options)
+set_target_properties(restitution_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+
+if(BOOMING_BUILD_RENDER)
+  add_executable(accuracy_chart accuracy_chart.cpp)
+  target_link_libraries(accuracy_chart PRIVATE booming_ui booming_options)
+  set_target_properties(accuracy_chart PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endif()

@@ -526,6 +526,27 @@ class Explorer {
     }
   }
 
+  // The record behind the running spectrum: the bed's mean vz over its window, the cursor (red) at the time
+  // of the frame shown.
+  void drawRecordStrip(float width) {
+    const std::size_t n = m_series.vz.size();
+    if (n < 2) return;
+    const std::size_t stride = std::max<std::size_t>(1, n / 240);
+    m_strip.clear();
+    for (std::size_t i = 0; i < n; i += stride) m_strip.push_back(static_cast<float>(m_series.vz[i]));
+    const auto [lo, hi] = std::minmax_element(m_strip.begin(), m_strip.end());
+    const float pad = 0.05f * std::max(*hi - *lo, 1e-6f);
+    ImGui::PlotLines("##record", m_strip.data(), static_cast<int>(m_strip.size()), 0, nullptr, *lo - pad, *hi + pad,
+                     ImVec2(width - 16.0f, 40.0f));
+    const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    const double t0 = m_series.time.front(), t1 = m_series.time.back();
+    const float u = t1 > t0 ? static_cast<float>(std::clamp((m_snap.time - t0) / (t1 - t0), 0.0, 1.0)) : 1.0f;
+    const float x = a.x + u * (b.x - a.x);
+    ImGui::GetWindowDrawList()->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), IM_COL32(230, 60, 60, 255), 2.0f);
+    m_widgets["record_strip"] = Widget{a.x, a.y, b.x, b.y, t0, t1, false};
+    ImGui::TextDisabled("vz_bed %.1f..%.1f (spectrum record)", t0, t1);
+  }
+
   void buildInterface() {
     handleView();
     handleKeys();
@@ -591,10 +612,11 @@ class Explorer {
     remember("spectrum", 0, 0, false);
     const double hz = std::sqrt(kGravity / m_diameter);
     if (m_spectra.peakVz > 0.0) {
-      ImGui::Text("mode %.2f sqrt(g/d) = %.0f Hz (chain %.2f)", m_spectra.peakVz, m_spectra.peakVz * hz, m_chain);
+      ImGui::Text("mode %.2f = %.0f Hz, chain %.1f", m_spectra.peakVz, m_spectra.peakVz * hz, m_chain);
     } else {
-      ImGui::Text("mode: collecting samples (chain %.2f)", m_chain);
+      ImGui::Text("mode: collecting, chain %.1f", m_chain);
     }
+    drawRecordStrip(width);
     if (!m_message.empty()) ImGui::TextWrapped("%s", m_message.c_str());
     ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
     ImGui::TextWrapped("drag: orbit, right-drag: pan, wheel: zoom; keys: space play, n step, 1 2 3 views, c colour, "
@@ -619,7 +641,7 @@ class Explorer {
   Clock::time_point m_lastSpectrum = Clock::now();
   Clock::time_point m_started = Clock::now();
   std::unique_ptr<FrameComposer> m_composer;
-  std::vector<float> m_values;
+  std::vector<float> m_values, m_strip;
   std::vector<double> m_scratch;
   std::deque<std::pair<double, double>> m_envelope;
   std::deque<std::pair<double, double>> m_frameSeconds;  // (wall time, frame duration)

@@ -445,6 +445,11 @@ int main(int argc, char** argv) {
   int threads = 2;
   auto* threadsOption =
       cli.add_option("--threads", threads, "Worker threads (results do not depend on it)")->check(CLI::Range(1, 256));
+  std::string accuracy;
+  cli.add_option("--accuracy", accuracy,
+                 "A measured speed/accuracy preset for a scene: draft (t_c/dt 20, about 2.5x faster), default (50), "
+                 "reference (200); docs/accuracy.md")
+      ->check(CLI::IsMember({"draft", "default", "reference"}));
 
   SceneRunOptions run;
   auto* runCmd = cli.add_subcommand("run", "Run a scene through the protocol (pour, tilt, ramp, run); outputs in "
@@ -635,6 +640,16 @@ int main(int argc, char** argv) {
     return cli.exit(e) == 0 ? 0 : 2;
   }
   try {
+    if (!accuracy.empty()) {  // the same as --set integration.accuracy=PRESET for every command that takes a scene
+      const std::string preset = "integration.accuracy=" + accuracy;
+      for (auto* overrides : {&run.overrides, &sceneOverrides, &sweepOptions.overrides
+#ifdef BOOMING_WITH_RENDER
+                              , &renderOptions.overrides, &exploreOptions.overrides
+#endif
+           }) {
+        overrides->insert(overrides->begin(), preset);
+      }
+    }
     if (runCmd->parsed()) return runScene(run, threads, threadsOption->count() > 0);
     if (sceneCmd->parsed()) return printScene(sceneName, sceneOverrides, sceneDefaults, sceneList);
     if (exportCmd->parsed()) return exportState(exportOptions);

@@ -60,6 +60,7 @@ const std::vector<Key>& registry() {
       {"material.poisson", &Scene::poisson, "", "Poisson ratio nu (overrides the preset)", -1, 0.5, true},
       {"material.density", &Scene::density, "kg/m^3", "grain density rho (overrides the preset)", 0, 1e5, true},
       {"material.gravity", &Scene::gravity, "m/s^2", "gravity g of the units mg/d", 0, 1e3, true},
+      {"integration.accuracy", &Scene::accuracy, "", "a measured speed/accuracy preset: draft (t_c/dt 20), default (50), reference (200); sets tc_over_dt", -kInf, kInf, false, {"", "draft", "default", "reference"}},
       {"integration.tc_over_dt", &Scene::tcOverDt, "steps", "time steps per collision time t_c (>= 5, >= 20 advised)", 5, 1e6},
       {"integration.dt", &Scene::dt, "sqrt(d/g)", "explicit time step (overrides tc_over_dt)", 0, 1, true},
       {"integration.skin", &Scene::skin, "d", "Verlet list skin", 0, 5},
@@ -378,7 +379,19 @@ core::TimeStepChoice Scene::stepFor(const core::ContactParams& contact, double l
   return core::chooseTimeStep(contact, lightestMass, explicitDt, tcOverDt, 0.5 * std::cbrt(lightestMass), impactSpeed);
 }
 
+double accuracyTcOverDt(const std::string& preset) {
+  if (preset == "draft") return 20.0;
+  if (preset == "default") return 50.0;
+  if (preset == "reference") return 200.0;
+  throw SceneError("integration.accuracy must be draft, default or reference, not '" + preset + "'");
+}
+
 namespace {
+
+// integration.accuracy sets integration.tc_over_dt.
+void resolveAccuracy(Scene& s) {
+  if (!s.accuracy.empty()) s.tcOverDt = accuracyTcOverDt(s.accuracy);
+}
 
 // material.name sets contact.kn (the Hertz kn of two spheres of that material at diameter d).
 void resolveMaterial(Scene& s, const std::string& where) {
@@ -411,6 +424,13 @@ Scene parseScene(const std::string& text, const std::string& source) {
   const double givenKn = scene.kn;
   const bool knGiven = root.at_path("contact.kn").is_number();
   resolveMaterial(scene, source);
+  const double givenTc = scene.tcOverDt;
+  resolveAccuracy(scene);
+  if (root.at_path("integration.tc_over_dt").is_number() && !scene.accuracy.empty() && givenTc != scene.tcOverDt) {
+    throw SceneError(fmt::format("{}: integration.tc_over_dt = {} disagrees with integration.accuracy = \"{}\" "
+                                 "(t_c/dt = {}): drop one of them",
+                                 source, givenTc, scene.accuracy, scene.tcOverDt));
+  }
   if (knGiven && scene.material() && std::abs(givenKn / scene.kn - 1.0) > 1e-9) {
     throw SceneError(fmt::format("{}: contact.kn = {} disagrees with material.name = \"{}\" at d = {} m (kn = {:.6g}): "
                                  "drop one of them",
@@ -466,8 +486,14 @@ void applyOverride(Scene& scene, const std::string& assignment) {
                                  "material.name (--set material.name=\"\") to give kn yourself",
                                  where, scene.materialName));
   }
+  if (k->name == "integration.tc_over_dt" && !scene.accuracy.empty()) {
+    throw SceneError(fmt::format("{}: integration.tc_over_dt is set by integration.accuracy = \"{}\": clear it "
+                                 "(--set integration.accuracy=\"\") to give t_c/dt yourself",
+                                 where, scene.accuracy));
+  }
   assign(scene, *k, *parsed.get("v"), where);
   resolveMaterial(scene, where);
+  if (k->name == "integration.accuracy") resolveAccuracy(scene);
 }
 
 void validate(const Scene& s, const std::string& source) {

@@ -49,6 +49,7 @@ struct Scene {
   std::optional<double> density;      // kg/m^3
   double gravity = 9.81;              // m/s^2
   // [integration]
+  std::string accuracy;               // "" (tc_over_dt as given) | draft | default | reference: a measured preset
   double tcOverDt = 50.0;             // steps per collision time (>= 5; < 20 warns)
   std::optional<double> dt;           // sqrt(d/g), overrides tc_over_dt
   double skin = 0.1;                  // d
@@ -113,6 +114,9 @@ struct Scene {
 Scene loadScene(const std::filesystem::path& path);
 // Parses TOML text (source is the file name used in messages).
 Scene parseScene(const std::string& text, const std::string& source);
+// The time-step rule of an accuracy preset (docs/accuracy.md: chosen from bench/accuracy_study.sh):
+// draft, default, reference. Throws SceneError naming the presets.
+double accuracyTcOverDt(const std::string& preset);
 // Applies "key=value" (a TOML value: contact.kn=2e4, scene.name="x" or scene.name=x). Throws SceneError.
 void applyOverride(Scene& scene, const std::string& assignment);
 // Checks every value's range and their combinations; throws SceneError naming the key and the fix.

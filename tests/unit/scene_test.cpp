@@ -140,6 +140,21 @@ TEST(Scene, MaterialSetsTheHertzStiffnessAndNonlinearLawsChooseTheirStep) {
   EXPECT_NEAR(booming::core::simulateCollision(soft.contact(), 0.5, 0.25, 1.0).restitution, 0.88, 1e-6);
 }
 
+TEST(Scene, AccuracyPresetsSetTheTimeStepRule) {
+  EXPECT_DOUBLE_EQ(parseScene("[integration]\naccuracy = \"draft\"\n", "t").tcOverDt, 20.0);
+  EXPECT_DOUBLE_EQ(parseScene("[integration]\naccuracy = \"reference\"\n", "t").tcOverDt, 200.0);
+  Scene s = parseScene("", "t");
+  applyOverride(s, "integration.accuracy=draft");
+  EXPECT_DOUBLE_EQ(s.tcOverDt, 20.0);
+  EXPECT_DOUBLE_EQ(parseScene(toToml(s), "round trip").tcOverDt, 20.0);  // the printed scene reads back
+  EXPECT_THROW(applyOverride(s, "integration.tc_over_dt=30"), SceneError);
+  applyOverride(s, "integration.accuracy=\"\"");
+  applyOverride(s, "integration.tc_over_dt=30");
+  EXPECT_DOUBLE_EQ(s.tcOverDt, 30.0);
+  EXPECT_NE(errorOf("[integration]\naccuracy = \"draft\"\ntc_over_dt = 30\n").find("drop one of them"), std::string::npos);
+  EXPECT_NE(errorOf("[integration]\naccuracy = \"rough\"\n").find("is not one of"), std::string::npos);
+}
+
 TEST(SceneErrors, BadOverrideNamesTheAssignment) {
   Scene s;
   try {

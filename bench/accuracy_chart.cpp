@@ -1,0 +1,105 @@
+// The speed/accuracy study's chart: error against cost, one curve per knob, from docs/accuracy/study.csv
+// (bench/accuracy_table.py). Six panels: the mode frequency's and the mean kinetic energy's relative error
+// against the run's wall time, for the oscillation bed, the teaching demo and its bed at rest. Errors below 1e-5 (the
+// reference itself) are drawn at 1e-5.
+//   accuracy_chart study.csv study.png
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "ui/figure.hpp"
+#include "ui/plot.hpp"
+
+namespace {
+
+struct Row {
+  std::string workload, knob, value;
+  double wall = 0, fErr = 0, keErr = 0;
+};
+
+std::vector<Row> readCsv(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  for (std::stringstream ss(line); std::getline(ss, line, ',');) names.push_back(line);
+  auto column = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) - names.begin(); };
+  std::vector<Row> rows;
+  std::string text;
+  while (std::getline(in, text)) {
+    std::vector<std::string> cells;
+    for (std::stringstream ss(text); std::getline(ss, line, ',');) cells.push_back(line);
+    Row r;
+    r.workload = cells[column("workload")];
+    r.knob = cells[column("knob")];
+    r.value = cells[column("value")];
+    r.wall = std::stod(cells[column("wall_s")]);
+    r.fErr = std::stod(cells[column("f_err")]);
+    r.keErr = std::stod(cells[column("ke_err")]);
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: accuracy_chart study.csv study.png\n");
+    return 2;
+  }
+  const std::vector<Row> rows = readCsv(argv[1]);
+  const std::map<std::string, ImU32> colours = {{"tc_over_dt", IM_COL32(31, 119, 180, 255)},
+                                                {"skin", IM_COL32(255, 127, 14, 255)},
+                                                {"friction", IM_COL32(214, 39, 40, 255)},
+                                                {"ledger", IM_COL32(148, 103, 189, 255)},
+                                                {"grains", IM_COL32(44, 160, 44, 255)}};
+  booming::ui::writeFigure(argv[2], 1400, 1400, [&](ImVec2 size) {
+    ImDrawList* list = ImGui::GetForegroundDrawList();
+    const char* workloads[] = {"oscillation", "demo", "rest"};
+    const char* titles[] = {"oscillation bed (N 8000, kn 2e5, theta 20)", "teaching demo (N 2400, kn 2e5, theta 10)",
+                            "the demo's bed at rest (theta 0)"};
+    for (int w = 0; w < 3; ++w) {
+      for (int q = 0; q < 2; ++q) {
+        double lo = 1e300, hi = 0;
+        for (const Row& r : rows) {
+          if (r.workload == workloads[w]) lo = std::min(lo, r.wall), hi = std::max(hi, r.wall);
+        }
+        if (hi <= 0.0) continue;  // a workload not run
+        booming::ui::Axis x{std::pow(10.0, std::floor(std::log10(lo))), std::pow(10.0, std::ceil(std::log10(hi))), true,
+                            "wall time of the run stage, s"};
+        booming::ui::Axis y{1e-5, 1.0, true, q == 0 ? "relative error of the mode frequency" : "relative error of the mean KE"};
+        const ImVec2 at(10.0f + 0.5f * size.x * static_cast<float>(q), 10.0f + size.y / 3.0f * static_cast<float>(w));
+        booming::ui::Plot plot(list, at, ImVec2(0.5f * size.x - 20.0f, size.y / 3.0f - 20.0f), x, y,
+                               std::string(titles[w]) + (q == 0 ? ": frequency" : ": mean kinetic energy"));
+        std::vector<std::pair<std::string, ImU32>> legend;
+        for (const auto& [knob, colour] : colours) {
+          std::vector<Row> pts;
+          for (const Row& r : rows) {
+            if (r.workload == workloads[w] && r.knob == knob) pts.push_back(r);
+          }
+          if (pts.empty()) continue;
+          std::sort(pts.begin(), pts.end(), [](const Row& a, const Row& b) { return a.wall < b.wall; });
+          std::vector<double> xs, ys;
+          for (const Row& r : pts) {
+            xs.push_back(r.wall);
+            ys.push_back(std::max(1e-5, q == 0 ? r.fErr : r.keErr));
+            const ImVec2 p = plot.toScreen(xs.back(), ys.back());
+            list->AddCircleFilled(p, 5.0f, colour);
+            list->AddText(ImVec2(p.x + 6.0f, p.y - 16.0f), IM_COL32(60, 60, 60, 255), r.value.c_str());
+          }
+          if (pts.size() > 1) plot.line(xs, ys, colour, 1.5f);
+          legend.emplace_back(knob == "tc_over_dt" ? "t_c/dt" : knob, colour);
+        }
+        plot.legend(legend);
+      }
+    }
+  });
+  std::printf("wrote %s\n", argv[2]);
+  return 0;
+}
