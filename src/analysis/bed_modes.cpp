@@ -127,6 +127,7 @@ BedModeReport analyseBed(const fs::path& dir, const AnalysisWindow& window) {
   r.amplitude = fitSinusoid(x, r.sampleInterval, r.refinedFrequency).amplitude;
   r.bandRms = analysis::bandRms(s, 0.8 * r.refinedFrequency, 1.2 * r.refinedFrequency);
   r.vzSpectrum = s;
+  r.vzSpectrogram = spectrogram(x, r.sampleInterval, r.segment, std::max<std::size_t>(1, r.segment / 4));
   r.time.assign(vz.time.begin() + static_cast<std::ptrdiff_t>(first), vz.time.begin() + static_cast<std::ptrdiff_t>(end));
   r.vz = x;
 

@@ -58,6 +58,7 @@ struct BedModeReport {
   double modeShapeDeviation = 0.0;  // r.m.s. of amplitude - quarter wave over the layers
   // What the plots and spectrum.h5 show (not in the JSON).
   Spectrum vzSpectrum, keSpectrum;
+  Spectrogram vzSpectrogram;  // of the window's vz_bed: segments of `segment` samples every segment / 4 (times from `from`)
   std::vector<double> time, vz, ke;  // the analysed window
   std::vector<double> coherenceSpectrum;  // bottom-top, per bin of vzSpectrum
   std::string json() const;

@@ -122,6 +122,28 @@ Spectrum welch(const std::vector<double>& x, double dt, std::size_t n) {
   return s;
 }
 
+Spectrogram spectrogram(const std::vector<double>& x, double dt, std::size_t n, std::size_t hop) {
+  checkArguments(x.size(), dt, n);
+  if (hop == 0) throw std::invalid_argument("spectrogram: the hop between segments must be at least one sample");
+  RealFft fft(n);
+  const std::vector<double> window = hann(n);
+  double windowPower = 0.0;
+  for (double w : window) windowPower += w * w;
+  Spectrogram g;
+  g.resolution = 1.0 / (static_cast<double>(n) * dt);
+  for (std::size_t k = 0; k <= n / 2; ++k) g.frequency.push_back(static_cast<double>(k) * g.resolution);
+  const double scale = dt / windowPower;
+  for (std::size_t start = 0; start + n <= x.size(); start += hop) {
+    load(fft, x, start, window);
+    fft.run();
+    g.time.push_back((static_cast<double>(start) + 0.5 * static_cast<double>(n - 1)) * dt);
+    for (std::size_t k = 0; k <= n / 2; ++k) {
+      g.power.push_back(std::norm(fft.output(k)) * scale * ((k == 0 || 2 * k == n) ? 1.0 : 2.0));
+    }
+  }
+  return g;
+}
+
 double CrossSpectrum::coherence(std::size_t k) const {
   const double d = xx[k] * yy[k];
   return d > 0.0 ? std::norm(xy[k]) / d : 0.0;

@@ -21,6 +21,19 @@ struct Spectrum {
 // unless 8 <= segmentLength <= x.size() and dt > 0.
 Spectrum welch(const std::vector<double>& x, double dt, std::size_t segmentLength);
 
+// A spectrogram, for peaks that drift (a bed that slows, stops and compacts rings lower as it goes):
+// Hann-windowed, linearly detrended segments of `segmentLength` samples every `hop` samples, each one's
+// one-sided PSD on welch()'s scale (one segment). Column j is centred on time[j] (from the first sample,
+// in the units of dt); power[j * frequency.size() + k]. Throws std::invalid_argument like welch, or for
+// hop = 0.
+struct Spectrogram {
+  std::vector<double> time, frequency, power;
+  double resolution = 0.0;
+  std::size_t columns() const { return time.size(); }
+  double at(std::size_t column, std::size_t bin) const { return power[column * frequency.size() + bin]; }
+};
+Spectrogram spectrogram(const std::vector<double>& x, double dt, std::size_t segmentLength, std::size_t hop);
+
 // Magnitude-squared coherence |Sxy|^2 / (Sxx Syy) per frequency bin of the same Welch segmentation.
 std::vector<double> coherence(const std::vector<double>& x, const std::vector<double>& y, double dt,
                               std::size_t segmentLength);

@@ -8,6 +8,7 @@
 #include "io/h5.hpp"
 
 #ifdef BOOMING_WITH_RENDER
+#include "render/colormap.hpp"
 #include "ui/figure.hpp"
 #include "ui/plot.hpp"
 #endif
@@ -28,6 +29,15 @@ void writeSpectrumFile(const fs::path& path, const analysis::BedModeReport& r) {
     io::h5::writeAttribute(spectra.id(), "units", std::string("frequency sqrt(g/d); PSD (unit)^2 per sqrt(g/d); Welch, Hann, "
                                                               "half overlap, linear detrend"));
     io::h5::writeAttribute(spectra.id(), "segment", static_cast<std::int64_t>(r.segment));
+    io::h5::Handle gram = io::h5::requireGroup(file.id(), "spectrogram");
+    std::vector<double> times;
+    for (double t : r.vzSpectrogram.time) times.push_back(r.time.front() + t);
+    io::h5::writeDataset(gram.id(), "time", times);
+    io::h5::writeDataset(gram.id(), "frequency", r.vzSpectrogram.frequency);
+    io::h5::writeDataset(gram.id(), "psd_vz_bed", r.vzSpectrogram.power, r.vzSpectrogram.frequency.size());
+    io::h5::writeAttribute(gram.id(), "units", std::string("time sqrt(d/g) (segment centres); frequency sqrt(g/d); PSD "
+                                                           "(sqrt(gd))^2 per sqrt(g/d), one Hann segment each, rows = times"));
+    io::h5::writeAttribute(gram.id(), "segment", static_cast<std::int64_t>(r.segment));
     io::h5::Handle window = io::h5::requireGroup(file.id(), "window");
     io::h5::writeDataset(window.id(), "time", r.time);
     io::h5::writeDataset(window.id(), "vz_bed", r.vz);
@@ -137,6 +147,48 @@ std::vector<fs::path> writeAnalysisPlots(const fs::path& dir, const analysis::Be
     b.marker(r.chainFrequency, kChain, "chain", true, 2.2f);
   });
   written.push_back(spectra);
+
+  // The spectrogram of vz_bed (log power, 4 decades), its ridge and the chain model: a drifting peak shows.
+  const analysis::Spectrogram& g = r.vzSpectrogram;
+  if (g.columns() >= 2) {
+    const fs::path gram = dir / "spectrogram.png";
+    ui::writeFigure(gram, 960, 540, [&](ImVec2 size) {
+      ImDrawList* list = ImGui::GetForegroundDrawList();
+      const double t0 = r.time.front() + g.time.front(), t1 = r.time.front() + g.time.back();
+      const double dtColumn = g.columns() > 1 ? (g.time[1] - g.time[0]) : 1.0;
+      std::size_t bins = 0;
+      while (bins < g.frequency.size() && g.frequency[bins] <= fmax) ++bins;
+      double top = 0.0;
+      for (std::size_t j = 0; j < g.columns(); ++j) {
+        for (std::size_t k = 1; k < bins; ++k) top = std::max(top, g.at(j, k));
+      }
+      ui::Plot plot(list, ImVec2(10, 10), ImVec2(size.x - 20, size.y - 20),
+                    ui::Axis{t0 - 0.5 * dtColumn, t1 + 0.5 * dtColumn, false, "time, sqrt(d/g)"},
+                    ui::Axis{0.0, fmax, false, "frequency, sqrt(g/d)"},
+                    fmt::format("spectrogram of the bed's mean vz: {} segments of {} samples, every {} (log power, 4 decades)",
+                                g.columns(), r.segment, std::max<std::size_t>(1, r.segment / 4)));
+      std::vector<double> ridgeT, ridgeF;
+      for (std::size_t j = 0; j < g.columns(); ++j) {
+        const double t = r.time.front() + g.time[j];
+        std::size_t best = 1;
+        for (std::size_t k = 1; k < bins; ++k) {
+          const double f = g.frequency[k];
+          const double p = g.at(j, k);
+          const double shade = top > 0.0 && p > 0.0 ? std::clamp(1.0 + 0.25 * std::log10(p / top), 0.0, 1.0) : 0.0;
+          const render::Rgba c = render::sequential(shade, 1.0);
+          list->AddRectFilled(plot.toScreen(t - 0.5 * dtColumn, f + 0.5 * g.resolution),
+                              plot.toScreen(t + 0.5 * dtColumn, f - 0.5 * g.resolution), IM_COL32(c[0], c[1], c[2], 255));
+          if (f >= 0.1 * r.chainFrequency && (g.at(j, best) < p || g.frequency[best] < 0.1 * r.chainFrequency)) best = k;
+        }
+        ridgeT.push_back(t);
+        ridgeF.push_back(g.frequency[best]);
+      }
+      plot.line(ridgeT, ridgeF, kPeak, 2.0f);
+      plot.line({t0, t1}, {r.chainFrequency, r.chainFrequency}, kChain, 1.5f);
+      plot.legend({{"ridge", kPeak}, {fmt::format("chain {:.3f}", r.chainFrequency), kChain}});
+    });
+    written.push_back(gram);
+  }
 
   // Mode shape: amplitude and phase against height, the quarter wave beside.
   const fs::path shape = dir / "mode_shape.png";

@@ -86,5 +86,31 @@ TEST(PeakTrack, FollowsADriftingTone) {
   EXPECT_EQ(peakTrack(x, t, {100.0}, 2.0, 2.0, 2.0, 10.0, -1.0)[0], -1.0);
 }
 
+TEST(Spectrogram, ItsRidgeFollowsADriftingToneAndEachColumnHoldsTheVariance) {
+  // The same rising tone (4 -> 6 over 40 units): each column's highest bin is the instantaneous frequency at
+  // the column's centre within one bin, and a column's PSD sums to the segment's variance (Parseval).
+  const double dt = 0.0025;
+  std::vector<double> x;
+  for (double s = 0.0; s < 40.0; s += dt) x.push_back(std::sin(2.0 * 3.14159265358979 * (4.0 * s + s * s / 40.0)));
+  const std::size_t n = 1024;
+  const Spectrogram g = spectrogram(x, dt, n, n / 4);
+  ASSERT_EQ(g.columns(), (x.size() - n) / (n / 4) + 1);
+  EXPECT_NEAR(g.resolution, 1.0 / (n * dt), 1e-12);
+  const std::size_t bins = g.frequency.size();
+  for (std::size_t j = 0; j < g.columns(); ++j) {
+    std::size_t best = 1;
+    double variance = 0.0;
+    for (std::size_t k = 1; k < bins; ++k) {
+      if (g.at(j, k) > g.at(j, best)) best = k;
+      variance += g.at(j, k) * g.resolution;
+    }
+    const double expected = 4.0 + g.time[j] / 20.0;
+    EXPECT_NEAR(g.frequency[best], expected, g.resolution) << "column " << j << " at t = " << g.time[j];
+    EXPECT_NEAR(variance, 0.5, 0.03) << "column " << j;  // a unit sine's variance, Hann-weighted
+  }
+  EXPECT_THROW(spectrogram(x, dt, n, 0), std::invalid_argument);
+  EXPECT_THROW(spectrogram(std::vector<double>(100, 0.0), dt, n, 8), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace booming::analysis
