@@ -101,14 +101,8 @@ void Simulation::setLimit(double time) {
   m_wake.notify_all();
 }
 
-core::Box Simulation::box() const { return m_engine->box(); }
-std::vector<double> Simulation::radius() const {
-  const std::lock_guard lock(m_mutex);
-  const core::Particles& p = m_engine->particles();
-  std::vector<double> r(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) r[rankOf(p.id[i])] = p.radius[i];
-  return r;
-}
+core::Box Simulation::box() const { return m_box; }
+std::vector<double> Simulation::radius() const { return m_radius; }
 
 std::size_t Simulation::rankOf(std::int64_t id) const {
   return static_cast<std::size_t>(std::lower_bound(m_ids.begin(), m_ids.end(), id) - m_ids.begin());
@@ -159,6 +153,11 @@ void Simulation::prepare() {
   m_observer = std::make_unique<core::BedObserver>(engine->particles(), m_scene.layerWidth);
   m_ids = engine->particles().id;
   std::sort(m_ids.begin(), m_ids.end());
+  // What the UI may read without the engine (which the thread re-sorts as it runs): fixed from here on.
+  const core::Particles& p = engine->particles();
+  m_radius.assign(p.size(), 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) m_radius[rankOf(p.id[i])] = p.radius[i];
+  m_box = engine->box();
   m_bank = analysis::BandPassBank(engine->particles().size());
   m_vzMode.assign(engine->particles().size(), 0.0f);
   m_centre = m_chain;

@@ -95,6 +95,8 @@ class Simulation {
   analysis::BandPassBank m_bank;
   std::vector<float> m_vzMode;  // in id order
   std::vector<std::int64_t> m_ids;  // sorted
+  std::vector<double> m_radius;     // in id order
+  core::Box m_box;
   double m_centre = 0.0;
   double m_kn = 0.0, m_targetKn = 0.0, m_theta = 0.0, m_rate = 0.0;
   bool m_playing = true;

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <fstream>
 #include <map>
@@ -674,7 +675,19 @@ class Window {
                                      "(a browser) or --script FILE (a video)",
                                      SDL_GetError()));
     }
-    m_window = SDL_CreateWindow(title.c_str(), SDL_WINDOWPOS_UNDEFINED, SDL_WINDOWPOS_UNDEFINED, width, height, SDL_WINDOW_SHOWN);
+    // Without a display SDL falls back to a driver that shows nothing: say so, unless it was asked for.
+    const std::string driver = SDL_GetCurrentVideoDriver() ? SDL_GetCurrentVideoDriver() : "";
+    if ((driver == "offscreen" || driver == "dummy" || driver == "evdev") && !std::getenv("SDL_VIDEODRIVER")) {
+      SDL_Quit();
+      throw ExploreError("no display for a window (SDL found only its '" + driver + "' video driver; is DISPLAY set?): "
+                         "on a headless machine use --serve PORT (a browser) or --script FILE (a video)");
+    }
+    m_title = title;
+  }
+  // The window itself, once there is something to show (the bed may take a while to prepare).
+  void open() {
+    m_window = SDL_CreateWindow(m_title.c_str(), SDL_WINDOWPOS_UNDEFINED, SDL_WINDOWPOS_UNDEFINED, m_width, m_height,
+                                SDL_WINDOW_SHOWN);
     if (!m_window) throw ExploreError(std::string("SDL could not open a window: ") + SDL_GetError());
   }
   ~Window() {
@@ -742,6 +755,7 @@ class Window {
 
  private:
   int m_width, m_height;
+  std::string m_title;
   SDL_Window* m_window = nullptr;
   SDL_AudioDeviceID m_audio = 0;
   bool m_imgui = false;
@@ -1009,6 +1023,7 @@ int exploreCommand(const ExploreOptions& o) {
   Simulation sim(s, o.output / "prepared" / s.name, threads);
   waitUntilReady(sim);
   Explorer ex(sim, o, width, height, remote);
+  if (win) win->open();
   struct Detach {  // the SDL backend leaves before the explorer's ImGui context does
     Window* w;
     ~Detach() {

@@ -12,7 +12,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 "$booming" run teaching-demo -o "$work/demo" > "$work/run.log" 2>&1 || { cat "$work/run.log"; exit 1; }
 "$booming" analyse "$work/demo"
-for f in spectrum.h5 ke_time.png spectra.png mode_shape.png; do
+for f in spectrum.h5 ke_time.png spectra.png spectrogram.png mode_shape.png; do
   [ -s "$work/demo/$f" ] || { echo "FAILED: analyse wrote no $f"; exit 1; }
 done
 /usr/bin/python3 - "$work/demo/analysis.json" <<'PY'
