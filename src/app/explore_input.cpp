@@ -62,14 +62,22 @@ bool RemoteInput::pending() const {
 
 void RemoteInput::feed(ImGuiIO& io) {
   const std::lock_guard lock(m_mutex);
-  if (m_heldKey >= 0) {
+  const bool released = m_heldKey >= 0;  // a key held last frame is released now: the next press waits a frame
+  if (released) {
     io.KeysDown[m_heldKey] = false;
     m_heldKey = -1;
   }
-  if (m_known) io.MousePos = ImVec2(m_x, m_y);
+  // Buttons held remotely stay down whatever a window's backend read from its own mouse; the remote pointer's
+  // position counts in frames that carry its events or while one of its buttons is down.
+  bool anyDown = false;
+  for (int b = 0; b < 5; ++b) {
+    io.MouseDown[b] = io.MouseDown[b] || m_down[b];
+    anyDown = anyDown || m_down[b];
+  }
+  if (m_known && (anyDown || !m_queue.empty())) io.MousePos = ImVec2(m_x, m_y);
   while (!m_queue.empty()) {
     const RemoteEvent e = m_queue.front();
-    if (e.kind == RemoteEvent::Kind::Key && m_heldKey >= 0) break;
+    if (e.kind == RemoteEvent::Kind::Key && (m_heldKey >= 0 || released)) break;
     m_queue.pop_front();
     ++m_handled;
     bool endFrame = false;
@@ -81,10 +89,13 @@ void RemoteInput::feed(ImGuiIO& io) {
         io.MousePos = ImVec2(e.x, e.y);
         break;
       case RemoteEvent::Kind::Down:
-      case RemoteEvent::Kind::Up:
-        io.MouseDown[std::clamp(e.button, 0, 4)] = e.kind == RemoteEvent::Kind::Down;
+      case RemoteEvent::Kind::Up: {
+        const int b = std::clamp(e.button, 0, 4);
+        m_down[b] = e.kind == RemoteEvent::Kind::Down;
+        io.MouseDown[b] = m_down[b];
         endFrame = true;  // the next events see this change from the next frame on
         break;
+      }
       case RemoteEvent::Kind::Wheel: io.MouseWheel += e.wheel; break;
       case RemoteEvent::Kind::Key:
         if (e.scancode > 0 && e.scancode < 512) {

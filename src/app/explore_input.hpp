@@ -37,6 +37,7 @@ class RemoteInput {
   int m_heldKey = -1;
   std::size_t m_handled = 0;
   bool m_known = false;
+  bool m_down[5] = {false, false, false, false, false};
   float m_x = -1e30f, m_y = -1e30f;
 };
 

@@ -1,5 +1,7 @@
 #include "app/explore_server.hpp"
 
+#include "app/explorer.hpp"
+
 #include <fmt/format.h>
 #include <httplib.h>
 
@@ -124,10 +126,12 @@ FrameServer::FrameServer(const std::string& bind, int port, int width, int heigh
   const std::string page = fmt::format(fmt::runtime(kPage), width, height);
   s.Get("/", [page](const httplib::Request&, httplib::Response& res) { res.set_content(page, "text/html"); });
   s.Get("/frame.jpg", [this](const httplib::Request& req, httplib::Response& res) {
-    const std::uint64_t after = req.has_param("after") ? std::stoull(req.get_param_value("after")) : 0;
+    std::uint64_t after = req.has_param("after") ? std::stoull(req.get_param_value("after")) : 0;
     std::unique_lock lock(m_mutex);
     m_lastAsked = now();
-    m_newFrame.wait_for(lock, std::chrono::seconds(1), [&] { return m_sequence > after && !m_jpeg.empty(); });
+    if (after > m_sequence) after = 0;  // a page left open across a restart of the explorer
+    m_newFrame.wait_for(lock, std::chrono::seconds(1),
+                        [&] { return m_stopping || (m_sequence > after && !m_jpeg.empty()); });
     if (m_jpeg.empty() || m_sequence <= after) {
       res.status = 204;
       return;
@@ -161,15 +165,22 @@ FrameServer::FrameServer(const std::string& bind, int port, int width, int heigh
     m_port = s.bind_to_port(bind, port) ? port : -1;
   }
   if (m_port <= 0) {
-    throw std::runtime_error(fmt::format("cannot listen on {}:{} (in use, or not an address of this machine): "
+    throw ExploreError(fmt::format("cannot listen on {}:{} (in use, or not an address of this machine): "
                                          "choose another --serve PORT (0: any free port) or --bind",
                                          bind, port));
   }
+  s.set_keep_alive_timeout(1);
   m_thread = std::thread([this] { m_server->listen_after_bind(); });
+  // stop() does nothing before the server runs: wait until it does, so that the destructor can stop it.
+  while (!m_server->is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
 }
 
 FrameServer::~FrameServer() {
-  m_newFrame.notify_all();  // the long polls see no newer frame and answer 204
+  {
+    const std::lock_guard lock(m_mutex);
+    m_stopping = true;
+  }
+  m_newFrame.notify_all();  // the long polls end (204)
   m_server->stop();
   if (m_thread.joinable()) m_thread.join();
 }

@@ -22,7 +22,7 @@ namespace booming::app {
 
 class FrameServer {
  public:
-  // Listens on bind:port (port 0: a free one). Throws std::runtime_error naming the address when it cannot.
+  // Listens on bind:port (port 0: a free one). Throws ExploreError naming the address when it cannot.
   FrameServer(const std::string& bind, int port, int width, int height, RemoteInput& input);
   ~FrameServer();
   FrameServer(const FrameServer&) = delete;
@@ -48,6 +48,7 @@ class FrameServer {
   std::uint64_t m_sequence = 0;
   std::uint64_t m_served = 0;
   double m_lastAsked = -1e9;  // steady seconds
+  bool m_stopping = false;
 };
 
 }  // namespace booming::app

@@ -220,9 +220,20 @@ void Simulation::main() {
   } catch (const std::exception& e) {
     const std::lock_guard lock(m_mutex);
     m_status.error = e.what();
+    m_status.failure = std::current_exception();
     m_status.phase = "failed";
     return;
   }
+  try {
+    loop();
+  } catch (const std::exception& e) {  // e.g. a kn whose step rule cannot be met: the UI reports it and stops
+    const std::lock_guard lock(m_mutex);
+    m_status.error = e.what();
+    m_status.phase = "failed";
+  }
+}
+
+void Simulation::loop() {
   publish();
   using Clock = std::chrono::steady_clock;
   auto lastPublish = Clock::now();
@@ -257,7 +268,7 @@ void Simulation::main() {
       m_commands.clear();
       if (m_quit) return;
       const bool atLimit = m_engine->time() >= m_limit;
-      if ((!m_playing && m_stepBudget == 0) || atLimit) {
+      if ((!m_playing && m_stepBudget == 0) || (m_playing && atLimit)) {
         if (hadCommands) {
           lock.unlock();
           publish();

@@ -6,6 +6,7 @@
 // following: never a sudden jump). The UI thread takes snapshots (the grains as floats, the series rows since
 // the last snapshot); it never touches the engine. No rendering, UI or encoder here.
 #include <condition_variable>
+#include <exception>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -54,6 +55,7 @@ struct SimStatus {
   std::string phase = "starting";
   double fraction = 0.0;
   std::string error;
+  std::exception_ptr failure;  // the exception itself (the CLI's exit code follows its type)
 };
 
 class Simulation {
@@ -80,6 +82,7 @@ class Simulation {
 
  private:
   void main();
+  void loop();
   void prepare();
   void setStiffness(double kn);
   void publish();

@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <deque>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <thread>
@@ -55,12 +56,14 @@ double seconds(Clock::time_point from) { return std::chrono::duration<double>(Cl
 std::string jsonString(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') {
-      out += "\\n";
-      continue;
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      out += fmt::format("\\u{:04x}", static_cast<unsigned>(static_cast<unsigned char>(c)));
+    } else {
+      out += c;
     }
-    out += c;
   }
   return out + "\"";
 }
@@ -154,10 +157,12 @@ class Explorer {
     m_sim.send({SimCommand::Kind::Speed, speed});
   }
   void setTheta(double theta) {
+    if (!std::isfinite(theta)) throw ExploreError("theta must be a number of degrees, not " + std::to_string(theta));
     m_theta = static_cast<float>(std::clamp(theta, 0.0, 45.0));
     m_sim.send({SimCommand::Kind::Theta, m_theta});
   }
   void setKn(double kn) {
+    if (!std::isfinite(kn)) throw ExploreError("kn must be a number (mg/d), not " + std::to_string(kn));
     m_kn = static_cast<float>(std::clamp(kn, 2e3, 2e7));
     m_sim.send({SimCommand::Kind::Stiffness, m_kn});
   }
@@ -191,14 +196,23 @@ class Explorer {
   void setCaption(const std::string& text) { m_caption = text; }
   void requestScreenshot(const fs::path& path = {}) { m_screenshotTo = path.empty() ? nextName("screenshot", ".png") : path; }
   void toggleRecording() {
-    if (m_encoder) stopRecording();
-    else startRecording(nextName("record", ".mp4"));
+    try {
+      if (m_encoder) stopRecording();
+      else startRecording(nextName("record", ".mp4"), 30, false);
+    } catch (const std::exception& e) {
+      m_encoder.reset();
+      note(std::string("recording failed: ") + e.what());
+    }
   }
-  void startRecording(const fs::path& path) {
+  // `lockstep`: every frame drawn is recorded (a script); else frames are taken at `fps` of wall time.
+  void startRecording(const fs::path& path, int fps, bool lockstep) {
     render::VideoSettings settings;
     settings.width = m_width;
     settings.height = m_height;
-    settings.fps = 30;
+    settings.fps = fps;
+    m_recordFps = fps;
+    m_recordEveryFrame = lockstep;
+    m_nextRecordAt = 0.0;
     settings.crf = 26;  // screen content: half the bytes of crf 20, the grains still crisp
     settings.lateAudio = true;
     fs::create_directories(path.parent_path().empty() ? fs::path(".") : path.parent_path());
@@ -215,10 +229,10 @@ class Explorer {
     std::vector<float> sound;
     const double peak = m_spectra.peakVz > 0.0 ? m_spectra.peakVz : m_chain;
     try {
-      sound = sound::granularTrack(m_recordSeries.vz, m_recordSeries.time, m_recordTimes, 30,
+      sound = sound::granularTrack(m_recordSeries.vz, m_recordSeries.time, m_recordTimes, m_recordFps,
                                    sound::PhysicalScale{m_diameter, kGravity}, 4.0 / peak, peak);
     } catch (const std::exception& e) {
-      sound.assign(static_cast<std::size_t>(m_recordTimes.size() * sound::kSampleRate / 30), 0.0f);
+      sound.assign(m_recordTimes.size() * static_cast<std::size_t>(sound::kSampleRate / m_recordFps), 0.0f);
       note(fmt::format("recorded without sound: {}", e.what()));
     }
     m_encoder->finish(&sound);
@@ -252,6 +266,10 @@ class Explorer {
     }
   }
   void addGesture(const Gesture& g) { m_gestures.push_back(g); }
+  void setLockstep(int fps) {
+    m_lockstep = true;
+    m_recordFps = fps;
+  }
   // A slider moved as a person would: pressed where `value` lies on it (the widget's last place).
   bool slide(const std::string& name, double value, std::int64_t frame, std::int64_t frames) {
     const auto w = m_widgets.find(name);
@@ -276,9 +294,16 @@ class Explorer {
   // `feed` hands ImGui the frame's input (a window's backend); remote input is always fed too.
   const std::vector<std::uint8_t>& frame(float deltaSeconds, const std::function<void()>& feed) {
     if (m_sim.take(m_snap)) appendRows();
-    if (seconds(m_lastSpectrum) > kSpectrumEvery || m_spectra.frequency.empty()) {
+    const SimStatus status = m_sim.status();
+    if (!status.error.empty()) throw ExploreError("the simulation stopped: " + status.error);
+    // Spectra 4 times a second (of wall time; of video time in lockstep, so that a script's video is the same
+    // on any machine).
+    const bool due = m_lockstep ? m_frames - m_lastSpectrumFrame >= std::max(1, m_recordFps / 4)
+                                : seconds(m_lastSpectrum) > kSpectrumEvery;
+    if (due || m_spectra.frequency.empty()) {
       m_spectra = runningSpectra(m_series, m_series.time.size(), m_chain, kLowestPeak);
       m_lastSpectrum = Clock::now();
+      m_lastSpectrumFrame = m_frames;
       if (m_spectra.peakVz > 0.0) m_sim.send({SimCommand::Kind::ModeCentre, m_spectra.peakVz});
     }
     pushGestures();
@@ -304,16 +329,22 @@ class Explorer {
     ++m_frames;
     m_frameSeconds.push_back({seconds(m_started), deltaSeconds});
     while (!m_frameSeconds.empty() && m_frameSeconds.front().first < seconds(m_started) - 60.0) m_frameSeconds.pop_front();
-    if (m_encoder) {
+    const double now = seconds(m_started);
+    if (m_encoder && (m_recordEveryFrame || now >= m_nextRecordAt)) {
       m_encoder->addFrame(pixels.data());
       m_recordTimes.push_back(m_snap.time);
+      m_nextRecordAt = std::max(m_nextRecordAt + 1.0 / m_recordFps, now - 0.5 / m_recordFps);
     }
     if (!m_screenshotTo.empty()) {
-      fs::create_directories(m_screenshotTo.parent_path().empty() ? fs::path(".") : m_screenshotTo.parent_path());
-      render::writePng(m_screenshotTo, pixels, m_width, m_height);
-      m_lastScreenshot = m_screenshotTo.string();
-      m_screenshots.push_back(m_lastScreenshot);
-      note("saved " + m_lastScreenshot);
+      try {
+        fs::create_directories(m_screenshotTo.parent_path().empty() ? fs::path(".") : m_screenshotTo.parent_path());
+        render::writePng(m_screenshotTo, pixels, m_width, m_height);
+        m_lastScreenshot = m_screenshotTo.string();
+        m_screenshots.push_back(m_lastScreenshot);
+        note("saved " + m_lastScreenshot);
+      } catch (const std::exception& e) {
+        note(std::string("screenshot failed: ") + e.what());
+      }
       m_screenshotTo.clear();
     }
     return pixels;
@@ -658,6 +689,11 @@ class Explorer {
   fs::path m_screenshotTo, m_recordPath;
   std::unique_ptr<render::VideoEncoder> m_encoder;
   std::vector<double> m_recordTimes;
+  int m_recordFps = 30;
+  bool m_recordEveryFrame = false;
+  double m_nextRecordAt = 0.0;
+  bool m_lockstep = false;
+  std::int64_t m_lastSpectrumFrame = -1000;
   std::vector<std::string> m_screenshots, m_records, m_sounds;
 };
 
@@ -726,8 +762,9 @@ class Window {
   void present(const std::vector<std::uint8_t>& rgba) {
     SDL_Surface* surface = SDL_GetWindowSurface(m_window);
     if (!surface) return;
-    SDL_ConvertPixels(m_width, m_height, SDL_PIXELFORMAT_RGBA32, rgba.data(), 4 * m_width, surface->format->format,
-                      surface->pixels, surface->pitch);
+    // A window manager may have resized the window: copy what fits.
+    SDL_ConvertPixels(std::min(m_width, surface->w), std::min(m_height, surface->h), SDL_PIXELFORMAT_RGBA32, rgba.data(),
+                      4 * m_width, surface->format->format, surface->pixels, surface->pitch);
     SDL_UpdateWindowSurface(m_window);
   }
   bool play(const std::vector<float>& samples, std::string& why) {
@@ -927,6 +964,7 @@ void waitUntilReady(const Simulation& sim) {
   std::string last;
   for (;;) {
     const SimStatus st = sim.status();
+    if (st.failure) std::rethrow_exception(st.failure);  // the preparation's own error (and exit code)
     if (!st.error.empty()) throw ExploreError("preparing the bed failed: " + st.error);
     if (st.ready) break;
     const std::string line = fmt::format("explore: {} {:3.0f}%", st.phase, 100.0 * st.fraction);
@@ -949,6 +987,7 @@ int runScript(const ExploreOptions& o) {
   // Lockstep: the simulation and the drawing take turns, so the simulation may have every core.
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   Simulation sim(s, o.output / "prepared" / s.name, threads);
+  sim.setLimit(-std::numeric_limits<double>::infinity());  // held at the prepared state until the first frame
   waitUntilReady(sim);
   ExploreOptions options = o;
   options.diameter = script.diameter;
@@ -956,7 +995,8 @@ int runScript(const ExploreOptions& o) {
   Explorer ex(sim, options, width, height, remote);
   const auto total = static_cast<std::int64_t>(std::llround(script.seconds * script.fps));
   double simPerFrame = script.simPerSecond / script.fps;
-  ex.startRecording(out);
+  ex.setLockstep(script.fps);
+  ex.startRecording(out, script.fps, true);
   std::size_t next = 0;
   double target = ex.simTime();
   const auto started = Clock::now();

@@ -59,12 +59,16 @@ raw = subprocess.run(["ffmpeg", "-loglevel", "error", "-i", f"{work}/demo.mp4", 
 frames = np.frombuffer(raw, np.uint8).reshape(-1, h, w, 3).astype(int)
 streams = subprocess.run(["ffprobe", "-loglevel", "error", "-show_entries", "stream=codec_type", "-of", "csv=p=0",
                           f"{work}/demo.mp4"], capture_output=True, text=True, check=True).stdout.split()
+duration = float(subprocess.run(["ffprobe", "-loglevel", "error", "-select_streams", "v", "-show_entries",
+                                 "stream=duration", "-of", "csv=p=0", f"{work}/demo.mp4"],
+                                capture_output=True, text=True, check=True).stdout.split()[0])
 view = slice(int(0.4 * w), w)
 def changed(a, b):
     return float((np.abs(frames[a][:, view] - frames[b][:, view]).sum(axis=2) > 40).mean())
 checks = {
     "40 frames (4 s at 10 fps)": len(frames) == 40 and meta["frames"] == 40,
     "a video and an audio stream": sorted(streams) == ["audio", "video"],
+    "4 s long at the script's 10 fps": abs(duration - 4.0) < 0.15,
     "paused: frames 2 and 9 alike": changed(2, 9) < 0.01,
     "the orbit turns the picture (frames 9, 17)": changed(9, 17) > 0.2,
     "orbit 60 degrees": abs(state["camera"]["orbit"] - 60) < 0.5,
