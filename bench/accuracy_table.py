@@ -67,18 +67,17 @@ for (w, knob, value), (p, tc, folder) in data.items():
     })
 
 
-# What counts for the Pareto front: the two-grain restitution's error (deterministic) and the frequency's
-# error where it exceeds twice the combined uncertainty of the two estimates; the amplitude and the mean
-# kinetic energy scatter by 25% and 1% between runs that differ by round-off alone (the skin points), more
-# than any knob moved them, so they do not rank the points.
+# What ranks the points: the two-grain restitution's error, which is deterministic. The mode frequency, its
+# amplitude and the mean kinetic energy of these 10 sqrt(d/g) records scatter between runs that differ by
+# round-off alone (the skin points: the same physics, another summation order) by about 20%, 25% and 1%,
+# more than any numerical knob moved them, so they do not rank the points (the table still shows them).
 def worst(t):
-    r = ref[t["workload"]]
-    f_significant = abs(t["f"] - r["f"]) > 2.0 * (t["f_unc"] ** 2 + r["df"] ** 2) ** 0.5
-    return max(t["restitution_err"], t["f_err"] if f_significant else 0.0)
+    return t["restitution_err"]
 
 
 for w in workloads:
-    pts = [t for t in table if t["workload"] == w and t["knob"] != "grains"]
+    # Friction off and other boxes change the physics, not its numerical accuracy: not on the front.
+    pts = [t for t in table if t["workload"] == w and t["knob"] not in ("grains", "friction")]
     for t in pts:
         t["pareto"] = not any(o is not t and o["wall_s"] <= t["wall_s"] and worst(o) <= worst(t) and
                               (o["wall_s"] < t["wall_s"] or worst(o) < worst(t)) for o in pts)
