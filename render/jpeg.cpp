@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "av_check.hpp"
 #include "video_encoder.hpp"
 
 extern "C" {
@@ -11,18 +12,6 @@ extern "C" {
 }
 
 namespace booming::render {
-
-namespace {
-
-void check(int code, const std::string& what) {
-  if (code < 0) {
-    char text[AV_ERROR_MAX_STRING_SIZE] = {0};
-    av_strerror(code, text, sizeof text);
-    throw EncodeError("libav: " + what + " failed: " + text);
-  }
-}
-
-}  // namespace
 
 struct JpegEncoder::State {
   AVCodecContext* codec = nullptr;
@@ -61,12 +50,12 @@ JpegEncoder::JpegEncoder(int width, int height, int quality) : m_state(std::make
   s.codec->time_base = AVRational{1, 30};
   s.codec->flags |= AV_CODEC_FLAG_QSCALE;
   s.codec->global_quality = FF_QP2LAMBDA * quality;
-  check(avcodec_open2(s.codec, codec, nullptr), "opening the JPEG encoder");
+  checkAv(avcodec_open2(s.codec, codec, nullptr), "opening the JPEG encoder");
   s.frame->format = AV_PIX_FMT_YUV420P;
   s.frame->color_range = AVCOL_RANGE_JPEG;
   s.frame->width = width;
   s.frame->height = height;
-  check(av_frame_get_buffer(s.frame, 0), "allocating a JPEG frame");
+  checkAv(av_frame_get_buffer(s.frame, 0), "allocating a JPEG frame");
   s.scale = sws_getContext(width, height, AV_PIX_FMT_RGBA, width, height, AV_PIX_FMT_YUV420P, SWS_BILINEAR, nullptr,
                            nullptr, nullptr);
   if (!s.scale) throw EncodeError("libswscale: no RGBA to YUV420P conversion");
@@ -78,14 +67,14 @@ JpegEncoder::~JpegEncoder() = default;
 
 void JpegEncoder::encode(const std::uint8_t* rgba, std::vector<std::uint8_t>& jpeg) {
   State& s = *m_state;
-  check(av_frame_make_writable(s.frame), "making a JPEG frame writable");
+  checkAv(av_frame_make_writable(s.frame), "making a JPEG frame writable");
   const std::uint8_t* planes[1] = {rgba};
   const int strides[1] = {4 * s.width};
   sws_scale(s.scale, planes, strides, 0, s.height, s.frame->data, s.frame->linesize);
   s.frame->quality = s.codec->global_quality;
   s.frame->pts = s.frames++;  // the encoder wants rising timestamps
-  check(avcodec_send_frame(s.codec, s.frame), "encoding a JPEG");
-  check(avcodec_receive_packet(s.codec, s.packet), "encoding a JPEG");
+  checkAv(avcodec_send_frame(s.codec, s.frame), "encoding a JPEG");
+  checkAv(avcodec_receive_packet(s.codec, s.packet), "encoding a JPEG");
   jpeg.assign(s.packet->data, s.packet->data + s.packet->size);
   av_packet_unref(s.packet);
 }

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "av_check.hpp"
 #include "video_encoder.hpp"
 
 extern "C" {
@@ -13,18 +14,6 @@ extern "C" {
 }
 
 namespace booming::render {
-
-namespace {
-
-void check(int code, const std::string& what) {
-  if (code < 0) {
-    char text[AV_ERROR_MAX_STRING_SIZE] = {0};
-    av_strerror(code, text, sizeof text);
-    throw EncodeError("libav: " + what + " failed: " + text);
-  }
-}
-
-}  // namespace
 
 void writePng(const std::filesystem::path& path, const std::vector<std::uint8_t>& rgba, int width, int height) {
   if (width <= 0 || height <= 0 || rgba.size() < 4 * static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
@@ -41,17 +30,17 @@ void writePng(const std::filesystem::path& path, const std::vector<std::uint8_t>
   c->height = height;
   c->pix_fmt = AV_PIX_FMT_RGBA;
   c->time_base = AVRational{1, 1};
-  check(avcodec_open2(c.get(), codec, nullptr), "opening the PNG encoder");
+  checkAv(avcodec_open2(c.get(), codec, nullptr), "opening the PNG encoder");
   frame->format = AV_PIX_FMT_RGBA;
   frame->width = width;
   frame->height = height;
-  check(av_frame_get_buffer(frame.get(), 0), "allocating a PNG frame");
+  checkAv(av_frame_get_buffer(frame.get(), 0), "allocating a PNG frame");
   for (int y = 0; y < height; ++y) {
     std::copy_n(rgba.begin() + 4 * static_cast<std::ptrdiff_t>(y) * width, 4 * width, frame->data[0] + y * frame->linesize[0]);
   }
   frame->pts = 0;
-  check(avcodec_send_frame(c.get(), frame.get()), "encoding a PNG");
-  check(avcodec_receive_packet(c.get(), packet.get()), "encoding a PNG");
+  checkAv(avcodec_send_frame(c.get(), frame.get()), "encoding a PNG");
+  checkAv(avcodec_receive_packet(c.get(), packet.get()), "encoding a PNG");
   const std::filesystem::path temporary = path.string() + ".tmp.png";
   {
     std::ofstream out(temporary, std::ios::binary);

@@ -1,5 +1,7 @@
 #include "video_encoder.hpp"
 
+#include "av_check.hpp"
+
 #include <condition_variable>
 #include <deque>
 #include <exception>
@@ -16,19 +18,15 @@ extern "C" {
 
 namespace booming::render {
 
-namespace {
-
 std::string avError(int code) {
   char text[AV_ERROR_MAX_STRING_SIZE] = {0};
   av_strerror(code, text, sizeof text);
   return text;
 }
 
-void check(int code, const std::string& what) {
+void checkAv(int code, const std::string& what) {
   if (code < 0) throw EncodeError("libav: " + what + " failed: " + avError(code));
 }
-
-}  // namespace
 
 struct VideoEncoder::State {
   AVFormatContext* format = nullptr;
@@ -61,24 +59,24 @@ struct VideoEncoder::State {
   }
 
   void drainCodec(AVCodecContext* c, AVStream* s, bool flush) {
-    if (flush) check(avcodec_send_frame(c, nullptr), "flushing the encoder");
+    if (flush) checkAv(avcodec_send_frame(c, nullptr), "flushing the encoder");
     while (true) {
       const int r = avcodec_receive_packet(c, packet);
       if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) return;
-      check(r, "encoding");
+      checkAv(r, "encoding");
       av_packet_rescale_ts(packet, c->time_base, s->time_base);
       packet->stream_index = s->index;
-      check(av_interleaved_write_frame(format, packet), "writing a packet");
+      checkAv(av_interleaved_write_frame(format, packet), "writing a packet");
     }
   }
 
   void encodeFrame(const std::uint8_t* rgba) {
-    check(av_frame_make_writable(frame), "making a frame writable");
+    checkAv(av_frame_make_writable(frame), "making a frame writable");
     const std::uint8_t* source[1] = {rgba};
     const int stride[1] = {4 * codec->width};
     sws_scale(scaler, source, stride, 0, codec->height, frame->data, frame->linesize);
     frame->pts = encoded++;
-    check(avcodec_send_frame(codec, frame), "sending a frame to the encoder");
+    checkAv(avcodec_send_frame(codec, frame), "sending a frame to the encoder");
     drainCodec(codec, stream, false);
     encodeAudio(static_cast<std::size_t>(encoded * 48000 / codec->time_base.den), false);
   }
@@ -90,7 +88,7 @@ struct VideoEncoder::State {
     until = std::min(until, audio->size());
     const bool smallLast = audioCodec->codec->capabilities & AV_CODEC_CAP_SMALL_LAST_FRAME;
     while (audioDone + size <= until || (last && audioDone < audio->size())) {
-      check(av_frame_make_writable(audioFrame), "making an audio frame writable");
+      checkAv(av_frame_make_writable(audioFrame), "making an audio frame writable");
       const std::size_t count = std::min(size, audio->size() - audioDone);
       // The last frame is cut to the track's end where the encoder allows it (the streams end together).
       audioFrame->nb_samples = static_cast<int>(smallLast ? count : size);
@@ -99,7 +97,7 @@ struct VideoEncoder::State {
         out[i] = i < count ? (*audio)[audioDone + i] : 0.0f;
       }
       audioFrame->pts = static_cast<std::int64_t>(audioDone);
-      check(avcodec_send_frame(audioCodec, audioFrame), "encoding audio");
+      checkAv(avcodec_send_frame(audioCodec, audioFrame), "encoding audio");
       drainCodec(audioCodec, audioStream, false);
       audioDone += count;
     }
@@ -149,7 +147,7 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& path, const VideoSetting
   if (s.fps < 1 || s.fps > 240) throw EncodeError("the frame rate must be between 1 and 240 frames per second");
   av_log_set_level(AV_LOG_ERROR);  // x264's statistics and libav's notes are not for our users
   State& st = *m_state;
-  check(avformat_alloc_output_context2(&st.format, nullptr, "mp4", m_temporary.c_str()), "creating the MP4 muxer");
+  checkAv(avformat_alloc_output_context2(&st.format, nullptr, "mp4", m_temporary.c_str()), "creating the MP4 muxer");
   const AVCodec* codec = avcodec_find_encoder_by_name("libx264");
   if (!codec) throw EncodeError("libav: the libx264 encoder is missing (Debian's libavcodec59 has it: run scripts/setup)");
   st.stream = avformat_new_stream(st.format, nullptr);
@@ -166,8 +164,8 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& path, const VideoSetting
   if (st.format->oformat->flags & AVFMT_GLOBALHEADER) st.codec->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   av_opt_set(st.codec->priv_data, "preset", s.preset.c_str(), 0);
   av_opt_set(st.codec->priv_data, "crf", std::to_string(s.crf).c_str(), 0);
-  check(avcodec_open2(st.codec, codec, nullptr), "opening the H.264 encoder");
-  check(avcodec_parameters_from_context(st.stream->codecpar, st.codec), "copying the stream parameters");
+  checkAv(avcodec_open2(st.codec, codec, nullptr), "opening the H.264 encoder");
+  checkAv(avcodec_parameters_from_context(st.stream->codecpar, st.codec), "copying the stream parameters");
   st.stream->time_base = st.codec->time_base;
   st.stream->avg_frame_rate = st.codec->framerate;
   if ((s.audio && !s.audio->empty()) || s.lateAudio) {
@@ -181,33 +179,33 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& path, const VideoSetting
     st.audioCodec->sample_fmt = AV_SAMPLE_FMT_FLTP;
     st.audioCodec->bit_rate = 128000;
     AVChannelLayout mono = AV_CHANNEL_LAYOUT_MONO;
-    check(av_channel_layout_copy(&st.audioCodec->ch_layout, &mono), "setting the audio layout");
+    checkAv(av_channel_layout_copy(&st.audioCodec->ch_layout, &mono), "setting the audio layout");
     st.audioCodec->time_base = AVRational{1, 48000};
     if (st.format->oformat->flags & AVFMT_GLOBALHEADER) st.audioCodec->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-    check(avcodec_open2(st.audioCodec, aac, nullptr), "opening the AAC encoder");
-    check(avcodec_parameters_from_context(st.audioStream->codecpar, st.audioCodec), "copying the audio parameters");
+    checkAv(avcodec_open2(st.audioCodec, aac, nullptr), "opening the AAC encoder");
+    checkAv(avcodec_parameters_from_context(st.audioStream->codecpar, st.audioCodec), "copying the audio parameters");
     st.audioStream->time_base = st.audioCodec->time_base;
     st.audioFrame = av_frame_alloc();
     st.audioFrame->nb_samples = st.audioCodec->frame_size;
     st.audioFrame->format = AV_SAMPLE_FMT_FLTP;
     st.audioFrame->sample_rate = 48000;
-    check(av_channel_layout_copy(&st.audioFrame->ch_layout, &mono), "setting the audio frame layout");
-    check(av_frame_get_buffer(st.audioFrame, 0), "allocating an audio frame");
+    checkAv(av_channel_layout_copy(&st.audioFrame->ch_layout, &mono), "setting the audio frame layout");
+    checkAv(av_frame_get_buffer(st.audioFrame, 0), "allocating an audio frame");
   }
-  check(avio_open(&st.format->pb, m_temporary.c_str(), AVIO_FLAG_WRITE), "opening " + m_temporary.string());
+  checkAv(avio_open(&st.format->pb, m_temporary.c_str(), AVIO_FLAG_WRITE), "opening " + m_temporary.string());
   AVDictionary* options = nullptr;
   av_dict_set(&options, "movflags", "+faststart", 0);
   if (s.lateAudio) st.format->max_interleave_delta = 0;  // wait for the audio however late it comes
   const int header = avformat_write_header(st.format, &options);
   av_dict_free(&options);
-  check(header, "writing the MP4 header");
+  checkAv(header, "writing the MP4 header");
   st.headerWritten = true;
   st.frame = av_frame_alloc();
   st.packet = av_packet_alloc();
   st.frame->format = st.codec->pix_fmt;
   st.frame->width = s.width;
   st.frame->height = s.height;
-  check(av_frame_get_buffer(st.frame, 0), "allocating a frame");
+  checkAv(av_frame_get_buffer(st.frame, 0), "allocating a frame");
   st.scaler = sws_getContext(s.width, s.height, AV_PIX_FMT_RGBA, s.width, s.height, AV_PIX_FMT_YUV420P,
                              SWS_BICUBIC, nullptr, nullptr, nullptr);
   if (!st.scaler) throw EncodeError("libswscale: creating the RGBA to YUV 4:2:0 converter failed");
@@ -266,8 +264,8 @@ void VideoEncoder::finish(const std::vector<float>* lateAudio) {
     st.encodeAudio(st.audio->size(), true);
     st.drainCodec(st.audioCodec, st.audioStream, true);
   }
-  check(av_write_trailer(st.format), "writing the MP4 index");
-  check(avio_closep(&st.format->pb), "closing " + m_temporary.string());
+  checkAv(av_write_trailer(st.format), "writing the MP4 index");
+  checkAv(avio_closep(&st.format->pb), "closing " + m_temporary.string());
   std::filesystem::rename(m_temporary, m_path);
   m_finished = true;
 }
@@ -275,7 +273,7 @@ void VideoEncoder::finish(const std::vector<float>* lateAudio) {
 DecodedVideo decodeVideo(const std::filesystem::path& path, bool keepFrames) {
   DecodedVideo out;
   AVFormatContext* format = nullptr;
-  check(avformat_open_input(&format, path.c_str(), nullptr, nullptr), "opening " + path.string());
+  checkAv(avformat_open_input(&format, path.c_str(), nullptr, nullptr), "opening " + path.string());
   struct Closer {
     AVFormatContext** f;
     AVCodecContext* c = nullptr;
@@ -290,7 +288,7 @@ DecodedVideo decodeVideo(const std::filesystem::path& path, bool keepFrames) {
       avformat_close_input(f);
     }
   } closer{&format};
-  check(avformat_find_stream_info(format, nullptr), "reading the streams of " + path.string());
+  checkAv(avformat_find_stream_info(format, nullptr), "reading the streams of " + path.string());
   int videoIndex = -1;
   for (unsigned k = 0; k < format->nb_streams; ++k) {
     const auto type = format->streams[k]->codecpar->codec_type;
@@ -305,8 +303,8 @@ DecodedVideo decodeVideo(const std::filesystem::path& path, bool keepFrames) {
   const AVCodec* codec = avcodec_find_decoder(stream->codecpar->codec_id);
   if (!codec) throw EncodeError("libav: no decoder for " + path.string());
   closer.c = avcodec_alloc_context3(codec);
-  check(avcodec_parameters_to_context(closer.c, stream->codecpar), "reading the codec parameters");
-  check(avcodec_open2(closer.c, codec, nullptr), "opening the decoder");
+  checkAv(avcodec_parameters_to_context(closer.c, stream->codecpar), "reading the codec parameters");
+  checkAv(avcodec_open2(closer.c, codec, nullptr), "opening the decoder");
   out.width = closer.c->width;
   out.height = closer.c->height;
   out.fps = av_q2d(stream->avg_frame_rate);
@@ -329,7 +327,7 @@ DecodedVideo decodeVideo(const std::filesystem::path& path, bool keepFrames) {
   };
   while (av_read_frame(format, closer.packet) >= 0) {
     if (closer.packet->stream_index == videoIndex) {
-      check(avcodec_send_packet(closer.c, closer.packet), "decoding a packet");
+      checkAv(avcodec_send_packet(closer.c, closer.packet), "decoding a packet");
       receive();
     }
     av_packet_unref(closer.packet);

@@ -23,6 +23,12 @@ std::string BedModeReport::json() const {
                          "\"quarter_wave\": {:.4g}}}",
                          shape.empty() ? "" : ",", l.z, l.amplitude, l.phase, l.coherence, l.quarterWave);
   }
+  std::string profile;
+  for (const Profile& l : profiles) {
+    profile += fmt::format("{}\n    {{\"z\": {:.4g}, \"vx\": {:.5g}, \"phi\": {:.4g}, \"temperature\": {:.5g}}}",
+                           profile.empty() ? "" : ",", l.z, l.vx, l.phi, l.temperature);
+  }
+  shape += "\n  ],\n  \"profiles\": [" + profile;
   const std::string more = fmt::format(
       "  \"frequency_uncertainty\": {:.3g},\n  \"amplitude\": {:.6g},\n  \"band_rms\": {:.6g},\n"
       "  \"amplitude_used\": \"amplitude (least-squares sinusoid of vz_bed at refined_frequency), sqrt(g d)\",\n"
@@ -187,6 +193,32 @@ BedModeReport analyseBed(const fs::path& dir, const AnalysisWindow& window) {
     r.modeShape.push_back(l);
   }
   r.modeShapeDeviation = r.modeShape.empty() ? 0.0 : std::sqrt(deviation / static_cast<double>(r.modeShape.size()));
+
+  // Depth profiles, averaged over the window (series written before they existed have none).
+  try {
+    const io::SeriesColumn vxl = io::readSeries(dir / "series.h5", "vx_layers");
+    const io::SeriesColumn phi = io::readSeries(dir / "series.h5", "phi_layers");
+    const io::SeriesColumn temperature = io::readSeries(dir / "series.h5", "temperature_layers");
+    const std::size_t bins = phi.columns;
+    for (std::size_t b = 0; b < bins && (static_cast<double>(b) + 0.5) * width <= r.surfaceHeight + 1.0; ++b) {
+      BedModeReport::Profile l;
+      l.z = (static_cast<double>(b) + 0.5) * width;
+      double count = 0.0;
+      for (std::size_t k = first; k < end && k * bins + b < phi.value.size(); ++k) {
+        l.vx += vxl.value[k * bins + b];
+        l.phi += phi.value[k * bins + b];
+        l.temperature += temperature.value[k * bins + b];
+        count += 1.0;
+      }
+      if (count == 0.0 || std::isnan(l.phi)) break;
+      l.vx /= count;
+      l.phi /= count;
+      l.temperature /= count;
+      r.profiles.push_back(l);
+    }
+  } catch (const std::exception&) {
+    r.profiles.clear();  // an older series.h5
+  }
   return r;
 }
 

@@ -53,6 +53,15 @@ struct BedModeReport {
     double quarterWave = 0.0;
   };
   std::vector<Layer> modeShape;
+  // Depth profiles averaged over the analysed window, per bin of height (bins up to 1 d above the surface;
+  // empty for a series written before the profiles existed).
+  struct Profile {
+    double z = 0.0;            // bin centre, d
+    double vx = 0.0;           // mean downslope velocity of the mobile grains, sqrt(g d)
+    double phi = 0.0;          // solid fraction
+    double temperature = 0.0;  // granular temperature, g d
+  };
+  std::vector<Profile> profiles;
   double baseHeight = 0.0;     // top of the fixed base (highest fixed grain's top), d
   double surfaceHeight = 0.0;  // 99th percentile of the mobile grains' tops, d
   double modeShapeDeviation = 0.0;  // r.m.s. of amplitude - quarter wave over the layers

@@ -190,6 +190,40 @@ std::vector<fs::path> writeAnalysisPlots(const fs::path& dir, const analysis::Be
     written.push_back(gram);
   }
 
+  // Depth profiles (time-averaged over the window): downslope velocity, solid fraction, granular temperature.
+  if (r.profiles.size() >= 2) {
+    const fs::path prof = dir / "profiles.png";
+    ui::writeFigure(prof, 960, 540, [&](ImVec2 size) {
+      ImDrawList* list = ImGui::GetForegroundDrawList();
+      std::vector<double> z, vx, phi, temperature;
+      for (const auto& l : r.profiles) {
+        z.push_back(l.z);
+        vx.push_back(l.vx);
+        phi.push_back(l.phi);
+        temperature.push_back(l.temperature);
+      }
+      const float w = (size.x - 40) / 3.0f;
+      const ui::Axis height{0.0, z.back() + 0.5, false, ""};
+      const struct {
+        const std::vector<double>* values;
+        const char* label;
+        const char* title;
+        ImU32 colour;
+      } panels[] = {{&vx, "vx, sqrt(gd)", "downslope velocity", kVz},
+                    {&phi, "solid fraction", "packing fraction", kChain},
+                    {&temperature, "T, g d", "granular temperature", kKe}};
+      for (int k = 0; k < 3; ++k) {
+        ui::Axis x = fitted(*panels[k].values, 0, z.size(), panels[k].label);
+        x.min = std::min(x.min, 0.0);
+        ui::Plot plot(list, ImVec2(10 + static_cast<float>(k) * (w + 10), 10), ImVec2(w, size.y - 20), x, height,
+                      fmt::format("{} against height z (d)", panels[k].title));
+        plot.line(*panels[k].values, z, panels[k].colour, 2.0f);
+        for (std::size_t i = 0; i < z.size(); ++i) list->AddCircleFilled(plot.toScreen((*panels[k].values)[i], z[i]), 3.0f, panels[k].colour);
+      }
+    });
+    written.push_back(prof);
+  }
+
   // Mode shape: amplitude and phase against height, the quarter wave beside.
   const fs::path shape = dir / "mode_shape.png";
   ui::writeFigure(shape, 960, 540, [&](ImVec2 size) {

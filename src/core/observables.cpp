@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/particles.hpp"
+#include "core/units.hpp"
 
 namespace booming::core {
 
@@ -20,20 +22,21 @@ BedObserver::BedObserver(const Particles& p, double layerWidth) : m_width(layerW
     m_bins = static_cast<std::size_t>(std::ceil((std::max(top, 0.0) + 2.0) / m_width));
   }
   m_topFrom = m_surface - 1.0;
+  resetSums();
+}
+
+void BedObserver::resetSums() {
+  m_sum = BedSample{};
   m_sum.vzLayers.assign(m_bins, 0.0);
   m_sum.vxLayers.assign(m_bins, 0.0);
-  m_binSum.assign(m_bins, 0.0);
-  m_binVx.assign(m_bins, 0.0);
-  m_binCount.assign(m_bins, 0.0);
+  m_sum.phiLayers.assign(m_bins, 0.0);
+  m_sum.temperatureLayers.assign(m_bins, 0.0);
+  m_bin.assign(kBinFields * m_bins, 0.0);
 }
 
 BedObserver::BedObserver(std::size_t layers, double layerWidth, double surface)
     : m_width(layerWidth), m_bins(layers), m_surface(surface), m_topFrom(surface - 1.0) {
-  m_sum.vzLayers.assign(m_bins, 0.0);
-  m_sum.vxLayers.assign(m_bins, 0.0);
-  m_binSum.assign(m_bins, 0.0);
-  m_binVx.assign(m_bins, 0.0);
-  m_binCount.assign(m_bins, 0.0);
+  resetSums();
 }
 
 void BedObserver::accumulate(const Particles& p, int threads) {
@@ -44,16 +47,29 @@ void BedObserver::accumulate(const Particles& p, int threads) {
   const std::size_t n = p.size();
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
   m_partial.assign(chunks * kFields, 0.0);
-  m_partialBins.assign(chunks * 3 * m_bins, 0.0);
+  m_partialBins.assign(chunks * kBinFields * m_bins, 0.0);
   const double invWidth = 1.0 / m_width;
+  const std::size_t bins = m_bins;
+  // The solid fraction and the temperature change slowly: they are taken every kProfileEvery-th step (from
+  // the first of each sample on), which keeps the observer's cost per step near what the velocities need.
+  const bool profiles = m_steps % kProfileEvery == 0;
 #pragma omp parallel for schedule(static) num_threads(std::max(1, threads)) if (chunks > 1)
   for (std::size_t c = 0; c < chunks; ++c) {
     double ke = 0.0, rot = 0.0, vz = 0.0, vzTop = 0.0, top = 0.0, mz = 0.0, m = 0.0, vx = 0.0, count = 0.0;
-    double* binSum = m_partialBins.data() + c * 3 * m_bins;
-    double* binCount = binSum + m_bins;
-    double* binVx = binCount + m_bins;
+    double* bin = m_partialBins.data() + c * kBinFields * bins;  // field f of bin b at bin[f * bins + b]
     const std::size_t end = std::min(n, (c + 1) * kChunk);
     for (std::size_t i = c * kChunk; i < end; ++i) {
+      if (profiles && bins > 0) {
+        // The grain's volume in each bin it spans: pi (r^2 u - u^3 / 3) between the bin's faces, u = z' - z.
+        const double r = p.radius[i];
+        const auto lo = static_cast<std::ptrdiff_t>(std::floor((p.z[i] - r) * invWidth));
+        const auto hi = static_cast<std::ptrdiff_t>(std::floor((p.z[i] + r) * invWidth));
+        for (std::ptrdiff_t b = std::max<std::ptrdiff_t>(lo, 0); b <= hi && b < static_cast<std::ptrdiff_t>(bins); ++b) {
+          const double u0 = std::max(static_cast<double>(b) * m_width - p.z[i], -r);
+          const double u1 = std::min(static_cast<double>(b + 1) * m_width - p.z[i], r);
+          if (u1 > u0) bin[7 * bins + static_cast<std::size_t>(b)] += kPi * (r * r * (u1 - u0) - (u1 * u1 * u1 - u0 * u0 * u0) / 3.0);
+        }
+      }
       if (p.fixed[i]) continue;
       const double mass = p.mass[i];
       ke += 0.5 * mass * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
@@ -68,12 +84,18 @@ void BedObserver::accumulate(const Particles& p, int threads) {
         vzTop += p.vz[i];
         top += 1.0;
       }
-      if (m_bins > 0) {
+      if (bins > 0) {
         const double b = std::floor(p.z[i] * invWidth);
-        const std::size_t bin = b < 0.0 ? 0 : std::min(m_bins - 1, static_cast<std::size_t>(b));
-        binSum[bin] += p.vz[i];
-        binCount[bin] += 1.0;
-        binVx[bin] += p.vx[i];
+        const std::size_t k = b < 0.0 ? 0 : std::min(bins - 1, static_cast<std::size_t>(b));
+        bin[0 * bins + k] += p.vz[i];
+        bin[1 * bins + k] += 1.0;
+        bin[2 * bins + k] += p.vx[i];
+        if (profiles) {
+          bin[3 * bins + k] += p.vy[i];
+          bin[4 * bins + k] += p.vx[i] * p.vx[i];
+          bin[5 * bins + k] += p.vy[i] * p.vy[i];
+          bin[6 * bins + k] += p.vz[i] * p.vz[i];
+        }
       }
     }
     double* out = m_partial.data() + c * kFields;
@@ -81,16 +103,10 @@ void BedObserver::accumulate(const Particles& p, int threads) {
     out[8] = count;
   }
   double total[kFields] = {0.0};
-  std::fill(m_binSum.begin(), m_binSum.end(), 0.0);
-  std::fill(m_binCount.begin(), m_binCount.end(), 0.0);
-  std::fill(m_binVx.begin(), m_binVx.end(), 0.0);
+  std::fill(m_bin.begin(), m_bin.end(), 0.0);
   for (std::size_t c = 0; c < chunks; ++c) {
     for (std::size_t f = 0; f < kFields; ++f) total[f] += m_partial[c * kFields + f];
-    for (std::size_t b = 0; b < m_bins; ++b) {
-      m_binSum[b] += m_partialBins[c * 3 * m_bins + b];
-      m_binCount[b] += m_partialBins[c * 3 * m_bins + m_bins + b];
-      m_binVx[b] += m_partialBins[c * 3 * m_bins + 2 * m_bins + b];
-    }
+    for (std::size_t j = 0; j < kBinFields * bins; ++j) m_bin[j] += m_partialBins[c * kBinFields * bins + j];
   }
   const double count = total[8];
   if (count == 0.0) return;
@@ -100,10 +116,24 @@ void BedObserver::accumulate(const Particles& p, int threads) {
   m_sum.vxBed += total[7] / count;
   m_sum.zCom += total[5] / total[6];
   m_sum.vzTop += total[4] > 0.0 ? total[3] / total[4] : 0.0;
-  for (std::size_t b = 0; b < m_bins; ++b) {
-    m_sum.vzLayers[b] += m_binCount[b] > 0.0 ? m_binSum[b] / m_binCount[b] : 0.0;
-    m_sum.vxLayers[b] += m_binCount[b] > 0.0 ? m_binVx[b] / m_binCount[b] : 0.0;
+  const double binVolume = m_area * m_width;
+  for (std::size_t b = 0; b < bins; ++b) {
+    const double nb = m_bin[bins + b];
+    if (nb > 0.0) {
+      const double mx = m_bin[2 * bins + b] / nb, my = m_bin[3 * bins + b] / nb, mvz = m_bin[b] / nb;
+      m_sum.vzLayers[b] += mvz;
+      m_sum.vxLayers[b] += mx;
+      if (profiles && nb > 1.0) {
+        const double variance = m_bin[4 * bins + b] / nb - mx * mx + m_bin[5 * bins + b] / nb - my * my +
+                                m_bin[6 * bins + b] / nb - mvz * mvz;
+        m_sum.temperatureLayers[b] += std::max(0.0, variance) / 3.0;
+      }
+    }
+    if (profiles) {
+      m_sum.phiLayers[b] += binVolume > 0.0 ? m_bin[7 * bins + b] / binVolume : std::numeric_limits<double>::quiet_NaN();
+    }
   }
+  if (profiles) ++m_profileSteps;
   ++m_steps;
 }
 
@@ -116,12 +146,16 @@ BedSample BedObserver::take() {
   out.vzTop *= scale;
   out.zCom *= scale;
   out.vxBed *= scale;
-  for (double& v : out.vzLayers) v *= scale;
-  for (double& v : out.vxLayers) v *= scale;
-  m_sum = BedSample{};
-  m_sum.vzLayers.assign(m_bins, 0.0);
-  m_sum.vxLayers.assign(m_bins, 0.0);
+  for (auto* layers : {&out.vzLayers, &out.vxLayers}) {
+    for (double& v : *layers) v *= scale;
+  }
+  const double profileScale = m_profileSteps > 0 ? 1.0 / static_cast<double>(m_profileSteps) : 0.0;
+  for (auto* layers : {&out.phiLayers, &out.temperatureLayers}) {
+    for (double& v : *layers) v *= profileScale;
+  }
+  resetSums();
   m_steps = 0;
+  m_profileSteps = 0;
   return out;
 }
 

@@ -20,6 +20,13 @@ struct BedSample {
   double vxBed = 0.0;            // mean downslope velocity
   std::vector<double> vzLayers;  // mean vz in bins of height layerWidth from z = 0 (0 for empty bins)
   std::vector<double> vxLayers;  // mean vx (downslope) in the same bins: the velocity profile
+  // The solid fraction in the same bins: every grain's volume inside the bin (exact sphere slices, fixed
+  // grains included) over the bin's volume lx ly w (NaN until the observer knows the cell's area). It and the
+  // temperature are averaged over every 8th step of the interval (the first included).
+  std::vector<double> phiLayers;
+  // The granular temperature in the same bins: the mobile grains' velocity variance about the bin's mean
+  // velocity, averaged over x, y and z ((g d); 0 for bins with fewer than two grains).
+  std::vector<double> temperatureLayers;
   // The energy ledger at the sample's end since the run stage began (all grains, m g d; NaN without the
   // audit): see core::EnergyLedger.
   double energyGravity = std::numeric_limits<double>::quiet_NaN();
@@ -39,6 +46,8 @@ class BedObserver {
   BedObserver(const Particles& particles, double layerWidth);
   // The same bins and top layer as an earlier observer (resuming a run).
   BedObserver(std::size_t layers, double layerWidth, double surface);
+  // The cell's area lx ly (d^2), for the solid fraction.
+  void setCellArea(double area) { m_area = area; }
   // Adds the current state to the running average (on `threads` threads; the same sums for any count).
   void accumulate(const Particles& particles, int threads = 1);
   std::size_t accumulated() const { return m_steps; }
@@ -56,9 +65,12 @@ class BedObserver {
   double m_topFrom = 0.0;
   std::size_t m_steps = 0;
   BedSample m_sum;
-  std::vector<double> m_binSum;
-  std::vector<double> m_binCount;
-  std::vector<double> m_binVx;
+  double m_area = 0.0;
+  void resetSums();
+  static constexpr std::size_t kBinFields = 9;  // vz, n, vx, vy, vx^2, vy^2, vz^2, volume, (pad)
+  static constexpr std::size_t kProfileEvery = 8;  // steps between the solid fraction's and temperature's samples
+  std::size_t m_profileSteps = 0;
+  std::vector<double> m_bin;  // kBinFields x bins, summed over the chunks
   std::vector<double> m_partial;      // per chunk of grains (scratch)
   std::vector<double> m_partialBins;
 };

@@ -225,6 +225,26 @@ constexpr SeriesName kScalars[] = {
     {"energy_residual", "m g d, all grains: gravity + parameters - (kinetic + elastic - start) - damping - tangential", &core::BedSample::energyResidual},
 };
 
+// Depth profiles: one value per bin of height.
+struct LayeredName {
+  const char* name;
+  const char* unit;
+  std::vector<double> core::BedSample::*member;
+  const char* description;
+};
+
+const LayeredName kLayered[] = {
+    {"vz_layers", "sqrt(g d)", &core::BedSample::vzLayers, "mean vz of the mobile grains (0 where a bin is empty)"},
+    {"vx_layers", "sqrt(g d)", &core::BedSample::vxLayers,
+     "mean vx (downslope) of the mobile grains: the velocity profile (0 where a bin is empty)"},
+    {"phi_layers", "", &core::BedSample::phiLayers,
+     "solid fraction: the volume of every grain (fixed ones included; exact sphere slices) within the bin over "
+     "the bin's volume lx ly w"},
+    {"temperature_layers", "g d", &core::BedSample::temperatureLayers,
+     "granular temperature: the mobile grains' velocity variance about the bin's mean velocity, averaged over x, y "
+     "and z (0 for bins with fewer than two grains)"},
+};
+
 }  // namespace
 
 SeriesWriter::SeriesWriter(const fs::path& path, std::size_t layers, double layerWidth, bool resume,
@@ -239,7 +259,8 @@ SeriesWriter::SeriesWriter(const fs::path& path, std::size_t layers, double laye
   std::map<std::string, Column> old;
   if (copy) {
     h5::File previous(path, h5::Mode::ReadOnly);
-    std::vector<std::string> names{"vz_layers", "vx_layers"};
+    std::vector<std::string> names;
+    for (const auto& l : kLayered) names.emplace_back(l.name);
     for (const auto& scalar : kScalars) names.emplace_back(scalar.name);
     for (const auto& name : names) {
       const std::string group = "observables/" + name;
@@ -288,15 +309,12 @@ SeriesWriter::SeriesWriter(const fs::path& path, std::size_t layers, double laye
     m_elements.emplace(name, std::move(e));
   };
   for (const auto& s : kScalars) add(s.name, {}, s.unit);
-  add("vz_layers", {layers}, "sqrt(g d)");
-  add("vx_layers", {layers}, "sqrt(g d)");
-  for (const char* v : {"vz", "vx"}) {
-    h5::Handle group = h5::requireGroup(m_file->id(), std::string("observables/") + v + "_layers");
+  for (const auto& l : kLayered) {
+    add(l.name, {layers}, l.unit);
+    h5::Handle group = h5::requireGroup(m_file->id(), std::string("observables/") + l.name);
     h5::writeAttribute(group.id(), "layer_width", layerWidth);
     h5::writeAttribute(group.id(), "description",
-                       fmt::format("column k: mean {} of the mobile grains with k w <= z < (k+1) w, w = layer_width "
-                                   "(d); 0 where a bin is empty",
-                                   v));
+                       fmt::format("column k: {} with k w <= z < (k+1) w, w = layer_width (d)", l.description));
   }
   if (copy) {
     m_file->flush();
@@ -313,9 +331,9 @@ void SeriesWriter::append(std::int64_t step, double time, const core::BedSample&
     e.step.append(&step, 1);
     e.time.append(&time, 1);
   }
-  for (const auto& [name, values] : {std::pair{"vz_layers", &sample.vzLayers}, std::pair{"vx_layers", &sample.vxLayers}}) {
-    Element& layers = m_elements.at(name);
-    std::vector<double> row = *values;
+  for (const auto& l : kLayered) {
+    Element& layers = m_elements.at(l.name);
+    std::vector<double> row = sample.*(l.member);
     row.resize(m_layers, 0.0);
     layers.value.append(row.data(), 1);
     layers.step.append(&step, 1);

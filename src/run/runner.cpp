@@ -387,6 +387,7 @@ struct Runner::Impl {
       observer = std::make_unique<core::BedObserver>(static_cast<std::size_t>(observerBins), scene.layerWidth,
                                                      observerSurface);
     }
+    observer->setCellArea(engine->box().lx * engine->box().ly);
     series = std::make_unique<io::SeriesWriter>(out / "series.h5", observer->layers(), scene.layerWidth,
                                                 resumedRunStage, static_cast<std::size_t>(seriesRows));
     if (frameEvery > 0) {

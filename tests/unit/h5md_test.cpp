@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <unistd.h>
 
@@ -102,6 +103,58 @@ TEST(H5md, SeriesResumesWithTheCheckpointsRows) {
 
 }  // namespace
 }  // namespace booming::io
+
+TEST(H5md, SolidFractionAndGranularTemperatureProfiles) {
+  // A simple cubic lattice of unit spheres (spacing 1) on a 4 x 4 cell, centres at z = k + 0.3 (each sphere
+  // cut by a bin face): the slices of the spheres add up to pi/6 of a bin's volume, whichever way they are cut. The lowest layer is fixed (it counts for the solid fraction, not the
+  // temperature). In the layer at z = 2.3, vx alternates +-0.6 about a mean of 1: variance 0.36 in x only,
+  // temperature 0.12; the other mobile layers move rigidly (temperature 0).
+  booming::core::Particles p;
+  std::int64_t id = 1;
+  for (int k = 0; k < 5; ++k) {
+    for (int i = 0; i < 4; ++i) {
+      for (int j = 0; j < 4; ++j) {
+        p.add(id++, 0.5 + i, 0.5 + j, 0.3 + k, 0.5, 1.0, k == 0);
+        p.vx.back() = k == 2 ? 1.0 + ((i + j) % 2 ? 0.6 : -0.6) : (k == 0 ? 0.0 : 2.0);
+      }
+    }
+  }
+  booming::core::BedObserver observer(p, 1.0);
+  observer.setCellArea(16.0);
+  observer.accumulate(p);
+  observer.accumulate(p);
+  const booming::core::BedSample s = observer.take();
+  ASSERT_GE(s.phiLayers.size(), 6u);
+  // Bins 0 to 3 hold pi/6 each (bin 0 lacks the fixed layer's cap below z = 0 and gains the next layer's
+  // equal cap above z = 0.8); bin 4 holds the top layer above z = 4, that is all but its cap of u in
+  // [-0.5, -0.3]: pi (r^2 u - u^3 / 3) over it; bin 5 is empty.
+  const double pi = 3.14159265358979;
+  const auto slice = [&](double u) { return pi * (0.25 * u - u * u * u / 3.0); };
+  for (std::size_t b = 0; b <= 3; ++b) EXPECT_NEAR(s.phiLayers[b], pi / 6.0, 1e-12) << "bin " << b;
+  EXPECT_NEAR(s.phiLayers[4], pi / 6.0 - (slice(-0.3) - slice(-0.5)), 1e-12);
+  EXPECT_NEAR(s.phiLayers[5], 0.0, 1e-15);
+  EXPECT_NEAR(s.temperatureLayers[2], 0.12, 1e-12);
+  EXPECT_NEAR(s.temperatureLayers[1], 0.0, 1e-12);
+  EXPECT_NEAR(s.temperatureLayers[3], 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(s.temperatureLayers[0], 0.0);  // fixed grains only
+  // Without the cell's area there is no solid fraction.
+  booming::core::BedObserver unknown(p, 1.0);
+  unknown.accumulate(p);
+  EXPECT_TRUE(std::isnan(unknown.take().phiLayers[1]));
+  // Written with the series.
+  const auto dir = std::filesystem::temp_directory_path() / ("booming-phi-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  {
+    booming::io::SeriesWriter writer(dir / "series.h5", observer.layers(), 1.0, false, 0);
+    writer.append(1, 0.1, s);
+  }
+  const booming::io::SeriesColumn phi = booming::io::readSeries(dir / "series.h5", "phi_layers");
+  const booming::io::SeriesColumn temperature = booming::io::readSeries(dir / "series.h5", "temperature_layers");
+  ASSERT_EQ(phi.columns, observer.layers());
+  EXPECT_NEAR(phi.value[2], 3.14159265358979 / 6.0, 1e-12);
+  EXPECT_NEAR(temperature.value[2], 0.12, 1e-12);
+  std::filesystem::remove_all(dir);
+}
 
 TEST(H5md, VelocityProfileBinsTheMobileGrainsByHeightAndIsWrittenWithTheSeries) {
   // Grains at known heights with vx = 2 z: each 1 d bin's mean vx is twice its grains' mean height; the fixed

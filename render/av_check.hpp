@@ -1,0 +1,11 @@
+#pragma once
+// libav's error codes as EncodeError, for the encoders of this folder (video, PNG, JPEG).
+#include <string>
+
+namespace booming::render {
+
+std::string avError(int code);
+// Throws EncodeError("libav: WHAT failed: REASON") when code < 0.
+void checkAv(int code, const std::string& what);
+
+}  // namespace booming::render
