@@ -209,14 +209,14 @@ std::vector<fs::path> writeAnalysisPlots(const fs::path& dir, const analysis::Be
         const char* label;
         const char* title;
         ImU32 colour;
-      } panels[] = {{&vx, "vx, sqrt(gd)", "downslope velocity", kVz},
-                    {&phi, "solid fraction", "packing fraction", kChain},
-                    {&temperature, "T, g d", "granular temperature", kKe}};
+      } panels[] = {{&vx, "vx, sqrt(gd)", "vx", kVz},
+                    {&phi, "solid fraction", "solid fraction", kChain},
+                    {&temperature, "T, g d", "temperature", kKe}};
       for (int k = 0; k < 3; ++k) {
         ui::Axis x = fitted(*panels[k].values, 0, z.size(), panels[k].label);
         x.min = std::min(x.min, 0.0);
         ui::Plot plot(list, ImVec2(10 + static_cast<float>(k) * (w + 10), 10), ImVec2(w, size.y - 20), x, height,
-                      fmt::format("{} against height z (d)", panels[k].title));
+                      fmt::format("{} against z (d)", panels[k].title));
         plot.line(*panels[k].values, z, panels[k].colour, 2.0f);
         for (std::size_t i = 0; i < z.size(); ++i) list->AddCircleFilled(plot.toScreen((*panels[k].values)[i], z[i]), 3.0f, panels[k].colour);
       }
