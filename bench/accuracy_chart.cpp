@@ -1,6 +1,7 @@
 // The speed/accuracy study's chart: error against cost, one curve per knob, from docs/accuracy/study.csv
-// (bench/accuracy_table.py). Six panels: the mode frequency's and the mean kinetic energy's relative error
-// against the run's wall time, for the oscillation bed, the teaching demo and its bed at rest. Errors below 1e-5 (the
+// (bench/accuracy_table.py). Six panels and a seventh: the mode frequency's and the mean kinetic energy's relative error
+// against the run's wall time, for the oscillation bed, the teaching demo and its bed at rest; below them the
+// two-grain restitution's error against the cost of each t_c/dt. Errors below 1e-5 (the
 // reference itself) are drawn at 1e-5.
 //   accuracy_chart study.csv study.png
 #include <algorithm>
@@ -19,7 +20,7 @@ namespace {
 
 struct Row {
   std::string workload, knob, value;
-  double wall = 0, fErr = 0, keErr = 0;
+  double wall = 0, fErr = 0, keErr = 0, restitutionErr = 0;
 };
 
 std::vector<Row> readCsv(const std::string& path) {
@@ -41,6 +42,7 @@ std::vector<Row> readCsv(const std::string& path) {
     r.wall = std::stod(cells[column("wall_s")]);
     r.fErr = std::stod(cells[column("f_err")]);
     r.keErr = std::stod(cells[column("ke_err")]);
+    r.restitutionErr = std::stod(cells[column("restitution_err")]);
     rows.push_back(r);
   }
   return rows;
@@ -59,7 +61,8 @@ int main(int argc, char** argv) {
                                                 {"friction", IM_COL32(214, 39, 40, 255)},
                                                 {"ledger", IM_COL32(148, 103, 189, 255)},
                                                 {"grains", IM_COL32(44, 160, 44, 255)}};
-  booming::ui::writeFigure(argv[2], 1400, 1400, [&](ImVec2 size) {
+  booming::ui::writeFigure(argv[2], 1400, 1800, [&](ImVec2 size) {
+    const ImVec2 grid(size.x, size.y * 1400.0f / 1800.0f);
     ImDrawList* list = ImGui::GetForegroundDrawList();
     const char* workloads[] = {"oscillation", "demo", "rest"};
     const char* titles[] = {"oscillation bed (N 8000, kn 2e5, theta 20)", "teaching demo (N 2400, kn 2e5, theta 10)",
@@ -74,8 +77,8 @@ int main(int argc, char** argv) {
         booming::ui::Axis x{std::pow(10.0, std::floor(std::log10(lo))), std::pow(10.0, std::ceil(std::log10(hi))), true,
                             "wall time of the run stage, s"};
         booming::ui::Axis y{1e-5, 1.0, true, q == 0 ? "relative error of the mode frequency" : "relative error of the mean KE"};
-        const ImVec2 at(10.0f + 0.5f * size.x * static_cast<float>(q), 10.0f + size.y / 3.0f * static_cast<float>(w));
-        booming::ui::Plot plot(list, at, ImVec2(0.5f * size.x - 20.0f, size.y / 3.0f - 20.0f), x, y,
+        const ImVec2 at(10.0f + 0.5f * grid.x * static_cast<float>(q), 10.0f + grid.y / 3.0f * static_cast<float>(w));
+        booming::ui::Plot plot(list, at, ImVec2(0.5f * grid.x - 20.0f, grid.y / 3.0f - 20.0f), x, y,
                                std::string(titles[w]) + (q == 0 ? ": frequency" : ": mean kinetic energy"));
         std::vector<std::pair<std::string, ImU32>> legend;
         for (const auto& [knob, colour] : colours) {
@@ -99,6 +102,33 @@ int main(int argc, char** argv) {
         plot.legend(legend);
       }
     }
+    // The deterministic one: the two-grain restitution's error against t_c/dt's cost, per workload.
+    booming::ui::Axis x{1.0, 1000.0, true, "wall time of the run stage, s"};
+    booming::ui::Axis y{1e-5, 1.0, true, "relative error of the two-grain restitution e_n"};
+    booming::ui::Plot plot(list, ImVec2(10.0f, grid.y + 10.0f), ImVec2(size.x - 20.0f, size.y - grid.y - 20.0f), x, y,
+                           "two-grain restitution against cost (t_c/dt = 10, 20, 50, 100, 200)");
+    const ImU32 workloadColours[] = {IM_COL32(31, 119, 180, 255), IM_COL32(255, 127, 14, 255), IM_COL32(44, 160, 44, 255)};
+    std::vector<std::pair<std::string, ImU32>> legend;
+    for (int w = 0; w < 3; ++w) {
+      std::vector<double> xs, ys;
+      for (const Row& r : rows) {
+        if (r.workload != workloads[w] || r.knob != "tc_over_dt") continue;
+        xs.push_back(r.wall);
+        ys.push_back(std::max(1e-5, r.restitutionErr));
+        const ImVec2 p = plot.toScreen(xs.back(), ys.back());
+        list->AddCircleFilled(p, 5.0f, workloadColours[w]);
+        list->AddText(ImVec2(p.x + 6.0f, p.y - 16.0f), IM_COL32(60, 60, 60, 255), r.value.c_str());
+      }
+      if (xs.empty()) continue;
+      std::vector<std::size_t> order(xs.size());
+      for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return xs[a] < xs[b]; });
+      std::vector<double> sx, sy;
+      for (std::size_t i : order) sx.push_back(xs[i]), sy.push_back(ys[i]);
+      plot.line(sx, sy, workloadColours[w], 1.5f);
+      legend.emplace_back(workloads[w], workloadColours[w]);
+    }
+    plot.legend(legend);
   });
   std::printf("wrote %s\n", argv[2]);
   return 0;
