@@ -266,6 +266,8 @@ class Explorer {
     }
   }
   void addGesture(const Gesture& g) { m_gestures.push_back(g); }
+  // Where a window's mouse button went down (its event says; ImGui's SDL backend only polls the position).
+  void notePress(float x, float y) { m_pressAt = ImVec2(x, y); }
   void setLockstep(int fps) {
     m_lockstep = true;
     m_recordFps = fps;
@@ -503,25 +505,32 @@ class Explorer {
                         io.MousePos.y >= 0.0f && io.MousePos.y < m_height;
     if (!io.WantCaptureMouse && inView) {
       for (int b = 0; b < 2; ++b) {
-        // The press starts a drag; its frame's motion (from wherever the pointer was a frame ago) is not part of it.
+        // The press starts a drag. Its frame's motion counts from where the button went down: a window reports
+        // that place (notePress); remote input presses where its pointer already is.
         if (ImGui::IsMouseClicked(b)) {
           m_drag = b;
+          if (m_pressAt) {
+            applyDrag(ImVec2(io.MousePos.x - m_pressAt->x, io.MousePos.y - m_pressAt->y));
+            m_pressAt.reset();
+          }
           return;
         }
       }
       if (io.MouseWheel != 0.0f) m_camera.zoom = std::clamp(m_camera.zoom * std::pow(1.15f, io.MouseWheel), 0.2f, 8.0f);
     }
-    if (m_drag >= 0 && io.MousePos.x > -1e20f && io.MousePosPrev.x > -1e20f) {
-      const ImVec2 d = io.MouseDelta;
-      if (m_drag == 0) {
-        m_camera.orbit += 0.4f * d.x;
-        m_camera.elevation = std::clamp(m_camera.elevation + 0.3f * d.y, -80.0f, 80.0f);
-      } else {
-        m_camera.panX -= d.x / static_cast<float>(m_composer->viewWidth()) / m_camera.zoom;
-        m_camera.panY += d.y / static_cast<float>(m_height) / m_camera.zoom;
-      }
-    }
+    if (m_drag >= 0 && io.MousePos.x > -1e20f && io.MousePosPrev.x > -1e20f) applyDrag(io.MouseDelta);
     if (m_drag >= 0 && !io.MouseDown[m_drag]) m_drag = -1;  // after the motion up to the release
+  }
+
+  // Left drag orbits (0.4 degrees per pixel) and raises the camera (0.3 per pixel); right drag pans.
+  void applyDrag(ImVec2 d) {
+    if (m_drag == 0) {
+      m_camera.orbit += 0.4f * d.x;
+      m_camera.elevation = std::clamp(m_camera.elevation + 0.3f * d.y, -80.0f, 80.0f);
+    } else if (m_drag == 1) {
+      m_camera.panX -= d.x / static_cast<float>(m_composer->viewWidth()) / m_camera.zoom;
+      m_camera.panY += d.y / static_cast<float>(m_height) / m_camera.zoom;
+    }
   }
 
   void handleKeys() {
@@ -681,6 +690,7 @@ class Explorer {
   std::vector<Gesture> m_gestures;
   CameraState m_camera;
   int m_drag = -1;
+  std::optional<ImVec2> m_pressAt;
   bool m_playing = true, m_panel = true, m_showControls = true, m_autoRange = true, m_quit = false;
   float m_theta = 0.0f, m_kn = 0.0f, m_speed = 0.0f, m_range = 0.1f;
   int m_colour = 0;
@@ -740,15 +750,16 @@ class Window {
   // Hands the window's events to ImGui; false when the window was closed.
   // A key pressed and released between two frames would never be seen down by ImGui (its SDL backend keeps
   // short mouse clicks, not short key taps): such a release is held back to the next frame.
-  bool pump() {
+  bool pump(const std::function<void(float, float)>& pressed = {}) {
     SDL_Event e;
     bool open = true;
-    std::vector<SDL_Scancode> pressed;
+    std::vector<SDL_Scancode> keys;
     for (const SDL_Event& d : m_deferred) ImGui_ImplSDL2_ProcessEvent(&d);
     m_deferred.clear();
     while (SDL_PollEvent(&e)) {
-      if (e.type == SDL_KEYDOWN) pressed.push_back(e.key.keysym.scancode);
-      if (e.type == SDL_KEYUP && std::find(pressed.begin(), pressed.end(), e.key.keysym.scancode) != pressed.end()) {
+      if (e.type == SDL_MOUSEBUTTONDOWN && pressed) pressed(static_cast<float>(e.button.x), static_cast<float>(e.button.y));
+      if (e.type == SDL_KEYDOWN) keys.push_back(e.key.keysym.scancode);
+      if (e.type == SDL_KEYUP && std::find(keys.begin(), keys.end(), e.key.keysym.scancode) != keys.end()) {
         m_deferred.push_back(e);
         continue;
       }
@@ -1084,7 +1095,7 @@ int exploreCommand(const ExploreOptions& o) {
   std::vector<std::uint8_t> encoded;
   constexpr double kMinFrame = 1.0 / 60.0;  // at most 60 frames/s: the rest of the core is the simulation's
   while (!ex.quit()) {
-    if (win && !win->pump()) break;
+    if (win && !win->pump([&](float x, float y) { ex.notePress(x, y); })) break;
     const double dt = std::max(1e-4, seconds(last));
     last = Clock::now();
     std::function<void()> feed;
