@@ -6,6 +6,7 @@
 #include <cmath>
 #include <complex>
 #include <stdexcept>
+#include <tuple>
 
 #include "analysis/spectrum.hpp"
 #include "core/protocol.hpp"
@@ -25,10 +26,24 @@ std::string BedModeReport::json() const {
   }
   std::string profile;
   for (const Profile& l : profiles) {
-    profile += fmt::format("{}\n    {{\"z\": {:.4g}, \"vx\": {:.5g}, \"phi\": {:.4g}, \"temperature\": {:.5g}}}",
-                           profile.empty() ? "" : ",", l.z, l.vx, l.phi, l.temperature);
+    const auto number = [](double v) { return std::isfinite(v) ? fmt::format("{:.5g}", v) : std::string("null"); };
+    profile += fmt::format("{}\n    {{\"z\": {:.4g}, \"vx\": {:.5g}, \"phi\": {:.4g}, \"temperature\": {:.5g}, "
+                           "\"stress_xx\": {}, \"stress_yy\": {}, \"stress_zz\": {}, \"stress_xz\": {}, \"overburden\": {}}}",
+                           profile.empty() ? "" : ",", l.z, l.vx, l.phi, l.temperature, number(l.stressXx), number(l.stressYy),
+                           number(l.stressZz), number(l.stressXz), number(l.overburden));
   }
-  shape += "\n  ],\n  \"profiles\": [" + profile;
+  const StressBalance& b = stressBalance;
+  const std::string balance =
+      b.measured ? fmt::format("{{\"theta_deg\": {:.6g}, \"tan_theta\": {:.5f}, \"bulk_from\": {:.3g}, \"bulk_to\": {:.3g}, "
+                               "\"bins\": {}, \"friction\": {:.5f}, \"friction_spread\": {:.5f}, \"friction_slope\": {:.5f}, "
+                               "\"stress_zz_over_overburden\": {:.5f}, \"weight_spread\": {:.5f}, \"meaning\": \"friction = "
+                               "-stress_xz / stress_zz over the bulk's bins (tan theta in a steady uniform flow); stresses in "
+                               "m g / d^2, compressive positive\"}}",
+                               b.theta, std::tan(b.theta * 3.14159265358979323846 / 180.0), b.from, b.to, b.bins, b.friction,
+                               b.frictionSpread, b.frictionSlope, b.weightRatio, b.weightSpread)
+                 : std::string("null");
+  // The mode shape's list is closed here; the profiles' list by the format below.
+  shape += "\n  ],\n  \"stress_balance\": " + balance + ",\n  \"profiles\": [" + profile;
   const std::string more = fmt::format(
       "  \"frequency_uncertainty\": {:.3g},\n  \"amplitude\": {:.6g},\n  \"band_rms\": {:.6g},\n"
       "  \"amplitude_used\": \"amplitude (least-squares sinusoid of vz_bed at refined_frequency), sqrt(g d)\",\n"
@@ -49,6 +64,83 @@ std::string BedModeReport::json() const {
       refinedFrequency, chainFrequency > 0 ? refinedFrequency / chainFrequency : 0.0, peakRatio, coherence, bottomLayer,
       topLayer, more);
 }
+
+namespace {
+
+// The stress profiles (averaged over samples [first, end)), each bin's overburden from the solid fraction
+// above it, and the bulk's steady-flow balance. Series written before the stress existed leave them NaN.
+void addStressProfiles(const fs::path& dir, const io::SavedState& state, double theta, std::size_t first, std::size_t end,
+                       double width, BedModeReport& r) {
+  if (r.profiles.empty()) return;
+  std::vector<io::SeriesColumn> stress;
+  try {
+    for (const char* name : {"stress_xx_layers", "stress_yy_layers", "stress_zz_layers", "stress_xz_layers"}) {
+      stress.push_back(io::readSeries(dir / "series.h5", name));
+    }
+  } catch (const std::exception&) {
+    return;  // an older series.h5
+  }
+  const std::size_t bins = stress[0].columns;
+  for (std::size_t b = 0; b < r.profiles.size() && b < bins; ++b) {
+    double* out[] = {&r.profiles[b].stressXx, &r.profiles[b].stressYy, &r.profiles[b].stressZz, &r.profiles[b].stressXz};
+    for (std::size_t c = 0; c < 4; ++c) {
+      double sum = 0.0, count = 0.0;
+      for (std::size_t k = first; k < end && k * bins + b < stress[c].value.size(); ++k) {
+        sum += stress[c].value[k * bins + b];
+        count += 1.0;
+      }
+      *out[c] = count > 0.0 ? sum / count : NAN;
+    }
+  }
+  // The grains' density (mass over volume, all grains) turns the solid fraction into mass per volume.
+  double mass = 0.0, volume = 0.0;
+  for (std::size_t i = 0; i < state.particles.size(); ++i) {
+    mass += state.particles.mass[i];
+    volume += 4.0 / 3.0 * 3.14159265358979323846 * std::pow(state.particles.radius[i], 3.0);
+  }
+  const double density = volume > 0.0 ? mass / volume : 0.0;
+  const double cosTheta = std::cos(theta * 3.14159265358979323846 / 180.0);
+  // The profiles stop 1 d above the surface: what lies above them is negligible.
+  double above = 0.0;
+  for (std::size_t b = r.profiles.size(); b-- > 0;) {
+    const double layer = density * r.profiles[b].phi * width * cosTheta;
+    r.profiles[b].overburden = above + 0.5 * layer;
+    above += layer;
+  }
+  BedModeReport::StressBalance& s = r.stressBalance;
+  s.theta = theta;
+  s.from = r.baseHeight + 2.0;
+  s.to = r.surfaceHeight - 3.0;
+  std::vector<double> friction, weight, zz, xz;
+  for (const auto& l : r.profiles) {
+    if (l.z < s.from || l.z > s.to || !(l.stressZz > 0.0)) continue;
+    friction.push_back(-l.stressXz / l.stressZz);
+    weight.push_back(l.stressZz / l.overburden);
+    zz.push_back(l.stressZz);
+    xz.push_back(-l.stressXz);
+  }
+  s.bins = friction.size();
+  if (s.bins < 3) return;
+  const auto meanAndSpread = [](const std::vector<double>& v) {
+    double m = 0.0, q = 0.0;
+    for (double x : v) m += x / static_cast<double>(v.size());
+    for (double x : v) q += (x - m) * (x - m) / static_cast<double>(v.size() - 1);
+    return std::make_pair(m, std::sqrt(q));
+  };
+  std::tie(s.friction, s.frictionSpread) = meanAndSpread(friction);
+  std::tie(s.weightRatio, s.weightSpread) = meanAndSpread(weight);
+  const auto [mz, spreadZ] = meanAndSpread(zz);
+  const auto [mx, spreadX] = meanAndSpread(xz);
+  double sxy = 0.0, sxx = 0.0;
+  for (std::size_t k = 0; k < zz.size(); ++k) {
+    sxy += (zz[k] - mz) * (xz[k] - mx);
+    sxx += (zz[k] - mz) * (zz[k] - mz);
+  }
+  s.frictionSlope = sxx > 0.0 ? sxy / sxx : NAN;
+  s.measured = true;
+}
+
+}  // namespace
 
 BedModeReport analyseBed(const fs::path& dir, const AnalysisWindow& window) {
   if (!fs::exists(dir / "series.h5")) {
@@ -199,15 +291,15 @@ BedModeReport analyseBed(const fs::path& dir, const AnalysisWindow& window) {
     const io::SeriesColumn vxl = io::readSeries(dir / "series.h5", "vx_layers");
     const io::SeriesColumn phi = io::readSeries(dir / "series.h5", "phi_layers");
     const io::SeriesColumn temperature = io::readSeries(dir / "series.h5", "temperature_layers");
-    const std::size_t bins = phi.columns;
-    for (std::size_t b = 0; b < bins && (static_cast<double>(b) + 0.5) * width <= r.surfaceHeight + 1.0; ++b) {
+    const std::size_t profileBins = phi.columns;
+    for (std::size_t b = 0; b < profileBins && (static_cast<double>(b) + 0.5) * width <= r.surfaceHeight + 1.0; ++b) {
       BedModeReport::Profile l;
       l.z = (static_cast<double>(b) + 0.5) * width;
       double count = 0.0;
-      for (std::size_t k = first; k < end && k * bins + b < phi.value.size(); ++k) {
-        l.vx += vxl.value[k * bins + b];
-        l.phi += phi.value[k * bins + b];
-        l.temperature += temperature.value[k * bins + b];
+      for (std::size_t k = first; k < end && k * profileBins + b < phi.value.size(); ++k) {
+        l.vx += vxl.value[k * profileBins + b];
+        l.phi += phi.value[k * profileBins + b];
+        l.temperature += temperature.value[k * profileBins + b];
         count += 1.0;
       }
       if (count == 0.0 || std::isnan(l.phi)) break;
@@ -219,6 +311,7 @@ BedModeReport analyseBed(const fs::path& dir, const AnalysisWindow& window) {
   } catch (const std::exception&) {
     r.profiles.clear();  // an older series.h5
   }
+  addStressProfiles(dir, state, scene.finalTheta(), first, end, width, r);
   return r;
 }
 

@@ -4,6 +4,7 @@
 // that frequency (the lowest mode moves the whole depth in phase), compared with the chain model
 // f = sqrt(kn) / (4 nL).
 
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -60,8 +61,27 @@ struct BedModeReport {
     double vx = 0.0;           // mean downslope velocity of the mobile grains, sqrt(g d)
     double phi = 0.0;          // solid fraction
     double temperature = 0.0;  // granular temperature, g d
+    // The stress (m g / d^2, compressive positive; NaN for a series without it) and the weight per area of
+    // what lies above the bin's centre, times cos theta (from the solid fraction and the grains' density).
+    double stressXx = NAN, stressYy = NAN, stressZz = NAN, stressXz = NAN;
+    double overburden = NAN;
   };
   std::vector<Profile> profiles;
+  // The steady-flow balance over the bulk (bins from 2 d above the base to 3 d below the surface): there
+  // -stress_xz / stress_zz = tan theta and stress_zz = the overburden, whatever the flow's rheology, once the
+  // flow is steady and uniform (a decelerating flow's shear stress exceeds it by rho a_x per unit depth).
+  struct StressBalance {
+    bool measured = false;
+    double theta = 0.0;           // degrees (the run's final theta)
+    double from = 0.0, to = 0.0;  // the bulk's bins, d
+    std::size_t bins = 0;
+    double friction = 0.0;        // -stress_xz / stress_zz, mean over the bulk's bins ...
+    double frictionSpread = 0.0;  // ... and their standard deviation
+    double frictionSlope = 0.0;   // the least-squares slope of -stress_xz against stress_zz over the bulk
+    double weightRatio = 0.0;     // stress_zz / overburden, mean over the bulk's bins
+    double weightSpread = 0.0;
+  };
+  StressBalance stressBalance;
   double baseHeight = 0.0;     // top of the fixed base (highest fixed grain's top), d
   double surfaceHeight = 0.0;  // 99th percentile of the mobile grains' tops, d
   double modeShapeDeviation = 0.0;  // r.m.s. of amplitude - quarter wave over the layers

@@ -71,6 +71,7 @@ constexpr ImU32 kKe = IM_COL32(255, 190, 90, 255);
 constexpr ImU32 kPeak = IM_COL32(255, 90, 90, 255);
 constexpr ImU32 kChain = IM_COL32(160, 230, 140, 255);
 constexpr ImU32 kText = IM_COL32(235, 235, 235, 255);
+constexpr ImU32 kGrey = IM_COL32(170, 170, 170, 255);
 
 ui::Axis fitted(const std::vector<double>& v, std::size_t from, std::size_t to, const std::string& label) {
   double lo = 1e300, hi = -1e300;
@@ -190,19 +191,31 @@ std::vector<fs::path> writeAnalysisPlots(const fs::path& dir, const analysis::Be
     written.push_back(gram);
   }
 
-  // Depth profiles (time-averaged over the window): downslope velocity, solid fraction, granular temperature.
+  // Depth profiles (time-averaged over the window): downslope velocity, solid fraction, granular temperature,
+  // and where the series has it the stress against the overburden and the bulk friction against tan theta.
   if (r.profiles.size() >= 2) {
     const fs::path prof = dir / "profiles.png";
-    ui::writeFigure(prof, 960, 540, [&](ImVec2 size) {
+    const bool stress = r.stressBalance.measured;
+    ui::writeFigure(prof, stress ? 1400 : 960, 540, [&](ImVec2 size) {
       ImDrawList* list = ImGui::GetForegroundDrawList();
-      std::vector<double> z, vx, phi, temperature;
+      std::vector<double> z, vx, phi, temperature, zz, xz, weight, shearWeight, friction, zFriction;
+      const double tanTheta = std::tan(r.stressBalance.theta * 3.14159265358979 / 180.0);
       for (const auto& l : r.profiles) {
         z.push_back(l.z);
         vx.push_back(l.vx);
         phi.push_back(l.phi);
         temperature.push_back(l.temperature);
+        zz.push_back(l.stressZz);
+        xz.push_back(-l.stressXz);
+        weight.push_back(l.overburden);
+        shearWeight.push_back(l.overburden * tanTheta);
+        if (l.z > r.baseHeight + 1.0 && l.z < r.surfaceHeight - 1.0 && l.stressZz > 0.0) {
+          friction.push_back(-l.stressXz / l.stressZz);
+          zFriction.push_back(l.z);
+        }
       }
-      const float w = (size.x - 40) / 3.0f;
+      const int count = stress ? 5 : 3;
+      const float w = (size.x - 10.0f * static_cast<float>(count + 1)) / static_cast<float>(count);
       const ui::Axis height{0.0, z.back() + 0.5, false, ""};
       const struct {
         const std::vector<double>* values;
@@ -220,6 +233,25 @@ std::vector<fs::path> writeAnalysisPlots(const fs::path& dir, const analysis::Be
         plot.line(*panels[k].values, z, panels[k].colour, 2.0f);
         for (std::size_t i = 0; i < z.size(); ++i) list->AddCircleFilled(plot.toScreen((*panels[k].values)[i], z[i]), 3.0f, panels[k].colour);
       }
+      if (!stress) return;
+      // The stress beside the weight above (cos theta, and sin theta for the shear).
+      ui::Axis sx = fitted(weight, 0, z.size(), "m g / d^2");
+      sx.min = 0.0;
+      ui::Plot sp(list, ImVec2(10 + 3.0f * (w + 10), 10), ImVec2(w, size.y - 20), sx, height, "stress against z (d)");
+      sp.line(weight, z, kGrey, 1.5f);
+      sp.line(shearWeight, z, kGrey, 1.5f);
+      sp.line(zz, z, kChain, 2.0f);
+      sp.line(xz, z, kPeak, 2.0f);
+      sp.legend({{"sigma_zz", kChain}, {"-sigma_xz", kPeak}, {"weight above x cos, sin", kGrey}});
+      const auto& b = r.stressBalance;
+      ui::Axis fx{0.0, std::max(1.0, 1.5 * tanTheta), false, "-sigma_xz / sigma_zz"};
+      ui::Plot fp(list, ImVec2(10 + 4.0f * (w + 10), 10), ImVec2(w, size.y - 20), fx, height,
+                  fmt::format("friction: bulk {:.3f} +- {:.3f}, tan theta {:.3f}", b.friction, b.frictionSpread, tanTheta));
+      fp.line({tanTheta, tanTheta}, {0.0, z.back() + 0.5}, kGrey, 1.5f);
+      fp.line(friction, zFriction, kPeak, 2.0f);
+      for (std::size_t i = 0; i < zFriction.size(); ++i) list->AddCircleFilled(fp.toScreen(friction[i], zFriction[i]), 3.0f, kPeak);
+      fp.line({0.0, fx.max}, {b.from, b.from}, kGrey, 1.0f);
+      fp.line({0.0, fx.max}, {b.to, b.to}, kGrey, 1.0f);
     });
     written.push_back(prof);
   }

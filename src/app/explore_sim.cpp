@@ -288,7 +288,7 @@ void Simulation::loop() {
     const double dt = m_engine->config().dt;
     const auto steps = std::max<std::int64_t>(1, std::llround(m_sample / dt));
     const auto wallFrom = Clock::now();
-    m_engine->run(steps, [&](const core::Engine& e) { m_observer->accumulate(e.particles(), e.config().threads); });
+    m_engine->run(steps, [&](const core::Engine& e) { m_observer->accumulate(e); });
     const core::BedSample row = m_observer->take();
     m_rowTime.push_back(m_engine->time());
     m_rowVz.push_back(row.vzBed);

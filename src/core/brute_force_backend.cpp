@@ -21,6 +21,7 @@ class BruteForceBackend final : public ForceBackend {
                bool updateHistory, bool audit) override {
     const std::size_t n = p.size();
     m_audit.clear();
+    m_forces.clear();
     m_audited = audit;
     for (std::size_t i = 0; i < n; ++i) {
       const Vec f = p.mass[i] * gravity;
@@ -93,6 +94,8 @@ class BruteForceBackend final : public ForceBackend {
           m_audit.push_back({i, j, -dashpotForce, ft});
         }
         const Vec force = fnormal * normal + ft;
+        m_forces.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), {del.x(), del.y(), del.z()},
+                            {force.x(), force.y(), force.z()}});
         const Vec lever = normal.cross(ft);
         p.fx[i] += force.x();
         p.fy[i] += force.y();
@@ -136,6 +139,8 @@ class BruteForceBackend final : public ForceBackend {
       work.maxOverlap = std::max(work.maxOverlap, p.radius[a.i] + p.radius[a.j] - del.norm());
     }
   }
+
+  void contactForces(const Particles&, std::vector<ContactForce>& out) const override { out = m_forces; }
 
   std::vector<ContactHistory> history(const Particles&) const override {
     std::vector<ContactHistory> out;
@@ -200,6 +205,7 @@ class BruteForceBackend final : public ForceBackend {
     Vec tangential;  // the tangential force on i
   };
   std::vector<AuditRecord> m_audit;
+  std::vector<ContactForce> m_forces;  // the last pass's contacts
   bool m_audited = false;
 };
 

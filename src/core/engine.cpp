@@ -412,6 +412,11 @@ void Engine::startLedgerIfNeeded() {
 
 std::vector<ContactHistory> Engine::history() const { return m_backend->history(m_particles); }
 
+void Engine::contactForces(std::vector<ContactForce>& out) const {
+  out.clear();
+  if (m_forcesCurrent) m_backend->contactForces(m_particles, out);
+}
+
 void Engine::setHistory(const std::vector<ContactHistory>& history) {
   m_backend->setHistory(m_particles, history);
   m_forcesCurrent = false;

@@ -97,6 +97,17 @@ struct ContactHistory {
   std::array<double, 3> shear{0.0, 0.0, 0.0};
 };
 
+// One touching pair of the last force computation, as the force pass saw it: grains i and j (indices in the
+// particles' current order), their separation x_i - x_j across the periodic image of the contact (d) and the
+// contact's whole force on i (normal spring and dashpot, tangential; mg). Positions do not change between a
+// step's force pass and its end, so the separation is the current one.
+struct ContactForce {
+  std::uint32_t i = 0;
+  std::uint32_t j = 0;
+  std::array<double, 3> separation{0.0, 0.0, 0.0};
+  std::array<double, 3> force{0.0, 0.0, 0.0};
+};
+
 struct EngineStats {
   std::uint64_t rebuilds = 0;  // neighbour-list builds so far
   std::size_t pairs = 0;       // pairs in the current neighbour list
@@ -120,6 +131,9 @@ class ForceBackend {
   virtual void contactWork(const Particles& particles, const std::vector<double>& finalVelocity, double dt,
                            ContactWork& work) const = 0;
   virtual std::vector<ContactHistory> history(const Particles& particles) const = 0;
+  // Every contact of the last force computation (grain pairs; not the pour's floor), into `out` (resized).
+  // Empty when no force pass has run since the list was dropped (contactsReady() false).
+  virtual void contactForces(const Particles& particles, std::vector<ContactForce>& out) const = 0;
   // Replaces the history (by grain id); the next compute rebuilds the neighbour list.
   virtual void setHistory(const Particles& particles, const std::vector<ContactHistory>& history) = 0;
   virtual EngineStats stats() const = 0;
@@ -173,6 +187,9 @@ class Engine {
                     double time);
 
   std::vector<ContactHistory> history() const;
+  // The contacts of the last force pass with their forces (see ContactForce); empty before the first step or
+  // right after an edit of the grains, until the next force pass.
+  void contactForces(std::vector<ContactForce>& out) const;
   void setHistory(const std::vector<ContactHistory>& history);
   EngineStats stats() const;
 

@@ -31,6 +31,7 @@ void BedObserver::resetSums() {
   m_sum.vxLayers.assign(m_bins, 0.0);
   m_sum.phiLayers.assign(m_bins, 0.0);
   m_sum.temperatureLayers.assign(m_bins, 0.0);
+  for (auto* v : {&m_sum.stressXxLayers, &m_sum.stressYyLayers, &m_sum.stressZzLayers, &m_sum.stressXzLayers}) v->assign(m_bins, 0.0);
   m_bin.assign(kBinFields * m_bins, 0.0);
 }
 
@@ -39,7 +40,44 @@ BedObserver::BedObserver(std::size_t layers, double layerWidth, double surface)
   resetSums();
 }
 
-void BedObserver::accumulate(const Particles& p, int threads) {
+void BedObserver::accumulate(const Engine& engine) {
+  const bool profiles = m_steps % kProfileEvery == 0;
+  if (profiles) engine.contactForces(m_contacts);
+  accumulate(engine.particles(), engine.config().threads, profiles ? &m_contacts : nullptr);
+}
+
+// Each contact's f (x) d, shared among the bins its centre-to-centre segment crosses by the share of its height
+// in each (a horizontal segment: all in its bin). Summed in contact order, the same for any thread count.
+void BedObserver::addContactStress(const std::vector<ContactForce>& contacts, const Particles& p) {
+  const std::size_t bins = m_bins;
+  double* xx = m_bin.data() + 16 * bins;
+  double* yy = xx + bins;
+  double* zz = yy + bins;
+  double* xz = zz + bins;
+  const double invWidth = 1.0 / m_width;
+  for (const ContactForce& c : contacts) {
+    const double dz = c.separation[2];
+    const double top = p.z[c.i], bottom = top - dz;
+    const double lo = std::min(top, bottom), hi = std::max(top, bottom);
+    const double sxx = c.force[0] * c.separation[0], syy = c.force[1] * c.separation[1];
+    const double szz = c.force[2] * dz, sxz = c.force[0] * dz;
+    const auto first = static_cast<std::ptrdiff_t>(std::floor(lo * invWidth));
+    const auto last = static_cast<std::ptrdiff_t>(std::floor(hi * invWidth));
+    for (std::ptrdiff_t b = std::max<std::ptrdiff_t>(first, 0); b <= last && b < static_cast<std::ptrdiff_t>(bins); ++b) {
+      const double share = hi > lo ? (std::min(hi, static_cast<double>(b + 1) * m_width) -
+                                      std::max(lo, static_cast<double>(b) * m_width)) / (hi - lo)
+                                   : 1.0;
+      if (share <= 0.0) continue;
+      const auto k = static_cast<std::size_t>(b);
+      xx[k] += share * sxx;
+      yy[k] += share * syy;
+      zz[k] += share * szz;
+      xz[k] += share * sxz;
+    }
+  }
+}
+
+void BedObserver::accumulate(const Particles& p, int threads, const std::vector<ContactForce>* contacts) {
   // Sums over fixed chunks of grains (in parallel), then over the chunks in order: the same rounding
   // whatever the thread count.
   constexpr std::size_t kChunk = 2048;
@@ -95,6 +133,14 @@ void BedObserver::accumulate(const Particles& p, int threads) {
           bin[4 * bins + k] += p.vx[i] * p.vx[i];
           bin[5 * bins + k] += p.vy[i] * p.vy[i];
           bin[6 * bins + k] += p.vz[i] * p.vz[i];
+          bin[8 * bins + k] += mass;
+          bin[9 * bins + k] += mass * p.vx[i];
+          bin[10 * bins + k] += mass * p.vy[i];
+          bin[11 * bins + k] += mass * p.vz[i];
+          bin[12 * bins + k] += mass * p.vx[i] * p.vx[i];
+          bin[13 * bins + k] += mass * p.vy[i] * p.vy[i];
+          bin[14 * bins + k] += mass * p.vz[i] * p.vz[i];
+          bin[15 * bins + k] += mass * p.vx[i] * p.vz[i];
         }
       }
     }
@@ -110,6 +156,7 @@ void BedObserver::accumulate(const Particles& p, int threads) {
   }
   const double count = total[8];
   if (count == 0.0) return;
+  if (profiles && contacts && bins > 0) addContactStress(*contacts, p);
   m_sum.keTranslational += total[0] / count;
   m_sum.keRotational += total[1] / count;
   m_sum.vzBed += total[2] / count;
@@ -130,7 +177,20 @@ void BedObserver::accumulate(const Particles& p, int threads) {
       }
     }
     if (profiles) {
-      m_sum.phiLayers[b] += binVolume > 0.0 ? m_bin[7 * bins + b] / binVolume : std::numeric_limits<double>::quiet_NaN();
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      m_sum.phiLayers[b] += binVolume > 0.0 ? m_bin[7 * bins + b] / binVolume : nan;
+      // The momentum flux about the bin's mass-weighted mean velocity: sum m u_a u_b = sum m v_a v_b - M V_a V_b.
+      const double mass = m_bin[8 * bins + b];
+      const double px = m_bin[9 * bins + b], py = m_bin[10 * bins + b], pz = m_bin[11 * bins + b];
+      const double kxx = mass > 0.0 ? m_bin[12 * bins + b] - px * px / mass : 0.0;
+      const double kyy = mass > 0.0 ? m_bin[13 * bins + b] - py * py / mass : 0.0;
+      const double kzz = mass > 0.0 ? m_bin[14 * bins + b] - pz * pz / mass : 0.0;
+      const double kxz = mass > 0.0 ? m_bin[15 * bins + b] - px * pz / mass : 0.0;
+      const double inv = binVolume > 0.0 ? 1.0 / binVolume : nan;
+      m_sum.stressXxLayers[b] += (m_bin[16 * bins + b] + kxx) * inv;
+      m_sum.stressYyLayers[b] += (m_bin[17 * bins + b] + kyy) * inv;
+      m_sum.stressZzLayers[b] += (m_bin[18 * bins + b] + kzz) * inv;
+      m_sum.stressXzLayers[b] += (m_bin[19 * bins + b] + kxz) * inv;
     }
   }
   if (profiles) ++m_profileSteps;
@@ -150,7 +210,8 @@ BedSample BedObserver::take() {
     for (double& v : *layers) v *= scale;
   }
   const double profileScale = m_profileSteps > 0 ? 1.0 / static_cast<double>(m_profileSteps) : 0.0;
-  for (auto* layers : {&out.phiLayers, &out.temperatureLayers}) {
+  for (auto* layers : {&out.phiLayers, &out.temperatureLayers, &out.stressXxLayers, &out.stressYyLayers,
+                       &out.stressZzLayers, &out.stressXzLayers}) {
     for (double& v : *layers) v *= profileScale;
   }
   resetSums();

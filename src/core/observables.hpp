@@ -7,6 +7,7 @@
 #include <limits>
 #include <vector>
 
+#include "core/engine.hpp"
 #include "core/particles.hpp"
 
 namespace booming::core {
@@ -27,6 +28,14 @@ struct BedSample {
   // The granular temperature in the same bins: the mobile grains' velocity variance about the bin's mean
   // velocity, averaged over x, y and z ((g d); 0 for bins with fewer than two grains).
   std::vector<double> temperatureLayers;
+  // The stress in the same bins (m g / d^2, compressive positive, sampled with the solid fraction; NaN until the
+  // observer knows the cell's area): the contacts' f_a d_b split over the bins along each centre-to-centre
+  // segment by the share of its height in each (f the force on the upper end's grain, d its separation), plus
+  // the mobile grains' momentum flux m u_a u_b about the bin's mass-weighted mean velocity, over lx ly w.
+  // stressXz is the downslope force per area across a horizontal plane on the material below it from the
+  // material above, with a minus sign (the tensor's xz component: negative in a flow down the slope), so the
+  // steady-flow balance reads -stressXz / stressZz = tan theta.
+  std::vector<double> stressXxLayers, stressYyLayers, stressZzLayers, stressXzLayers;
   // The energy ledger at the sample's end since the run stage began (all grains, m g d; NaN without the
   // audit): see core::EnergyLedger.
   double energyGravity = std::numeric_limits<double>::quiet_NaN();
@@ -49,7 +58,10 @@ class BedObserver {
   // The cell's area lx ly (d^2), for the solid fraction.
   void setCellArea(double area) { m_area = area; }
   // Adds the current state to the running average (on `threads` threads; the same sums for any count).
-  void accumulate(const Particles& particles, int threads = 1);
+  // Without `contacts` the stress holds only the momentum flux.
+  void accumulate(const Particles& particles, int threads = 1, const std::vector<ContactForce>* contacts = nullptr);
+  // The same for an engine's current step, with its contacts' forces on the steps that sample the stress.
+  void accumulate(const Engine& engine);
   std::size_t accumulated() const { return m_steps; }
   // The average since the last call (or construction); resets the running sums.
   BedSample take();
@@ -67,12 +79,16 @@ class BedObserver {
   BedSample m_sum;
   double m_area = 0.0;
   void resetSums();
-  static constexpr std::size_t kBinFields = 9;  // vz, n, vx, vy, vx^2, vy^2, vz^2, volume, (pad)
+  // vz, n, vx, vy, vx^2, vy^2, vz^2, volume, m, m vx, m vy, m vz, m vx^2, m vy^2, m vz^2, m vx vz, then the
+  // contacts' xx, yy, zz, xz.
+  static constexpr std::size_t kBinFields = 20;
   static constexpr std::size_t kProfileEvery = 8;  // steps between the solid fraction's and temperature's samples
   std::size_t m_profileSteps = 0;
   std::vector<double> m_bin;  // kBinFields x bins, summed over the chunks
   std::vector<double> m_partial;      // per chunk of grains (scratch)
   std::vector<double> m_partialBins;
+  std::vector<ContactForce> m_contacts;  // scratch for accumulate(const Engine&)
+  void addContactStress(const std::vector<ContactForce>& contacts, const Particles& particles);
 };
 
 }  // namespace booming::core

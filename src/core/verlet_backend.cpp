@@ -151,6 +151,17 @@ class VerletBackend final : public ForceBackend {
     return out;
   }
 
+  void contactForces(const Particles& p, std::vector<ContactForce>& out) const override {
+    out.clear();
+    if (!m_valid || m_out.fx.size() < m_contactSlot.size()) return;
+    out.resize(m_contactSlot.size());
+    for (std::size_t c = 0; c < m_contactSlot.size(); ++c) {
+      ContactForce& f = out[c];
+      contactVector(p, c, f.i, f.j, f.separation[0], f.separation[1], f.separation[2]);
+      f.force = {m_out.fx[c], m_out.fy[c], m_out.fz[c]};
+    }
+  }
+
   void setHistory(const Particles&, const std::vector<ContactHistory>& history) override {
     // Stored by id and attached to list slots at the next rebuild.
     m_pendingHistory.clear();

@@ -243,6 +243,15 @@ const LayeredName kLayered[] = {
     {"temperature_layers", "g d", &core::BedSample::temperatureLayers,
      "granular temperature: the mobile grains' velocity variance about the bin's mean velocity, averaged over x, y "
      "and z (0 for bins with fewer than two grains)"},
+    {"stress_xx_layers", "m g / d^2", &core::BedSample::stressXxLayers,
+     "stress xx, compressive positive: contacts (f_x d_x shared over the bins along each centre-to-centre segment) "
+     "plus the mobile grains' momentum flux about the bin's mean velocity, over lx ly w"},
+    {"stress_yy_layers", "m g / d^2", &core::BedSample::stressYyLayers, "stress yy, the same way"},
+    {"stress_zz_layers", "m g / d^2", &core::BedSample::stressZzLayers,
+     "stress zz, the same way: the weight of what lies above, cos theta, in a steady uniform flow"},
+    {"stress_xz_layers", "m g / d^2", &core::BedSample::stressXzLayers,
+     "stress xz (f_x d_z): minus the downslope force per area across a horizontal plane from the material above; "
+     "-stress_xz / stress_zz = tan theta in a steady uniform flow"},
 };
 
 }  // namespace

@@ -398,7 +398,7 @@ struct Runner::Impl {
     timed("run", total, [&] {
       while (stageStep < total) {
         const std::int64_t n = std::min(sampleSteps, total - stageStep);
-        engine->run(n, [&](const core::Engine& e) { observer->accumulate(e.particles(), e.config().threads); });
+        engine->run(n, [&](const core::Engine& e) { observer->accumulate(e); });
         stageStep += n;
         core::BedSample row = observer->take();
         std::optional<core::EnergyLedger> ledger;

@@ -1,5 +1,6 @@
 // The paper's protocol on a small cell (8 d x 8 d, 600 grains, kn = 2e4): after the pour the fixed base
-// covers the floor; at 30 degrees the flow keeps accelerating; at 15 degrees it stops within 50 sqrt(d/g).
+// covers the floor; at 30 degrees the flow keeps accelerating; at 15 degrees it stops within 50 sqrt(d/g),
+// and then its contacts carry its weight (the stress profile's balance).
 // The flows start from the state.h5 that the pour and tilt left (a stage started from a saved state).
 
 #include <gtest/gtest.h>
@@ -127,6 +128,47 @@ TEST_F(Protocol, FlowAtFifteenDegreesStops) {
   EXPECT_GE(stopped, 0.0) << "still flowing after 50 sqrt(d/g): vx = " << vx.value.back();
   EXPECT_LT(std::abs(vx.value.back()), 1e-2);
   std::cout << "15 degrees: mean downslope velocity below 1e-2 after " << stopped << " sqrt(d/g)\n";
+}
+
+// A bed at rest on a slope holds itself up by its contacts alone: across every horizontal plane the material
+// above presses down with its weight times cos theta and pulls downslope with its weight times sin theta.
+// The stopped 15-degree bed's stress profile (the last sample, averaged over 0.5 sqrt(d/g)) against the
+// weight of the grains whose centres lie above each height, averaged over each bin, from its final state.
+TEST_F(Protocol, StoppedBedCarriesItsWeightThroughItsContacts) {
+  if (!fs::exists(root / "fifteen" / "series.h5")) flow(15.0, 50.0, "fifteen");
+  const io::SavedState state = io::readState(root / "fifteen" / "state.h5");
+  const io::SeriesColumn zz = io::readSeries(root / "fifteen" / "series.h5", "stress_zz_layers");
+  const io::SeriesColumn xz = io::readSeries(root / "fifteen" / "series.h5", "stress_xz_layers");
+  const std::size_t bins = zz.columns, last = zz.value.size() / bins - 1;
+  const double area = state.box.lx * state.box.ly, theta = 15.0 * 3.14159265358979323846 / 180.0;
+  double base = 0.0, surface = 0.0;
+  for (std::size_t i = 0; i < state.particles.size(); ++i) {
+    if (state.particles.fixed[i]) base = std::max(base, state.particles.z[i]);
+    else surface = std::max(surface, state.particles.z[i]);
+  }
+  std::size_t checked = 0;
+  double worstWeight = 0.0, worstFriction = 0.0;
+  for (std::size_t b = 0; b < bins; ++b) {
+    const double z0 = static_cast<double>(b), z1 = z0 + 1.0;  // the default layer width is 1 d
+    if (z0 < base + 1.0 || z1 > surface - 2.0) continue;
+    // The weight above height z, averaged over the bin: each mobile grain above contributes m times the part
+    // of the bin below its centre.
+    double weight = 0.0;
+    for (std::size_t i = 0; i < state.particles.size(); ++i) {
+      if (state.particles.fixed[i]) continue;
+      weight += state.particles.mass[i] * std::clamp(state.particles.z[i] - z0, 0.0, 1.0);
+    }
+    weight /= area;
+    const double sigmaZz = zz.value[last * bins + b], sigmaXz = xz.value[last * bins + b];
+    EXPECT_NEAR(sigmaZz / (weight * std::cos(theta)), 1.0, 0.005) << "bin " << b;
+    EXPECT_NEAR(-sigmaXz / sigmaZz, std::tan(theta), 0.003) << "bin " << b;
+    worstWeight = std::max(worstWeight, std::abs(sigmaZz / (weight * std::cos(theta)) - 1.0));
+    worstFriction = std::max(worstFriction, std::abs(-sigmaXz / sigmaZz - std::tan(theta)));
+    ++checked;
+  }
+  EXPECT_GE(checked, 3u);
+  std::cout << "15 degrees at rest: the stress balance in " << checked << " bins: sigma_zz / weight within "
+            << worstWeight << " of 1, -sigma_xz / sigma_zz within " << worstFriction << " of tan theta\n";
 }
 
 }  // namespace

@@ -187,3 +187,52 @@ TEST(H5md, VelocityProfileBinsTheMobileGrainsByHeightAndIsWrittenWithTheSeries) 
   EXPECT_DOUBLE_EQ(column.value[2], 5.0);
   std::filesystem::remove_all(dir);
 }
+
+TEST(H5md, StressProfileSharesEachContactAlongItsSegmentAndAddsTheMomentumFlux) {
+  // Grains far apart (the observer takes the contacts it is given): i at z = 2.25 over j at z = 1.25, one
+  // contact across bins 1 and 2 (3/4 of its height in bin 1); a horizontal contact at z = 3.5; two grains at
+  // z = 4.5 moving with velocities (1, 0, 1) and (-1, 0, -1) about their mean of zero.
+  booming::core::Particles p;
+  p.add(1, 1.0, 1.0, 2.25, 0.5, 1.0, false);
+  p.add(2, 1.2, 1.0, 1.25, 0.5, 1.0, false);
+  p.add(3, 1.0, 3.0, 3.5, 0.5, 1.0, false);
+  p.add(4, 2.0, 3.0, 3.5, 0.5, 1.0, false);
+  p.add(5, 1.0, 1.0, 4.5, 0.5, 1.0, false);
+  p.add(6, 3.0, 1.0, 4.5, 0.5, 1.0, false);
+  p.add(7, 3.0, 3.0, 6.5, 0.5, 1.0, false);  // sets the bins' extent
+  p.vx[4] = 1.0, p.vz[4] = 1.0, p.vx[5] = -1.0, p.vz[5] = -1.0;
+  std::vector<booming::core::ContactForce> contacts(2);
+  contacts[0] = {0, 1, {-0.2, 0.0, 1.0}, {-0.3, 0.1, 2.0}};  // the force on grain 0 (the upper one)
+  contacts[1] = {3, 2, {1.0, 0.0, 0.0}, {1.5, 0.0, 0.25}};
+  booming::core::BedObserver observer(p, 1.0);
+  const double volume = 16.0;  // lx ly w = 16 x 1
+  observer.setCellArea(volume);
+  observer.accumulate(p, 1, &contacts);
+  const booming::core::BedSample s = observer.take();
+  ASSERT_GE(s.stressZzLayers.size(), 6u);
+  EXPECT_NEAR(s.stressZzLayers[1], 0.75 * 2.0 * 1.0 / volume, 1e-15);
+  EXPECT_NEAR(s.stressZzLayers[2], 0.25 * 2.0 * 1.0 / volume, 1e-15);
+  EXPECT_NEAR(s.stressXzLayers[1], 0.75 * -0.3 * 1.0 / volume, 1e-15);
+  EXPECT_NEAR(s.stressXxLayers[1], 0.75 * -0.3 * -0.2 / volume, 1e-15);
+  EXPECT_NEAR(s.stressYyLayers[2], 0.0, 1e-15);
+  // The horizontal contact: all in its bin, xx = f_x d_x, no zz or xz (d_z = 0).
+  EXPECT_NEAR(s.stressXxLayers[3], 1.5 / volume, 1e-15);
+  EXPECT_NEAR(s.stressZzLayers[3], 0.0, 1e-15);
+  EXPECT_NEAR(s.stressXzLayers[3], 0.0, 1e-15);
+  // The momentum flux: sum m u_x u_z = 2, m u_z u_z = 2, m u_x u_x = 2 over the bin's volume.
+  EXPECT_NEAR(s.stressXzLayers[4], 2.0 / volume, 1e-15);
+  EXPECT_NEAR(s.stressZzLayers[4], 2.0 / volume, 1e-15);
+  EXPECT_NEAR(s.stressXxLayers[4], 2.0 / volume, 1e-15);
+  EXPECT_NEAR(s.stressYyLayers[4], 0.0, 1e-15);
+  EXPECT_NEAR(s.stressZzLayers[0], 0.0, 1e-15);
+  // Without contacts only the momentum flux remains; without the cell's area, none.
+  booming::core::BedObserver bare(p, 1.0);
+  bare.setCellArea(volume);
+  bare.accumulate(p);
+  const booming::core::BedSample b = bare.take();
+  EXPECT_NEAR(b.stressZzLayers[1], 0.0, 1e-15);
+  EXPECT_NEAR(b.stressZzLayers[4], 2.0 / volume, 1e-15);
+  booming::core::BedObserver unknown(p, 1.0);
+  unknown.accumulate(p, 1, &contacts);
+  EXPECT_TRUE(std::isnan(unknown.take().stressZzLayers[1]));
+}

@@ -160,6 +160,55 @@ TEST(NeighborList, VerletForcesEqualBruteForceAcrossImagesAndRebuildsWithHistory
   }
 }
 
+// The contacts each backend reports (for the stress) are the forces it applied: per grain they sum to the
+// force less gravity, and the two backends list the same pairs with the same separation and force.
+TEST(NeighborList, ReportedContactForcesAreTheAppliedOnesInBothBackends) {
+  Box box;
+  const Particles start = randomPacking(4, box, 0.1);
+  Engine fast(start, box, frictionalConfig(NeighborMethod::VerletList, 0.05));
+  Engine reference(start, box, frictionalConfig(NeighborMethod::BruteForce, 0.05));
+  fast.run(40);
+  reference.restoreState(fast.particles(), fast.history(), fast.stepCount(), fast.time());
+  fast.run(1);
+  reference.run(1);
+  std::map<std::pair<std::int64_t, std::int64_t>, ContactForce> byPair;
+  for (Engine* e : {&fast, &reference}) {
+    std::vector<ContactForce> contacts;
+    e->contactForces(contacts);
+    ASSERT_EQ(contacts.size(), e->stats().contacts);
+    const Particles& p = e->particles();
+    std::vector<Eigen::Vector3d> sum(p.size(), Eigen::Vector3d::Zero());
+    for (const auto& c : contacts) {
+      const Eigen::Vector3d f(c.force[0], c.force[1], c.force[2]);
+      sum[c.i] += f;
+      sum[c.j] -= f;
+      // The separation is x_i - x_j of a touching pair.
+      const Eigen::Vector3d d(c.separation[0], c.separation[1], c.separation[2]);
+      EXPECT_LT(d.norm(), p.radius[c.i] + p.radius[c.j]);
+      const auto key = std::make_pair(p.id[c.i], p.id[c.j]);
+      if (e == &fast) {
+        byPair[key] = c;
+      } else {
+        const auto swapped = std::make_pair(key.second, key.first);
+        const bool same = byPair.count(key) > 0;
+        ASSERT_TRUE(same || byPair.count(swapped)) << key.first << "-" << key.second;
+        const ContactForce& other = same ? byPair[key] : byPair[swapped];
+        const double sign = same ? 1.0 : -1.0;
+        for (int k = 0; k < 3; ++k) {
+          EXPECT_NEAR(c.separation[k], sign * other.separation[k], 1e-12);
+          EXPECT_NEAR(c.force[k], sign * other.force[k], 1e-13 * e->config().contact.kn);  // round-off of kn d
+        }
+      }
+    }
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.fixed[i]) continue;
+      const Eigen::Vector3d applied = Eigen::Vector3d(p.fx[i], p.fy[i], p.fz[i]) - p.mass[i] * e->config().gravity;
+      EXPECT_LT((applied - sum[i]).norm(), 1e-12 * e->config().contact.kn) << "grain " << i;
+    }
+  }
+  EXPECT_GT(byPair.size(), start.size() / 2);
+}
+
 TEST(NeighborList, VerletForcesEqualBruteForceForTheNonlinearLaws) {
   // The vectorised kernel's Hertz and soft-layer branches against the reference backend's shared law.
   for (NormalLaw law : {NormalLaw::Hertz, NormalLaw::SoftHertz}) {
