@@ -242,16 +242,16 @@ std::vector<fs::path> writeAnalysisPlots(const fs::path& dir, const analysis::Be
       sp.line(shearWeight, z, kGrey, 1.5f);
       sp.line(zz, z, kChain, 2.0f);
       sp.line(xz, z, kPeak, 2.0f);
-      sp.legend({{"sigma_zz", kChain}, {"-sigma_xz", kPeak}, {"weight above x cos, sin", kGrey}});
+      sp.legend({{"s_zz", kChain}, {"-s_xz", kPeak}, {"weight", kGrey}});
       const auto& b = r.stressBalance;
-      ui::Axis fx{0.0, std::max(1.0, 1.5 * tanTheta), false, "-sigma_xz / sigma_zz"};
+      ui::Axis fx{std::max(0.0, tanTheta - 0.2), tanTheta + 0.2, false, "-s_xz / s_zz (grey: tan theta)"};
       ui::Plot fp(list, ImVec2(10 + 4.0f * (w + 10), 10), ImVec2(w, size.y - 20), fx, height,
-                  fmt::format("friction: bulk {:.3f} +- {:.3f}, tan theta {:.3f}", b.friction, b.frictionSpread, tanTheta));
+                  fmt::format("bulk {:.3f}, tan theta {:.3f}", b.friction, tanTheta));
       fp.line({tanTheta, tanTheta}, {0.0, z.back() + 0.5}, kGrey, 1.5f);
       fp.line(friction, zFriction, kPeak, 2.0f);
       for (std::size_t i = 0; i < zFriction.size(); ++i) list->AddCircleFilled(fp.toScreen(friction[i], zFriction[i]), 3.0f, kPeak);
-      fp.line({0.0, fx.max}, {b.from, b.from}, kGrey, 1.0f);
-      fp.line({0.0, fx.max}, {b.to, b.to}, kGrey, 1.0f);
+      fp.line({fx.min, fx.max}, {b.from, b.from}, kGrey, 1.0f);  // the bulk's ends
+      fp.line({fx.min, fx.max}, {b.to, b.to}, kGrey, 1.0f);
     });
     written.push_back(prof);
   }

@@ -32,7 +32,9 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// A study's settings: the quick one from shipped steady states, or the paper's from the protocol.
+// A study's settings: the quick one and the paper's, both from prepared steady flows at kn = 2e4 and theta = 20
+// (assets/reproduce: five shipped, N = 24000 and 32000 made by scripts/prepare-reproduce for the full study),
+// or the smoke test's tiny beds through the whole protocol.
 struct Plan {
   bool quick = true;
   bool smoke = false;
@@ -86,8 +88,8 @@ std::string stateName(double grains, double sigma) {
   return fmt::format("n{}", static_cast<long>(grains));
 }
 
-// One point: the paper's defaults with `sets`; in the quick plan from the shipped steady state of (grains,
-// sigma) at kn = 2e4, ramped to the point's kn and held at its theta for the ramp time.
+// One point: the paper's defaults with `sets`; from the prepared steady state of (grains, sigma) at kn = 2e4,
+// ramped to the point's kn and held at its theta for the ramp time where either differs.
 scene::Scene pointScene(const Plan& plan, const std::string& name, double grains, double sigma, double kn, double theta,
                         double record, int threads) {
   scene::Scene s;
@@ -99,13 +101,18 @@ scene::Scene pointScene(const Plan& plan, const std::string& name, double grains
     // Beds of a few hundred grains on 8 d x 8 d, poured and tilted briefly: every stage, few seconds each.
     sets.insert(sets.end(), {"box.lx=8", "box.ly=8", "pour.time=4", "tilt.time=2"});
     if (grains == 8000) sets[0] = "grains.count=400";
-  } else if (plan.quick) {
-    const fs::path state = scene::sceneDirectory().parent_path() / "reproduce" / (stateName(grains, sigma) + ".h5");
+  } else {
+    const std::string stateFile = stateName(grains, sigma);
+    const fs::path state = scene::sceneDirectory().parent_path() / "reproduce" / (stateFile + ".h5");
     if (!fs::exists(state)) {
-      throw std::invalid_argument(state.string() + " is missing: reproduce --quick starts from the shipped steady "
-                                                   "states; make them with scripts/prepare-reproduce");
+      throw std::invalid_argument(state.string() + " is missing: booming reproduce starts from prepared steady flows; "
+                                  "make it with scripts/prepare-reproduce " + stateFile + " (the full study's N = 24000 and "
+                                  "32000 are not shipped: about 1 and 1.5 hours on 2 cores)");
     }
-    sets.insert(sets.end(), {"start.from=state", "start.file=" + state.string(), "start.stage=ramp"});
+    // The states flow at kn = 2e4 and theta = 20: a point at those values starts its record at once; any other
+    // ramps for ramp.time first (kn geometrically, theta at once), so its record starts as long after the change.
+    const bool unchanged = kn == 2e4 && theta == 20.0;
+    sets.insert(sets.end(), {"start.from=state", "start.file=" + state.string(), unchanged ? "start.stage=run" : "start.stage=ramp"});
   }
   for (const auto& a : sets) scene::applyOverride(s, a);
   if (threads > 0) s.threads = threads;
@@ -175,6 +182,29 @@ std::string exponentText(const analysis::PowerLaw& p) {
 
 int reproduceCommand(const ReproduceOptions& o) {
   const Plan plan = planFor(o.quick, o.smoke);
+  if (!plan.smoke) {
+    // Every prepared state the plan starts from, checked before hours of runs.
+    std::vector<std::string> missing;
+    std::vector<std::pair<double, double>> needed = {{8000, 0.0}};
+    for (double n : plan.grains) needed.push_back({n, 0.0});
+    for (double sg : plan.sigma) needed.push_back({8000, sg});
+    for (const auto& [n, sg] : needed) {
+      const std::string name = stateName(n, sg);
+      if (!fs::exists(scene::sceneDirectory().parent_path() / "reproduce" / (name + ".h5")) &&
+          std::find(missing.begin(), missing.end(), name) == missing.end()) {
+        missing.push_back(name);
+      }
+    }
+    if (!missing.empty()) {
+      std::string names;
+      for (const auto& m : missing) names += " " + m;
+      throw std::invalid_argument(fmt::format("booming reproduce{} starts from prepared steady flows and{} {} missing: make {} "
+                                              "with scripts/prepare-reproduce{} (N = 24000 and 32000 take about 1 and 1.5 "
+                                              "hours on 2 cores; only the quick study's five are shipped)",
+                                              plan.quick ? " --quick" : "", names, missing.size() == 1 ? "is" : "are",
+                                              missing.size() == 1 ? "it" : "them", names));
+    }
+  }
   const fs::path root = o.output;
   fs::create_directories(root);
   const auto started = std::chrono::steady_clock::now();
@@ -219,16 +249,25 @@ int reproduceCommand(const ReproduceOptions& o) {
   }
   // 4. A bed at rest: the protocol with a final theta = 0.
   run("theta-0", pointScene(plan, "theta-0", 8000, 0.0, 2e4, 0.0, plan.record, o.threads));
-  // 5. The angle of repose: bisection on theta between a bed that stops and one that flows.
+  // 5. The angle of repose: bisection on theta between a bed that stops and one that flows. A step "stops" when
+  // its flow is at rest at the record's end (|vx_bed| < 1e-2) or decelerates: the mean vx_bed of the record's
+  // second half below that of its first half by more than kStopping (a flow held at its angle of repose or
+  // above keeps its speed; the shipped states' own trend is below 1% per 25 sqrt(d/g)).
+  constexpr double kStopping = 0.05;
   double lo = 15.0, hi = 25.0;
-  std::vector<std::pair<double, double>> tried;  // theta, final speed
+  struct Step {
+    double theta, speed, drift;
+    bool stops;
+  };
+  std::vector<Step> tried;
   for (int k = 0; k < plan.bisection; ++k) {
     const double theta = 0.5 * (lo + hi);
     const std::string name = fmt::format("repose-{:.4f}", theta);
     run(name, pointScene(plan, name, 8000, 0.0, 2e4, theta, plan.bisectionRecord, o.threads));
-    const double v = finalSpeed(root / name);
-    tried.push_back({theta, v});
-    (v < 1e-2 ? lo : hi) = theta;
+    const double v = finalSpeed(root / name), change = drift(root / name);
+    const bool stops = v < 1e-2 || change < -kStopping;
+    tried.push_back({theta, v, change, stops});
+    (stops ? lo : hi) = theta;
   }
   const double repose = 0.5 * (lo + hi), reposeError = 0.5 * (hi - lo);
   // 6. Beyond the paper: Hertz contacts over depth, a soft surface layer over its thickness (beds at rest).
@@ -427,10 +466,11 @@ int reproduceCommand(const ReproduceOptions& o) {
   ui::writeFigure(root / "repose.png", 960, 400, [&](ImVec2 size) {
     ui::Plot plot(ImGui::GetForegroundDrawList(), ImVec2(10, 10), ImVec2(size.x - 20, size.y - 20),
                   ui::Axis{14.0, 26.0, false, "theta, degrees"}, ui::Axis{1e-4, 10.0, true, ""},
-                  fmt::format("bisection: mean |vx_bed| over the last 2 sqrt(d/g); angle of repose {:.2f} +- {:.2f}", repose, reposeError));
-    for (const auto& [theta, v] : tried) {
-      ImGui::GetForegroundDrawList()->AddCircleFilled(plot.toScreen(theta, std::max(v, 1e-4)), 6.0f,
-                                                      v < 1e-2 ? IM_COL32(120, 190, 255, 255) : IM_COL32(255, 110, 110, 255));
+                  fmt::format("bisection: mean |vx_bed| over the last 2 sqrt(d/g) (blue: stops or decelerates); repose {:.2f} +- {:.2f}",
+                              repose, reposeError));
+    for (const auto& t : tried) {
+      ImGui::GetForegroundDrawList()->AddCircleFilled(plot.toScreen(t.theta, std::max(t.speed, 1e-4)), 6.0f,
+                                                      t.stops ? IM_COL32(120, 190, 255, 255) : IM_COL32(255, 110, 110, 255));
     }
     plot.line({14.0, 26.0}, {1e-2, 1e-2}, IM_COL32(200, 200, 200, 255), 1.0f);
     plot.marker(repose, IM_COL32(160, 230, 140, 255), "repose", true, 0.0f);
@@ -462,15 +502,38 @@ int reproduceCommand(const ReproduceOptions& o) {
   row("a bed at rest (final theta = 0) vibrates at the chain model's f = sqrt(kn)/(4 nL)",
       fmt::format("f_v = {:.3f} against {:.3f}: ratio {:.2f}", restF, restChain, restF / restChain),
       verdict(std::abs(restF / restChain - 1.0) <= 0.2));
+  {
+    // The steady-flow balance in the flowing beds at theta = 20 (the stiffness series' first point: kn = 2e4).
+    const fs::path d = root / knRuns.front();
+    const double friction = num(d, "friction"), spread = num(d, "friction_spread"), tanTheta = num(d, "tan_theta");
+    const double weight = num(d, "stress_zz_over_overburden");
+    row("(the steady flow the paper's runs assume) the bulk balances gravity: -sigma_xz / sigma_zz = tan theta, sigma_zz = the weight above",
+        std::isfinite(friction)
+            ? fmt::format("{}: -sigma_xz / sigma_zz = {:.4f} (spread over the bulk's bins {:.4f}) against tan 20 = {:.4f} ({:+.1f}%); "
+                          "sigma_zz / weight above = {:.4f}; over the {:g} sqrt(d/g) record, whose vertical oscillation swings the "
+                          "stress by tens of per cent (see {}/profiles.png)",
+                          knRuns.front(), friction, spread, tanTheta, 100.0 * (friction / tanTheta - 1.0), weight, plan.record,
+                          knRuns.front())
+            : "not measured (no stress in the series)",
+        std::isfinite(friction) ? verdict(std::abs(friction / tanTheta - 1.0) <= 0.03 && std::abs(weight - 1.0) <= 0.03) : "not measured");
+  }
   row("oscillations gone at sigma = 0.2 (prominence < 2), present at sigma = 0.05 (>= 10), equal records",
       fmt::format("prominence {:.1f} at sigma = 0.05, {:.1f} at sigma = 0.2 ({:g} sqrt(d/g) each)", sigmaSmall, sigmaLarge, plan.record),
       verdict(sigmaSmall >= 10.0 && sigmaLarge < 2.0));
+  std::string steps;
+  for (const auto& t : tried) {
+    steps += fmt::format("{}{:.3f}: {} (vx_bed {:.3g}, halves {:+.1f}%)", steps.empty() ? "" : "; ", t.theta, t.stops ? "stops" : "flows",
+                         t.speed, 100.0 * t.drift);
+  }
   row("angle of repose of the default bed: 19.1 deg (the paper's)",
-      fmt::format("{:.2f} +- {:.2f} deg ({} bisection steps in [15, 25] deg, the ends assumed, not run; kn = 2e4; stopped: "
-                  "|vx_bed| < 1e-2 sqrt(gd) at the end of {:g} sqrt(d/g) after the ramp, starting from the prepared flow{})",
-                  repose, reposeError, plan.bisection, plan.bisectionRecord,
-                  std::all_of(tried.begin(), tried.end(), [](const auto& t) { return t.second >= 1e-2; })
-                      ? ": no step stopped, so this is an upper bound set by the record's length, not an angle of repose"
+      fmt::format("{:.2f} +- {:.2f} deg: {} bisection steps in the bracket [15, 25] deg (its ends taken as stopping and flowing, "
+                  "not run), kn = 2e4, each from the prepared flow at 20 deg, {:g} sqrt(d/g) at its theta after a {:g} "
+                  "sqrt(d/g) ramp; a step stops if |vx_bed| < 1e-2 sqrt(gd) at the end or the mean vx_bed of the "
+                  "record's second half is more than {:.0f}% below the first's (the bed decelerates), else it flows. "
+                  "Steps: {}{}",
+                  repose, reposeError, plan.bisection, plan.bisectionRecord, plan.ramp, 100.0 * kStopping, steps,
+                  std::none_of(tried.begin(), tried.end(), [](const Step& t) { return t.stops; })
+                      ? ". No step stopped: an upper bound set by the records' length, not an angle of repose"
                       : ""),
       verdict(std::abs(repose - 19.1) <= reposeError + 0.5));
   row("sqrt(g/d) = 220 Hz at d = 200 um", fmt::format("{:.1f} Hz (g = {:g})", unitHz, glass.gravity), verdict(std::abs(unitHz - 220) < 5));
@@ -538,10 +601,10 @@ int reproduceCommand(const ReproduceOptions& o) {
     if (!entry.is_directory() || !fs::exists(entry.path() / "summary.json")) continue;
     const fs::path d = entry.path();
     runWall += summaryNum(d, "wall_seconds");
-    runs += fmt::format("| {} | {:.0f} | {:.2f} | {:g} | {:g} | {:.4g} | {:.3g} | {:.3g} | {:+.3f} | {:.1f} |\n", d.filename().string(),
+    runs += fmt::format("| {} | {:.0f} | {:.2f} | {:g} | {:g} | {:.4g} | {:.3g} | {:.3g} | {:+.3f} | {:.3f} | {:.1f} |\n", d.filename().string(),
                         summaryNum(d, "grains"), summaryNum(d, "layers"), summaryNum(d, "kn"), summaryNum(d, "final_theta_deg"),
                         num(d, "refined_frequency"), num(d, "peak_ratio"), num(d, "amplitude"), drift(d),
-                        summaryNum(d, "wall_seconds"));
+                        num(d, "friction") / num(d, "tan_theta"), summaryNum(d, "wall_seconds"));
   }
   std::string notes;
   for (const auto& p : problems) notes += "- analysis failed for " + p + "\n";
@@ -551,8 +614,9 @@ int reproduceCommand(const ReproduceOptions& o) {
       const fs::path j = scene::sceneDirectory().parent_path() / "reproduce" / (std::string(name) + ".json");
       const double vx = io::readJsonNumber(j, "last_mean_vx_bed").value_or(std::nan(""));
       const double change = io::readJsonNumber(j, "last_change").value_or(std::nan(""));
-      states += fmt::format("| {} | {:.3f} | {:+.1f}% | {} |\n", name, vx, 100.0 * change,
-                            std::abs(change) < 0.02 || std::abs(vx) < 1e-2 ? "steady" : "**not steady**");
+      const double time = io::readJsonNumber(j, "time_at_theta_20").value_or(std::nan(""));
+      states += fmt::format("| {} | {:.0f} | {:.3f} | {:+.1f}% | {} |\n", name, time, vx, 100.0 * change,
+                            std::abs(change) < 0.01 || std::abs(vx) < 1e-2 ? "steady" : "**not steady**");
     }
   }
   const std::string report = fmt::format(
@@ -577,24 +641,29 @@ int reproduceCommand(const ReproduceOptions& o) {
       "peak with the standard error over 4 pieces, least-squares sinusoid amplitude, cross-spectral mode shape). "
       "Steadiness: the relative change of the mean vx_bed between the record's halves (drift; a bed at rest "
       "shows noise).\n\n"
-      "| run | N | nL | kn d/mg | theta | f_v | peak/background | amplitude | drift | wall s |\n"
-      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n{}\n{}{}",
+      "| run | N | nL | kn d/mg | theta | f_v | peak/background | amplitude | drift | bulk friction / tan theta | wall s |\n"
+      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n{}\n{}{}",
       plan.smoke ? " (smoke test)" : plan.quick ? " (quick)" : "",
       plan.smoke ? "**A smoke test of the machinery on beds of a few hundred grains: not the paper's numbers.**\n\n" : "",
       plan.smoke ? " --smoke" : plan.quick ? " --quick" : "", runWall, wall,
-      plan.quick ? "Quick: from the shipped steady states (assets/reproduce, 300 sqrt(d/g) at theta = 20 and kn d/mg = 2e4 "
-                   "after the protocol; scripts/prepare-reproduce), kn ramped to each point's value over 10 sqrt(d/g) at "
-                   "its theta, records of 40 sqrt(d/g)."
-                 : "Full: every point prepared by the protocol, the paper's records.",
+      plan.quick ? "Quick: from the shipped states (assets/reproduce: flows at theta = 20 and kn d/mg = 2e4 after the "
+                   "protocol, how steady in the last section), each point's record of 40 sqrt(d/g) at once where it keeps "
+                   "kn = 2e4 and theta = 20, else after 10 sqrt(d/g) at its theta while kn ramps to its value; 5 bisection "
+                   "steps of 20 sqrt(d/g)."
+                 : "Full: from the prepared states (assets/reproduce, N = 24000 and 32000 made by scripts/prepare-reproduce), "
+                   "the paper's kn up to 2e6 and N up to 32000, records of 200 sqrt(d/g), 8 bisection steps of 100.",
       table, knRuns.back(), o.diameter, beyond,
-      plan.quick ? "a shipped steady state, ramped for 10 sqrt(d/g) to its kn and theta" : "the protocol (pour, 30 deg, ramp)",
+      plan.smoke ? "the protocol (pour, 30 deg, ramp)"
+                 : "a prepared state (ramped for 10 sqrt(d/g) to its kn and theta where they differ from 2e4 and 20)",
       runs,
       states.empty() ? ""
-                     : "## The shipped states\n\nThe criterion: the mean vx_bed of the last two 25 sqrt(d/g) windows of the "
-                       "preparation (300 sqrt(d/g) at theta = 20 after the tilt) within 2%, or a bed at rest. A state that is not "
-                       "steady still decelerates: its points measure a slowing flow, and the paper's steady-state statements are "
-                       "tested only approximately.\n\n| state | last mean vx_bed | change per 25 sqrt(d/g) | |\n"
-                       "| --- | --- | --- | --- |\n" + states + "\n",
+                     : "## The shipped states\n\nEach poured, tilted to 30 degrees for 50 sqrt(d/g), then flowing at theta = 20 "
+                       "and kn d/mg = 2e4 for 300 sqrt(d/g) (150 for the polydisperse beds) and on by 50 at a time until steady "
+                       "(scripts/prepare-reproduce). The criterion: the least-squares line through the mean vx_bed of the last four "
+                       "25 sqrt(d/g) windows changes by less than 1% of their mean per window, or the bed is at rest. A state "
+                       "that is not steady still decelerates: its points measure a slowing flow, and the paper's steady-state "
+                       "statements are tested only approximately.\n\n| state | sqrt(d/g) at theta = 20 | last window's mean vx_bed | "
+                       "trend per 25 sqrt(d/g) | |\n| --- | --- | --- | --- | --- |\n" + states + "\n",
       notes.empty() ? "" : "## Problems\n\n" + notes);
   io::writeTextAtomically(root / "report.md", report);
   fmt::print("wrote {} ({:.0f} s)\n", (root / "report.md").string(), wall);

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # booming reproduce --smoke: the study's machinery end to end on beds of a few hundred grains (its numbers
 # are not the paper's, and the test asserts none of them): report.md has a verdict for each of the paper's
-# 11 statements, the beyond-the-paper section its 5 (Hertz beds, soft layer), a row per run, the plots are
+# 12 statements (the steady-flow stress balance among them), the beyond-the-paper section its 5 (Hertz beds, soft layer), a row per run, the plots are
 # PNG files, and a rerun skips every point.
 set -euo pipefail
 booming=$1
@@ -24,7 +24,7 @@ def table(header):
 
 statements = table("| the paper says | we measured | |")
 verdicts = [s.rsplit("|", 2)[1].strip() for s in statements]
-ok = len(statements) == 11 and all(v in ("agrees", "**disagrees**", "not measured") for v in verdicts)
+ok = len(statements) == 12 and all(v in ("agrees", "**disagrees**", "not measured") for v in verdicts)
 beyond = table("| statement | we measured | |")
 ok = ok and len(beyond) == 5 and all(b.rsplit("|", 2)[1].strip() in ("agrees", "**disagrees**", "not measured", "measured")
                                      for b in beyond)
