@@ -43,12 +43,6 @@ class StatusSink : public run::ProgressSink {
   std::int64_t m_total = 1;
 };
 
-double lightestMass(const core::Particles& p) {
-  double m = 1e300;
-  for (std::size_t i = 0; i < p.size(); ++i) m = std::min(m, p.mass[i]);
-  return p.size() ? m : 1.0;
-}
-
 }  // namespace
 
 Simulation::Simulation(scene::Scene scene, fs::path prepared, int threads)
@@ -136,7 +130,7 @@ void Simulation::prepare() {
     runner.run();
   }
   io::SavedState saved = io::readState(state);
-  m_lightest = lightestMass(saved.particles);
+  m_lightest = core::lightestMass(saved.particles);
   m_kn = m_targetKn = m_scene.kn;
   m_theta = m_scene.finalTheta();
   core::EngineConfig config;
@@ -297,9 +291,7 @@ void Simulation::loop() {
     for (std::size_t i = 0; i < p.size(); ++i) vz[rankOf(p.id[i])] = static_cast<float>(p.vz[i]);
     m_bank.step(vz.data());
     m_vzMode = vz;
-    bool fallen = false;
-    for (std::size_t i = 0; i < p.size() && !fallen; ++i) fallen = !p.fixed[i] && p.z[i] - p.radius[i] < m_scene.fixGap;
-    if (fallen) core::fixGrainsNearFloor(m_engine->editParticles(), 0.0, m_scene.fixGap);
+    core::fixFallenGrains(*m_engine, m_scene.fixGap);
     if (m_stepBudget > 0) --m_stepBudget;
     const double wall = std::chrono::duration<double>(Clock::now() - wallFrom).count();
     if (wall > 0.0) m_rate = m_rate > 0.0 ? 0.9 * m_rate + 0.1 * (m_sample / wall) : m_sample / wall;

@@ -396,12 +396,7 @@ class Explorer {
 
  private:
   RunFacts factsNow() const {
-    RunFacts f;
-    f.chain = m_chain;
-    f.sceneLine = fmt::format("{}: N = {}, nL = {:.1f}, theta = {:.2f} deg", m_sim.scene().name, m_radius.size(),
-                              m_sim.layers(), m_snap.theta);
-    f.stiffnessLine = fmt::format("kn = {:g} mg/d = {{:.3g}} N/m (glass), e_n = {:g}", m_snap.kn, m_sim.scene().restitution);
-    return f;
+    return factsOf(m_sim.scene().name, m_radius.size(), m_sim.layers(), m_chain, m_snap.theta, m_snap.kn, m_sim.scene().restitution);
   }
 
   void note(const std::string& text) {

@@ -48,14 +48,19 @@ RunningSpectra runningSpectra(const Series& s, std::size_t m, double chain, doub
   return r;
 }
 
-RunFacts factsOf(const scene::Scene& s, const core::Particles& particles, const core::Box& box) {
+RunFacts factsOf(const std::string& name, std::size_t grains, double layers, double chain, double theta, double kn,
+                 double restitution) {
   RunFacts f;
-  const double layers = core::layerCount(particles, box);
-  f.chain = core::chainModeFrequency(s.contact(), std::max(1.0, layers));
-  f.sceneLine = fmt::format("{}: N = {}, nL = {:.1f}, theta = {:g} deg", s.name, particles.size(), layers,
-                            s.finalTheta());
-  f.stiffnessLine = fmt::format("kn = {:g} mg/d = {{:.3g}} N/m (glass), e_n = {:g}", s.kn, s.restitution);
+  f.chain = chain;
+  f.sceneLine = fmt::format("{}: N = {}, nL = {:.1f}, theta = {:.4g} deg", name, grains, layers, theta);
+  f.stiffnessLine = fmt::format("kn = {:g} mg/d = {{:.3g}} N/m (glass), e_n = {:g}", kn, restitution);
   return f;
+}
+
+RunFacts factsOf(const scene::Scene& s, const core::Particles& particles, const core::Box& box) {
+  const double layers = core::layerCount(particles, box);
+  return factsOf(s.name, particles.size(), layers, core::chainModeFrequency(s.contact(), std::max(1.0, layers)), s.finalTheta(),
+                 s.kn, s.restitution);
 }
 
 std::string colourLabel(render::ColourMode mode, double modeFrequency, double band) {

@@ -55,6 +55,10 @@ struct RunFacts {
   std::string sceneLine, stiffnessLine;  // stiffnessLine has a {} for the N/m of glass at the chosen d
   double chain = 0.0;                    // the chain model's mode frequency, sqrt(g/d)
 };
+// The panel's two lines of facts: a run's name, grains, layers, chain-model frequency, theta (degrees), kn and e_n.
+RunFacts factsOf(const std::string& name, std::size_t grains, double layers, double chain, double theta, double kn,
+                 double restitution);
+// The same for a scene whose grains are these.
 RunFacts factsOf(const scene::Scene& s, const core::Particles& particles, const core::Box& box);
 
 std::string colourLabel(render::ColourMode mode, double modeFrequency, double band);

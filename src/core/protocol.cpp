@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "core/packing.hpp"
@@ -57,6 +58,20 @@ std::size_t fixGrainsNearFloor(Particles& p, double floorZ, double gap) {
     ++fixedNow;
   }
   return fixedNow;
+}
+
+std::size_t fixFallenGrains(Engine& engine, double gap) {
+  const Particles& p = engine.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!p.fixed[i] && p.z[i] - p.radius[i] < gap) return fixGrainsNearFloor(engine.editParticles(), 0.0, gap);
+  }
+  return 0;
+}
+
+double lightestMass(const Particles& particles) {
+  double m = std::numeric_limits<double>::infinity();
+  for (double v : particles.mass) m = std::min(m, v);
+  return std::isfinite(m) ? m : 1.0;
 }
 
 std::size_t mobileCount(const Particles& p) {

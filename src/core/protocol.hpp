@@ -27,7 +27,14 @@ Particles makePourLattice(const PourSpec& spec, std::mt19937_64& rng, Box& box);
 // many were fixed.
 std::size_t fixGrainsNearFloor(Particles& particles, double floorZ, double gap);
 
+// The same in a running engine, for the grains that reach the floor through a hole in the base: the grains are
+// edited (forces recomputed before the next step) only when one is that low. Returns how many were fixed.
+std::size_t fixFallenGrains(Engine& engine, double gap);
+
 std::size_t mobileCount(const Particles& particles);
+
+// The lightest grain's mass (1 for no grains): what the time step is chosen for.
+double lightestMass(const Particles& particles);
 
 // The number of layers nL = N_mobile / (Lx Ly) (the paper's 40 = 8000 / 200).
 double layerCount(const Particles& particles, const Box& box);

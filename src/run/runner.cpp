@@ -65,12 +65,6 @@ void jitter(core::Particles& p, double amount, std::mt19937_64& rng) {
   }
 }
 
-double lightestMass(const core::Particles& p) {
-  double m = std::numeric_limits<double>::infinity();
-  for (double v : p.mass) m = std::min(m, v);
-  return std::isfinite(m) ? m : 1.0;
-}
-
 }  // namespace
 
 std::vector<std::string> outputFiles() {
@@ -258,14 +252,7 @@ struct Runner::Impl {
   }
 
   // Grains that reached the floor height through a hole in the base join the base.
-  void fixFallen() {
-    const core::Particles& p = engine->particles();
-    bool any = false;
-    for (std::size_t i = 0; i < p.size() && !any; ++i) {
-      any = !p.fixed[i] && p.z[i] - p.radius[i] < scene.fixGap;
-    }
-    if (any) core::fixGrainsNearFloor(engine->editParticles(), 0.0, scene.fixGap);
-  }
+  void fixFallen() { core::fixFallenGrains(*engine, scene.fixGap); }
 
   // --- stages ----------------------------------------------------------------------------------------
   StageReport& report(const std::string& name) {
@@ -525,7 +512,7 @@ Runner::Runner(scene::Scene scene, fs::path outDir, ProgressSink* progress) : m_
       spec.spacing = s.spacing;
       core::Box box;
       core::Particles particles = core::makePourLattice(spec, m.rng, box);
-      m.lightest = lightestMass(particles);
+      m.lightest = core::lightestMass(particles);
       m.kn = s.preparationKn();
       m.engine = std::make_unique<core::Engine>(std::move(particles), box, m.configFor(m.kn, true));
       m.stage = "pour";
@@ -534,7 +521,7 @@ Runner::Runner(scene::Scene scene, fs::path outDir, ProgressSink* progress) : m_
     case scene::StartFrom::LammpsData: {
       io::LammpsData data = io::readLammpsData(s.file, {static_cast<int>(s.fixedType)});
       jitter(data.particles, s.jitter, m.rng);
-      m.lightest = lightestMass(data.particles);
+      m.lightest = core::lightestMass(data.particles);
       m.stage = s.stage.empty() ? "run" : s.stage;
       m.kn = m.stage == "run" ? s.kn : s.preparationKn();
       m.engine = std::make_unique<core::Engine>(std::move(data.particles), data.box, m.configFor(m.kn, m.stage == "pour"));
@@ -542,7 +529,7 @@ Runner::Runner(scene::Scene scene, fs::path outDir, ProgressSink* progress) : m_
     }
     case scene::StartFrom::State: {
       io::SavedState saved = io::readState(s.file);
-      m.lightest = lightestMass(saved.particles);
+      m.lightest = core::lightestMass(saved.particles);
       std::string savedStage = saved.strings.count("stage") ? saved.strings.at("stage") : "run";
       if (savedStage == "done") savedStage = "run";
       m.stage = s.stage.empty() ? savedStage : s.stage;
@@ -588,7 +575,7 @@ std::unique_ptr<Runner> Runner::resume(const fs::path& outDir, ProgressSink* pro
     r.dt = number("report_" + name + "_dt");
     r.grains = static_cast<std::int64_t>(saved.particles.size());
   }
-  m.lightest = lightestMass(saved.particles);
+  m.lightest = core::lightestMass(saved.particles);
   core::EngineConfig config = m.configFor(m.kn, number("floor") > 0.5);
   config.dt = number("dt");
   config.gravity = core::chuteGravity(m.thetaOf(m.stage));
