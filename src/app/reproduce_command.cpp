@@ -44,7 +44,7 @@ struct Plan {
   std::vector<double> sigma = {0.05, 0.2};
   int bisection = 5;
   double record = 40.0;            // sqrt(d/g)
-  double bisectionRecord = 20.0;
+  double bisectionRecord = 10.0;   // after the ramp
   double ramp = 10.0;
   // Beyond the paper (issue 9): beds at rest with Hertz contacts (assets/scenes/hertz-depth.toml) over
   // depth, and with a soft surface layer (soft-layer.toml) over its thickness delta_s.
@@ -130,6 +130,13 @@ scene::Scene shippedPoint(const Plan& plan, const std::string& sceneName, const 
   s.sweepSeeds.clear();
   for (const auto& a : sets) scene::applyOverride(s, a);
   scene::applyOverride(s, "integration.energy_audit=off");
+  // The quick study's beds are shipped prepared (scripts/prepare-reproduce): only their records run.
+  const fs::path state = scene::sceneDirectory().parent_path() / "reproduce" / (name + ".h5");
+  if (plan.quick && fs::exists(state)) {
+    for (const std::string& a : std::vector<std::string>{"start.from=state", "start.file=" + state.string(), "start.stage=run"}) {
+      scene::applyOverride(s, a);
+    }
+  }
   if (plan.smoke) {
     for (const char* a : {"pour.time=4", "tilt.time=2", "ramp.time=1", "run.time=4"}) scene::applyOverride(s, a);
   }
@@ -649,7 +656,7 @@ int reproduceCommand(const ReproduceOptions& o) {
       plan.quick ? "Quick: from the shipped states (assets/reproduce: flows at theta = 20 and kn d/mg = 2e4 after the "
                    "protocol, how steady in the last section), each point's record of 40 sqrt(d/g) at once where it keeps "
                    "kn = 2e4 and theta = 20, else after 10 sqrt(d/g) at its theta while kn ramps to its value; 5 bisection "
-                   "steps of 20 sqrt(d/g)."
+                   "steps of 10 sqrt(d/g) after the ramp; the beds at rest beyond the paper from shipped prepared beds."
                  : "Full: from the prepared states (assets/reproduce, N = 24000 and 32000 made by scripts/prepare-reproduce), "
                    "the paper's kn up to 2e6 and N up to 32000, records of 200 sqrt(d/g), 8 bisection steps of 100.",
       table, knRuns.back(), o.diameter, beyond,
