@@ -67,6 +67,7 @@ if(BOOMING_BUILD_APP)
     app/hertz_command.cpp
     app/analysis_outputs.cpp
     app/sweep_command.cpp
+    app/point_pool.cpp
     app/study.cpp
     app/reproduce_command.cpp
   )

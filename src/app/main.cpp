@@ -557,11 +557,15 @@ int main(int argc, char** argv) {
   auto* reproduceCmd = cli.add_subcommand("reproduce", "The paper's study beside its statements: "
                                                        "recordings/reproduce/report.md with plots (resumable)");
   reproduceCmd->add_flag("--quick", reproduceOptions.quick,
-                         "From the shipped steady states, 3 stiffnesses, 3 depths, 40 sqrt(d/g) records (~12 minutes)");
+                         "From the shipped steady states, 3 stiffnesses, 3 depths, 40 sqrt(d/g) records (about 15 minutes)");
   reproduceCmd->add_flag("--smoke", reproduceOptions.smoke,
                          "The study's machinery on beds of a few hundred grains in about a minute (a check, not the paper)");
   reproduceCmd->add_option("-o,--output", reproduceOptions.output, "Output folder")->capture_default_str();
   reproduceCmd->add_flag("--force", reproduceOptions.force, "Rerun the points already done");
+  reproduceCmd->add_option("--jobs", reproduceOptions.jobs,
+                           "Points at once, each in its own process with one engine thread (1: one at a time, with --threads)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   reproduceCmd->add_option("--diameter", reproduceOptions.diameter, "Grain diameter d for the Hz, m")->capture_default_str();
 
   app::HertzOptions hertzOptions;

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
+#include <optional>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -12,6 +14,7 @@
 #include "analysis/fit.hpp"
 #include "analysis/hertz.hpp"
 #include "app/analysis_outputs.hpp"
+#include "app/point_pool.hpp"
 #include "app/study.hpp"
 #include "core/protocol.hpp"
 #include "core/contact_model.hpp"
@@ -217,23 +220,14 @@ int reproduceCommand(const ReproduceOptions& o) {
   const auto started = std::chrono::steady_clock::now();
   const analysis::AnalysisWindow whole;
   std::vector<std::string> problems;
-  int step = 0;
-  const int total = static_cast<int>(plan.kn.size() + plan.grains.size() - 1 + plan.sigma.size() + 1 +
-                                     plan.hertzGrains.size() + plan.softOverlaps.size()) +
-                    plan.bisection;
-  auto run = [&](const std::string& name, const scene::Scene& s) {
-    ++step;
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    fmt::print("reproduce: {} ({} of {}; {:.0f} s so far)\n", name, step, total, elapsed);
-    const std::string problem = runAndAnalyse(s, root / name, whole, o.force, "reproduce: " + name);
-    if (!problem.empty()) problems.push_back(name + ": " + problem);
-  };
-
+  // The independent points, in the order the report lists them; the bisection's steps follow each other.
+  std::vector<std::pair<std::string, scene::Scene>> points;
+  const auto add = [&](const std::string& name, scene::Scene sc) { points.emplace_back(name, std::move(sc)); };
   // 1. Stiffness: kn series at theta = 20, N = 8000.
   std::vector<std::string> knRuns;
   for (double kn : plan.kn) {
     const std::string name = fmt::format("kn-{:g}", kn);
-    run(name, pointScene(plan, name, 8000, 0.0, kn, 20.0, plan.record, o.threads));
+    add(name, pointScene(plan, name, 8000, 0.0, kn, 20.0, plan.record, o.threads));
     knRuns.push_back(name);
   }
   // 2. Depth: N series at theta = 20 (the kn series' point at N = 8000 serves when the kn matches).
@@ -243,7 +237,7 @@ int reproduceCommand(const ReproduceOptions& o) {
     const double base = plan.smoke ? 400 : 8000;
     if (n != base || std::find(plan.kn.begin(), plan.kn.end(), plan.depthKn) == plan.kn.end()) {
       name = fmt::format("n-{:g}", n);
-      run(name, pointScene(plan, name, n, 0.0, plan.depthKn, 20.0, plan.record, o.threads));
+      add(name, pointScene(plan, name, n, 0.0, plan.depthKn, 20.0, plan.record, o.threads));
     }
     depthRuns.push_back(name);
   }
@@ -251,11 +245,25 @@ int reproduceCommand(const ReproduceOptions& o) {
   std::vector<std::string> sigmaRuns;
   for (double sg : plan.sigma) {
     const std::string name = fmt::format("sigma-{:g}", sg);
-    run(name, pointScene(plan, name, 8000, sg, 2e4, 20.0, plan.record, o.threads));
+    add(name, pointScene(plan, name, 8000, sg, 2e4, 20.0, plan.record, o.threads));
     sigmaRuns.push_back(name);
   }
   // 4. A bed at rest: the protocol with a final theta = 0.
-  run("theta-0", pointScene(plan, "theta-0", 8000, 0.0, 2e4, 0.0, plan.record, o.threads));
+  add("theta-0", pointScene(plan, "theta-0", 8000, 0.0, 2e4, 0.0, plan.record, o.threads));
+  // 6. Beyond the paper: Hertz contacts over depth, a soft surface layer over its thickness (beds at rest).
+  std::vector<std::string> hertzRuns, softRuns;
+  for (double n : plan.hertzGrains) {
+    const std::string name = fmt::format("hertz-n-{:g}", n);
+    add(name, shippedPoint(plan, "hertz-depth", name, {fmt::format("grains.count={}", static_cast<long>(n))}, o.threads));
+    hertzRuns.push_back(name);
+  }
+  for (double ds : plan.softOverlaps) {
+    const std::string name = fmt::format("soft-{:g}", ds);
+    add(name, shippedPoint(plan, "soft-layer", name,
+                           {fmt::format("grains.count={}", static_cast<long>(plan.softGrains)), fmt::format("contact.soft_overlap={:e}", ds)},
+                           o.threads));
+    softRuns.push_back(name);
+  }
   // 5. The angle of repose: bisection on theta between a bed that stops and one that flows. A step "stops" when
   // its flow is at rest at the record's end (|vx_bed| < 1e-2) or decelerates: the mean vx_bed of the record's
   // second half below that of its first half by more than kStopping (a flow held at its angle of repose or
@@ -267,30 +275,95 @@ int reproduceCommand(const ReproduceOptions& o) {
     bool stops;
   };
   std::vector<Step> tried;
-  for (int k = 0; k < plan.bisection; ++k) {
+  const auto bisectionPoint = [&] {
     const double theta = 0.5 * (lo + hi);
     const std::string name = fmt::format("repose-{:.4f}", theta);
-    run(name, pointScene(plan, name, 8000, 0.0, 2e4, theta, plan.bisectionRecord, o.threads));
+    return std::make_pair(name, pointScene(plan, name, 8000, 0.0, 2e4, theta, plan.bisectionRecord, o.threads));
+  };
+  const auto bisectionDone = [&](const std::string& name) {
+    const double theta = 0.5 * (lo + hi);
     const double v = finalSpeed(root / name), change = drift(root / name);
     const bool stops = v < 1e-2 || change < -kStopping;
     tried.push_back({theta, v, change, stops});
     (stops ? lo : hi) = theta;
+  };
+
+  const int total = static_cast<int>(points.size()) + plan.bisection;
+  int step = 0;
+  const auto analyse = [&](const std::string& name, const scene::Scene& sc) {
+    const std::string problem = runAndAnalyse(sc, root / name, whole, o.force, "reproduce: " + name);
+    if (!problem.empty()) problems.push_back(name + ": " + problem);
+  };
+  const auto announce = [&](const std::string& name) {
+    ++step;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    fmt::print("reproduce: {} ({} of {}; {:.0f} s so far)\n", name, step, total, elapsed);
+  };
+  if (o.jobs <= 1) {
+    for (const auto& [name, sc] : points) {
+      announce(name);
+      analyse(name, sc);
+    }
+    for (int k = 0; k < plan.bisection; ++k) {
+      const auto [name, sc] = bisectionPoint();
+      announce(name);
+      analyse(name, sc);
+      bisectionDone(name);
+    }
+  } else {
+    // Points in processes of their own, the costliest first; the bisection's chain runs beside them, each step
+    // started as soon as the last one is analysed.
+    PointPool pool(o.jobs, o.force);
+    std::vector<std::size_t> order(points.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::vector<double> costs;
+    for (const auto& p : points) {
+      costs.push_back(pointCost(p.second));
+      pool.expect(costs.back());
+    }
+    pool.expect(plan.bisection * pointCost(bisectionPoint().second));
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return costs[a] > costs[b]; });
+    std::size_t next = 0;
+    int bisectionSteps = 0;
+    std::optional<std::pair<std::string, scene::Scene>> chain;  // the running bisection step
+    std::map<std::string, std::size_t> runningPoint;
+    while (true) {
+      while (pool.idleWorker()) {
+        if (!chain && bisectionSteps < plan.bisection) {
+          auto point = bisectionPoint();
+          ++bisectionSteps;
+          announce(point.first);
+          if (pool.start(point.first, point.second, root / point.first, pointCost(point.second))) {
+            chain = std::move(point);
+          } else {
+            analyse(point.first, point.second);
+            bisectionDone(point.first);
+          }
+        } else if (next < order.size()) {
+          const auto& [name, sc] = points[order[next]];
+          announce(name);
+          if (pool.start(name, sc, root / name, costs[order[next]])) {
+            runningPoint[name] = order[next];
+          } else {
+            analyse(name, sc);
+          }
+          ++next;
+        } else {
+          break;
+        }
+      }
+      if (!pool.busy()) break;
+      const std::string done = pool.waitOne();
+      if (chain && done == chain->first) {
+        analyse(chain->first, chain->second);
+        bisectionDone(chain->first);
+        chain.reset();
+      } else {
+        analyse(done, points[runningPoint.at(done)].second);
+      }
+    }
   }
   const double repose = 0.5 * (lo + hi), reposeError = 0.5 * (hi - lo);
-  // 6. Beyond the paper: Hertz contacts over depth, a soft surface layer over its thickness (beds at rest).
-  std::vector<std::string> hertzRuns, softRuns;
-  for (double n : plan.hertzGrains) {
-    const std::string name = fmt::format("hertz-n-{:g}", n);
-    run(name, shippedPoint(plan, "hertz-depth", name, {fmt::format("grains.count={}", static_cast<long>(n))}, o.threads));
-    hertzRuns.push_back(name);
-  }
-  for (double ds : plan.softOverlaps) {
-    const std::string name = fmt::format("soft-{:g}", ds);
-    run(name, shippedPoint(plan, "soft-layer", name,
-                           {fmt::format("grains.count={}", static_cast<long>(plan.softGrains)), fmt::format("contact.soft_overlap={:e}", ds)},
-                           o.threads));
-    softRuns.push_back(name);
-  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
   // --- the measurements ----------------------------------------------------------------------------------

@@ -20,7 +20,7 @@ std::string runAndAnalyse(const scene::Scene& scene, const fs::path& dir, const 
   }
   StageProgress progress;
   if (!force && fs::exists(dir / "summary.json")) {
-    fmt::print("{} has run (summary.json): analysed again\n", label);
+    fmt::print("{} has run (summary.json): analysing it\n", label);
   } else if (!force && fs::exists(dir / "state.h5")) {
     fmt::print("{} resumes from its checkpoint\n", label);
     run::Runner::resume(dir, &progress, scene.threads)->run();

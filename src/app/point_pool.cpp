@@ -1,0 +1,156 @@
+#include "app/point_pool.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+
+#include "app/progress.hpp"
+#include "io/text_file.hpp"
+#include "run/runner.hpp"
+
+extern char** environ;
+
+namespace booming::app {
+
+namespace fs = std::filesystem;
+
+double pointCost(const scene::Scene& s) {
+  const double dt = s.timeStepAt(s.kn, 1.0).dt;
+  if (!(dt > 0.0)) return 0.0;
+  double time = s.runSteps > 0 ? static_cast<double>(s.runSteps) * dt : s.runTime;
+  const bool fromState = s.startFrom() != scene::StartFrom::Pour;
+  if (!fromState || s.stage.empty() || s.stage == "pour") time += s.pourTime + s.tiltTime + s.rampTime;
+  else if (s.stage == "tilt") time += s.tiltTime + s.rampTime;
+  else if (s.stage == "ramp") time += s.rampTime;
+  return static_cast<double>(s.count) * time / dt;
+}
+
+PointPool::PointPool(int workers, bool force) : m_workers(std::max(1, workers)), m_force(force) {}
+
+PointPool::~PointPool() {
+  // An exception left points running: stop them (their checkpoints stay for a rerun).
+  for (const Running& r : m_running) {
+    kill(r.pid, SIGTERM);
+    int status = 0;
+    waitpid(r.pid, &status, 0);
+  }
+}
+
+bool PointPool::start(const std::string& name, scene::Scene s, const fs::path& dir, double cost) {
+  if (!m_force && fs::exists(dir / "summary.json")) {
+    m_expected -= cost;
+    return false;
+  }
+  s.threads = 1;
+  const fs::path sceneFile = fs::path(dir.string() + ".toml");
+  const fs::path log = fs::path(dir.string() + ".log");
+  io::writeTextAtomically(sceneFile, scene::toToml(s));
+  std::vector<std::string> args = {fs::read_symlink("/proc/self/exe").string(), "run"};
+  if (!m_force && fs::exists(dir / "state.h5")) {
+    args.insert(args.end(), {"--resume", dir.string()});  // a checkpoint: continue it
+  } else {
+    // A fresh run (the folder, if any, holds only an unfinished start or is rerun by --force).
+    args.insert(args.end(), {sceneFile.string(), "-o", dir.string(), "--force"});
+    fs::remove(dir / "analysis.json");
+  }
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int error = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (error != 0) throw std::runtime_error(fmt::format("cannot start {}: {}", argv[0], std::strerror(error)));
+  m_running.push_back({pid, name, dir, log, cost});
+  fmt::print("{}: started (process {}, one thread; its log: {})\n", name, pid, log.string());
+  std::fflush(stdout);
+  return true;
+}
+
+// The running point's progress from its log: the last "NN.N%" of its run stage (its progress bar prints a line
+// every 10% when not on a terminal), 0 before the run stage.
+double PointPool::runningFraction(const Running& r) const {
+  std::ifstream in(r.log);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str();
+  const std::size_t at = s.rfind("\nrun ");
+  if (at == std::string::npos) return 0.0;
+  const std::string tail = s.substr(at);
+  static const std::regex percent("([0-9.]+)%");
+  double fraction = 0.0;
+  for (auto it = std::sregex_iterator(tail.begin(), tail.end(), percent); it != std::sregex_iterator(); ++it) {
+    fraction = std::stod((*it)[1]) / 100.0;
+  }
+  return std::clamp(fraction, 0.0, 1.0);
+}
+
+void PointPool::showProgress() const {
+  double running = 0.0;
+  std::string names;
+  for (const Running& r : m_running) {
+    const double f = runningFraction(r);
+    running += f * r.cost;
+    names += fmt::format("{}{} {:.0f}%", names.empty() ? "" : ", ", r.name, 100.0 * f);
+  }
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - m_started).count();
+  const double done = m_done + running;
+  const double fraction = m_expected > 0.0 ? std::clamp(done / m_expected, 0.0, 1.0) : 0.0;
+  const int filled = static_cast<int>(std::lround(28.0 * fraction));
+  const std::string eta = done > 0.0 && elapsed > 5.0 ? formatDuration(elapsed * (m_expected - done) / done) : "?";
+  fmt::print(stderr, "study [{}{}] {:5.1f}%  {:.3g} grain-steps/s  ETA {}  running: {}\n", std::string(filled, '#'),
+             std::string(28 - filled, '.'), 100.0 * fraction, elapsed > 0.0 ? done / elapsed : 0.0, eta, names);
+}
+
+std::string PointPool::waitOne() {
+  if (m_running.empty()) throw std::logic_error("PointPool::waitOne with nothing running");
+  int status = 0;
+  pid_t pid = 0;
+  // Poll so that the progress shows every 10 s.
+  for (int tick = 0;; ++tick) {
+    pid = waitpid(-1, &status, WNOHANG);
+    if (pid > 0) {
+      const bool ours = std::any_of(m_running.begin(), m_running.end(), [&](const Running& r) { return r.pid == pid; });
+      if (ours) break;
+      continue;
+    }
+    if (pid < 0 && errno != EINTR) throw std::runtime_error(fmt::format("waitpid: {}", std::strerror(errno)));
+    if (tick % 100 == 99) showProgress();
+    usleep(100000);
+  }
+  const auto it = std::find_if(m_running.begin(), m_running.end(), [&](const Running& r) { return r.pid == pid; });
+  const Running r = *it;
+  m_running.erase(it);
+  m_done += r.cost;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::ifstream in(r.log);
+    std::string line, last;
+    while (std::getline(in, line)) {
+      if (!line.empty()) last = line;
+    }
+    throw std::runtime_error(fmt::format("{} failed ({}): {} (whole log: {})", r.name,
+                                         WIFEXITED(status) ? fmt::format("exit {}", WEXITSTATUS(status))
+                                                           : fmt::format("signal {}", WTERMSIG(status)),
+                                         last, r.log.string()));
+  }
+  showProgress();
+  return r.name;
+}
+
+}  // namespace booming::app

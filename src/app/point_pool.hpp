@@ -1,0 +1,61 @@
+#pragma once
+// Runs a study's points a few at a time, each `booming run` in a process of its own (HDF5, OpenMP and the
+// engine's state stay per process), one engine thread each: on 2 cores two one-thread runs make 1.2x the
+// grain-steps per second of one two-thread run. The caller decides what runs next (a bisection's next step
+// depends on the last one), the pool starts it, shows the progress of everything running with a rate and an
+// ETA, and hands each finished point back for analysis in this process. A point already run is not started
+// again; one with a checkpoint and no summary resumes from it.
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "scene/scene.hpp"
+
+namespace booming::app {
+
+class PointPool {
+ public:
+  // `workers` processes at once; `force` reruns points already done.
+  PointPool(int workers, bool force);
+  ~PointPool();
+  PointPool(const PointPool&) = delete;
+  PointPool& operator=(const PointPool&) = delete;
+
+  int workers() const { return m_workers; }
+  bool idleWorker() const { return static_cast<int>(m_running.size()) < m_workers; }
+  bool busy() const { return !m_running.empty(); }
+  // Starts `scene` into `dir` (its scene file and log beside it: DIR.toml, DIR.log). `cost` weighs it for the
+  // ETA (grain-steps). Returns false without starting when the point was run before (summary.json there).
+  bool start(const std::string& name, scene::Scene scene, const std::filesystem::path& dir, double cost);
+  // Waits for a running point to end and returns its name; throws naming the point and its log if it failed.
+  std::string waitOne();
+  // The total cost of the points that the caller will start, for the ETA.
+  void expect(double cost) { m_expected += cost; }
+
+ private:
+  struct Running {
+    pid_t pid;
+    std::string name;
+    std::filesystem::path dir, log;
+    double cost;
+  };
+  void showProgress() const;
+  double runningFraction(const Running& r) const;
+
+  int m_workers;
+  bool m_force;
+  std::vector<Running> m_running;
+  double m_expected = 0.0, m_done = 0.0;
+  std::chrono::steady_clock::time_point m_started = std::chrono::steady_clock::now();
+};
+
+// The grain-steps a point's scene asks for (its stages' times at its kn's time step; a pour counted whole).
+double pointCost(const scene::Scene& scene);
+
+}  // namespace booming::app
