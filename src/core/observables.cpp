@@ -41,9 +41,9 @@ BedObserver::BedObserver(std::size_t layers, double layerWidth, double surface)
 }
 
 void BedObserver::accumulate(const Engine& engine) {
-  const bool profiles = m_steps % kProfileEvery == 0;
-  if (profiles) engine.contactForces(m_contacts);
-  accumulate(engine.particles(), engine.config().threads, profiles ? &m_contacts : nullptr);
+  const bool stress = m_steps % kStressEvery == 0;
+  if (stress) engine.contactForces(m_contacts);
+  accumulate(engine.particles(), engine.config().threads, stress ? &m_contacts : nullptr);
 }
 
 // Each contact's f (x) d, shared among the bins its centre-to-centre segment crosses by the share of its height
@@ -85,12 +85,19 @@ void BedObserver::accumulate(const Particles& p, int threads, const std::vector<
   const std::size_t n = p.size();
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
   m_partial.assign(chunks * kFields, 0.0);
-  m_partialBins.assign(chunks * kBinFields * m_bins, 0.0);
+  // Between profile samples only the first three fields (vz, n, vx) are summed: only they are cleared and reduced.
+  const bool profiles = m_steps % kProfileEvery == 0;
+  const bool stress = m_steps % kStressEvery == 0;
+  const std::size_t fields = profiles ? kBinFields : 3;
+  m_partialBins.resize(chunks * kBinFields * m_bins);
+  for (std::size_t c = 0; c < chunks; ++c) {
+    std::fill_n(m_partialBins.begin() + static_cast<std::ptrdiff_t>(c * kBinFields * m_bins), fields * m_bins, 0.0);
+  }
   const double invWidth = 1.0 / m_width;
   const std::size_t bins = m_bins;
   // The solid fraction and the temperature change slowly: they are taken every kProfileEvery-th step (from
-  // the first of each sample on), which keeps the observer's cost per step near what the velocities need.
-  const bool profiles = m_steps % kProfileEvery == 0;
+  // the first of each sample on), the stress every kStressEvery-th, which keeps the observer's cost per step
+  // near what the velocities need.
 #pragma omp parallel for schedule(static) num_threads(std::max(1, threads)) if (chunks > 1)
   for (std::size_t c = 0; c < chunks; ++c) {
     double ke = 0.0, rot = 0.0, vz = 0.0, vzTop = 0.0, top = 0.0, mz = 0.0, m = 0.0, vx = 0.0, count = 0.0;
@@ -149,14 +156,14 @@ void BedObserver::accumulate(const Particles& p, int threads, const std::vector<
     out[8] = count;
   }
   double total[kFields] = {0.0};
-  std::fill(m_bin.begin(), m_bin.end(), 0.0);
+  std::fill_n(m_bin.begin(), fields * bins, 0.0);
   for (std::size_t c = 0; c < chunks; ++c) {
     for (std::size_t f = 0; f < kFields; ++f) total[f] += m_partial[c * kFields + f];
-    for (std::size_t j = 0; j < kBinFields * bins; ++j) m_bin[j] += m_partialBins[c * kBinFields * bins + j];
+    for (std::size_t j = 0; j < fields * bins; ++j) m_bin[j] += m_partialBins[c * kBinFields * bins + j];
   }
   const double count = total[8];
   if (count == 0.0) return;
-  if (profiles && contacts && bins > 0) addContactStress(*contacts, p);
+  if (stress && contacts && bins > 0) addContactStress(*contacts, p);
   m_sum.keTranslational += total[0] / count;
   m_sum.keRotational += total[1] / count;
   m_sum.vzBed += total[2] / count;
@@ -179,6 +186,9 @@ void BedObserver::accumulate(const Particles& p, int threads, const std::vector<
     if (profiles) {
       const double nan = std::numeric_limits<double>::quiet_NaN();
       m_sum.phiLayers[b] += binVolume > 0.0 ? m_bin[7 * bins + b] / binVolume : nan;
+    }
+    if (stress) {
+      const double nan = std::numeric_limits<double>::quiet_NaN();
       // The momentum flux about the bin's mass-weighted mean velocity: sum m u_a u_b = sum m v_a v_b - M V_a V_b.
       const double mass = m_bin[8 * bins + b];
       const double px = m_bin[9 * bins + b], py = m_bin[10 * bins + b], pz = m_bin[11 * bins + b];
@@ -194,6 +204,7 @@ void BedObserver::accumulate(const Particles& p, int threads, const std::vector<
     }
   }
   if (profiles) ++m_profileSteps;
+  if (stress) ++m_stressSteps;
   ++m_steps;
 }
 
@@ -210,13 +221,17 @@ BedSample BedObserver::take() {
     for (double& v : *layers) v *= scale;
   }
   const double profileScale = m_profileSteps > 0 ? 1.0 / static_cast<double>(m_profileSteps) : 0.0;
-  for (auto* layers : {&out.phiLayers, &out.temperatureLayers, &out.stressXxLayers, &out.stressYyLayers,
-                       &out.stressZzLayers, &out.stressXzLayers}) {
+  for (auto* layers : {&out.phiLayers, &out.temperatureLayers}) {
     for (double& v : *layers) v *= profileScale;
+  }
+  const double stressScale = m_stressSteps > 0 ? 1.0 / static_cast<double>(m_stressSteps) : 0.0;
+  for (auto* layers : {&out.stressXxLayers, &out.stressYyLayers, &out.stressZzLayers, &out.stressXzLayers}) {
+    for (double& v : *layers) v *= stressScale;
   }
   resetSums();
   m_steps = 0;
   m_profileSteps = 0;
+  m_stressSteps = 0;
   return out;
 }
 

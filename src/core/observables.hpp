@@ -28,7 +28,7 @@ struct BedSample {
   // The granular temperature in the same bins: the mobile grains' velocity variance about the bin's mean
   // velocity, averaged over x, y and z ((g d); 0 for bins with fewer than two grains).
   std::vector<double> temperatureLayers;
-  // The stress in the same bins (m g / d^2, compressive positive, sampled with the solid fraction; NaN until the
+  // The stress in the same bins (m g / d^2, compressive positive, averaged over every 32nd step; NaN until the
   // observer knows the cell's area): the contacts' f_a d_b split over the bins along each centre-to-centre
   // segment by the share of its height in each (f the force on the upper end's grain, d its separation), plus
   // the mobile grains' momentum flux m u_a u_b about the bin's mass-weighted mean velocity, over lx ly w.
@@ -83,7 +83,8 @@ class BedObserver {
   // contacts' xx, yy, zz, xz.
   static constexpr std::size_t kBinFields = 20;
   static constexpr std::size_t kProfileEvery = 8;  // steps between the solid fraction's and temperature's samples
-  std::size_t m_profileSteps = 0;
+  static constexpr std::size_t kStressEvery = 32;  // steps between the stress's samples (a multiple of kProfileEvery)
+  std::size_t m_profileSteps = 0, m_stressSteps = 0;
   std::vector<double> m_bin;  // kBinFields x bins, summed over the chunks
   std::vector<double> m_partial;      // per chunk of grains (scratch)
   std::vector<double> m_partialBins;
