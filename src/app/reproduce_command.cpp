@@ -290,8 +290,10 @@ int reproduceCommand(const ReproduceOptions& o) {
 
   const int total = static_cast<int>(points.size()) + plan.bisection;
   int step = 0;
-  const auto analyse = [&](const std::string& name, const scene::Scene& sc) {
-    const std::string problem = runAndAnalyse(sc, root / name, whole, o.force, "reproduce: " + name);
+  // Runs the point here unless it has run (with --force: again), then analyses it; after the pool ran a point
+  // (forced or not) only the analysis is left, so the pool's calls pass force = false.
+  const auto analyse = [&](const std::string& name, const scene::Scene& sc, bool force) {
+    const std::string problem = runAndAnalyse(sc, root / name, whole, force, "reproduce: " + name);
     if (!problem.empty()) problems.push_back(name + ": " + problem);
   };
   const auto announce = [&](const std::string& name) {
@@ -302,12 +304,12 @@ int reproduceCommand(const ReproduceOptions& o) {
   if (o.jobs <= 1) {
     for (const auto& [name, sc] : points) {
       announce(name);
-      analyse(name, sc);
+      analyse(name, sc, o.force);
     }
     for (int k = 0; k < plan.bisection; ++k) {
       const auto [name, sc] = bisectionPoint();
       announce(name);
-      analyse(name, sc);
+      analyse(name, sc, o.force);
       bisectionDone(name);
     }
   } else {
@@ -336,7 +338,7 @@ int reproduceCommand(const ReproduceOptions& o) {
           if (pool.start(point.first, point.second, root / point.first, pointCost(point.second))) {
             chain = std::move(point);
           } else {
-            analyse(point.first, point.second);
+            analyse(point.first, point.second, false);
             bisectionDone(point.first);
           }
         } else if (next < order.size()) {
@@ -345,7 +347,7 @@ int reproduceCommand(const ReproduceOptions& o) {
           if (pool.start(name, sc, root / name, costs[order[next]])) {
             runningPoint[name] = order[next];
           } else {
-            analyse(name, sc);
+            analyse(name, sc, false);
           }
           ++next;
         } else {
@@ -355,11 +357,11 @@ int reproduceCommand(const ReproduceOptions& o) {
       if (!pool.busy()) break;
       const std::string done = pool.waitOne();
       if (chain && done == chain->first) {
-        analyse(chain->first, chain->second);
+        analyse(chain->first, chain->second, false);
         bisectionDone(chain->first);
         chain.reset();
       } else {
-        analyse(done, points[runningPoint.at(done)].second);
+        analyse(done, points[runningPoint.at(done)].second, false);
       }
     }
   }
