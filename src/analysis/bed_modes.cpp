@@ -33,14 +33,15 @@ std::string BedModeReport::json() const {
                            number(l.stressZz), number(l.stressXz), number(l.overburden));
   }
   const StressBalance& b = stressBalance;
+  const auto value = [](double v) { return std::isfinite(v) ? fmt::format("{:.5f}", v) : std::string("null"); };
   const std::string balance =
       b.measured ? fmt::format("{{\"theta_deg\": {:.6g}, \"tan_theta\": {:.5f}, \"bulk_from\": {:.3g}, \"bulk_to\": {:.3g}, "
-                               "\"bins\": {}, \"friction\": {:.5f}, \"friction_spread\": {:.5f}, \"friction_slope\": {:.5f}, "
-                               "\"stress_zz_over_overburden\": {:.5f}, \"weight_spread\": {:.5f}, \"meaning\": \"friction = "
+                               "\"bins\": {}, \"friction\": {}, \"friction_spread\": {}, \"friction_slope\": {}, "
+                               "\"stress_zz_over_overburden\": {}, \"weight_spread\": {}, \"meaning\": \"friction = "
                                "-stress_xz / stress_zz over the bulk's bins (tan theta in a steady uniform flow); stresses in "
                                "m g / d^2, compressive positive\"}}",
-                               b.theta, std::tan(b.theta * 3.14159265358979323846 / 180.0), b.from, b.to, b.bins, b.friction,
-                               b.frictionSpread, b.frictionSlope, b.weightRatio, b.weightSpread)
+                               b.theta, std::tan(b.theta * 3.14159265358979323846 / 180.0), b.from, b.to, b.bins, value(b.friction),
+                               value(b.frictionSpread), value(b.frictionSlope), value(b.weightRatio), value(b.weightSpread))
                  : std::string("null");
   // The mode shape's list is closed here; the profiles' list by the format below.
   shape += "\n  ],\n  \"stress_balance\": " + balance + ",\n  \"profiles\": [" + profile;
@@ -86,7 +87,9 @@ void addStressProfiles(const fs::path& dir, const io::SavedState& state, double 
     for (std::size_t c = 0; c < 4; ++c) {
       double sum = 0.0, count = 0.0;
       for (std::size_t k = first; k < end && k * bins + b < stress[c].value.size(); ++k) {
-        sum += stress[c].value[k * bins + b];
+        const double v = stress[c].value[k * bins + b];
+        if (!std::isfinite(v)) continue;  // a resumed older series' padding
+        sum += v;
         count += 1.0;
       }
       *out[c] = count > 0.0 ? sum / count : NAN;
@@ -113,7 +116,7 @@ void addStressProfiles(const fs::path& dir, const io::SavedState& state, double 
   s.to = r.surfaceHeight - 3.0;
   std::vector<double> friction, weight, zz, xz;
   for (const auto& l : r.profiles) {
-    if (l.z < s.from || l.z > s.to || !(l.stressZz > 0.0)) continue;
+    if (l.z < s.from || l.z > s.to || !(l.stressZz > 0.0) || !(l.overburden > 0.0)) continue;
     friction.push_back(-l.stressXz / l.stressZz);
     weight.push_back(l.stressZz / l.overburden);
     zz.push_back(l.stressZz);

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -58,8 +59,10 @@ bool PointPool::start(const std::string& name, scene::Scene s, const fs::path& d
   const fs::path sceneFile = fs::path(dir.string() + ".toml");
   const fs::path log = fs::path(dir.string() + ".log");
   io::writeTextAtomically(sceneFile, scene::toToml(s));
-  std::vector<std::string> args = {fs::read_symlink("/proc/self/exe").string(), "run"};
-  if (!m_force && fs::exists(dir / "state.h5")) {
+  // This very program (/proc/self/exe stays this image even if the file is rebuilt meanwhile), one thread.
+  std::vector<std::string> args = {"booming", "--threads", "1", "run"};
+  const bool resume = !m_force && fs::exists(dir / "state.h5");
+  if (resume) {
     args.insert(args.end(), {"--resume", dir.string()});  // a checkpoint: continue it
   } else {
     // A fresh run (the folder, if any, holds only an unfinished start or is rerun by --force).
@@ -68,15 +71,17 @@ bool PointPool::start(const std::string& name, scene::Scene s, const fs::path& d
   }
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  // A resumed point's log continues; a fresh one starts over (its progress is read from the log).
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | (resume ? O_APPEND : O_TRUNC),
+                                   0644);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = 0;
-  const int error = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  const int error = posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
-  if (error != 0) throw std::runtime_error(fmt::format("cannot start {}: {}", argv[0], std::strerror(error)));
+  if (error != 0) throw std::runtime_error(fmt::format("cannot start booming for {}: {}", name, std::strerror(error)));
   m_running.push_back({pid, name, dir, log, cost});
   fmt::print("{}: started (process {}, one thread; its log: {})\n", name, pid, log.string());
   std::fflush(stdout);
@@ -118,19 +123,21 @@ void PointPool::showProgress() const {
              std::string(28 - filled, '.'), 100.0 * fraction, elapsed > 0.0 ? done / elapsed : 0.0, eta, names);
 }
 
-std::string PointPool::waitOne() {
+PointPool::Finished PointPool::waitOne() {
   if (m_running.empty()) throw std::logic_error("PointPool::waitOne with nothing running");
   int status = 0;
   pid_t pid = 0;
   // Poll so that the progress shows every 10 s.
-  for (int tick = 0;; ++tick) {
-    pid = waitpid(-1, &status, WNOHANG);
-    if (pid > 0) {
-      const bool ours = std::any_of(m_running.begin(), m_running.end(), [&](const Running& r) { return r.pid == pid; });
-      if (ours) break;
-      continue;
+  for (int tick = 0; pid <= 0; ++tick) {
+    for (const Running& r : m_running) {
+      const pid_t got = waitpid(r.pid, &status, WNOHANG);
+      if (got < 0 && errno != EINTR) throw std::runtime_error(fmt::format("waitpid for {}: {}", r.name, std::strerror(errno)));
+      if (got == r.pid) {
+        pid = got;
+        break;
+      }
     }
-    if (pid < 0 && errno != EINTR) throw std::runtime_error(fmt::format("waitpid: {}", std::strerror(errno)));
+    if (pid > 0) break;
     if (tick % 100 == 99) showProgress();
     usleep(100000);
   }
@@ -138,19 +145,18 @@ std::string PointPool::waitOne() {
   const Running r = *it;
   m_running.erase(it);
   m_done += r.cost;
+  showProgress();
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     std::ifstream in(r.log);
     std::string line, last;
     while (std::getline(in, line)) {
       if (!line.empty()) last = line;
     }
-    throw std::runtime_error(fmt::format("{} failed ({}): {} (whole log: {})", r.name,
-                                         WIFEXITED(status) ? fmt::format("exit {}", WEXITSTATUS(status))
-                                                           : fmt::format("signal {}", WTERMSIG(status)),
-                                         last, r.log.string()));
+    return {r.name, fmt::format("{} failed ({}): {} (whole log: {})", r.name,
+                                WIFEXITED(status) ? fmt::format("exit {}", WEXITSTATUS(status)) : fmt::format("signal {}", WTERMSIG(status)),
+                                last, r.log.string())};
   }
-  showProgress();
-  return r.name;
+  return {r.name, ""};
 }
 
 }  // namespace booming::app

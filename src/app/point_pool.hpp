@@ -4,7 +4,8 @@
 // grain-steps per second of one two-thread run. The caller decides what runs next (a bisection's next step
 // depends on the last one), the pool starts it, shows the progress of everything running with a rate and an
 // ETA, and hands each finished point back for analysis in this process. A point already run is not started
-// again; one with a checkpoint and no summary resumes from it.
+// again; one with a checkpoint and no summary resumes from it. Destroyed while points run (an exception), it
+// stops them: their last checkpoints stay for a rerun.
 
 #include <sys/types.h>
 
@@ -33,8 +34,11 @@ class PointPool {
   // Starts `scene` into `dir` (its scene file and log beside it: DIR.toml, DIR.log). `cost` weighs it for the
   // ETA (grain-steps). Returns false without starting when the point was run before (summary.json there).
   bool start(const std::string& name, scene::Scene scene, const std::filesystem::path& dir, double cost);
-  // Waits for a running point to end and returns its name; throws naming the point and its log if it failed.
-  std::string waitOne();
+  // Waits for a running point to end: its name, and why it failed ("" when it did not), naming its log.
+  struct Finished {
+    std::string name, failure;
+  };
+  Finished waitOne();
   // The total cost of the points that the caller will start, for the ETA.
   void expect(double cost) { m_expected += cost; }
 

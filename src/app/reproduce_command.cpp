@@ -181,6 +181,12 @@ double drift(const fs::path& dir) {
   return std::abs(a) > 1e-12 ? (b - a) / a : 0.0;
 }
 
+// The bulk's -sigma_xz / sigma_zz over tan theta of a run ("-" on the level or without the balance).
+std::string frictionText(const fs::path& dir) {
+  const double ratio = num(dir, "friction") / num(dir, "tan_theta");
+  return std::isfinite(ratio) ? fmt::format("{:.3f}", ratio) : "-";
+}
+
 std::string verdict(bool ok) { return ok ? "agrees" : "**disagrees**"; }
 
 std::string exponentText(const analysis::PowerLaw& p) {
@@ -323,14 +329,16 @@ int reproduceCommand(const ReproduceOptions& o) {
       costs.push_back(pointCost(p.second));
       pool.expect(costs.back());
     }
-    pool.expect(plan.bisection * pointCost(bisectionPoint().second));
+    // The bisection's steps (the first, at the states' own theta, records at once; the others ramp first).
+    pool.expect(plan.bisection * pointCost(pointScene(plan, "cost", 8000, 0.0, 2e4, 17.5, plan.bisectionRecord, o.threads)));
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return costs[a] > costs[b]; });
     std::size_t next = 0;
     int bisectionSteps = 0;
     std::optional<std::pair<std::string, scene::Scene>> chain;  // the running bisection step
     std::map<std::string, std::size_t> runningPoint;
+    std::vector<std::string> failures;  // points whose run failed: nothing new starts, the running ones finish
     while (true) {
-      while (pool.idleWorker()) {
+      while (failures.empty() && pool.idleWorker()) {
         if (!chain && bisectionSteps < plan.bisection) {
           auto point = bisectionPoint();
           ++bisectionSteps;
@@ -355,7 +363,14 @@ int reproduceCommand(const ReproduceOptions& o) {
         }
       }
       if (!pool.busy()) break;
-      const std::string done = pool.waitOne();
+      const PointPool::Finished finished = pool.waitOne();
+      const std::string& done = finished.name;
+      if (!finished.failure.empty()) {
+        failures.push_back(finished.failure);
+        fmt::print(stderr, "reproduce: {}; no new point starts, the running ones finish\n", finished.failure);
+        if (chain && done == chain->first) chain.reset();
+        continue;
+      }
       if (chain && done == chain->first) {
         analyse(chain->first, chain->second, false);
         bisectionDone(chain->first);
@@ -363,6 +378,11 @@ int reproduceCommand(const ReproduceOptions& o) {
       } else {
         analyse(done, points[runningPoint.at(done)].second, false);
       }
+    }
+    if (!failures.empty()) {
+      std::string all;
+      for (const auto& f : failures) all += "\n  " + f;
+      throw std::runtime_error(fmt::format("{} point(s) failed (a rerun continues from their checkpoints):{}", failures.size(), all));
     }
   }
   const double repose = 0.5 * (lo + hi), reposeError = 0.5 * (hi - lo);
@@ -609,8 +629,8 @@ int reproduceCommand(const ReproduceOptions& o) {
   }
   row("angle of repose of the default bed: 19.1 deg (the paper's)",
       fmt::format("{:.2f} +- {:.2f} deg: {} bisection steps in the bracket [15, 25] deg (its ends taken as stopping and flowing, "
-                  "not run), kn = 2e4, each from the prepared flow at 20 deg, {:g} sqrt(d/g) at its theta after a {:g} "
-                  "sqrt(d/g) ramp; a step stops if |vx_bed| < 1e-2 sqrt(gd) at the end or the mean vx_bed of the "
+                  "not run), kn = 2e4, each from the prepared flow at 20 deg, {:g} sqrt(d/g) at its theta (after a {:g} "
+                  "sqrt(d/g) ramp where theta is not 20); a step stops if |vx_bed| < 1e-2 sqrt(gd) at the end or the mean vx_bed of the "
                   "record's second half is more than {:.0f}% below the first's (the bed decelerates), else it flows. "
                   "Steps: {}{}",
                   repose, reposeError, plan.bisection, plan.bisectionRecord, plan.ramp, 100.0 * kStopping, steps,
@@ -683,10 +703,10 @@ int reproduceCommand(const ReproduceOptions& o) {
     if (!entry.is_directory() || !fs::exists(entry.path() / "summary.json")) continue;
     const fs::path d = entry.path();
     runWall += summaryNum(d, "wall_seconds");
-    runs += fmt::format("| {} | {:.0f} | {:.2f} | {:g} | {:g} | {:.4g} | {:.3g} | {:.3g} | {:+.3f} | {:.3f} | {:.1f} |\n", d.filename().string(),
+    runs += fmt::format("| {} | {:.0f} | {:.2f} | {:g} | {:g} | {:.4g} | {:.3g} | {:.3g} | {:+.3f} | {} | {:.1f} |\n", d.filename().string(),
                         summaryNum(d, "grains"), summaryNum(d, "layers"), summaryNum(d, "kn"), summaryNum(d, "final_theta_deg"),
                         num(d, "refined_frequency"), num(d, "peak_ratio"), num(d, "amplitude"), drift(d),
-                        num(d, "friction") / num(d, "tan_theta"), summaryNum(d, "wall_seconds"));
+                        frictionText(d), summaryNum(d, "wall_seconds"));
   }
   std::string notes;
   for (const auto& p : problems) notes += "- analysis failed for " + p + "\n";
@@ -731,7 +751,8 @@ int reproduceCommand(const ReproduceOptions& o) {
       plan.quick ? "Quick: from the shipped states (assets/reproduce: flows at theta = 20 and kn d/mg = 2e4 after the "
                    "protocol, how steady in the last section), each point's record of 40 sqrt(d/g) at once where it keeps "
                    "kn = 2e4 and theta = 20, else after 10 sqrt(d/g) at its theta while kn ramps to its value; 5 bisection "
-                   "steps of 10 sqrt(d/g) after the ramp; the beds at rest beyond the paper from shipped prepared beds."
+                   "steps of 10 sqrt(d/g) (after a 10 sqrt(d/g) ramp where theta is not 20); the beds at rest beyond the paper from "
+                   "shipped prepared beds."
                  : "Full: from the prepared states (assets/reproduce, N = 24000 and 32000 made by scripts/prepare-reproduce), "
                    "the paper's kn up to 2e6 and N up to 32000, records of 200 sqrt(d/g), 8 bisection steps of 100.",
       table, knRuns.back(), o.diameter, beyond,

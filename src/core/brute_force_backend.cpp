@@ -151,6 +151,7 @@ class BruteForceBackend final : public ForceBackend {
   }
 
   void setHistory(const Particles&, const std::vector<ContactHistory>& history) override {
+    m_forces.clear();  // the contacts of another state
     m_history.clear();
     for (const auto& h : history) {
       const Vec shear(h.shear[0], h.shear[1], h.shear[2]);

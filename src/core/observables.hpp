@@ -84,6 +84,7 @@ class BedObserver {
   static constexpr std::size_t kBinFields = 20;
   static constexpr std::size_t kProfileEvery = 8;  // steps between the solid fraction's and temperature's samples
   static constexpr std::size_t kStressEvery = 32;  // steps between the stress's samples (a multiple of kProfileEvery)
+  static_assert(kStressEvery % kProfileEvery == 0, "a stress sample needs the profile sample's momentum sums");
   std::size_t m_profileSteps = 0, m_stressSteps = 0;
   std::vector<double> m_bin;  // kBinFields x bins, summed over the chunks
   std::vector<double> m_partial;      // per chunk of grains (scratch)
