@@ -244,7 +244,7 @@ std::vector<fs::path> writeAnalysisPlots(const fs::path& dir, const analysis::Be
       sp.line(xz, z, kPeak, 2.0f);
       sp.legend({{"s_zz", kChain}, {"-s_xz", kPeak}, {"weight", kGrey}});
       const auto& b = r.stressBalance;
-      ui::Axis fx{std::max(0.0, tanTheta - 0.2), tanTheta + 0.2, false, "-s_xz / s_zz (grey: tan theta)"};
+      ui::Axis fx{std::max(0.0, tanTheta - 0.2), tanTheta + 0.2, false, "-s_xz/s_zz, grey tan"};
       ui::Plot fp(list, ImVec2(10 + 4.0f * (w + 10), 10), ImVec2(w, size.y - 20), fx, height,
                   fmt::format("bulk {:.3f}, tan theta {:.3f}", b.friction, tanTheta));
       fp.line({tanTheta, tanTheta}, {0.0, z.back() + 0.5}, kGrey, 1.5f);
