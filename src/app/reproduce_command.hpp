@@ -4,7 +4,7 @@
 // and theta = 20 (assets/reproduce/, made by scripts/prepare-reproduce). --quick covers kn d/mg in
 // {2e4, 6.3e4, 2e5}, N in {8000, 12000, 16000} at kn = 2e4, sigma in {0.05, 0.2}, theta = 0, 5 bisection
 // steps for the angle of repose and the beds beyond the paper, with records of 40 sqrt(d/g); the full plan
-// takes kn to 2e6 and N to 32000 with 200 sqrt(d/g) records (about 13 hours on 2 cores, docs/analysis.md).
+// takes kn to 2e6 and N to 32000 with 200 sqrt(d/g) records (about 9 hours on 2 cores after 2 hours preparing its N = 24000 and 32000 states: docs/analysis.md).
 // Points run two at a time in processes of their own (--jobs); every point is resumable: a rerun skips what
 // is done.
 
