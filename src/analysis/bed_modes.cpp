@@ -40,7 +40,7 @@ std::string BedModeReport::json() const {
                                "\"stress_zz_over_overburden\": {}, \"weight_spread\": {}, \"meaning\": \"friction = "
                                "-stress_xz / stress_zz over the bulk's bins (tan theta in a steady uniform flow); stresses in "
                                "m g / d^2, compressive positive\"}}",
-                               b.theta, std::tan(b.theta * 3.14159265358979323846 / 180.0), b.from, b.to, b.bins, value(b.friction),
+                               b.theta, b.tanTheta(), b.from, b.to, b.bins, value(b.friction),
                                value(b.frictionSpread), value(b.frictionSlope), value(b.weightRatio), value(b.weightSpread))
                  : std::string("null");
   // The mode shape's list is closed here; the profiles' list by the format below.

@@ -199,7 +199,7 @@ std::vector<fs::path> writeAnalysisPlots(const fs::path& dir, const analysis::Be
     ui::writeFigure(prof, stress ? 1400 : 960, 540, [&](ImVec2 size) {
       ImDrawList* list = ImGui::GetForegroundDrawList();
       std::vector<double> z, vx, phi, temperature, zz, xz, weight, shearWeight, friction, zFriction;
-      const double tanTheta = std::tan(r.stressBalance.theta * 3.14159265358979 / 180.0);
+      const double tanTheta = r.stressBalance.tanTheta();
       for (const auto& l : r.profiles) {
         z.push_back(l.z);
         vx.push_back(l.vx);

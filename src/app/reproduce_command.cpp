@@ -86,6 +86,11 @@ Plan planFor(bool quick, bool smoke) {
   return p;
 }
 
+// A prepared state (or its steadiness, ext ".json") beside the shipped scenes: assets/reproduce/NAME.
+fs::path preparedFile(const std::string& name, const std::string& ext = ".h5") {
+  return scene::sceneDirectory().parent_path() / "reproduce" / (name + ext);
+}
+
 std::string stateName(double grains, double sigma) {
   if (sigma > 0.0) return sigma < 0.1 ? "sigma005" : "sigma02";
   return fmt::format("n{}", static_cast<long>(grains));
@@ -106,7 +111,7 @@ scene::Scene pointScene(const Plan& plan, const std::string& name, double grains
     if (grains == 8000) sets[0] = "grains.count=400";
   } else {
     const std::string stateFile = stateName(grains, sigma);
-    const fs::path state = scene::sceneDirectory().parent_path() / "reproduce" / (stateFile + ".h5");
+    const fs::path state = preparedFile(stateFile);
     if (!fs::exists(state)) {
       throw std::invalid_argument(state.string() + " is missing: booming reproduce starts from prepared steady flows; "
                                   "make it with scripts/prepare-reproduce " + stateFile + " (the full study's N = 24000 and "
@@ -134,7 +139,7 @@ scene::Scene shippedPoint(const Plan& plan, const std::string& sceneName, const 
   for (const auto& a : sets) scene::applyOverride(s, a);
   scene::applyOverride(s, "integration.energy_audit=off");
   // The quick study's beds are shipped prepared (scripts/prepare-reproduce): only their records run.
-  const fs::path state = scene::sceneDirectory().parent_path() / "reproduce" / (name + ".h5");
+  const fs::path state = preparedFile(name);
   if (plan.quick && fs::exists(state)) {
     for (const std::string& a : std::vector<std::string>{"start.from=state", "start.file=" + state.string(), "start.stage=run"}) {
       scene::applyOverride(s, a);
@@ -156,10 +161,11 @@ double summaryNum(const fs::path& dir, const std::string& key) {
   return io::readJsonNumber(dir / "summary.json", key).value_or(std::nan(""));
 }
 
+io::SeriesColumn downslopeSpeed(const fs::path& dir) { return io::readSeries(dir / "series.h5", "vx_bed"); }
+
 // Is the bed still flowing at the end of its record? Mean |vx_bed| over the last 2 sqrt(d/g) against the
 // analysis' stop threshold 1e-2 sqrt(gd).
-double finalSpeed(const fs::path& dir) {
-  const io::SeriesColumn vx = io::readSeries(dir / "series.h5", "vx_bed");
+double finalSpeed(const io::SeriesColumn& vx) {
   double sum = 0.0;
   std::size_t n = 0;
   for (std::size_t k = 0; k < vx.time.size(); ++k) {
@@ -172,8 +178,7 @@ double finalSpeed(const fs::path& dir) {
 }
 
 // Relative change of the mean vx_bed between the record's two halves: the steadiness of its flow.
-double drift(const fs::path& dir) {
-  const io::SeriesColumn vx = io::readSeries(dir / "series.h5", "vx_bed");
+double drift(const io::SeriesColumn& vx) {
   const std::size_t h = vx.value.size() / 2;
   double a = 0.0, b = 0.0;
   for (std::size_t k = 0; k < h; ++k) a += vx.value[k] / static_cast<double>(h);
@@ -206,7 +211,7 @@ int reproduceCommand(const ReproduceOptions& o) {
     for (double sg : plan.sigma) needed.push_back({8000, sg});
     for (const auto& [n, sg] : needed) {
       const std::string name = stateName(n, sg);
-      if (!fs::exists(scene::sceneDirectory().parent_path() / "reproduce" / (name + ".h5")) &&
+      if (!fs::exists(preparedFile(name)) &&
           std::find(missing.begin(), missing.end(), name) == missing.end()) {
         missing.push_back(name);
       }
@@ -288,7 +293,8 @@ int reproduceCommand(const ReproduceOptions& o) {
   };
   const auto bisectionDone = [&](const std::string& name) {
     const double theta = 0.5 * (lo + hi);
-    const double v = finalSpeed(root / name), change = drift(root / name);
+    const io::SeriesColumn vx = downslopeSpeed(root / name);
+    const double v = finalSpeed(vx), change = drift(vx);
     const bool stops = v < 1e-2 || change < -kStopping;
     tried.push_back({theta, v, change, stops});
     (stops ? lo : hi) = theta;
@@ -705,7 +711,7 @@ int reproduceCommand(const ReproduceOptions& o) {
     runWall += summaryNum(d, "wall_seconds");
     runs += fmt::format("| {} | {:.0f} | {:.2f} | {:g} | {:g} | {:.4g} | {:.3g} | {:.3g} | {:+.3f} | {} | {:.1f} |\n", d.filename().string(),
                         summaryNum(d, "grains"), summaryNum(d, "layers"), summaryNum(d, "kn"), summaryNum(d, "final_theta_deg"),
-                        num(d, "refined_frequency"), num(d, "peak_ratio"), num(d, "amplitude"), drift(d),
+                        num(d, "refined_frequency"), num(d, "peak_ratio"), num(d, "amplitude"), drift(downslopeSpeed(d)),
                         frictionText(d), summaryNum(d, "wall_seconds"));
   }
   std::string notes;
@@ -713,7 +719,7 @@ int reproduceCommand(const ReproduceOptions& o) {
   std::string states;
   if (plan.quick) {
     for (const char* name : {"n8000", "n12000", "n16000", "sigma005", "sigma02"}) {
-      const fs::path j = scene::sceneDirectory().parent_path() / "reproduce" / (std::string(name) + ".json");
+      const fs::path j = preparedFile(name, ".json");
       const double vx = io::readJsonNumber(j, "last_mean_vx_bed").value_or(std::nan(""));
       const double change = io::readJsonNumber(j, "last_change").value_or(std::nan(""));
       const double time = io::readJsonNumber(j, "time_at_theta_20").value_or(std::nan(""));
