@@ -34,6 +34,7 @@ target_link_libraries(booming_scene PUBLIC booming_core PRIVATE tomlplusplus::to
 # The protocol runner: scene -> engine -> observers -> files.
 add_library(booming_run
   run/runner.cpp
+  run/progress.cpp
 )
 target_include_directories(booming_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(booming_run PUBLIC booming_scene booming_io PRIVATE fmt::fmt booming_options)
@@ -51,6 +52,19 @@ add_library(booming_analysis
 target_include_directories(booming_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(booming_analysis PUBLIC booming_io booming_scene PRIVATE PkgConfig::FFTW3 fmt::fmt booming_options)
 
+# Studies: a plan of points run in processes, the rules that judge them (steady, stopped, detected, agreed),
+# derived again from their folders at any time.
+find_package(nlohmann_json REQUIRED)
+add_library(booming_study
+  study/criteria.cpp
+  study/repose.cpp
+  study/detection.cpp
+  study/point_pool.cpp
+  study/study.cpp
+)
+target_include_directories(booming_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(booming_study PUBLIC booming_run booming_analysis PRIVATE nlohmann_json::nlohmann_json fmt::fmt booming_options)
+
 # Sonification: the bed's tone at the physical scale of a grain diameter (libswresample, libavformat).
 pkg_check_modules(SOUND_LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswresample)
 add_library(booming_sound
@@ -63,11 +77,9 @@ if(BOOMING_BUILD_APP)
   find_package(CLI11 REQUIRED)
   add_executable(booming
     app/main.cpp
-    app/progress.cpp
     app/hertz_command.cpp
     app/analysis_outputs.cpp
     app/sweep_command.cpp
-    app/point_pool.cpp
     app/study.cpp
     app/reproduce_command.cpp
   )
@@ -90,6 +102,6 @@ if(BOOMING_BUILD_APP)
     target_link_libraries(booming PRIVATE booming_render booming_ui booming_sound PkgConfig::SDL2 PkgConfig::HTTPLIB)
     target_compile_definitions(booming PRIVATE BOOMING_WITH_RENDER=1)
   endif()
-  target_link_libraries(booming PRIVATE booming_sound booming_analysis booming_run booming_core booming_io CLI11::CLI11 fmt::fmt booming_options)
+  target_link_libraries(booming PRIVATE booming_study booming_sound booming_analysis booming_run booming_core booming_io CLI11::CLI11 fmt::fmt booming_options)
   set_target_properties(booming PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()

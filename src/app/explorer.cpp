@@ -22,7 +22,7 @@
 #include "app/explore_server.hpp"
 #include "app/explore_sim.hpp"
 #include "app/live_view.hpp"
-#include "app/progress.hpp"
+#include "run/progress.hpp"
 #include "backends/imgui_impl_sdl.h"
 #include "io/text_file.hpp"
 #include "render/jpeg.hpp"
@@ -1006,7 +1006,7 @@ int runScript(const ExploreOptions& o) {
   std::size_t next = 0;
   double target = ex.simTime();
   const auto started = Clock::now();
-  ProgressBar progress("demo", total, 0);
+  run::ProgressBar progress("demo", total, 0);
   for (std::int64_t k = 0; k < total; ++k) {
     const double now = static_cast<double>(k) / script.fps;
     while (next < script.actions.size() && script.actions[next].at <= now + 1e-9) {

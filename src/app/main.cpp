@@ -19,7 +19,7 @@
 #include "analysis/bed_modes.hpp"
 #include "analysis/hertz.hpp"
 #include "analysis/spectrum.hpp"
-#include "app/progress.hpp"
+#include "run/progress.hpp"
 #ifdef BOOMING_WITH_RENDER
 #include "app/explorer.hpp"
 #include "app/render_command.hpp"
@@ -49,7 +49,7 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-using app::StageProgress;
+using run::StageProgress;
 
 struct SceneRunOptions {
   std::string scene = "teaching-demo";
@@ -98,13 +98,13 @@ void printCost(const scene::Scene& s) {
   fmt::print("cost: {} contacts, kn = {:.4g} mg/d{}; dt = {:.3g} sqrt(d/g){}: {:.3g} steps, {:.3g} grain-steps, "
              "about {} at {:.0e} grain-steps/s (the stated time may end early)\n",
              s.law, s.kn, s.material() ? fmt::format(" ({} at d = {:g} m)", s.materialName, s.diameter) : "", final.dt,
-             tc, steps, grainSteps, app::formatDuration(grainSteps / kRate), kRate);
+             tc, steps, grainSteps, run::formatDuration(grainSteps / kRate), kRate);
   if (final.warning) fmt::print("warning: {}\n", *final.warning);
   std::fflush(stdout);
 }
 
 int runScene(const SceneRunOptions& o, int threads, bool threadsGiven) {
-  StageProgress progress;
+  run::StageProgress progress;
   if (!o.resume.empty()) {
     if (!fs::exists(o.resume / "state.h5")) {
       throw UsageError(fmt::format("{} holds no state.h5 checkpoint to resume from", o.resume.string()));
@@ -390,7 +390,7 @@ int runDataFile(const DataRunOptions& o, int threads) {
   core::Engine engine(std::move(data.particles), data.box, config);
   fmt::print("step {:>8}  ke_translational {:.10f}  ke_rotational {:.10f}\n", 0,
              engine.translationalKineticEnergy(), engine.rotationalKineticEnergy());
-  app::ProgressBar progress("run-data", o.steps, static_cast<std::int64_t>(engine.particles().size()));
+  run::ProgressBar progress("run-data", o.steps, static_cast<std::int64_t>(engine.particles().size()));
   engine.setup();
   const std::int64_t chunk = std::max<std::int64_t>(1, o.steps / 100);
   for (std::int64_t done = 0; done < o.steps;) {
@@ -567,6 +567,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
   reproduceCmd->add_option("--diameter", reproduceOptions.diameter, "Grain diameter d for the Hz, m")->capture_default_str();
+  reproduceCmd->add_flag("--dry-run", reproduceOptions.dryRun, "Print what the study has done and runs next; run nothing");
 
   app::HertzOptions hertzOptions;
   auto* hertzCmd = cli.add_subcommand("hertz", "The paper's Hertz estimate for real grains: K, kn d/mg, kn in N/m, the "

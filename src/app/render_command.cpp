@@ -13,7 +13,7 @@
 #include "analysis/band_pass.hpp"
 #include "analysis/spectrum.hpp"
 #include "app/live_view.hpp"
-#include "app/progress.hpp"
+#include "run/progress.hpp"
 #include "core/protocol.hpp"
 #include "io/h5md.hpp"
 #include "io/text_file.hpp"
@@ -248,7 +248,7 @@ int renderFolder(const RenderOptions& o, const fs::path& dir) {
   std::string label = colourLabel(mode, modeFrequency.value_or(0.0), o.modeBand);
   VideoFacts facts2;
   facts2.rangeMin = 1e300;
-  ProgressBar progress("render", static_cast<std::int64_t>(frames), static_cast<std::int64_t>(n));
+  run::ProgressBar progress("render", static_cast<std::int64_t>(frames), static_cast<std::int64_t>(n));
   std::size_t m = 0;
   for (std::size_t k = 0; k < frames; ++k) {
     valuesAt(k);
@@ -399,7 +399,7 @@ int renderScene(const RenderOptions& o) {
     throw render::RenderError("the scene '" + s.name + "' writes no frames: set output.frame_interval (e.g. --set "
                               "output.frame_interval=0.025, 8 or more frames per period of the mode)");
   }
-  StageProgress progress;
+  run::StageProgress progress;
   run::Runner runner(s, dir, &progress);  // every parameter is checked before anything is written
   fs::create_directories(dir);
   for (const auto& f : run::outputFiles()) fs::remove(dir / f);

@@ -14,8 +14,9 @@
 #include "analysis/fit.hpp"
 #include "analysis/hertz.hpp"
 #include "app/analysis_outputs.hpp"
-#include "app/point_pool.hpp"
+#include "study/point_pool.hpp"
 #include "app/study.hpp"
+#include "study/study.hpp"
 #include "core/protocol.hpp"
 #include "core/contact_model.hpp"
 #include "io/h5md.hpp"
@@ -30,6 +31,8 @@
 namespace booming::app {
 
 namespace fs = std::filesystem;
+using study::PointPool;
+using study::pointCost;
 
 namespace {
 
@@ -202,6 +205,15 @@ std::string exponentText(const analysis::PowerLaw& p) {
 }  // namespace
 
 int reproduceCommand(const ReproduceOptions& o) {
+  if (!o.quick) {
+    // The study that settles the paper's flowing-bed claims (src/study/): resumable, derived from its folders.
+    const study::Plan plan = o.smoke ? study::smokePlan() : study::fullPlan();
+    study::StudyOptions options;
+    options.jobs = std::max(1, o.jobs);
+    options.dryRun = o.dryRun;
+    study::runStudy(plan, o.output, options);
+    return 0;
+  }
   const Plan plan = planFor(o.quick, o.smoke);
   if (!plan.smoke) {
     // Every prepared state the plan starts from, checked before hours of runs.

@@ -20,6 +20,7 @@ struct ReproduceOptions {
   int threads = 0;           // engine threads (0: the scenes' 2) when the points run one at a time (jobs = 1)
   int jobs = 2;              // points at once, each a process with one engine thread (1: one at a time, in this process)
   double diameter = 200e-6;  // m, for the report's Hz
+  bool dryRun = false;       // the study: print what runs next, run nothing
 };
 
 int reproduceCommand(const ReproduceOptions& options);

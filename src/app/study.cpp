@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include "app/analysis_outputs.hpp"
-#include "app/progress.hpp"
+#include "run/progress.hpp"
 #include "io/text_file.hpp"
 #include "run/runner.hpp"
 
@@ -18,7 +18,7 @@ std::string runAndAnalyse(const scene::Scene& scene, const fs::path& dir, const 
     fmt::print("{} is done (summary.json, analysis.json): skipped\n", label);
     return "";
   }
-  StageProgress progress;
+  run::StageProgress progress;
   if (!force && fs::exists(dir / "summary.json")) {
     fmt::print("{} has run (summary.json): analysing it\n", label);
   } else if (!force && fs::exists(dir / "state.h5")) {

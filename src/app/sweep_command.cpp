@@ -11,7 +11,7 @@
 
 #include "analysis/fit.hpp"
 #include "app/analysis_outputs.hpp"
-#include "app/progress.hpp"
+#include "run/progress.hpp"
 #include "app/study.hpp"
 #include "io/h5.hpp"
 #include "io/text_file.hpp"

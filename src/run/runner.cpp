@@ -529,6 +529,7 @@ Runner::Runner(scene::Scene scene, fs::path outDir, ProgressSink* progress) : m_
     }
     case scene::StartFrom::State: {
       io::SavedState saved = io::readState(s.file);
+      jitter(saved.particles, s.jitter, m.rng);  // an ensemble member from one state (its history kept)
       m.lightest = core::lightestMass(saved.particles);
       std::string savedStage = saved.strings.count("stage") ? saved.strings.at("stage") : "run";
       if (savedStage == "done") savedStage = "run";

@@ -71,7 +71,7 @@ const std::vector<Key>& registry() {
       {"start.from", &Scene::from, "", "initial state: pour (the protocol), lammps-data or state (a state.h5)", -kInf, kInf, false, {"pour", "lammps-data", "state"}},
       {"start.file", &Scene::file, "", "the LAMMPS data file or state.h5 (relative to the scene file)"},
       {"start.fixed_type", &Scene::fixedType, "", "LAMMPS atom type of the base grains in a data file", 1, 255},
-      {"start.jitter", &Scene::jitter, "d", "lammps-data: move each mobile grain by a random [-j, j]^3 (scene.seed): an ensemble from one file", 0, 0.1},
+      {"start.jitter", &Scene::jitter, "d", "lammps-data or state: move each mobile grain by a random [-j, j]^3 (scene.seed): an ensemble from one file", 0, 0.1},
       {"start.stage", &Scene::stage, "", "first stage to run from a state (empty: where it was saved)", -kInf, kInf, false, {"", "pour", "tilt", "ramp", "run"}},
       {"pour.time", &Scene::pourTime, "sqrt(d/g)", "longest pour (theta = 0, onto a flat frictionless floor)", 0, 1e6, true},
       {"pour.settle_energy", &Scene::settleEnergy, "mgd", "the pour ends early once KE per grain stays below this (0: never)", 0, 1e3},

@@ -9,7 +9,7 @@
 
 #include "run/runner.hpp"
 
-namespace booming::app {
+namespace booming::run {
 
 // "42 s", "7.5 min", "3.2 h", "2.1 days".
 std::string formatDuration(double seconds);
@@ -49,4 +49,4 @@ class StageProgress : public run::ProgressSink {
   std::unique_ptr<ProgressBar> m_bar;
 };
 
-}  // namespace booming::app
+}  // namespace booming::run

@@ -1,11 +1,11 @@
-#include "app/progress.hpp"
+#include "run/progress.hpp"
 
 #include <fmt/core.h>
 #include <unistd.h>
 
 #include <cstdio>
 
-namespace booming::app {
+namespace booming::run {
 
 std::string formatDuration(double seconds) {
   if (seconds < 120.0) return fmt::format("{:.0f} s", seconds);
@@ -64,4 +64,4 @@ void ProgressBar::draw(std::int64_t done, double time, bool final) {
   std::fflush(stderr);
 }
 
-}  // namespace booming::app
+}  // namespace booming::run

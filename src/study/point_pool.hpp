@@ -18,7 +18,7 @@
 
 #include "scene/scene.hpp"
 
-namespace booming::app {
+namespace booming::study {
 
 class PointPool {
  public:
@@ -62,4 +62,4 @@ class PointPool {
 // The grain-steps a point's scene asks for (its stages' times at its kn's time step; a pour counted whole).
 double pointCost(const scene::Scene& scene);
 
-}  // namespace booming::app
+}  // namespace booming::study

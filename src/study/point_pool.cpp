@@ -1,4 +1,4 @@
-#include "app/point_pool.hpp"
+#include "study/point_pool.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -18,13 +18,13 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "app/progress.hpp"
+#include "run/progress.hpp"
 #include "io/text_file.hpp"
 #include "run/runner.hpp"
 
 extern char** environ;
 
-namespace booming::app {
+namespace booming::study {
 
 namespace fs = std::filesystem;
 
@@ -118,7 +118,7 @@ void PointPool::showProgress() const {
   const double done = m_done + running;
   const double fraction = m_expected > 0.0 ? std::clamp(done / m_expected, 0.0, 1.0) : 0.0;
   const int filled = static_cast<int>(std::lround(28.0 * fraction));
-  const std::string eta = done > 0.0 && elapsed > 5.0 ? formatDuration(elapsed * (m_expected - done) / done) : "?";
+  const std::string eta = done > 0.0 && elapsed > 5.0 ? run::formatDuration(elapsed * (m_expected - done) / done) : "?";
   fmt::print(stderr, "study [{}{}] {:5.1f}%  {:.3g} grain-steps/s  ETA {}  running: {}\n", std::string(filled, '#'),
              std::string(28 - filled, '.'), 100.0 * fraction, elapsed > 0.0 ? done / elapsed : 0.0, eta, names);
 }
@@ -159,4 +159,4 @@ PointPool::Finished PointPool::waitOne() {
   return {r.name, ""};
 }
 
-}  // namespace booming::app
+}  // namespace booming::study

@@ -1,0 +1,95 @@
+#pragma once
+// A study is a plan (data: beds, stiffnesses, angles relative to the measured repose, rules), points derived
+// from it and from what has been measured so far, and the segments each point runs as, one process each.
+//
+//   repose  a steady flow lowered to a candidate angle (at the point's kn), run in windows of 25 sqrt(d/g) at
+//           the draft accuracy until it stops or is steady (criteria.hpp) or reaches the cap
+//   flow    the same at repose + offset, then 25 sqrt(d/g) at the default accuracy and the record
+//   rest    the bed brought to theta = 0 at the point's kn, recorded at the default accuracy as it rings
+//
+// Everything a point has done lives in its folder (root/POINT/SEGMENT with the segment's scene and log beside
+// it), so the study is derived again from the folders at any time: a stopped study goes on where it stopped,
+// no segment is ever run twice, and every later point starts from the states its earlier ones left.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "study/criteria.hpp"
+#include "study/detection.hpp"
+#include "study/repose.hpp"
+
+namespace booming::study {
+
+// A bed: a shipped prepared state (assets/reproduce/STATE.h5: a steady flow at kn 2e4 and theta 20) or, with
+// no state, one the study prepares itself through the protocol (the smoke plan's small beds).
+struct Bed {
+  std::string name;           // n8000, n12000, sigma005, ...
+  std::int64_t grains = 8000;
+  double sigma = 0.0;
+  std::string state;          // shipped state name ("" : prepared by the study from `prepare`)
+};
+
+enum class PointKind { Prepare, Repose, Flow, Rest };
+std::string toString(PointKind k);
+
+struct PointSpec {
+  std::string name;  // its folder under the root, e.g. repose/kn2e+06-n8000/theta18.50
+  PointKind kind = PointKind::Flow;
+  Bed bed;
+  double kn = 2e4;       // mg/d
+  double theta = 20.0;   // degrees
+  std::int64_t seed = 1; // > 1: the first segment jitters the source state (start.jitter, scene.seed)
+  std::filesystem::path source;  // state.h5 it starts from (empty for Prepare)
+  double sourceKn = 2e4;         // the source's kn: the first segment ramps from it
+  double record = 0.0;           // sqrt(d/g) of the record (flow, rest)
+  int priority = 0;              // lower runs first
+  std::string group;             // what it measures: "repose kn=2e+06 n8000", "flow kn=...", ...
+};
+
+struct Plan {
+  std::string name = "full";
+  SteadyRule steady;
+  DetectionRule detection;
+  ExponentRule exponent;
+  double window = 25.0;        // sqrt(d/g) per equilibration segment
+  double settle = 25.0;        // sqrt(d/g) at the default accuracy after equilibrating, before the record
+  double ramp = 10.0;          // sqrt(d/g): a point's first segment ramps kn (and sets theta) over this
+  std::string equilibrationAccuracy = "draft";  // t_c/dt = 20 (docs/accuracy.md); settle and record: default
+  Bed main{"n8000", 8000, 0.0, "n8000"};
+  std::vector<double> kn = {2e4, 2e5, 2e6};       // repose, flows and rests at each
+  std::vector<double> offsets = {0.4, 0.9};       // flows at repose + these, degrees (the paper's distances)
+  double reposeFirst = 18.5;                      // degrees: the first candidates (kn 2e4), then that bracket's
+  double reposeStep = 0.5;
+  double depthKn = 2e6;
+  std::vector<Bed> depthBeds = {{"n12000", 12000, 0.0, "n12000"}, {"n16000", 16000, 0.0, "n16000"}};
+  double sigmaKn = 2e5;
+  std::vector<Bed> sigmaBeds = {{"sigma005", 8000, 0.05, "sigma005"}, {"sigma02", 8000, 0.2, "sigma02"}};
+  double sigmaOffset = 0.5;
+  double secondSeedJitter = 1e-4;  // d
+  std::vector<std::string> sets;   // overrides of every segment's scene (the smoke plan's small box)
+  double prepareTime = 0.0;        // sqrt(d/g) at theta 20 for the beds the study prepares itself
+  double recordPeriods = 100.0;    // a record lasts this many periods of the expected mode ...
+  double recordMin = 25.0, recordMax = 300.0;  // ... within these bounds, sqrt(d/g)
+};
+
+// The full plan, or the smoke test's (beds of a few hundred grains prepared by the study: seconds per segment).
+Plan fullPlan();
+Plan smokePlan();
+
+// The record length for a mode expected near `frequency`.
+double recordLength(const Plan& plan, double frequency);
+
+// A point's segment: its folder name and scene.
+struct Segment {
+  std::string name;  // eq-00, eq-01, ..., settle, record, protocol
+  bool equilibration = false;
+};
+
+// The scene a segment of `point` runs (its source: the point's source or the previous segment's state).
+struct SegmentScene;
+std::filesystem::path shippedState(const std::string& name);
+
+}  // namespace booming::study

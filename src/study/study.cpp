@@ -1,0 +1,601 @@
+#include "study/study.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <stdexcept>
+
+#include "analysis/bed_modes.hpp"
+#include "core/protocol.hpp"
+#include "io/h5md.hpp"
+#include "io/text_file.hpp"
+#include "study/point_pool.hpp"
+
+namespace booming::study {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kDegree = 3.14159265358979323846 / 180.0;
+
+// JSON has no NaN: unmeasured values are null.
+json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+double numberOf(const json& j, const char* key) {
+  return j.contains(key) && j.at(key).is_number() ? j.at(key).get<double>() : kNaN;
+}
+
+json toJson(const Window& w) {
+  return {{"start", w.start},         {"end", w.end},       {"mean_vx_bed", number(w.meanVx)},
+          {"final_vx_bed", number(w.finalVx)}, {"friction", number(w.friction)}, {"tan_theta", w.tanTheta},
+          {"first_half_vx_bed", number(w.firstHalfVx)}, {"second_half_vx_bed", number(w.secondHalfVx)}};
+}
+Window windowOf(const json& j) {
+  Window w;
+  w.start = numberOf(j, "start");
+  w.end = numberOf(j, "end");
+  w.meanVx = numberOf(j, "mean_vx_bed");
+  w.finalVx = numberOf(j, "final_vx_bed");
+  w.friction = numberOf(j, "friction");
+  w.tanTheta = numberOf(j, "tan_theta");
+  w.firstHalfVx = numberOf(j, "first_half_vx_bed");
+  w.secondHalfVx = numberOf(j, "second_half_vx_bed");
+  return w;
+}
+
+json toJson(const ModeMeasurement& m) {
+  return {{"f_v", number(m.fv)},
+          {"f_v_error", number(m.fvError)},
+          {"f_ke", number(m.fke)},
+          {"f_ke_error", number(m.fkeError)},
+          {"prominence", number(m.prominence)},
+          {"coherence", number(m.coherence)},
+          {"chain", number(m.chain)},
+          {"band_low", number(m.bandLow)},
+          {"band_high", number(m.bandHigh)},
+          {"peak_bin", number(m.peakBin)},
+          {"resolution", number(m.resolution)},
+          {"segment_duration", number(m.segmentDuration)},
+          {"segments", m.segments},
+          {"record_length", number(m.recordLength)},
+          {"amplitude", number(m.amplitude)},
+          {"band_rms", number(m.bandRms)},
+          {"mode_shape_deviation", number(m.shapeDeviation)},
+          {"from", number(m.from)},
+          {"stop_time", number(m.stopTime)},
+          {"layers", number(m.layers)}};
+}
+ModeMeasurement measurementOf(const json& j) {
+  ModeMeasurement m;
+  m.fv = numberOf(j, "f_v");
+  m.fvError = numberOf(j, "f_v_error");
+  m.fke = numberOf(j, "f_ke");
+  m.fkeError = numberOf(j, "f_ke_error");
+  m.prominence = numberOf(j, "prominence");
+  m.coherence = numberOf(j, "coherence");
+  m.chain = numberOf(j, "chain");
+  m.bandLow = numberOf(j, "band_low");
+  m.bandHigh = numberOf(j, "band_high");
+  m.peakBin = numberOf(j, "peak_bin");
+  m.resolution = numberOf(j, "resolution");
+  m.segmentDuration = numberOf(j, "segment_duration");
+  m.segments = j.value("segments", 0);
+  m.recordLength = numberOf(j, "record_length");
+  m.amplitude = numberOf(j, "amplitude");
+  m.bandRms = numberOf(j, "band_rms");
+  m.shapeDeviation = numberOf(j, "mode_shape_deviation");
+  m.from = numberOf(j, "from");
+  m.stopTime = numberOf(j, "stop_time");
+  m.layers = numberOf(j, "layers");
+  return m;
+}
+
+json readJson(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path.string() + " cannot be read");
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw std::runtime_error(fmt::format("{} is not valid JSON ({}): remove it and rerun to redo that segment's summary",
+                                         path.string(), e.what()));
+  }
+}
+
+std::string segmentName(int k) { return fmt::format("eq-{:02d}", k); }
+
+bool hasRun(const fs::path& dir) { return fs::exists(dir / "summary.json"); }
+
+// The bed's layers before a run: N_mobile / (lx ly), with the base's ~1.5 layers of fixed grains taken off.
+double expectedLayers(const Bed& bed, const Plan& plan) {
+  double lx = 20.0, ly = 10.0;
+  for (const auto& s : plan.sets) {
+    if (s.rfind("box.lx=", 0) == 0) lx = std::stod(s.substr(7));
+    if (s.rfind("box.ly=", 0) == 0) ly = std::stod(s.substr(7));
+  }
+  return std::max(2.0, static_cast<double>(bed.grains) / (lx * ly) - 1.5);
+}
+
+double chainOf(const Bed& bed, const Plan& plan, double kn) { return std::sqrt(kn) / (4.0 * expectedLayers(bed, plan)); }
+
+// What a finished segment holds: its window.json, or (summary.json without it) nothing yet.
+struct SegmentResult {
+  bool finished = false;
+  json window;
+};
+
+}  // namespace
+
+std::string toString(PointKind k) {
+  switch (k) {
+    case PointKind::Prepare: return "prepare";
+    case PointKind::Repose: return "repose";
+    case PointKind::Flow: return "flow";
+    case PointKind::Rest: return "rest";
+  }
+  return "?";
+}
+
+fs::path shippedState(const std::string& name) { return scene::sceneDirectory().parent_path() / "reproduce" / (name + ".h5"); }
+
+Plan fullPlan() { return Plan{}; }
+
+Plan smokePlan() {
+  Plan p;
+  p.name = "smoke";
+  p.main = {"b400", 400, 0.0, ""};
+  p.kn = {2e4, 8e4};
+  p.offsets = {0.4};
+  p.depthKn = 8e4;
+  p.depthBeds = {{"b600", 600, 0.0, ""}};
+  p.sigmaKn = 2e4;
+  p.sigmaBeds = {{"b400s02", 400, 0.2, ""}};
+  p.window = 3.0;
+  p.settle = 1.0;
+  // Loose rules, short caps: the machinery end to end, not the physics.
+  p.steady.minimumWindows = 2;
+  p.steady.trendWindows = 2;
+  p.steady.trendPerWindow = 10.0;
+  p.steady.frictionTolerance = std::numeric_limits<double>::infinity();
+  p.steady.cap = 6.0;
+  p.reposeFirst = 14.0;
+  p.reposeStep = 8.0;
+  p.sets = {"box.lx=8", "box.ly=8", "pour.time=4", "tilt.time=2"};
+  p.prepareTime = 4.0;
+  p.recordMin = 4.0;
+  p.recordMax = 4.0;
+  return p;
+}
+
+double recordLength(const Plan& plan, double frequency) {
+  return std::clamp(std::ceil(plan.recordPeriods / frequency), plan.recordMin, plan.recordMax);
+}
+
+std::string reposeGroup(const Bed& bed, double kn) { return fmt::format("kn={:g} {}", kn, bed.name); }
+
+const PointStatus* Survey::find(const std::string& name) const {
+  for (const auto& p : points) {
+    if (p.spec.name == name) return &p;
+  }
+  return nullptr;
+}
+
+// --- one point from its folders ---------------------------------------------------------------------------
+
+namespace {
+
+// A segment's window.json, finishing the segment first if it ran but was not summarised (the study stopped
+// between the two).
+SegmentResult segmentResult(const Plan& plan, const PointStatus& point, const fs::path& dir) {
+  SegmentResult r;
+  if (!hasRun(dir)) return r;
+  if (!fs::exists(dir / "window.json")) finishSegment(plan, point, dir);
+  r.window = readJson(dir / "window.json");
+  r.finished = true;
+  return r;
+}
+
+void account(PointStatus& st, const json& w) {
+  st.wallSeconds += w.value("wall_seconds", 0.0);
+  st.grainSteps += w.value("grain_steps", 0.0);
+}
+
+PointStatus statusOf(const Plan& plan, const PointSpec& spec, const fs::path& root) {
+  PointStatus st;
+  st.spec = spec;
+  const fs::path dir = root / spec.name;
+  const auto single = [&](const std::string& segment) {
+    st.next = Segment{segment, false};
+    const SegmentResult r = segmentResult(plan, st, dir / segment);
+    if (!r.finished) return;
+    account(st, r.window);
+    st.lastState = dir / segment / "state.h5";
+    st.state = FlowState::Steady;
+    st.next.reset();
+    if (r.window.contains("mode")) st.record = measurementOf(r.window.at("mode"));
+    if (r.window.contains("record")) st.recordWindow = windowOf(r.window.at("record"));
+    st.analysisProblem = r.window.value("analysis_problem", "");
+  };
+  if (spec.kind == PointKind::Prepare) {
+    single("protocol");
+    return st;
+  }
+  if (spec.kind == PointKind::Rest) {
+    single("record");
+    return st;
+  }
+  for (int k = 0;; ++k) {
+    st.next = Segment{segmentName(k), true};
+    const SegmentResult r = segmentResult(plan, st, dir / segmentName(k));
+    if (!r.finished) break;
+    account(st, r.window);
+    st.windows.push_back(windowOf(r.window.at("record")));
+    st.lastState = dir / segmentName(k) / "state.h5";
+    st.next.reset();
+  }
+  st.state = judge(st.windows, plan.steady);
+  if (st.state == FlowState::Running) {
+    st.next = Segment{segmentName(static_cast<int>(st.windows.size())), true};
+    return st;
+  }
+  st.next.reset();
+  if (spec.kind == PointKind::Repose || st.state == FlowState::Stopped) return st;
+  // A flow: settle at the default accuracy, then the record.
+  const auto settle = segmentResult(plan, st, dir / "settle");
+  if (!settle.finished) {
+    st.next = Segment{"settle", false};
+    return st;
+  }
+  account(st, settle.window);
+  st.settled = true;
+  st.lastState = dir / "settle" / "state.h5";
+  const auto record = segmentResult(plan, st, dir / "record");
+  if (!record.finished) {
+    st.next = Segment{"record", false};
+    return st;
+  }
+  account(st, record.window);
+  st.lastState = dir / "record" / "state.h5";
+  st.recordWindow = windowOf(record.window.at("record"));
+  if (record.window.contains("mode")) st.record = measurementOf(record.window.at("mode"));
+  st.analysisProblem = record.window.value("analysis_problem", "");
+  return st;
+}
+
+}  // namespace
+
+// --- the plan's points, derived from what was measured -------------------------------------------------------
+
+Survey survey(const Plan& plan, const fs::path& root) {
+  Survey sv;
+  const auto add = [&](const PointSpec& spec) -> const PointStatus& {
+    sv.points.push_back(statusOf(plan, spec, root));
+    return sv.points.back();
+  };
+  // A bed's source: its shipped state, or the study's own preparation (once done).
+  std::map<std::string, std::optional<fs::path>> sources;
+  const auto source = [&](const Bed& bed) -> std::optional<fs::path> {
+    if (!bed.state.empty()) return shippedState(bed.state);
+    if (sources.count(bed.name)) return sources.at(bed.name);
+    PointSpec p;
+    p.name = "prepare/" + bed.name;
+    p.kind = PointKind::Prepare;
+    p.bed = bed;
+    p.group = "prepare " + bed.name;
+    const PointStatus& st = add(p);
+    return sources[bed.name] = st.done() ? std::optional<fs::path>(st.lastState) : std::nullopt;
+  };
+  const auto pointName = [](PointKind kind, const Bed& bed, double kn, double theta, std::int64_t seed) {
+    return fmt::format("{}/kn{:g}-{}/theta{:.2f}{}", toString(kind), kn, bed.name, theta,
+                       seed > 1 ? fmt::format("-seed{}", seed) : "");
+  };
+  // The repose search of a bed at kn (first candidates from `first`); returns the bracket and the state of its
+  // flowing end, once found.
+  struct Found {
+    Bracket bracket;
+    fs::path flowing;
+  };
+  const auto repose = [&](const Bed& bed, double kn, double first, int priority) -> std::optional<Found> {
+    const auto from = source(bed);
+    if (!from) return std::nullopt;
+    const std::string group = reposeGroup(bed, kn);
+    const ReposeSearch search{first, plan.reposeStep, plan.name == "smoke" ? 3 : 8};
+    std::vector<Trial>& trials = sv.trials[group];
+    std::map<double, fs::path> states;
+    while (true) {
+      const std::vector<double> next = nextCandidates(trials, search);
+      if (next.empty()) break;
+      for (double theta : next) {
+        PointSpec p;
+        p.kind = PointKind::Repose;
+        p.name = pointName(p.kind, bed, kn, theta, 1);
+        p.bed = bed;
+        p.kn = kn;
+        p.theta = theta;
+        p.source = *from;
+        p.priority = priority;
+        p.group = "repose " + group;
+        const PointStatus& st = add(p);
+        trials.push_back({theta, st.done() ? st.state : FlowState::Running});
+        states[theta] = st.lastState;
+      }
+    }
+    const Bracket b = bracketOf(trials, search);
+    if (!b.found) return std::nullopt;
+    sv.brackets[group] = b;
+    // The bracket's ends again from an ensemble member of the same source.
+    for (double theta : {b.stops, b.flows}) {
+      PointSpec p;
+      p.kind = PointKind::Repose;
+      p.name = pointName(p.kind, bed, kn, theta, 2);
+      p.bed = bed;
+      p.kn = kn;
+      p.theta = theta;
+      p.seed = 2;
+      p.source = *from;
+      p.priority = priority + 1;
+      p.group = "repose " + group + " seed 2";
+      add(p);
+    }
+    return Found{b, states[b.flows]};
+  };
+  const auto flow = [&](const Bed& bed, double kn, double theta, const fs::path& from, double fromKn, int priority,
+                        const std::string& group) {
+    PointSpec p;
+    p.kind = PointKind::Flow;
+    p.name = pointName(p.kind, bed, kn, theta, 1);
+    p.bed = bed;
+    p.kn = kn;
+    p.theta = theta;
+    p.source = from;
+    p.sourceKn = fromKn;
+    p.record = recordLength(plan, 0.4 * chainOf(bed, plan, kn));
+    p.priority = priority;
+    p.group = group;
+    add(p);
+  };
+
+  // Rests first in the list (they depend on nothing), then the repose searches: kn 2e4 from the paper's
+  // neighbourhood, the stiffer ones from its bracket; the flows at repose + offsets from each bracket's flowing
+  // end; the depth series at the main bed's repose + the first offset; the polydisperse beds at their own.
+  if (const auto from = source(plan.main)) {
+    for (double kn : plan.kn) {
+      PointSpec p;
+      p.kind = PointKind::Rest;
+      p.name = fmt::format("rest/kn{:g}-{}", kn, plan.main.name);
+      p.bed = plan.main;
+      p.kn = kn;
+      p.theta = 0.0;
+      p.source = *from;
+      p.record = 20.0 + recordLength(plan, 0.5 * chainOf(plan.main, plan, kn));
+      if (plan.name == "smoke") p.record = plan.recordMax;
+      p.priority = 6;
+      p.group = fmt::format("rest kn={:g}", kn);
+      add(p);
+    }
+  }
+  std::map<double, Found> found;
+  if (const auto base = repose(plan.main, plan.kn.front(), plan.reposeFirst, 0)) {
+    found[plan.kn.front()] = *base;
+    for (std::size_t k = plan.kn.size(); k-- > 1;) {
+      // The stiffest first: the study's longest chain (its repose, flows, then the depth series).
+      const int priority = k + 1 == plan.kn.size() ? 1 : 3;
+      if (const auto f = repose(plan.main, plan.kn[k], base->bracket.stops, priority)) found[plan.kn[k]] = *f;
+    }
+  }
+  for (const auto& [kn, f] : found) {
+    for (double offset : plan.offsets) {
+      flow(plan.main, kn, f.bracket.angle() + offset, f.flowing, kn, kn == plan.kn.back() ? 1 : 3,
+           fmt::format("flow kn={:g} repose{:+g}", kn, offset));
+    }
+  }
+  if (found.count(plan.depthKn)) {
+    const double theta = found[plan.depthKn].bracket.angle() + plan.offsets.front();
+    for (const Bed& bed : plan.depthBeds) {
+      if (const auto from = source(bed)) {
+        flow(bed, plan.depthKn, theta, *from, 2e4, 2, fmt::format("depth kn={:g} {}", plan.depthKn, bed.name));
+      }
+    }
+  }
+  for (const Bed& bed : plan.sigmaBeds) {
+    // The narrow distribution starts at the monodisperse bracket at its kn (once found); the wide one, which
+    // barely flows at 20 degrees at kn 2e4, a degree above the first guess.
+    if (bed.sigma < 0.1 && !found.count(plan.sigmaKn)) continue;
+    const double first = bed.sigma < 0.1 ? found[plan.sigmaKn].bracket.stops : plan.reposeFirst + 1.0;
+    if (const auto f = repose(bed, plan.sigmaKn, first, 5)) {
+      flow(bed, plan.sigmaKn, f->bracket.angle() + plan.sigmaOffset, f->flowing, plan.sigmaKn, 5,
+           fmt::format("sigma={:g} kn={:g} repose{:+g}", bed.sigma, plan.sigmaKn, plan.sigmaOffset));
+    }
+  }
+  return sv;
+}
+
+// --- segments -----------------------------------------------------------------------------------------------
+
+scene::Scene segmentScene(const Plan& plan, const PointStatus& point) {
+  const PointSpec& p = point.spec;
+  const Segment& seg = *point.next;
+  scene::Scene s;
+  std::vector<std::string> sets = plan.sets;
+  sets.insert(sets.end(), {fmt::format("grains.count={}", p.bed.grains), fmt::format("grains.sigma={}", p.bed.sigma),
+                           "integration.energy_audit=off"});
+  if (p.kind == PointKind::Prepare) {
+    sets.insert(sets.end(), {"contact.kn=2e4", "run.theta=20", fmt::format("run.time={}", plan.prepareTime)});
+  } else {
+    const bool first = point.lastState.empty();
+    sets.insert(sets.end(), {fmt::format("contact.kn={:e}", p.kn), fmt::format("run.theta={}", p.theta), "start.from=state",
+                             "start.file=" + (first ? p.source : point.lastState).string(),
+                             first ? "start.stage=ramp" : "start.stage=run"});
+    if (first) {
+      sets.insert(sets.end(), {fmt::format("pour.kn={:e}", p.sourceKn), fmt::format("ramp.time={}", plan.ramp)});
+      if (p.seed > 1) {
+        sets.insert(sets.end(), {fmt::format("scene.seed={}", p.seed), fmt::format("start.jitter={}", plan.secondSeedJitter)});
+      }
+    }
+    const double time = seg.equilibration ? plan.window : seg.name == "settle" ? plan.settle : p.record;
+    sets.push_back(fmt::format("run.time={}", time));
+    sets.push_back(fmt::format("integration.accuracy={}", seg.equilibration ? plan.equilibrationAccuracy : "default"));
+  }
+  for (const auto& a : sets) scene::applyOverride(s, a);
+  s.threads = 1;
+  s.name = "study/" + p.name + "/" + seg.name;
+  scene::validate(s, "study point " + p.name + " " + seg.name);
+  return s;
+}
+
+void finishSegment(const Plan& plan, const PointStatus& point, const fs::path& dir) {
+  (void)plan;
+  json out;
+  const json summary = readJson(dir / "summary.json");
+  out["wall_seconds"] = summary.value("wall_seconds", 0.0);
+  double grainSteps = 0.0;
+  for (const auto& st : summary.value("stages", json::array())) {
+    grainSteps += st.value("steps", 0.0) * static_cast<double>(summary.value("grains", 0));
+  }
+  out["grain_steps"] = grainSteps;
+  out["point"] = point.spec.name;
+  out["segment"] = dir.filename().string();
+  if (point.spec.kind != PointKind::Prepare) {
+    // The window: vx_bed over the segment's run stage, and the bulk's friction.
+    const io::SeriesColumn vx = io::readSeries(dir / "series.h5", "vx_bed");
+    Window w;
+    if (!vx.value.empty()) {
+      w.start = vx.time.front();
+      w.end = vx.time.back();
+      const std::size_t n = vx.value.size(), h = n / 2;
+      double all = 0.0, a = 0.0, b = 0.0, last = 0.0;
+      std::size_t lastCount = 0;
+      for (std::size_t k = 0; k < n; ++k) {
+        all += vx.value[k];
+        (k < h ? a : b) += vx.value[k];
+        if (vx.time[k] >= w.end - 2.0) {
+          last += std::abs(vx.value[k]);
+          ++lastCount;
+        }
+      }
+      w.meanVx = all / static_cast<double>(n);
+      w.firstHalfVx = h ? a / static_cast<double>(h) : kNaN;
+      w.secondHalfVx = n - h ? b / static_cast<double>(n - h) : kNaN;
+      w.finalVx = lastCount ? last / static_cast<double>(lastCount) : kNaN;
+    }
+    w.tanTheta = std::tan(point.spec.theta * kDegree);
+    w.friction = kNaN;
+    const bool record = dir.filename() == "record";
+    analysis::AnalysisWindow window;
+    try {
+      if (record && point.spec.kind == PointKind::Rest) {
+        // The bed rings by itself once it has come to rest: analyse from 2 sqrt(d/g) after it stopped.
+        const analysis::BedModeReport whole = analysis::analyseBed(dir);
+        if (whole.stopTime >= 0.0) window.afterStop = 2.0;
+      }
+      const analysis::BedModeReport r = analysis::analyseBed(dir, window);
+      if (r.stressBalance.measured) w.friction = r.stressBalance.friction;
+      if (record) {
+        out["mode"] = toJson(measurementOf(r));
+        io::writeTextAtomically(dir / "analysis.json", r.json());
+      }
+    } catch (const std::exception& e) {
+      out["analysis_problem"] = e.what();
+    }
+    out["record"] = toJson(w);
+  }
+  io::writeTextAtomically(dir / "window.json", out.dump(1) + "\n");
+}
+
+// --- running it ---------------------------------------------------------------------------------------------
+
+double planEstimate(const Plan& plan) {
+  // Stated, not measured: per kn 5 repose trials of 200 sqrt(d/g) at draft (2 of them the second seed), two
+  // flows of 200 at draft + settle + record, a rest; the depth beds like flows; per polydisperse bed 3 trials
+  // and a flow. Grain-steps from each stiffness's time step.
+  const auto perTime = [&](const Bed& bed, double kn, const std::string& accuracy) {
+    scene::Scene s;
+    scene::applyOverride(s, "integration.accuracy=" + accuracy);
+    scene::applyOverride(s, fmt::format("contact.kn={:e}", kn));
+    scene::validate(s, "estimate");
+    return static_cast<double>(bed.grains) / s.timeStepAt(kn, 1.0).dt;
+  };
+  const double eq = plan.name == "smoke" ? 2.0 * plan.window : 200.0;
+  double total = 0.0;
+  const auto flowCost = [&](const Bed& bed, double kn) {
+    return perTime(bed, kn, plan.equilibrationAccuracy) * eq +
+           perTime(bed, kn, "default") * (plan.settle + recordLength(plan, 0.4 * chainOf(bed, plan, kn)));
+  };
+  for (double kn : plan.kn) {
+    total += 5.0 * perTime(plan.main, kn, plan.equilibrationAccuracy) * eq;
+    total += static_cast<double>(plan.offsets.size()) * flowCost(plan.main, kn);
+    total += perTime(plan.main, kn, "default") * (30.0 + recordLength(plan, 0.5 * chainOf(plan.main, plan, kn)));
+  }
+  for (const Bed& bed : plan.depthBeds) total += flowCost(bed, plan.depthKn);
+  for (const Bed& bed : plan.sigmaBeds) total += 3.0 * perTime(bed, plan.sigmaKn, plan.equilibrationAccuracy) * eq + flowCost(bed, plan.sigmaKn);
+  return total;
+}
+
+Survey runStudy(const Plan& plan, const fs::path& root, const StudyOptions& options) {
+  fs::create_directories(root);
+  Survey sv = survey(plan, root);
+  double done = 0.0;
+  for (const auto& p : sv.points) done += p.grainSteps;
+  const double estimate = planEstimate(plan);
+  fmt::print("study {}: {} points known so far ({} done), {:.2g} grain-steps done of an estimated {:.2g}\n", plan.name,
+             sv.points.size(), std::count_if(sv.points.begin(), sv.points.end(), [](const PointStatus& p) { return p.done(); }),
+             done, estimate);
+  if (options.dryRun) {
+    for (const auto& p : sv.points) {
+      if (!p.done()) fmt::print("  next: {} {}\n", p.spec.name, p.next->name);
+    }
+    return sv;
+  }
+  PointPool pool(options.jobs, false);
+  pool.expect(std::max(estimate - done, 0.0));
+  std::map<std::string, PointStatus> running;  // by the pool's name: point/segment
+  std::vector<std::string> failures;
+  while (true) {
+    std::vector<const PointStatus*> ready;
+    for (const auto& p : sv.points) {
+      if (p.done()) continue;
+      const std::string key = p.spec.name + "/" + p.next->name;
+      if (!running.count(key)) ready.push_back(&p);
+    }
+    std::stable_sort(ready.begin(), ready.end(), [](const PointStatus* a, const PointStatus* b) { return a->spec.priority < b->spec.priority; });
+    std::set<std::string> busyPoints;
+    for (const auto& [key, st] : running) busyPoints.insert(st.spec.name);
+    for (const PointStatus* p : ready) {
+      if (!failures.empty() || !pool.idleWorker()) break;
+      if (busyPoints.count(p->spec.name)) continue;
+      const std::string key = p->spec.name + "/" + p->next->name;
+      const scene::Scene sc = segmentScene(plan, *p);
+      const fs::path dir = root / p->spec.name / p->next->name;
+      fs::create_directories(dir.parent_path());
+      if (pool.start(key, sc, dir, pointCost(sc))) {
+        running.emplace(key, *p);
+        busyPoints.insert(p->spec.name);
+      }
+    }
+    if (!pool.busy()) break;
+    const PointPool::Finished finished = pool.waitOne();
+    const PointStatus point = running.at(finished.name);
+    running.erase(finished.name);
+    if (!finished.failure.empty()) {
+      failures.push_back(finished.failure);
+      fmt::print(stderr, "study: {}; no new segment starts, the running ones finish\n", finished.failure);
+      continue;
+    }
+    finishSegment(plan, point, root / point.spec.name / point.next->name);
+    sv = survey(plan, root);
+  }
+  if (!failures.empty()) {
+    std::string all;
+    for (const auto& f : failures) all += "\n  " + f;
+    throw std::runtime_error(fmt::format("{} segment(s) failed (a rerun continues from their checkpoints):{}", failures.size(), all));
+  }
+  return survey(plan, root);
+}
+
+}  // namespace booming::study

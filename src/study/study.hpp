@@ -1,0 +1,61 @@
+#pragma once
+// The study derived from its folders (survey), run point by point in processes (runStudy), and what it
+// measured (the survey's points and brackets, which the report renders).
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "scene/scene.hpp"
+#include "study/plan.hpp"
+
+namespace booming::study {
+
+// One point as its folders show it.
+struct PointStatus {
+  PointSpec spec;
+  std::vector<Window> windows;          // its equilibration windows so far
+  FlowState state = FlowState::Running; // judged on the windows (Prepare and Rest: Steady once done)
+  bool settled = false;                 // the default-accuracy settle segment is done
+  std::optional<Window> recordWindow;   // the record's window
+  std::optional<ModeMeasurement> record;  // the record's analysis
+  std::string analysisProblem;          // why the record's analysis failed ("" if it did not)
+  std::optional<Segment> next;          // the segment to run next (none: done)
+  std::filesystem::path lastState;      // the state its last finished segment left
+  double wallSeconds = 0.0;             // its segments' run time
+  double grainSteps = 0.0;              // their work
+  bool done() const { return !next.has_value(); }
+};
+
+struct Survey {
+  std::vector<PointStatus> points;   // in the plan's order
+  std::map<std::string, std::vector<Trial>> trials;  // per repose group ("kn=2e+04 n8000"), seed 1
+  std::map<std::string, Bracket> brackets;           // per repose group, when found
+  const PointStatus* find(const std::string& name) const;
+};
+
+// The plan's points and their state, from the folders under root.
+Survey survey(const Plan& plan, const std::filesystem::path& root);
+
+// The scene of a point's next segment.
+scene::Scene segmentScene(const Plan& plan, const PointStatus& point);
+
+// After a segment's run: what the study keeps of it (window.json; a record's analysis.json and spectrum.h5).
+void finishSegment(const Plan& plan, const PointStatus& point, const std::filesystem::path& dir);
+
+// The repose group's key for a bed and kn.
+std::string reposeGroup(const Bed& bed, double kn);
+
+struct StudyOptions {
+  int jobs = 2;
+  bool dryRun = false;  // print what would run next and the estimate, run nothing
+};
+// Runs every point of the plan to its end (resumable); returns the final survey.
+Survey runStudy(const Plan& plan, const std::filesystem::path& root, const StudyOptions& options);
+
+// The estimated grain-steps of the whole plan (for the progress line's ETA): stated, not measured.
+double planEstimate(const Plan& plan);
+
+}  // namespace booming::study
