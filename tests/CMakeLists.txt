@@ -15,8 +15,9 @@ add_executable(booming_unit_tests
   unit/hertz_test.cpp
   unit/band_pass_test.cpp
   unit/fit_test.cpp
+  unit/study_test.cpp
 )
-target_link_libraries(booming_unit_tests PRIVATE booming_core booming_io booming_scene booming_analysis booming_sound
+target_link_libraries(booming_unit_tests PRIVATE booming_core booming_io booming_scene booming_analysis booming_sound booming_study
                                                  GTest::gtest_main
                                                  booming_options)
 target_compile_definitions(booming_unit_tests PRIVATE BOOMING_TEST_DATA="${BOOMING_TEST_DATA}")
