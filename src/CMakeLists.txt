@@ -61,6 +61,7 @@ add_library(booming_study
   study/detection.cpp
   study/point_pool.cpp
   study/study.cpp
+  study/report.cpp
 )
 target_include_directories(booming_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(booming_study PUBLIC booming_run booming_analysis PRIVATE nlohmann_json::nlohmann_json fmt::fmt booming_options)

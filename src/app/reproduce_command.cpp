@@ -16,6 +16,7 @@
 #include "app/analysis_outputs.hpp"
 #include "study/point_pool.hpp"
 #include "app/study.hpp"
+#include "study/report.hpp"
 #include "study/study.hpp"
 #include "core/protocol.hpp"
 #include "core/contact_model.hpp"
@@ -211,7 +212,11 @@ int reproduceCommand(const ReproduceOptions& o) {
     study::StudyOptions options;
     options.jobs = std::max(1, o.jobs);
     options.dryRun = o.dryRun;
-    study::runStudy(plan, o.output, options);
+    const study::Survey survey = study::runStudy(plan, o.output, options);
+    if (o.dryRun) return 0;
+    const study::Report report = study::makeReport(plan, survey, o.diameter);
+    study::writeReport(report, o.output);
+    fmt::print("wrote {} and report.json\n", (o.output / "report.md").string());
     return 0;
   }
   const Plan plan = planFor(o.quick, o.smoke);

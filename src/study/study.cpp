@@ -538,7 +538,7 @@ double planEstimate(const Plan& plan) {
 }
 
 Survey runStudy(const Plan& plan, const fs::path& root, const StudyOptions& options) {
-  fs::create_directories(root);
+  if (!options.dryRun) fs::create_directories(root);
   Survey sv = survey(plan, root);
   double done = 0.0;
   for (const auto& p : sv.points) done += p.grainSteps;

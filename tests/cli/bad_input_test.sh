@@ -38,9 +38,10 @@ expect 2 "range.toml:3: contact.restitution = 1.5 is out of range" -- "$booming"
 expect 2 "integration.tc_over_dt = 4 is out of range" -- "$booming" run --set integration.tc_over_dt=4 -o "$work/out"
 expect 2 "did you mean 'contact.kn'" -- "$booming" run --set contact.kk=1 -o "$work/out"
 expect 2 "no such scene file or shipped scene" -- "$booming" run no-such-scene -o "$work/out"
-# The full study needs states that are not shipped: it says which and how to make them, before any run.
-expect 2 "n24000 n32000 are missing: make them with scripts/prepare-reproduce n24000 n32000" -- "$booming" reproduce -o "$work/full"
-[ ! -e "$work/full" ] || { echo "FAILED: reproduce wrote $work/full before refusing"; fail=1; }
+# The study's dry run says what would run and writes nothing.
+"$booming" reproduce --dry-run -o "$work/full" | grep -q "next: repose/kn20000-n8000/theta18.50 eq-00" \
+  || { echo "FAILED: reproduce --dry-run did not list the first repose trial"; fail=1; }
+[ ! -e "$work/full" ] || { echo "FAILED: reproduce --dry-run wrote $work/full"; fail=1; }
 expect 2 "run.repose_angle is not set" -- "$booming" run --set 'run.theta="repose + 1"' -o "$work/out"
 [ ! -e "$work/out" ] || { echo "FAILED: a refused scene wrote $work/out"; fail=1; }
 expect 2 "unknown key" -- "$booming" scene "$work/unknown.toml"

@@ -1,43 +1,36 @@
 #!/usr/bin/env bash
-# booming reproduce --smoke: the study's machinery end to end on beds of a few hundred grains (its numbers
-# are not the paper's, and the test asserts none of them): report.md has a verdict for each of the paper's
-# 12 statements (the steady-flow stress balance among them), the beyond-the-paper section its 5 (Hertz beds, soft layer), a row per run, the plots are
-# PNG files, and a rerun skips every point.
+# booming reproduce --smoke: the study's machinery end to end on beds of a few hundred grains that it
+# prepares itself (its numbers are not the paper's, and the test asserts none of them): every statement of
+# report.json has a rule and one of the four verdicts, the repose searches found brackets and ran their second
+# seed, flows were equilibrated, settled and recorded, the report's run table has a row per point, and a rerun
+# starts no segment (everything is derived again from the folders).
 set -euo pipefail
 booming=$1
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 "$booming" reproduce --smoke -o "$work/r" > "$work/log" 2>&1 || { tail -30 "$work/log"; exit 1; }
 /usr/bin/python3 - "$work/r" <<'PY'
-import os, sys
+import json, os, sys
 root = sys.argv[1]
-lines = open(root + "/report.md").read().splitlines()
-def table(header):
-    """The rows of the markdown table under `header` (its header and rule lines skipped)."""
-    rows = []
-    for line in lines[lines.index(header) + 2:]:
-        if not line.startswith("|"):
-            break
-        rows.append(line)
-    return rows
-
-
-statements = table("| the paper says | we measured | |")
-verdicts = [s.rsplit("|", 2)[1].strip() for s in statements]
-ok = len(statements) == 12 and all(v in ("agrees", "**disagrees**", "not measured") for v in verdicts)
-beyond = table("| statement | we measured | |")
-ok = ok and len(beyond) == 5 and all(b.rsplit("|", 2)[1].strip() in ("agrees", "**disagrees**", "not measured", "measured")
-                                     for b in beyond)
-runs = [l for l in lines if l.startswith("| kn-") or l.startswith("| n-") or l.startswith("| sigma-") or
-        l.startswith("| theta-") or l.startswith("| repose-") or l.startswith("| hertz-n-") or l.startswith("| soft-")]
-ok = ok and len(runs) == 13
-for png in ["frequency_kn.png", "amplitude_kn.png", "frequency_depth.png", "repose.png", "hertz_depth.png", "soft_layer.png"]:
-    data = open(os.path.join(root, png), "rb").read(8)
-    ok = ok and data == b"\x89PNG\r\n\x1a\n"
-print(f"reproduce --smoke: {len(statements)} statements ({verdicts.count('agrees')} agree), {len(beyond)} beyond, {len(runs)} runs, plots: "
-      + ("ok" if ok else "FAILED"))
+report = json.load(open(os.path.join(root, "report.json")))
+ids = [s["id"] for s in report["statements"]]
+expected = ["repose", "oscillation", "amplitude_kn", "f_kn", "f_over_chain", "f_depth", "rest", "sigma", "dunes"]
+ok = sorted(ids) == sorted(expected)
+ok = ok and all(s["verdict"] in ("agrees", "disagrees", "not detected", "not run") and s["rule"] for s in report["statements"])
+runs = report["runs"]
+kinds = {k: sum(1 for r in runs if r["kind"] == k) for k in ("prepare", "repose", "flow", "rest")}
+ok = ok and report["points_done"] == report["points_known"] == len(runs)
+ok = ok and kinds["prepare"] == 3 and kinds["rest"] == 2 and kinds["flow"] >= 3 and kinds["repose"] >= 6
+ok = ok and any(r["seed"] == 2 for r in runs)
+# Every flow that did not stop has its record analysed.
+ok = ok and all("f_v" in r for r in runs if r["kind"] == "flow" and r["state"] != "stops")
+md = open(os.path.join(root, "report.md")).read()
+rows = [l for l in md.splitlines() if l.startswith("| ") and l.split("|")[1].strip().split("/")[0] in ("prepare", "repose", "flow", "rest")]
+ok = ok and len(rows) == len(runs)
+print(f"reproduce --smoke: {len(ids)} statements ({', '.join(s['verdict'] for s in report['statements'])}), "
+      f"{len(runs)} points {kinds}: " + ("ok" if ok else "FAILED"))
 sys.exit(0 if ok else 1)
 PY
 "$booming" reproduce --smoke -o "$work/r" > "$work/again" 2>&1
-[ "$(grep -c skipped "$work/again")" = 13 ] || { cat "$work/again"; echo "FAILED: the rerun did not skip the 13 points"; exit 1; }
-echo "rerun: every point skipped"
+if grep -q "started" "$work/again"; then cat "$work/again"; echo "FAILED: the rerun started segments again"; exit 1; fi
+echo "rerun: no segment started"

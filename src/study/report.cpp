@@ -1,0 +1,464 @@
+#include "study/report.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "analysis/fit.hpp"
+#include "analysis/hertz.hpp"
+#include "io/text_file.hpp"
+
+namespace booming::study {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// A point's record and whether its mode was detected.
+struct Measured {
+  const PointStatus* point = nullptr;
+  bool recorded = false;
+  Detection detection;
+  const ModeMeasurement* mode() const { return point && point->record ? &*point->record : nullptr; }
+};
+
+Measured measuredOf(const Plan& plan, const PointStatus* p) {
+  Measured m;
+  m.point = p;
+  if (p && p->record) {
+    m.recorded = true;
+    m.detection = detect(*p->record, plan.detection);
+  }
+  return m;
+}
+
+std::vector<const PointStatus*> pointsOf(const Survey& sv, const std::string& group) {
+  std::vector<const PointStatus*> out;
+  for (const auto& p : sv.points) {
+    if (p.spec.group == group) out.push_back(&p);
+  }
+  return out;
+}
+
+std::string num(double v, const char* format = "{:.3g}") {
+  return std::isfinite(v) ? fmt::format(fmt::runtime(format), v) : std::string("-");
+}
+
+// A power law over the detected points only (x, y, y's errors); empty fit (0 points) with fewer than two.
+analysis::PowerLaw fitDetected(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& e) {
+  std::vector<double> gx, gy, ge;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    if (!(x[k] > 0.0) || !(y[k] > 0.0)) continue;
+    gx.push_back(x[k]);
+    gy.push_back(y[k]);
+    if (!e.empty()) ge.push_back(std::max(e[k], 1e-6));
+  }
+  try {
+    return analysis::fitPowerLaw(gx, gy, ge.size() == gx.size() ? ge : std::vector<double>{});
+  } catch (const std::invalid_argument&) {
+    analysis::PowerLaw none;
+    none.points = gx.size();  // too few to fit
+    none.exponent = kNaN;
+    return none;
+  }
+}
+
+std::string exponentText(const analysis::PowerLaw& p) {
+  if (!std::isfinite(p.exponent)) return fmt::format("not fitted ({} detected points)", p.points);
+  return fmt::format("{:.3f} +- {:.3f} over {} detected points", p.exponent, p.exponentError, p.points);
+}
+
+std::string pointSummary(const Measured& m) {
+  if (!m.point) return "not in the plan yet";
+  if (!m.point->done()) return fmt::format("{}: not finished", m.point->spec.name);
+  if (!m.recorded) {
+    return fmt::format("{}: {}{}", m.point->spec.name, m.point->state == FlowState::Stopped ? "the flow stopped" : "no record",
+                       m.point->analysisProblem.empty() ? "" : " (" + m.point->analysisProblem + ")");
+  }
+  const ModeMeasurement& r = *m.mode();
+  return fmt::format("{} (theta {:.2f}): f_v = {:.3f} +- {:.3f}, f_KE = {:.3f} (f_KE/f_v {:.2f}), peak {:.3g} x background, "
+                     "coherence {:.2f}, {:.2f} of the chain model: {}",
+                     m.point->spec.name, m.point->spec.theta, r.fv, r.fvError, r.fke, r.fke / r.fv, r.prominence, r.coherence,
+                     r.fv / r.chain, m.detection.detected ? "**detected**" : "not detected (" + m.detection.why() + ")");
+}
+
+}  // namespace
+
+Report makeReport(const Plan& plan, const Survey& sv, double diameter) {
+  Report rep;
+  rep.planName = plan.name;
+  const auto add = [&](Statement s) { rep.statements.push_back(std::move(s)); };
+  const double knTop = plan.kn.back();
+
+  // --- the brackets ---
+  std::vector<double> reposeAt(plan.kn.size(), kNaN);
+  {
+    Statement s;
+    s.id = "repose";
+    s.paper = "The angle of repose of the default bed (N = 8000) is 19.1 degrees; the oscillations are seen near it (19.5-20 degrees)";
+    s.rule = fmt::format("a steady flow lowered to grid angles {:g} degrees apart, each run in windows of {:g} sqrt(d/g) until it stops "
+                         "(the last 2 sqrt(d/g) below {:g} sqrt(gd)) or is steady (trend below {:g}% per window over {} windows "
+                         "and the bulk's -sigma_xz/sigma_zz within {:g}% of tan theta) or {:g} sqrt(d/g) pass; the bracket is the "
+                         "highest angle seen to stop below the lowest seen to flow; a second seed repeats both ends. Agrees when "
+                         "19.1 lies within the bracket widened by its half width (ours)",
+                         plan.reposeStep, plan.window, plan.steady.stopSpeed, 100.0 * plan.steady.trendPerWindow,
+                         plan.steady.trendWindows, 100.0 * plan.steady.frictionTolerance, plan.steady.cap);
+    std::vector<std::string> parts;
+    bool anyFound = false, allAgree = true;
+    for (std::size_t k = 0; k < plan.kn.size(); ++k) {
+      const std::string group = reposeGroup(plan.main, plan.kn[k]);
+      std::string trials;
+      if (sv.trials.count(group)) {
+        for (const Trial& t : sv.trials.at(group)) trials += fmt::format("{}{:.2f} {}", trials.empty() ? "" : ", ", t.theta, toString(t.outcome));
+      }
+      std::string seeds;
+      for (const auto* p : pointsOf(sv, "repose " + group + " seed 2")) {
+        seeds += fmt::format("{}{:.2f} {}", seeds.empty() ? "" : ", ", p->spec.theta, p->done() ? toString(p->state) : "running");
+      }
+      if (sv.brackets.count(group)) {
+        const Bracket& b = sv.brackets.at(group);
+        reposeAt[k] = b.angle();
+        anyFound = true;
+        allAgree = allAgree && std::abs(b.angle() - 19.1) <= 2.0 * b.halfWidth();
+        parts.push_back(fmt::format("kn = {:g}: between {:.2f} (stops) and {:.2f} (flows): {:.2f} +- {:.2f} (trials: {}; second seed: {})",
+                                    plan.kn[k], b.stops, b.flows, b.angle(), b.halfWidth(), trials, seeds.empty() ? "not run" : seeds));
+        s.values.push_back({fmt::format("repose_kn_{:g}", plan.kn[k]), b.angle()});
+        s.values.push_back({fmt::format("repose_half_width_kn_{:g}", plan.kn[k]), b.halfWidth()});
+      } else {
+        parts.push_back(fmt::format("kn = {:g}: no bracket yet (trials: {})", plan.kn[k], trials.empty() ? "none" : trials));
+      }
+    }
+    for (const auto& p : parts) s.measured += (s.measured.empty() ? "" : "; ") + p;
+    s.verdict = anyFound ? (allAgree ? Verdict::Agrees : Verdict::Disagrees) : Verdict::NotRun;
+    add(s);
+  }
+
+  // --- flows: detection near repose at the top kn ---
+  std::map<double, std::vector<Measured>> flowsAt;  // per offset, over kn
+  for (double offset : plan.offsets) {
+    for (double kn : plan.kn) {
+      const auto pts = pointsOf(sv, fmt::format("flow kn={:g} repose{:+g}", kn, offset));
+      flowsAt[offset].push_back(measuredOf(plan, pts.empty() ? nullptr : pts.front()));
+    }
+  }
+  {
+    Statement s;
+    s.id = "oscillation";
+    s.paper = fmt::format("Near the angle of repose (theta = 19.5-20 deg, repose 19.1) at kn d/mg = 2e6 and N = 8000 the bed "
+                          "oscillates: the kinetic energy shows regular oscillations of frequency about sqrt(g/d)");
+    s.rule = describe(plan.detection) + "; agrees when a mode is detected at every distance above repose";
+    bool all = true, any = false, run = false;
+    for (double offset : plan.offsets) {
+      const Measured& m = flowsAt[offset].back();
+      s.measured += (s.measured.empty() ? "" : "; ") + fmt::format("repose {:+g}: {}", offset, pointSummary(m));
+      if (m.recorded) {
+        run = true;
+        any = any || m.detection.detected;
+        all = all && m.detection.detected;
+        s.values.push_back({fmt::format("f_v_repose{:+g}", offset), m.mode()->fv});
+        s.values.push_back({fmt::format("prominence_repose{:+g}", offset), m.mode()->prominence});
+        s.values.push_back({fmt::format("coherence_repose{:+g}", offset), m.mode()->coherence});
+      } else {
+        all = false;
+      }
+      if (m.point) s.points.push_back(m.point->spec.name);
+    }
+    s.verdict = !run ? Verdict::NotRun : all ? Verdict::Agrees : Verdict::NotDetected;
+    add(s);
+  }
+  // --- scaling with kn: frequency and amplitude ---
+  for (const bool amplitude : {false, true}) {
+    Statement s;
+    s.id = amplitude ? "amplitude_kn" : "f_kn";
+    s.paper = amplitude ? "The oscillations' amplitude scales as 1/kn (theta = 20)" : "The oscillations' frequency scales as sqrt(kn) (theta = 20)";
+    s.rule = describe(plan.exponent) + (amplitude ? "; the amplitude is the band r.m.s. of vz_bed within +-20% of f_v" : "; f_v weighted by its error");
+    std::vector<Verdict> verdicts;
+    for (double offset : plan.offsets) {
+      std::vector<double> x, y, e;
+      for (std::size_t k = 0; k < plan.kn.size(); ++k) {
+        const Measured& m = flowsAt[offset][k];
+        if (!m.recorded || !m.detection.detected) continue;
+        x.push_back(plan.kn[k]);
+        y.push_back(amplitude ? m.mode()->bandRms : m.mode()->fv);
+        if (!amplitude) e.push_back(m.mode()->fvError);
+      }
+      const analysis::PowerLaw fit = fitDetected(x, y, e);
+      const Verdict v = x.empty() && std::none_of(flowsAt[offset].begin(), flowsAt[offset].end(), [](const Measured& m) { return m.recorded; })
+                            ? Verdict::NotRun
+                            : exponentVerdict(fit, amplitude ? -1.0 : 0.5, plan.exponent);
+      verdicts.push_back(v);
+      s.measured += (s.measured.empty() ? "" : "; ") + fmt::format("repose {:+g}: exponent {} ({})", offset, exponentText(fit), toString(v));
+      s.values.push_back({fmt::format("exponent_repose{:+g}", offset), fit.exponent});
+      s.values.push_back({fmt::format("exponent_error_repose{:+g}", offset), fit.exponentError});
+      s.values.push_back({fmt::format("detected_points_repose{:+g}", offset), static_cast<double>(fit.points)});
+    }
+    // One verdict over the distances: disagrees if any fitted one does, agrees only if all agree.
+    Verdict v = Verdict::Agrees;
+    if (std::all_of(verdicts.begin(), verdicts.end(), [](Verdict x) { return x == Verdict::NotRun; })) v = Verdict::NotRun;
+    else if (std::any_of(verdicts.begin(), verdicts.end(), [](Verdict x) { return x == Verdict::Disagrees; })) v = Verdict::Disagrees;
+    else if (!std::all_of(verdicts.begin(), verdicts.end(), [](Verdict x) { return x == Verdict::Agrees; })) v = Verdict::NotDetected;
+    s.verdict = v;
+    add(s);
+  }
+  // --- the flowing frequency against the chain model at the top kn ---
+  {
+    Statement s;
+    s.id = "f_over_chain";
+    s.paper = "At kn d/mg = 2e6 and nL = 40 the chain model gives f = 9 sqrt(g/d), twice the measured frequency (about 4.5)";
+    s.rule = "f_v and f_KE of detected flows at the stiffest kn over their chain model sqrt(kn)/(4 nL); agrees when f_v/chain lies in "
+             "[0.4, 0.6] (ours: the paper's 'twice' read as 0.5 +- 0.1)";
+    bool run = false, detected = true, inside = true;
+    for (double offset : plan.offsets) {
+      const Measured& m = flowsAt[offset].back();
+      if (!m.recorded) {
+        detected = false;
+        continue;
+      }
+      run = true;
+      detected = detected && m.detection.detected;
+      const double ratio = m.mode()->fv / m.mode()->chain;
+      inside = inside && ratio >= 0.4 && ratio <= 0.6;
+      s.measured += (s.measured.empty() ? "" : "; ") +
+                    fmt::format("repose {:+g}: f_v/chain = {:.3f}, f_KE/chain = {:.3f} (chain {:.3f}, nL {:.1f}){}", offset, ratio,
+                                m.mode()->fke / m.mode()->chain, m.mode()->chain, m.mode()->layers,
+                                m.detection.detected ? "" : " [not detected]");
+      s.values.push_back({fmt::format("f_v_over_chain_repose{:+g}", offset), ratio});
+    }
+    s.verdict = !run ? Verdict::NotRun : !detected ? Verdict::NotDetected : inside ? Verdict::Agrees : Verdict::Disagrees;
+    add(s);
+  }
+  // --- depth ---
+  {
+    Statement s;
+    s.id = "f_depth";
+    s.paper = "The frequency falls as 1/nL (kn d/mg = 2e6, theta = 20, 8000 < N < 32000)";
+    s.rule = describe(plan.exponent) + fmt::format("; the beds at the main bed's repose + {:g} (one angle for all depths, as the paper "
+                                                   "keeps one theta); f_v weighted by its error", plan.offsets.front());
+    std::vector<Measured> depth = {flowsAt[plan.offsets.front()].back()};
+    for (const Bed& bed : plan.depthBeds) {
+      const auto pts = pointsOf(sv, fmt::format("depth kn={:g} {}", plan.depthKn, bed.name));
+      depth.push_back(measuredOf(plan, pts.empty() ? nullptr : pts.front()));
+    }
+    std::vector<double> x, y, e;
+    bool run = false;
+    for (const Measured& m : depth) {
+      s.measured += (s.measured.empty() ? "" : "; ") + pointSummary(m);
+      run = run || m.recorded;
+      if (m.recorded && m.detection.detected) {
+        x.push_back(m.mode()->layers);
+        y.push_back(m.mode()->fv);
+        e.push_back(m.mode()->fvError);
+      }
+    }
+    const analysis::PowerLaw fit = fitDetected(x, y, e);
+    s.measured += fmt::format("; exponent {}", exponentText(fit));
+    s.values = {{"exponent", fit.exponent}, {"exponent_error", fit.exponentError}, {"detected_points", static_cast<double>(fit.points)}};
+    s.verdict = run ? exponentVerdict(fit, -1.0, plan.exponent) : Verdict::NotRun;
+    add(s);
+  }
+  // --- beds at rest ---
+  {
+    Statement s;
+    s.id = "rest";
+    s.paper = "With a final angle of 0 the bed comes to rest, its longest-lived motions persistent oscillations at frequencies "
+              "closer to the chain model's";
+    s.rule = "the rest record analysed from 2 sqrt(d/g) after the bed stopped; detected modes only; agrees when every detected rest "
+             "frequency is nearer the chain model (ratio nearer 1) than the detected flow at the same kn and the first distance";
+    bool run = false, detected = true, closer = true;
+    for (std::size_t k = 0; k < plan.kn.size(); ++k) {
+      const auto pts = pointsOf(sv, fmt::format("rest kn={:g}", plan.kn[k]));
+      const Measured m = measuredOf(plan, pts.empty() ? nullptr : pts.front());
+      s.measured += (s.measured.empty() ? "" : "; ") + pointSummary(m);
+      if (!m.recorded) {
+        detected = false;
+        continue;
+      }
+      run = true;
+      detected = detected && m.detection.detected;
+      const double ratio = m.mode()->fv / m.mode()->chain;
+      s.values.push_back({fmt::format("f_v_over_chain_kn_{:g}", plan.kn[k]), ratio});
+      s.values.push_back({fmt::format("f_ke_over_f_v_kn_{:g}", plan.kn[k]), m.mode()->fke / m.mode()->fv});
+      s.values.push_back({fmt::format("mode_shape_deviation_kn_{:g}", plan.kn[k]), m.mode()->shapeDeviation});
+      const Measured& flowing = flowsAt[plan.offsets.front()][k];
+      if (flowing.recorded && flowing.detection.detected) {
+        closer = closer && std::abs(ratio - 1.0) < std::abs(flowing.mode()->fv / flowing.mode()->chain - 1.0);
+      }
+    }
+    s.verdict = !run ? Verdict::NotRun : !detected ? Verdict::NotDetected : closer ? Verdict::Agrees : Verdict::Disagrees;
+    add(s);
+  }
+  // --- polydispersity ---
+  {
+    Statement s;
+    s.id = "sigma";
+    s.paper = "With a uniform size distribution of width 2 d sigma the oscillations disappear for sigma = 0.2 (present for 0.05, 0.1)";
+    s.rule = fmt::format("each bed at its own repose + {:g} at kn = {:g}; agrees when the sigma = 0.05 bed's mode is detected and "
+                         "the sigma = 0.2 bed's is not (a missing control, the 0.05 mode undetected, leaves it not detected)",
+                         plan.sigmaOffset, plan.sigmaKn);
+    std::vector<Measured> beds;
+    for (const Bed& bed : plan.sigmaBeds) {
+      const auto pts = pointsOf(sv, fmt::format("sigma={:g} kn={:g} repose{:+g}", bed.sigma, plan.sigmaKn, plan.sigmaOffset));
+      beds.push_back(measuredOf(plan, pts.empty() ? nullptr : pts.front()));
+      const std::string group = reposeGroup(bed, plan.sigmaKn);
+      const std::string bracket = sv.brackets.count(group) ? fmt::format("repose {:.2f} +- {:.2f}", sv.brackets.at(group).angle(),
+                                                                         sv.brackets.at(group).halfWidth())
+                                                           : std::string("no repose bracket yet");
+      s.measured += (s.measured.empty() ? "" : "; ") + fmt::format("sigma = {:g} ({}): {}", bed.sigma, bracket, pointSummary(beds.back()));
+    }
+    const bool run = beds.size() == 2 && beds[0].recorded && beds[1].recorded;
+    s.verdict = !run ? Verdict::NotRun
+                : !beds[0].detection.detected ? Verdict::NotDetected
+                : !beds[1].detection.detected ? Verdict::Agrees
+                                              : Verdict::Disagrees;
+    add(s);
+  }
+  // --- the extrapolation to dunes, from detected flows only ---
+  {
+    Statement s;
+    s.id = "dunes";
+    s.paper = "Carried to H/d = 500 at d = 200 um with the Hertz stiffness (kn d/mg = 5.3e7), the mode lies far above the ~90 Hz of "
+              "singing dunes: the effective contact stiffness would have to be about 20 times smaller than Hertz's";
+    s.rule = "C = f_v nL / sqrt(kn) over the detected flows (each point once), mean and standard error; f = C sqrt(kn_Hertz) / 500 "
+             "sqrt(g/d) in Hz, its error from C's; agrees when f exceeds 90 Hz by more than 2 errors and the softening (f/90)^2 "
+             "lies within a factor 2 of 20 (ours)";
+    std::vector<double> c;
+    for (const auto& [offset, list] : flowsAt) {
+      for (const Measured& m : list) {
+        if (m.recorded && m.detection.detected) c.push_back(m.mode()->fv * m.mode()->layers / std::sqrt(m.point->spec.kn));
+      }
+    }
+    const analysis::Material glass;
+    const double unitHz = std::sqrt(glass.gravity / diameter);
+    const double knHertz = analysis::hertzStiffness(analysis::hertzK(glass), 500.0, diameter);
+    if (c.size() >= 2) {
+      double mean = 0.0, var = 0.0;
+      for (double v : c) mean += v / static_cast<double>(c.size());
+      for (double v : c) var += (v - mean) * (v - mean) / static_cast<double>(c.size() - 1);
+      const double err = std::sqrt(var / static_cast<double>(c.size()));
+      const double f = mean * std::sqrt(knHertz) / 500.0 * unitHz, fErr = err * std::sqrt(knHertz) / 500.0 * unitHz;
+      const double softer = std::pow(f / 90.0, 2.0);
+      s.measured = fmt::format("C = {:.4f} +- {:.4f} from {} detected flows (chain model 0.25); kn_Hertz d/mg = {:.3g} at d = {:g} m: "
+                               "f = {:.0f} +- {:.0f} Hz; softer by {:.0f} to reach 90 Hz",
+                               mean, err, c.size(), knHertz, diameter, f, fErr, softer);
+      s.values = {{"C", mean}, {"C_error", err}, {"f_hz", f}, {"f_hz_error", fErr}, {"softening_for_90hz", softer}};
+      s.verdict = f - 2.0 * fErr > 90.0 && softer > 10.0 && softer < 40.0 ? Verdict::Agrees : Verdict::Disagrees;
+    } else {
+      s.measured = fmt::format("{} detected flows: C cannot be measured from fewer than 2", c.size());
+      s.verdict = c.empty() && std::none_of(flowsAt.begin(), flowsAt.end(), [](const auto& kv) {
+                    return std::any_of(kv.second.begin(), kv.second.end(), [](const Measured& m) { return m.recorded; });
+                  })
+                      ? Verdict::NotRun
+                      : Verdict::NotDetected;
+    }
+    add(s);
+  }
+  // --- the paper's arithmetic, checked (formulas) ---
+  {
+    const analysis::Material glass;
+    const double k = analysis::hertzK(glass), kn = analysis::hertzStiffness(k, 500.0, diameter);
+    Statement a;
+    a.id = "unit_hz";
+    a.paper = "sqrt(g/d) = 220 Hz for d = 200 um";
+    a.measured = fmt::format("{:.1f} Hz (g = {:g} m/s^2, d = {:g} m)", std::sqrt(glass.gravity / diameter), glass.gravity, diameter);
+    a.rule = "a formula: checked, not measured";
+    rep.arithmetic.push_back(a);
+    Statement b;
+    b.id = "hertz";
+    b.paper = "K = 2.3e4 m^(2/3) for glass; kn d/mg = 5.3e7 for nL = 500 and d = 200 um; overlap about 3 nm";
+    b.measured = fmt::format("K = {:.4g} m^(2/3); kn d/mg = {:.3g}; overlap {:.2f} nm (sphere-on-flat prefactor, as the paper)", k, kn,
+                             analysis::hertzOverlap(k, 500.0, diameter) * 1e9);
+    b.rule = "a formula: checked, not measured";
+    rep.arithmetic.push_back(b);
+  }
+
+  // --- markdown ---
+  std::string table;
+  for (const auto& s : rep.statements) {
+    table += fmt::format("| {} | {} | {} | {} |\n", s.paper, s.measured, s.rule, toString(s.verdict));
+  }
+  std::string arithmetic;
+  for (const auto& s : rep.arithmetic) arithmetic += fmt::format("| {} | {} |\n", s.paper, s.measured);
+  std::string runs;
+  double wall = 0.0, work = 0.0;
+  for (const auto& p : sv.points) {
+    wall += p.wallSeconds;
+    work += p.grainSteps;
+    const Window* last = p.windows.empty() ? nullptr : &p.windows.back();
+    const Measured m = measuredOf(plan, &p);
+    runs += fmt::format("| {} | {} | {:g} | {:.2f} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.0f} |\n", p.spec.name, p.spec.bed.grains,
+                        p.spec.kn, p.spec.theta, !p.done() ? "running" : p.spec.kind == PointKind::Rest || p.spec.kind == PointKind::Prepare ? "done" : toString(p.state), p.windows.size() * plan.window,
+                        last ? num(last->meanVx) : "-", num(trendPerWindow(p.windows, plan.steady.trendWindows) * 100.0, "{:+.2f}%"),
+                        num(frictionExcess(p.windows, plan.steady.trendWindows) * 100.0, "{:+.2f}%"),
+                        p.recordWindow ? num(halvesChange(*p.recordWindow) * 100.0, "{:+.1f}%") : "-",
+                        m.recorded ? num(m.mode()->fv, "{:.3f}") : "-", m.recorded ? num(m.mode()->fke / m.mode()->fv, "{:.2f}") : "-",
+                        m.recorded ? (m.detection.detected ? "yes" : "no: " + m.detection.why()) : "-", p.wallSeconds);
+  }
+  const std::size_t done = static_cast<std::size_t>(std::count_if(sv.points.begin(), sv.points.end(), [](const PointStatus& p) { return p.done(); }));
+  rep.markdown = fmt::format(
+      "# The paper's flowing-bed claims, measured{}\n\n"
+      "Made by `booming reproduce{}`: {} points known, {} done; {:.3g} grain-steps in {:.1f} hours of one-thread runs so far. "
+      "Frequencies in cycles per sqrt(d/g), speeds in sqrt(g d), angles in degrees. Each flow is equilibrated at its own kn and "
+      "theta in windows of {:g} sqrt(d/g) at the {} accuracy, then {:g} sqrt(d/g) at the default accuracy before its record "
+      "(the default accuracy); records last {:g} periods of the expected mode (0.4 x chain model for flows, 0.5 at rest), "
+      "between {:g} and {:g} sqrt(d/g).\n\n"
+      "## The statements\n\n| the paper says | we measured | rule | verdict |\n| --- | --- | --- | --- |\n{}\n"
+      "## The paper's arithmetic, checked\n\n| the paper says | computed |\n| --- | --- |\n{}\n"
+      "## The runs\n\nState: stops / flows (steady) / undecided (neither by the cap) / running. Trend: of the window means over the "
+      "last {} windows, per window; friction: the bulk's -sigma_xz/sigma_zz over tan theta - 1, over the same windows; halves: the "
+      "record's second half against its first.\n\n"
+      "| point | N | kn | theta | state | equilibrated | vx_bed | trend | friction | halves | f_v | f_KE/f_v | detected | wall s |\n"
+      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n{}",
+      plan.name == "smoke" ? " (smoke test: beds of a few hundred grains, not the paper's numbers)" : "",
+      plan.name == "smoke" ? " --smoke" : "", sv.points.size(), done, work, wall / 3600.0, plan.window, plan.equilibrationAccuracy,
+      plan.settle, plan.recordPeriods, plan.recordMin, plan.recordMax, table, arithmetic, plan.steady.trendWindows, runs);
+
+  // --- JSON ---
+  json j;
+  j["plan"] = plan.name;
+  j["points_known"] = sv.points.size();
+  j["points_done"] = done;
+  j["grain_steps"] = work;
+  j["wall_seconds_one_thread_runs"] = wall;
+  const auto toJson = [](const Statement& s) {
+    json v = json::object();
+    for (const auto& [k, x] : s.values) v[k] = std::isfinite(x) ? json(x) : json(nullptr);
+    return json{{"id", s.id}, {"paper", s.paper}, {"measured", s.measured}, {"rule", s.rule}, {"verdict", toString(s.verdict)},
+                {"values", v}, {"points", s.points}};
+  };
+  for (const auto& s : rep.statements) j["statements"].push_back(toJson(s));
+  for (const auto& s : rep.arithmetic) j["arithmetic"].push_back(toJson(s));
+  for (const auto& p : sv.points) {
+    const Measured m = measuredOf(plan, &p);
+    json r = {{"point", p.spec.name},      {"kind", toString(p.spec.kind)}, {"group", p.spec.group},
+              {"grains", p.spec.bed.grains}, {"sigma", p.spec.bed.sigma},    {"kn", p.spec.kn},
+              {"theta", p.spec.theta},     {"seed", p.spec.seed},
+              {"state", !p.done() ? "running" : p.spec.kind == PointKind::Rest || p.spec.kind == PointKind::Prepare ? "done" : toString(p.state)},
+              {"equilibrated", p.windows.size() * plan.window}, {"wall_seconds", p.wallSeconds}, {"grain_steps", p.grainSteps}};
+    if (m.recorded) {
+      r["f_v"] = m.mode()->fv;
+      r["f_v_error"] = m.mode()->fvError;
+      r["f_ke"] = m.mode()->fke;
+      r["prominence"] = m.mode()->prominence;
+      r["coherence"] = m.mode()->coherence;
+      r["chain"] = m.mode()->chain;
+      r["detected"] = m.detection.detected;
+      r["detection"] = m.detection.why();
+    }
+    j["runs"].push_back(r);
+  }
+  rep.json = j.dump(1) + "\n";
+  return rep;
+}
+
+void writeReport(const Report& report, const fs::path& root) {
+  io::writeTextAtomically(root / "report.md", report.markdown);
+  io::writeTextAtomically(root / "report.json", report.json);
+}
+
+}  // namespace booming::study
