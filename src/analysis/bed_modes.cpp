@@ -59,11 +59,12 @@ std::string BedModeReport::json() const {
       "  \"resolution\": {:.6g},\n  \"layers\": {:.4f},\n  \"kn\": {},\n  \"chain_frequency\": {:.6g},\n"
       "  \"stop_time\": {},\n  \"peak_frequency\": {:.6g},\n  \"refined_frequency\": {:.6g},\n"
       "  \"peak_over_chain\": {:.4f},\n  \"peak_ratio\": {:.4g},\n"
-      "  \"coherence_bottom_top\": {:.4f},\n  \"bottom_layer\": {},\n  \"top_layer\": {},\n{}"
+      "  \"coherence_bottom_top\": {:.4f},\n  \"bottom_layer\": {},\n  \"top_layer\": {},\n{}{}"
       "  \"units\": \"frequencies in cycles per sqrt(d/g), velocities sqrt(g d), energies m g d per grain, heights d\"\n}}\n",
       from, samples, sampleInterval, segment, resolution, layers, kn, chainFrequency, stopTime, peakFrequency,
       refinedFrequency, chainFrequency > 0 ? refinedFrequency / chainFrequency : 0.0, peakRatio, coherence, bottomLayer,
-      topLayer, more);
+      topLayer, detection.empty() ? std::string() : fmt::format("  \"window_rule\": \"{}\",\n  \"mode_detected\": {},\n  \"detection\": \"{}\",\n", windowRule, detected, detection),
+      more);
 }
 
 namespace {

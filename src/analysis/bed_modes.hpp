@@ -91,6 +91,11 @@ struct BedModeReport {
   Spectrogram vzSpectrogram;  // of the window's vz_bed: segments of `segment` samples every segment / 4 (times from `from`)
   std::vector<double> time, vz, ke;  // the analysed window
   std::vector<double> coherenceSpectrum;  // bottom-top, per bin of vzSpectrum
+  // How the window was chosen, and whether the peak passed the detection gate (set by the caller that
+  // applies it; empty: not judged).
+  std::string windowRule;
+  std::string detection;
+  bool detected = false;
   std::string json() const;
 };
 

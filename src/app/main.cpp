@@ -29,6 +29,7 @@
 #include "app/analysis_outputs.hpp"
 #include "app/hertz_command.hpp"
 #include "app/reproduce_command.hpp"
+#include "study/detection.hpp"
 #include "app/sweep_command.hpp"
 #include "core/engine.hpp"
 #include "core/protocol.hpp"
@@ -159,8 +160,36 @@ int printScene(const std::string& name, const std::vector<std::string>& override
   return 0;
 }
 
+// With no window given, a bed that came to rest during its record is analysed where it rings by itself (from
+// 2 sqrt(d/g) after it stopped) when that part is long enough to resolve a mode at half the chain model's
+// frequency (8 Welch segments of 10 periods: 90 periods); else the whole record. Either way the peak is judged
+// by the study's detection gate, and a peak that fails it is not called the mode.
+analysis::BedModeReport analyseWhereItRings(const fs::path& dir, const analysis::AnalysisWindow& window) {
+  const bool given = window.from > 0.0 || window.afterStop || window.length;
+  analysis::BedModeReport r = analysis::analyseBed(dir, window);
+  r.windowRule = given ? "as given" : "the whole record";
+  if (!given && r.stopTime >= 0.0) {
+    const double end = r.from + r.sampleInterval * static_cast<double>(r.samples);
+    const double needed = 90.0 / (0.5 * r.chainFrequency);
+    if (end - (r.stopTime + 2.0) >= needed) {
+      analysis::AnalysisWindow ringing;
+      ringing.afterStop = 2.0;
+      r = analysis::analyseBed(dir, ringing);
+      r.windowRule = fmt::format("from 2 sqrt(d/g) after the bed came to rest at t = {:.2f} (where it rings by itself)", r.stopTime);
+    } else {
+      r.windowRule = fmt::format("the whole record: the bed came to rest at t = {:.2f}, and the {:.1f} sqrt(d/g) after it are too "
+                                 "short for a mode near half the chain model ({:.0f} needed)",
+                                 r.stopTime, std::max(0.0, end - r.stopTime - 2.0), needed);
+    }
+  }
+  const study::Detection d = study::detect(study::measurementOf(r));
+  r.detected = d.detected;
+  r.detection = d.why();
+  return r;
+}
+
 int analyseRun(const fs::path& dir, const analysis::AnalysisWindow& window, bool force) {
-  const analysis::BedModeReport r = analysis::analyseBed(dir, window);
+  const analysis::BedModeReport r = analyseWhereItRings(dir, window);
   const fs::path out = dir / "analysis.json";
   if (fs::exists(out) && !force) {
     throw UsageError(fmt::format("{} exists: pass --force to replace it", out.string()));
@@ -168,10 +197,15 @@ int analyseRun(const fs::path& dir, const analysis::AnalysisWindow& window, bool
   io::writeTextAtomically(out, r.json());
   app::writeSpectrumFile(dir / "spectrum.h5", r);
   const auto plots = app::writeAnalysisPlots(dir, r);
-  fmt::print("lowest mode over t = {:.2f} .. {:.2f}: f = {:.4f} sqrt(g/d) ({:.3f} x the chain model's {:.4f}; "
+  if (!r.detected) {
+    fmt::print("no mode detected over t = {:.2f} .. {:.2f} ({}): {}{}. The spectrum's highest peak, which is not a mode:\n",
+               r.from, r.from + r.sampleInterval * static_cast<double>(r.samples - 1), r.windowRule, r.detection,
+               r.stopTime < 0.0 ? "; the bed never came to rest" : fmt::format("; the bed moved until t = {:.2f}", r.stopTime));
+  }
+  fmt::print("{} over t = {:.2f} .. {:.2f}: f = {:.4f} sqrt(g/d) ({:.3f} x the chain model's {:.4f}; "
              "Welch bin {:.3f} of width {:.3f}), peak {:.1f} x background, bottom-top coherence {:.3f} (layers {} "
              "and {}); wrote {}\n",
-             r.from, r.from + r.sampleInterval * static_cast<double>(r.samples - 1), r.refinedFrequency,
+             r.detected ? "lowest mode" : "highest peak", r.from, r.from + r.sampleInterval * static_cast<double>(r.samples - 1), r.refinedFrequency,
              r.refinedFrequency / r.chainFrequency, r.chainFrequency, r.peakFrequency, r.resolution, r.peakRatio,
              r.coherence, r.bottomLayer, r.topLayer, out.string());
   fmt::print("  amplitude {:.3g} sqrt(gd) (sinusoid fit; band r.m.s. {:.3g}), f = {:.4f} +- {:.4f}; kinetic energy at "
