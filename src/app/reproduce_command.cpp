@@ -16,6 +16,7 @@
 #include "app/analysis_outputs.hpp"
 #include "study/point_pool.hpp"
 #include "app/study.hpp"
+#include "study/point_pool.hpp"
 #include "study/report.hpp"
 #include "study/study.hpp"
 #include "core/protocol.hpp"
@@ -212,7 +213,16 @@ int reproduceCommand(const ReproduceOptions& o) {
     study::StudyOptions options;
     options.jobs = std::max(1, o.jobs);
     options.dryRun = o.dryRun;
-    const study::Survey survey = study::runStudy(plan, o.output, options);
+    study::Survey survey;
+    try {
+      survey = study::runStudy(plan, o.output, options);
+    } catch (const study::PointPool::Stopped& stop) {
+      // What was done so far is reported; the study goes on with the same command.
+      study::writeReport(study::makeReport(plan, study::survey(plan, o.output), o.diameter), o.output);
+      fmt::print(stderr, "reproduce: {}; the report so far is in {}; resume with: booming reproduce{} -o {}\n", stop.what(),
+                 (o.output / "report.md").string(), o.smoke ? " --smoke" : "", o.output.string());
+      return 128 + stop.signal;
+    }
     if (o.dryRun) return 0;
     const study::Report report = study::makeReport(plan, survey, o.diameter);
     study::writeReport(report, o.output);

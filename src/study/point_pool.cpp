@@ -39,9 +39,32 @@ double pointCost(const scene::Scene& s) {
   return static_cast<double>(s.count) * time / dt;
 }
 
-PointPool::PointPool(int workers, bool force) : m_workers(std::max(1, workers)), m_force(force) {}
+namespace {
+
+constexpr int kStopSignals[3] = {SIGTERM, SIGINT, SIGHUP};
+volatile std::sig_atomic_t g_stopSignal = 0;
+
+// First signal: remembered (the pool forwards it to its points); second: the whole process group ends at once.
+extern "C" void onStopSignal(int signal) {
+  if (g_stopSignal != 0) {
+    std::signal(SIGKILL, SIG_DFL);
+    kill(0, SIGKILL);
+  }
+  g_stopSignal = signal;
+}
+
+}  // namespace
+
+PointPool::PointPool(int workers, bool force) : m_workers(std::max(1, workers)), m_force(force) {
+  g_stopSignal = 0;
+  struct sigaction action {};
+  action.sa_handler = onStopSignal;
+  sigemptyset(&action.sa_mask);
+  for (int k = 0; k < 3; ++k) sigaction(kStopSignals[k], &action, &m_previous[k]);
+}
 
 PointPool::~PointPool() {
+  for (int k = 0; k < 3; ++k) sigaction(kStopSignals[k], &m_previous[k], nullptr);
   // An exception left points running: stop them (their checkpoints stay for a rerun).
   for (const Running& r : m_running) {
     kill(r.pid, SIGTERM);
@@ -118,7 +141,9 @@ void PointPool::showProgress() const {
   const double done = m_done + running;
   const double fraction = m_expected > 0.0 ? std::clamp(done / m_expected, 0.0, 1.0) : 0.0;
   const int filled = static_cast<int>(std::lround(28.0 * fraction));
-  const std::string eta = done > 0.0 && elapsed > 5.0 ? run::formatDuration(elapsed * (m_expected - done) / done) : "?";
+  const std::string eta = done > m_expected ? "beyond the estimate"
+                          : done > 0.0 && elapsed > 5.0 ? run::formatDuration(elapsed * (m_expected - done) / done)
+                                                        : "?";
   fmt::print(stderr, "study [{}{}] {:5.1f}%  {:.3g} grain-steps/s  ETA {}  running: {}\n", std::string(filled, '#'),
              std::string(28 - filled, '.'), 100.0 * fraction, elapsed > 0.0 ? done / elapsed : 0.0, eta, names);
 }
@@ -138,12 +163,24 @@ PointPool::Finished PointPool::waitOne() {
       }
     }
     if (pid > 0) break;
+    if (g_stopSignal != 0 && !m_forwarded) {
+      m_forwarded = true;
+      for (const Running& r : m_running) kill(r.pid, g_stopSignal);
+      fmt::print(stderr, "study: signal {} received: the {} running point(s) checkpoint and stop (a second signal ends everything "
+                         "at once)\n", static_cast<int>(g_stopSignal), m_running.size());
+    }
     if (tick % 100 == 99) showProgress();
     usleep(100000);
   }
   const auto it = std::find_if(m_running.begin(), m_running.end(), [&](const Running& r) { return r.pid == pid; });
   const Running r = *it;
   m_running.erase(it);
+  if (m_forwarded) {
+    // Stopping: the others are waited for too, then the caller is told.
+    if (!m_running.empty()) return waitOne();
+    throw Stopped(g_stopSignal, fmt::format("stopped by signal {}: the running points stopped, each resumes from its last checkpoint",
+                                            static_cast<int>(g_stopSignal)));
+  }
   m_done += r.cost;
   showProgress();
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {

@@ -7,12 +7,14 @@
 // again; one with a checkpoint and no summary resumes from it. Destroyed while points run (an exception), it
 // stops them: their last checkpoints stay for a rerun.
 
+#include <signal.h>
 #include <sys/types.h>
 
 #include <chrono>
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -38,7 +40,13 @@ class PointPool {
   struct Finished {
     std::string name, failure;
   };
+  // On SIGTERM, SIGINT or SIGHUP (while the pool exists) the running points get the same signal, checkpoint
+  // and stop (a second signal ends the whole process group at once); waitOne then throws Stopped once they have.
   Finished waitOne();
+  struct Stopped : std::runtime_error {
+    int signal;
+    Stopped(int s, const std::string& what) : std::runtime_error(what), signal(s) {}
+  };
   // The total cost of the points that the caller will start, for the ETA.
   void expect(double cost) { m_expected += cost; }
 
@@ -54,6 +62,8 @@ class PointPool {
 
   int m_workers;
   bool m_force;
+  bool m_forwarded = false;
+  struct sigaction m_previous[3];
   std::vector<Running> m_running;
   double m_expected = 0.0, m_done = 0.0;
   std::chrono::steady_clock::time_point m_started = std::chrono::steady_clock::now();
