@@ -30,6 +30,8 @@ struct Bed {
   std::int64_t grains = 8000;
   double sigma = 0.0;
   std::string state;          // shipped state name ("" : prepared by the study from `prepare`)
+  std::string scene;          // a shipped scene as every segment's base ("": the paper's defaults)
+  std::vector<std::string> sets;  // its overrides (the soft layer's thickness)
 };
 
 enum class PointKind { Prepare, Repose, Flow, Rest };
@@ -45,6 +47,7 @@ struct PointSpec {
   std::filesystem::path source;  // state.h5 it starts from (empty for Prepare)
   double sourceKn = 2e4;         // the source's kn: the first segment ramps from it
   double record = 0.0;           // sqrt(d/g) of the record (flow, rest)
+  bool ramp = true;              // the first segment ramps kn from sourceKn (false: a bed at rest recorded as it is)
   int priority = 0;              // lower runs first
   std::string group;             // what it measures: "repose kn=2e+06 n8000", "flow kn=...", ...
 };
@@ -68,6 +71,13 @@ struct Plan {
   double sigmaKn = 2e5;
   std::vector<Bed> sigmaBeds = {{"sigma005", 8000, 0.05, "sigma005"}, {"sigma02", 8000, 0.2, "sigma02"}};
   double sigmaOffset = 0.5;
+  // Beyond the paper: beds at rest with Hertz contacts over depth and a soft surface layer on a Hertz core over
+  // its thickness (shipped prepared at rest: assets/reproduce/hertz-n-*.h5, soft-*.h5), recorded as they ring.
+  std::vector<Bed> hertzBeds = {{"hertz-n-500", 500, 0.0, "hertz-n-500", "hertz-depth", {}},
+                                {"hertz-n-1000", 1000, 0.0, "hertz-n-1000", "hertz-depth", {}},
+                                {"hertz-n-2000", 2000, 0.0, "hertz-n-2000", "hertz-depth", {}}};
+  std::vector<Bed> softBeds = {{"soft-0.004", 1000, 0.0, "soft-0.004", "soft-layer", {"contact.soft_overlap=4e-3"}},
+                               {"soft-0.016", 1000, 0.0, "soft-0.016", "soft-layer", {"contact.soft_overlap=1.6e-2"}}};
   double secondSeedJitter = 1e-4;  // d
   std::vector<std::string> sets;   // overrides of every segment's scene (the smoke plan's small box)
   double prepareTime = 0.0;        // sqrt(d/g) at theta 20 for the beds the study prepares itself

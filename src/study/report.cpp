@@ -9,7 +9,10 @@
 
 #include "analysis/fit.hpp"
 #include "analysis/hertz.hpp"
+#include "core/contact_model.hpp"
+#include "core/protocol.hpp"
 #include "io/text_file.hpp"
+#include "scene/scene.hpp"
 
 namespace booming::study {
 
@@ -358,6 +361,90 @@ Report makeReport(const Plan& plan, const Survey& sv, double diameter) {
     }
     add(s);
   }
+  // --- beyond the paper: Hertz beds over depth, carried to glass; the soft layer ---
+  {
+    const analysis::Material glass;
+    const double unitHz = std::sqrt(glass.gravity / diameter);
+    std::vector<double> nl, f, fe, chain, ratio;
+    std::string list;
+    const PointStatus* deepest = nullptr;
+    for (const auto* p : pointsOf(sv, "beyond hertz")) {
+      const Measured m = measuredOf(plan, p);
+      list += (list.empty() ? "" : "; ") + pointSummary(m);
+      if (!m.recorded || !m.detection.detected) continue;
+      nl.push_back(m.mode()->layers);
+      f.push_back(m.mode()->fv);
+      fe.push_back(m.mode()->fvError);
+      chain.push_back(m.mode()->chain);
+      ratio.push_back(m.mode()->fv / m.mode()->chain);
+      if (!deepest || m.mode()->layers > deepest->record->layers) deepest = p;
+    }
+    const analysis::PowerLaw fit = fitDetected(nl, f, fe), chainFit = fitDetected(nl, chain, {});
+    Statement s;
+    s.id = "hertz_depth";
+    s.paper = "(beyond the paper) With Hertz contacts (stiffness ~ load^(1/3)) the paper's argument gives f ~ nL^(-5/6), not 1/nL";
+    s.rule = describe(plan.exponent) + "; here against the Hertz chain model's own exponent over the same depths, and 1/nL must "
+             "lie more than 3 standard errors away";
+    s.measured = fmt::format("{}; exponent {}; the Hertz chain model over the same depths {}", list.empty() ? "no beds" : list,
+                             exponentText(fit), std::isfinite(chainFit.exponent) ? fmt::format("{:.3f}", chainFit.exponent) : "-");
+    s.values = {{"exponent", fit.exponent}, {"exponent_error", fit.exponentError}, {"chain_exponent", chainFit.exponent}};
+    const Verdict v = exponentVerdict(fit, std::isfinite(chainFit.exponent) ? chainFit.exponent : -5.0 / 6.0, plan.exponent);
+    s.verdict = list.empty() ? Verdict::NotRun
+                : v == Verdict::Agrees && std::abs(fit.exponent + 1.0) <= 3.0 * fit.exponentError ? Verdict::Disagrees
+                                                                                                 : v;
+    rep.beyond.push_back(s);
+
+    Statement g;
+    g.id = "hertz_glass";
+    g.paper = "(beyond the paper) Real glass (Hertz, E = 50 GPa) at d = 200 um and H/d = 500 rings far above the ~90 Hz of dunes";
+    g.rule = "the detected Hertz beds' f/chain (mean and standard error) times the Hertz chain model of glass at nL = 500, in Hz; "
+             "agrees when it exceeds 90 Hz by more than 2 errors";
+    if (ratio.size() >= 2 && deepest) {
+      double mean = 0.0, var = 0.0;
+      for (double r : ratio) mean += r / static_cast<double>(ratio.size());
+      for (double r : ratio) var += (r - mean) * (r - mean) / static_cast<double>(ratio.size() - 1);
+      const double err = std::sqrt(var / static_cast<double>(ratio.size()));
+      const scene::Scene hertz = scene::loadScene(scene::resolveScenePath("hertz-depth"));
+      const double glassKn = core::hertzStiffnessOf(core::materialPreset("glass"), diameter, glass.gravity);
+      const double chain500 = core::chainModeFrequency(hertz.contactAt(glassKn), 500.0);
+      const double hz = mean * chain500 * unitHz, hzErr = err * chain500 * unitHz;
+      g.measured = fmt::format("f/chain = {:.3f} +- {:.3f} over {} detected Hertz beds; glass kn d/mg = {:.3g}: {:.0f} +- {:.0f} Hz; "
+                               "to reach 90 Hz the Hertz stiffness must be {:.0f} times lower (f ~ kn^(1/3))",
+                               mean, err, ratio.size(), glassKn, hz, hzErr, std::pow(hz / 90.0, 3.0));
+      g.values = {{"f_over_chain", mean}, {"f_over_chain_error", err}, {"f_hz", hz}, {"f_hz_error", hzErr},
+                  {"softening_for_90hz", std::pow(hz / 90.0, 3.0)}};
+      g.verdict = hz - 2.0 * hzErr > 90.0 ? Verdict::Agrees : Verdict::Disagrees;
+    } else {
+      g.measured = fmt::format("{} detected Hertz beds: fewer than 2", ratio.size());
+      g.verdict = list.empty() ? Verdict::NotRun : Verdict::NotDetected;
+    }
+    rep.beyond.push_back(g);
+
+    Statement t;
+    t.id = "soft_layer";
+    t.paper = "(beyond the paper) A soft surface layer on a Hertz core lowers the mode towards the layer's linear chain as it thickens";
+    t.rule = "f_v of the detected beds at rest against the layer's thickness; agrees when it falls as the layer thickens";
+    std::vector<std::pair<double, double>> soft;
+    std::string softList;
+    for (const auto* p : pointsOf(sv, "beyond soft")) {
+      const Measured m = measuredOf(plan, p);
+      softList += (softList.empty() ? "" : "; ") + pointSummary(m);
+      if (m.recorded && m.detection.detected) {
+        const scene::Scene sc = scene::loadScene(scene::resolveScenePath(p->spec.bed.scene));
+        scene::Scene with = sc;
+        for (const auto& a : p->spec.bed.sets) scene::applyOverride(with, a);
+        soft.push_back({with.softOverlap, m.mode()->fv});
+      }
+    }
+    std::sort(soft.begin(), soft.end());
+    t.measured = softList.empty() ? "no beds" : softList;
+    t.verdict = softList.empty() ? Verdict::NotRun
+                : soft.size() < 2 ? Verdict::NotDetected
+                : soft.front().second > soft.back().second ? Verdict::Agrees
+                                                           : Verdict::Disagrees;
+    rep.beyond.push_back(t);
+  }
+
   // --- the paper's arithmetic, checked (formulas) ---
   {
     const analysis::Material glass;
@@ -381,6 +468,10 @@ Report makeReport(const Plan& plan, const Survey& sv, double diameter) {
   std::string table;
   for (const auto& s : rep.statements) {
     table += fmt::format("| {} | {} | {} | {} |\n", s.paper, s.measured, s.rule, toString(s.verdict));
+  }
+  std::string beyond;
+  for (const auto& s : rep.beyond) {
+    beyond += fmt::format("| {} | {} | {} | {} |\n", s.paper, s.measured, s.rule, toString(s.verdict));
   }
   std::string arithmetic;
   for (const auto& s : rep.arithmetic) arithmetic += fmt::format("| {} | {} |\n", s.paper, s.measured);
@@ -408,6 +499,8 @@ Report makeReport(const Plan& plan, const Survey& sv, double diameter) {
       "(the default accuracy); records last {:g} periods of the expected mode (0.4 x chain model for flows, 0.5 at rest), "
       "between {:g} and {:g} sqrt(d/g).\n\n"
       "## The statements\n\n| the paper says | we measured | rule | verdict |\n| --- | --- | --- | --- |\n{}\n"
+      "## Beyond the paper: Hertz contacts and a soft surface layer\n\n| statement | we measured | rule | verdict |\n"
+      "| --- | --- | --- | --- |\n{}\n"
       "## The paper's arithmetic, checked\n\n| the paper says | computed |\n| --- | --- |\n{}\n"
       "## The runs\n\nState: stops / flows (steady) / undecided (neither by the cap) / running. Trend: of the window means over the "
       "last {} windows, per window; friction: the bulk's -sigma_xz/sigma_zz over tan theta - 1, over the same windows; halves: the "
@@ -416,7 +509,7 @@ Report makeReport(const Plan& plan, const Survey& sv, double diameter) {
       "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n{}",
       plan.name == "smoke" ? " (smoke test: beds of a few hundred grains, not the paper's numbers)" : "",
       plan.name == "smoke" ? " --smoke" : "", sv.points.size(), done, work, wall / 3600.0, plan.window, plan.equilibrationAccuracy,
-      plan.settle, plan.recordPeriods, plan.recordMin, plan.recordMax, table, arithmetic, plan.steady.trendWindows, runs);
+      plan.settle, plan.recordPeriods, plan.recordMin, plan.recordMax, table, beyond, arithmetic, plan.steady.trendWindows, runs);
 
   // --- JSON ---
   json j;
@@ -432,6 +525,7 @@ Report makeReport(const Plan& plan, const Survey& sv, double diameter) {
                 {"values", v}, {"points", s.points}};
   };
   for (const auto& s : rep.statements) j["statements"].push_back(toJson(s));
+  for (const auto& s : rep.beyond) j["beyond"].push_back(toJson(s));
   for (const auto& s : rep.arithmetic) j["arithmetic"].push_back(toJson(s));
   for (const auto& p : sv.points) {
     const Measured m = measuredOf(plan, &p);

@@ -26,6 +26,7 @@ struct Statement {
 struct Report {
   std::string planName;
   std::vector<Statement> statements;
+  std::vector<Statement> beyond;      // beyond the paper: Hertz contacts and a soft surface layer simulated
   std::vector<Statement> arithmetic;  // the paper's calculations checked (formulas, no verdict on measurement)
   std::string markdown;
   std::string json;

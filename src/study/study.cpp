@@ -168,6 +168,8 @@ Plan smokePlan() {
   p.reposeStep = 8.0;
   p.sets = {"box.lx=8", "box.ly=8", "pour.time=4", "tilt.time=2"};
   p.prepareTime = 4.0;
+  p.hertzBeds = {{"hertz-b300", 300, 0.0, "", "hertz-depth", {}}};
+  p.softBeds = {{"soft-b300", 300, 0.0, "", "soft-layer", {"contact.soft_overlap=1.6e-2"}}};
   p.recordMin = 4.0;
   p.recordMax = 4.0;
   return p;
@@ -413,6 +415,29 @@ Survey survey(const Plan& plan, const fs::path& root) {
            fmt::format("sigma={:g} kn={:g} repose{:+g}", bed.sigma, plan.sigmaKn, plan.sigmaOffset));
     }
   }
+  // Beyond the paper: beds at rest with other laws, recorded as they are (their own kn, no ramp).
+  for (const auto* beds : {&plan.hertzBeds, &plan.softBeds}) {
+    for (const Bed& bed : *beds) {
+      const auto from = source(bed);
+      if (!from) continue;
+      PointSpec p;
+      p.kind = PointKind::Rest;
+      p.name = fmt::format("rest/{}", bed.name);
+      p.bed = bed;
+      const scene::Scene base = scene::loadScene(scene::resolveScenePath(bed.scene));
+      p.kn = base.kn;
+      p.sourceKn = base.kn;
+      p.theta = 0.0;
+      p.source = *from;
+      p.ramp = false;
+      // Beds at rest ring near 0.6 of their own law's chain model (docs/beyond-the-paper.md).
+      const double layers = std::max(2.0, static_cast<double>(bed.grains) / (base.lx * base.ly) - 1.5);
+      p.record = recordLength(plan, 0.6 * core::chainModeFrequency(base.contact(), layers));
+      p.priority = 7;
+      p.group = beds == &plan.hertzBeds ? "beyond hertz" : "beyond soft";
+      add(p);
+    }
+  }
   return sv;
 }
 
@@ -422,17 +447,26 @@ scene::Scene segmentScene(const Plan& plan, const PointStatus& point) {
   const PointSpec& p = point.spec;
   const Segment& seg = *point.next;
   scene::Scene s;
+  if (!p.bed.scene.empty()) {
+    s = scene::loadScene(scene::resolveScenePath(p.bed.scene));
+    s.sweepKey.clear();
+    s.sweepValues.clear();
+    s.sweepSeeds.clear();
+  }
   std::vector<std::string> sets = plan.sets;
+  sets.insert(sets.end(), p.bed.sets.begin(), p.bed.sets.end());
   sets.insert(sets.end(), {fmt::format("grains.count={}", p.bed.grains), fmt::format("grains.sigma={}", p.bed.sigma),
                            "integration.energy_audit=off"});
   if (p.kind == PointKind::Prepare) {
-    sets.insert(sets.end(), {"contact.kn=2e4", "run.theta=20", fmt::format("run.time={}", plan.prepareTime)});
+    if (p.bed.scene.empty()) sets.insert(sets.end(), {"contact.kn=2e4", "run.theta=20"});
+    sets.push_back(fmt::format("run.time={}", plan.prepareTime));
   } else {
     const bool first = point.lastState.empty();
-    sets.insert(sets.end(), {fmt::format("contact.kn={:e}", p.kn), fmt::format("run.theta={}", p.theta), "start.from=state",
+    if (p.bed.scene.empty() || p.ramp) sets.push_back(fmt::format("contact.kn={:e}", p.kn));
+    sets.insert(sets.end(), {fmt::format("run.theta={}", p.theta), "start.from=state",
                              "start.file=" + (first ? p.source : point.lastState).string(),
-                             first ? "start.stage=ramp" : "start.stage=run"});
-    if (first) {
+                             first && p.ramp ? "start.stage=ramp" : "start.stage=run"});
+    if (first && p.ramp) {
       sets.insert(sets.end(), {fmt::format("pour.kn={:e}", p.sourceKn), fmt::format("ramp.time={}", plan.ramp)});
       if (p.seed > 1) {
         sets.insert(sets.end(), {fmt::format("scene.seed={}", p.seed), fmt::format("start.jitter={}", plan.secondSeedJitter)});

@@ -16,11 +16,13 @@ report = json.load(open(os.path.join(root, "report.json")))
 ids = [s["id"] for s in report["statements"]]
 expected = ["repose", "oscillation", "amplitude_kn", "f_kn", "f_over_chain", "f_depth", "rest", "sigma", "dunes"]
 ok = sorted(ids) == sorted(expected)
-ok = ok and all(s["verdict"] in ("agrees", "disagrees", "not detected", "not run") and s["rule"] for s in report["statements"])
+ok = ok and all(s["verdict"] in ("agrees", "disagrees", "not detected", "not run") and s["rule"]
+                for s in report["statements"] + report["beyond"])
+ok = ok and sorted(s["id"] for s in report["beyond"]) == ["hertz_depth", "hertz_glass", "soft_layer"]
 runs = report["runs"]
 kinds = {k: sum(1 for r in runs if r["kind"] == k) for k in ("prepare", "repose", "flow", "rest")}
 ok = ok and report["points_done"] == report["points_known"] == len(runs)
-ok = ok and kinds["prepare"] == 3 and kinds["rest"] == 2 and kinds["flow"] >= 3 and kinds["repose"] >= 6
+ok = ok and kinds["prepare"] == 5 and kinds["rest"] == 4 and kinds["flow"] >= 3 and kinds["repose"] >= 6
 ok = ok and any(r["seed"] == 2 for r in runs)
 # Every flow that did not stop has its record analysed.
 ok = ok and all("f_v" in r for r in runs if r["kind"] == "flow" and r["state"] != "stops")
