@@ -66,6 +66,12 @@ add_library(booming_study
 target_include_directories(booming_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(booming_study PUBLIC booming_run booming_analysis PRIVATE nlohmann_json::nlohmann_json fmt::fmt booming_options)
 
+if(BOOMING_BUILD_RENDER)
+  # The study's figures (plots drawn offscreen by the ui module).
+  add_library(booming_study_figures study/figures.cpp)
+  target_link_libraries(booming_study_figures PUBLIC booming_study PRIVATE booming_ui fmt::fmt booming_options)
+endif()
+
 # Sonification: the bed's tone at the physical scale of a grain diameter (libswresample, libavformat).
 pkg_check_modules(SOUND_LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswresample)
 add_library(booming_sound
@@ -100,7 +106,7 @@ if(BOOMING_BUILD_APP)
     target_sources(booming PRIVATE app/render_command.cpp app/live_view.cpp app/explore_sim.cpp app/explore_input.cpp
                    app/explore_server.cpp app/explorer.cpp ${IMGUI_SDL_BACKEND})
     target_include_directories(booming PRIVATE /usr/include/imgui /usr/include/imgui/backends)
-    target_link_libraries(booming PRIVATE booming_render booming_ui booming_sound PkgConfig::SDL2 PkgConfig::HTTPLIB)
+    target_link_libraries(booming PRIVATE booming_render booming_ui booming_sound booming_study_figures PkgConfig::SDL2 PkgConfig::HTTPLIB)
     target_compile_definitions(booming PRIVATE BOOMING_WITH_RENDER=1)
   endif()
   target_link_libraries(booming PRIVATE booming_study booming_sound booming_analysis booming_run booming_core booming_io CLI11::CLI11 fmt::fmt booming_options)

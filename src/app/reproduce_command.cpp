@@ -16,6 +16,7 @@
 #include "app/analysis_outputs.hpp"
 #include "study/point_pool.hpp"
 #include "app/study.hpp"
+#include "study/figures.hpp"
 #include "study/point_pool.hpp"
 #include "study/report.hpp"
 #include "study/study.hpp"
@@ -224,6 +225,22 @@ int reproduceCommand(const ReproduceOptions& o) {
       return 128 + stop.signal;
     }
     if (o.dryRun) return 0;
+#ifdef BOOMING_WITH_RENDER
+    study::writeFigures(plan, survey, o.output);
+    // The beds at rest whose mode was detected: their mode shapes (the quarter wave) beside their records.
+    for (const auto& p : survey.points) {
+      if (p.spec.kind == study::PointKind::Rest && p.record && study::detect(*p.record, plan.detection).detected) {
+        analysis::AnalysisWindow ringing;
+        ringing.afterStop = 2.0;
+        const fs::path dir = o.output / p.spec.name / "record";
+        try {
+          writeAnalysisPlots(dir, analysis::analyseBed(dir, ringing));
+        } catch (const std::runtime_error&) {
+          writeAnalysisPlots(dir, analysis::analyseBed(dir));  // it never came to rest: the whole record, as judged
+        }
+      }
+    }
+#endif
     const study::Report report = study::makeReport(plan, survey, o.diameter);
     study::writeReport(report, o.output);
     fmt::print("wrote {} and report.json\n", (o.output / "report.md").string());

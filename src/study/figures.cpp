@@ -1,0 +1,181 @@
+#include "study/figures.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "ui/figure.hpp"
+#include "ui/plot.hpp"
+
+namespace booming::study {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const ImU32 kStops = IM_COL32(120, 190, 255, 255);
+const ImU32 kFlows = IM_COL32(255, 110, 110, 255);
+const ImU32 kUndecided = IM_COL32(190, 190, 190, 255);
+const ImU32 kRunning = IM_COL32(255, 220, 120, 255);
+const ImU32 kGuide = IM_COL32(160, 230, 140, 255);
+const ImU32 kSeries[3] = {IM_COL32(255, 190, 90, 255), IM_COL32(200, 140, 255, 255), IM_COL32(120, 220, 220, 255)};
+
+ImU32 colourOf(const PointStatus& p) {
+  if (!p.done()) return kRunning;
+  switch (p.state) {
+    case FlowState::Stopped: return kStops;
+    case FlowState::Steady: return kFlows;
+    case FlowState::Undecided: return kUndecided;
+    case FlowState::Running: return kRunning;
+  }
+  return kRunning;
+}
+
+// A decade-aligned log axis around the positive values.
+ui::Axis logAxis(const std::vector<double>& v, const std::string& label) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (double x : v) {
+    if (x > 0.0 && std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+  }
+  if (!std::isfinite(lo)) lo = 0.1, hi = 10.0;
+  return ui::Axis{std::pow(10.0, std::floor(std::log10(lo * 0.8))), std::pow(10.0, std::ceil(std::log10(hi * 1.25))), true, label};
+}
+
+struct Dot {
+  double x, y;
+  ImU32 colour;
+  bool detected;
+};
+
+void drawDots(ImDrawList* list, const ui::Plot& plot, const std::vector<Dot>& dots) {
+  for (const Dot& d : dots) {
+    if (!(d.x > 0.0) || !(d.y > 0.0)) continue;
+    if (d.detected) list->AddCircleFilled(plot.toScreen(d.x, d.y), 6.0f, d.colour);
+    else list->AddCircle(plot.toScreen(d.x, d.y), 6.0f, d.colour, 0, 2.0f);
+  }
+}
+
+}  // namespace
+
+std::vector<fs::path> writeFigures(const Plan& plan, const Survey& sv, const fs::path& root) {
+  std::vector<fs::path> written;
+  // --- repose: each trial's window means of vx_bed over its time at the candidate angle ---
+  std::vector<std::string> groups;
+  for (const auto& [group, trials] : sv.trials) groups.push_back(group);
+  if (!groups.empty()) {
+    const int panels = static_cast<int>(groups.size());
+    const fs::path path = root / "repose.png";
+    ui::writeFigure(path, 960, 300 * panels, [&](ImVec2 size) {
+      ImDrawList* list = ImGui::GetForegroundDrawList();
+      for (int k = 0; k < panels; ++k) {
+        const std::string& group = groups[k];
+        const std::string title = fmt::format("repose {}: vx_bed per window; blue stops, red flows, gray undecided, thin: seed 2{}",
+                                              group,
+                                              sv.brackets.count(group) ? fmt::format("; bracket {:.2f}-{:.2f}", sv.brackets.at(group).stops,
+                                                                                     sv.brackets.at(group).flows)
+                                                                       : "");
+        ui::Plot plot(list, ImVec2(10, 10 + 300.0f * k), ImVec2(size.x - 20, 280), ui::Axis{0.0, plan.steady.cap, false, "time at the angle, sqrt(d/g)"},
+                      ui::Axis{1e-3, 10.0, true, ""}, title);
+        for (const auto& p : sv.points) {
+          if (p.spec.group != "repose " + group && p.spec.group != "repose " + group + " seed 2") continue;
+          std::vector<double> t, v;
+          for (std::size_t w = 0; w < p.windows.size(); ++w) {
+            t.push_back((static_cast<double>(w) + 0.5) * plan.window);
+            v.push_back(std::max(std::abs(p.windows[w].meanVx), 1e-3));
+          }
+          if (t.empty()) continue;
+          plot.line(t, v, colourOf(p), p.spec.seed > 1 ? 1.0f : 2.5f);
+          const ImVec2 end = plot.toScreen(t.back(), v.back());
+          list->AddText(ImVec2(end.x + 4, end.y - 8), colourOf(p), fmt::format("{:.2f}", p.spec.theta).c_str());
+        }
+        plot.line({0.0, plan.steady.cap}, {plan.steady.stopSpeed, plan.steady.stopSpeed}, kGuide, 1.0f);
+      }
+    });
+    written.push_back(path.filename());
+  }
+  // --- frequencies and amplitudes against kn ---
+  std::vector<Dot> fDots, aDots;
+  std::vector<double> xs, fs_, as;
+  for (const auto& p : sv.points) {
+    if (!p.record || p.spec.bed.name != plan.main.name || !(p.spec.kind == PointKind::Flow || p.spec.kind == PointKind::Rest)) continue;
+    const bool detected = detect(*p.record, plan.detection).detected;
+    ImU32 colour = kSeries[2];
+    for (std::size_t k = 0; k < plan.offsets.size() && k < 2; ++k) {
+      if (p.spec.group.find(fmt::format("repose{:+g}", plan.offsets[k])) != std::string::npos) colour = kSeries[k];
+    }
+    fDots.push_back({p.spec.kn, p.record->fv, colour, detected});
+    aDots.push_back({p.spec.kn, p.record->bandRms, colour, detected});
+    xs.push_back(p.spec.kn);
+    fs_.push_back(p.record->fv);
+    as.push_back(p.record->bandRms);
+  }
+  if (!fDots.empty()) {
+    for (const bool amplitude : {false, true}) {
+      const fs::path path = root / (amplitude ? "amplitude_kn.png" : "frequency_kn.png");
+      ui::writeFigure(path, 960, 480, [&](ImVec2 size) {
+        ImDrawList* list = ImGui::GetForegroundDrawList();
+        const ui::Axis ax = logAxis({plan.kn.front(), plan.kn.back()}, "kn d/mg");
+        const ui::Axis ay = logAxis(amplitude ? as : fs_, amplitude ? "band r.m.s. of vz_bed, sqrt(gd)" : "f_v, cycles per sqrt(d/g)");
+        ui::Plot plot(list, ImVec2(10, 10), ImVec2(size.x - 20, size.y - 20), ax, ay,
+                      amplitude ? "amplitude against kn (filled: detected; rings: not a mode)" : "f_v against kn (filled: detected; rings: not a mode)");
+        std::vector<double> lx, guide;
+        const double ref = amplitude ? -1.0 : 0.5;
+        // The paper's law through the geometric middle of the detected points.
+        double sx = 0.0, sy = 0.0;
+        int n = 0;
+        for (const Dot& d : amplitude ? aDots : fDots) {
+          if (d.detected && d.y > 0.0) sx += std::log(d.x), sy += std::log(d.y), ++n;
+        }
+        if (n > 0) {
+          for (double v = ax.min; v <= ax.max * 1.0001; v *= std::pow(ax.max / ax.min, 0.05)) {
+            lx.push_back(v);
+            guide.push_back(std::exp(sy / n + ref * (std::log(v) - sx / n)));
+          }
+          plot.line(lx, guide, kGuide, 1.5f);
+        }
+        drawDots(list, plot, amplitude ? aDots : fDots);
+        std::vector<std::pair<std::string, ImU32>> legend;
+        for (std::size_t k = 0; k < plan.offsets.size() && k < 2; ++k) legend.push_back({fmt::format("flow, repose {:+g}", plan.offsets[k]), kSeries[k]});
+        legend.push_back({"bed at rest", kSeries[2]});
+        legend.push_back({amplitude ? "the paper: 1/kn" : "the paper: sqrt(kn)", kGuide});
+        plot.legend(legend);
+      });
+      written.push_back(path.filename());
+    }
+  }
+  // --- frequency against depth at the depth kn ---
+  std::vector<Dot> dDots;
+  std::vector<double> nls, dfs;
+  for (const auto& p : sv.points) {
+    if (!p.record || p.spec.kind != PointKind::Flow || p.spec.kn != plan.depthKn) continue;
+    const bool depth = p.spec.group.rfind("depth", 0) == 0 ||
+                       p.spec.group.find(fmt::format("repose{:+g}", plan.offsets.front())) != std::string::npos;
+    if (!depth || p.spec.bed.sigma > 0.0) continue;
+    dDots.push_back({p.record->layers, p.record->fv, kSeries[0], detect(*p.record, plan.detection).detected});
+    nls.push_back(p.record->layers);
+    dfs.push_back(p.record->fv);
+  }
+  if (!dDots.empty()) {
+    const fs::path path = root / "frequency_depth.png";
+    ui::writeFigure(path, 960, 480, [&](ImVec2 size) {
+      ImDrawList* list = ImGui::GetForegroundDrawList();
+      const ui::Axis ax = logAxis(nls, "nL");
+      const ui::Axis ay = logAxis(dfs, "f_v, cycles per sqrt(d/g)");
+      ui::Plot plot(list, ImVec2(10, 10), ImVec2(size.x - 20, size.y - 20), ax, ay,
+                    fmt::format("f_v against depth at kn = {:g} (filled: detected; rings: not a mode)", plan.depthKn));
+      std::vector<double> lx, guide;
+      for (double v = ax.min; v <= ax.max * 1.0001; v *= std::pow(ax.max / ax.min, 0.05)) {
+        lx.push_back(v);
+        guide.push_back(dDots.front().y * dDots.front().x / v);
+      }
+      plot.line(lx, guide, kGuide, 1.5f);
+      drawDots(list, plot, dDots);
+      plot.legend({{"flows", kSeries[0]}, {"the paper: 1/nL", kGuide}});
+    });
+    written.push_back(path.filename());
+  }
+  return written;
+}
+
+}  // namespace booming::study
