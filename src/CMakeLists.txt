@@ -60,11 +60,18 @@ add_library(booming_study
   study/repose.cpp
   study/detection.cpp
   study/point_pool.cpp
+  study/segment_runner.cpp
   study/study.cpp
   study/report.cpp
 )
 target_include_directories(booming_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(booming_study PUBLIC booming_run booming_analysis PRIVATE nlohmann_json::nlohmann_json fmt::fmt booming_options)
+# Under mpirun the study's segments spread over the ranks (Open MPI from Debian).
+find_package(MPI COMPONENTS C)
+if(MPI_C_FOUND)
+  target_link_libraries(booming_study PRIVATE MPI::MPI_C)
+  target_compile_definitions(booming_study PRIVATE BOOMING_WITH_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+endif()
 
 if(BOOMING_BUILD_RENDER)
   # The study's figures (plots drawn offscreen by the ui module).

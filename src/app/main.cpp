@@ -30,6 +30,8 @@
 #include "app/hertz_command.hpp"
 #include "app/reproduce_command.hpp"
 #include "study/detection.hpp"
+#include "study/point_pool.hpp"
+#include "study/segment_runner.hpp"
 #include "app/sweep_command.hpp"
 #include "core/engine.hpp"
 #include "core/protocol.hpp"
@@ -133,15 +135,35 @@ int runScene(const SceneRunOptions& o, int threads, bool threadsGiven) {
                                  "--resume {}, or pass --force to replace it",
                                  existing.front().string(), existing.front().parent_path().string()));
   }
-  for (const auto& r : runs) {
-    const fs::path out = root / r.folder;
-    if (runs.size() > 1) fmt::print("sweep: {} ({} of {})\n", r.folder, &r - runs.data() + 1, runs.size());
-    run::Runner runner(r.scene, out, &progress);  // every parameter is checked before anything is written
-    printCost(r.scene);
+  if (runs.size() == 1) {
+    const fs::path out = root / runs.front().folder;
+    run::Runner runner(runs.front().scene, out, &progress);  // every parameter is checked before anything is written
+    printCost(runs.front().scene);
     fs::create_directories(out);
     for (const auto& f : run::outputFiles()) fs::remove(out / f);
     printResult(runner.run(), out);
+    return 0;
   }
+  // A [sweep]: its points through the study's segment runner (two processes of one engine thread, or the MPI
+  // ranks), each with its log beside its folder; `booming sweep` also analyses them.
+  const std::unique_ptr<study::SegmentRunner> runner = study::makeSegmentRunner(2, true);
+  for (const auto& r : runs) runner->expect(study::pointCost(r.scene));
+  std::size_t next = 0;
+  std::vector<std::string> failures;
+  while (true) {
+    while (failures.empty() && next < runs.size() && runner->idleWorker()) {
+      const auto& r = runs[next++];
+      fmt::print("sweep: {} ({} of {})\n", r.folder, next, runs.size());
+      printCost(r.scene);
+      fs::create_directories((root / r.folder).parent_path());
+      runner->start(r.folder, r.scene, root / r.folder, study::pointCost(r.scene));
+    }
+    if (!runner->busy()) break;
+    const auto finished = runner->waitOne();
+    if (!finished.failure.empty()) failures.push_back(finished.failure);
+    else fmt::print("sweep: {} done: {}\n", finished.name, (root / finished.name).string());
+  }
+  if (!failures.empty()) throw std::runtime_error(fmt::format("{} run(s) failed: {}", failures.size(), failures.front()));
   return 0;
 }
 
@@ -586,6 +608,9 @@ int main(int argc, char** argv) {
   sweepCmd->add_option("--from", sweepOptions.window.from, "Analyse each run from this time on, sqrt(d/g)");
   sweepCmd->add_option("--after-stop", sweepOptions.window.afterStop, "Analyse each run from this long after its flow stopped");
   sweepCmd->add_option("--length", sweepOptions.window.length, "Length of each analysed window, sqrt(d/g)");
+  sweepCmd->add_option("--jobs", sweepOptions.jobs, "Runs at once, each in its own process with one engine thread")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
 
   app::ReproduceOptions reproduceOptions;
   auto* reproduceCmd = cli.add_subcommand("reproduce", "The paper's study beside its statements: "
@@ -699,10 +724,7 @@ int main(int argc, char** argv) {
       if (threadsOption->count() > 0) reproduceOptions.threads = threads;
       return app::reproduceCommand(reproduceOptions);
     }
-    if (sweepCmd->parsed()) {
-      if (threadsOption->count() > 0) sweepOptions.threads = threads;
-      return app::sweepCommand(sweepOptions);
-    }
+    if (sweepCmd->parsed()) return app::sweepCommand(sweepOptions);
 #ifdef BOOMING_WITH_RENDER
     if (renderCmd->parsed()) {
       if (threadsOption->count() > 0) renderOptions.threads = threads;

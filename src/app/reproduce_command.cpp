@@ -15,9 +15,11 @@
 #include "analysis/hertz.hpp"
 #include "app/analysis_outputs.hpp"
 #include "study/point_pool.hpp"
+#include "study/segment_runner.hpp"
 #include "app/study.hpp"
 #include "study/figures.hpp"
 #include "study/point_pool.hpp"
+#include "study/segment_runner.hpp"
 #include "study/report.hpp"
 #include "study/study.hpp"
 #include "core/protocol.hpp"
@@ -208,6 +210,7 @@ std::string exponentText(const analysis::PowerLaw& p) {
 }  // namespace
 
 int reproduceCommand(const ReproduceOptions& o) {
+  if (study::serveSegmentsIfWorker()) return 0;  // an MPI rank other than 0: it ran what rank 0 sent
   if (!o.quick) {
     // The study that settles the paper's flowing-bed claims (src/study/): resumable, derived from its folders.
     const study::Plan plan = o.smoke ? study::smokePlan() : study::fullPlan();
@@ -217,7 +220,7 @@ int reproduceCommand(const ReproduceOptions& o) {
     study::Survey survey;
     try {
       survey = study::runStudy(plan, o.output, options);
-    } catch (const study::PointPool::Stopped& stop) {
+    } catch (const study::SegmentRunner::Stopped& stop) {
       // What was done so far is reported; the study goes on with the same command.
       study::writeReport(study::makeReport(plan, study::survey(plan, o.output), o.diameter), o.output);
       fmt::print(stderr, "reproduce: {}; the report so far is in {}; resume with: booming reproduce{} -o {}\n", stop.what(),

@@ -7,20 +7,20 @@
 #include <cstdlib>
 #include <limits>
 #include <map>
+#include <memory>
 #include <stdexcept>
 
 #include "analysis/fit.hpp"
 #include "app/analysis_outputs.hpp"
 #include "run/progress.hpp"
 #include "app/study.hpp"
+#include "study/point_pool.hpp"
+#include "study/segment_runner.hpp"
 #include "io/h5.hpp"
 #include "io/text_file.hpp"
 #include "run/runner.hpp"
 #include "scene/scene.hpp"
 
-#ifdef BOOMING_WITH_MPI
-#include <mpi.h>
-#endif
 #ifdef BOOMING_WITH_RENDER
 #include "ui/figure.hpp"
 #include "ui/plot.hpp"
@@ -39,62 +39,12 @@ const std::vector<std::string> kColumns = {
     "value", "seed", "kn", "grains", "mobile", "layers", "theta_deg", "chain_frequency", "f_v", "f_v_error",
     "amplitude", "band_rms", "peak_ratio", "coherence", "f_ke", "ke_over_vz", "stop_time", "wall_seconds", "ok"};
 
-// MPI when launched by mpirun (Open MPI or a PMI launcher); a plain process otherwise.
-class Ranks {
- public:
-  Ranks() {
-#ifdef BOOMING_WITH_MPI
-    if (std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE")) {
-      MPI_Init(nullptr, nullptr);
-      m_mpi = true;
-      MPI_Comm_rank(MPI_COMM_WORLD, &m_rank);
-      MPI_Comm_size(MPI_COMM_WORLD, &m_size);
-    }
-#endif
-  }
-  ~Ranks() {
-#ifdef BOOMING_WITH_MPI
-    if (m_mpi) MPI_Finalize();
-#endif
-  }
-  Ranks(const Ranks&) = delete;
-  Ranks& operator=(const Ranks&) = delete;
-  int rank() const { return m_rank; }
-  int size() const { return m_size; }
-  // Every rank's rows (kColumns.size() doubles each) on rank 0, in rank order; the local rows elsewhere.
-  std::vector<double> gather(const std::vector<double>& local) const {
-#ifdef BOOMING_WITH_MPI
-    if (m_mpi && m_size > 1) {
-      int count = static_cast<int>(local.size());
-      std::vector<int> counts(static_cast<std::size_t>(m_size)), offsets(static_cast<std::size_t>(m_size));
-      MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-      std::vector<double> all;
-      if (m_rank == 0) {
-        int total = 0;
-        for (int r = 0; r < m_size; ++r) {
-          offsets[static_cast<std::size_t>(r)] = total;
-          total += counts[static_cast<std::size_t>(r)];
-        }
-        all.resize(static_cast<std::size_t>(total));
-      }
-      MPI_Gatherv(local.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
-      return all;
-    }
-#endif
-    return local;
-  }
-
- private:
-  bool m_mpi = false;
-  int m_rank = 0;
-  int m_size = 1;
-};
-
 double number(const fs::path& file, const std::string& key) { return io::readJsonNumber(file, key).value_or(kNaN); }
 
 // Runs (or resumes, or skips) one point and returns its row.
-std::vector<double> runPoint(const scene::SweepRun& run, const fs::path& dir, const SweepOptions& o, std::string& problem) {
-  problem = runAndAnalyse(run.scene, dir, o.window, o.force, "sweep: " + run.folder);
+// One table row from a run's folder (its summary.json and analysis.json).
+std::vector<double> rowOf(const scene::SweepRun& run, const fs::path& dir, std::string& problem) {
+  problem = fs::exists(dir / "analysis.json") ? "" : "no analysis.json";
   const fs::path a = dir / "analysis.json", s = dir / "summary.json";
   const bool ok = problem.empty() && fs::exists(a);
   return {run.value,
@@ -231,7 +181,7 @@ void plotFits(const fs::path& path, const std::vector<Fit>& fits) {
 }  // namespace
 
 int sweepCommand(const SweepOptions& o) {
-  Ranks ranks;
+  if (study::serveSegmentsIfWorker()) return 0;  // an MPI rank other than 0: it ran what rank 0 sent
   scene::Scene s = scene::loadScene(scene::resolveScenePath(o.scene));
   for (const auto& a : o.overrides) scene::applyOverride(s, a);
   scene::validate(s, "the scene after --set");
@@ -239,39 +189,62 @@ int sweepCommand(const SweepOptions& o) {
     throw std::invalid_argument("the scene '" + s.name + "' has no [sweep]: give sweep.key and sweep.values (and "
                                 "sweep.seeds for error bars), or use booming run");
   }
-  // One engine thread per point under MPI (the ranks share the cores), unless asked otherwise.
-  if (o.threads > 0) s.threads = o.threads;
-  else if (ranks.size() > 1) s.threads = 1;
   const auto runs = scene::expandSweep(s);
   const fs::path root = o.output.empty() ? fs::path("recordings") / s.name : o.output;
-  if (ranks.rank() == 0) {
-    fmt::print("sweep {}: {} runs ({} x {} seeds) into {}{}\n", s.name, runs.size(),
-               s.sweepValues.empty() ? 1 : s.sweepValues.size(), s.sweepSeeds.empty() ? 1 : s.sweepSeeds.size(),
-               root.string(), ranks.size() > 1 ? fmt::format(" over {} MPI ranks", ranks.size()) : "");
-  }
-  std::vector<double> local;
+  fmt::print("sweep {}: {} runs ({} x {} seeds) into {}\n", s.name, runs.size(), s.sweepValues.empty() ? 1 : s.sweepValues.size(),
+             s.sweepSeeds.empty() ? 1 : s.sweepSeeds.size(), root.string());
+  // The study's segment runner: local processes (one engine thread each), or the MPI ranks under mpirun; each
+  // finished run is analysed here.
   std::vector<std::string> problems;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    if (static_cast<int>(i % static_cast<std::size_t>(ranks.size())) != ranks.rank()) continue;
-    fmt::print("sweep: {} ({} of {}){}\n", runs[i].folder, i + 1, runs.size(),
-               ranks.size() > 1 ? fmt::format(" on rank {}", ranks.rank()) : "");
-    std::string problem;
-    const std::vector<double> row = runPoint(runs[i], root / runs[i].folder, o, problem);
+  const auto analyse = [&](std::size_t i) {
+    const std::string problem = runAndAnalyse(runs[i].scene, root / runs[i].folder, o.window, false, "sweep: " + runs[i].folder);
     if (!problem.empty()) problems.push_back(runs[i].folder + ": " + problem);
-    local.push_back(static_cast<double>(i));
-    local.insert(local.end(), row.begin(), row.end());
+  };
+  {
+    const std::unique_ptr<study::SegmentRunner> runner = study::makeSegmentRunner(o.jobs, o.force);
+    std::vector<std::size_t> waiting;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const fs::path dir = root / runs[i].folder;
+      if (!o.force && fs::exists(dir / "summary.json") && fs::exists(dir / "analysis.json")) {
+        analyse(i);  // done: says so and skips
+        continue;
+      }
+      waiting.push_back(i);
+      runner->expect(study::pointCost(runs[i].scene));
+    }
+    std::map<std::string, std::size_t> byName;
+    std::size_t next = 0;
+    std::vector<std::string> failures;
+    while (true) {
+      while (failures.empty() && next < waiting.size() && runner->idleWorker()) {
+        const std::size_t i = waiting[next++];
+        const fs::path dir = root / runs[i].folder;
+        fs::create_directories(dir.parent_path());
+        fmt::print("sweep: {} ({} of {})\n", runs[i].folder, i + 1, runs.size());
+        if (runner->start(runs[i].folder, runs[i].scene, dir, study::pointCost(runs[i].scene))) byName[runs[i].folder] = i;
+        else analyse(i);
+      }
+      if (!runner->busy()) break;
+      const study::SegmentRunner::Finished f = runner->waitOne();
+      if (!f.failure.empty()) {
+        failures.push_back(f.failure);
+        continue;
+      }
+      analyse(byName.at(f.name));
+    }
+    if (!failures.empty()) {
+      std::string all;
+      for (const auto& f : failures) all += "\n  " + f;
+      throw std::runtime_error(fmt::format("{} run(s) failed (a rerun continues from their checkpoints):{}", failures.size(), all));
+    }
   }
-  const std::vector<double> all = ranks.gather(local);
   for (const auto& p : problems) fmt::print(stderr, "sweep: the analysis of {}\n", p);
-  if (ranks.rank() != 0) return problems.empty() ? 0 : 1;
-
-  // The table, in the expansion's order.
-  const std::size_t width = kColumns.size() + 1;
   std::vector<std::vector<double>> rows(runs.size());
-  for (std::size_t k = 0; k + width <= all.size(); k += width) {
-    rows[static_cast<std::size_t>(all[k])].assign(all.begin() + static_cast<std::ptrdiff_t>(k + 1),
-                                                  all.begin() + static_cast<std::ptrdiff_t>(k + width));
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    std::string problem;
+    rows[i] = rowOf(runs[i], root / runs[i].folder, problem);
   }
+
   std::string csv = "folder";
   for (const auto& c : kColumns) csv += "," + c;
   csv += "\n";

@@ -19,36 +19,29 @@
 #include <vector>
 
 #include "scene/scene.hpp"
+#include "study/segment_runner.hpp"
 
 namespace booming::study {
 
-class PointPool {
+class PointPool : public SegmentRunner {
  public:
   // `workers` processes at once; `force` reruns points already done.
   PointPool(int workers, bool force);
-  ~PointPool();
+  ~PointPool() override;
   PointPool(const PointPool&) = delete;
   PointPool& operator=(const PointPool&) = delete;
 
   int workers() const { return m_workers; }
-  bool idleWorker() const { return static_cast<int>(m_running.size()) < m_workers; }
-  bool busy() const { return !m_running.empty(); }
+  bool idleWorker() const override { return static_cast<int>(m_running.size()) < m_workers; }
+  bool busy() const override { return !m_running.empty(); }
   // Starts `scene` into `dir` (its scene file and log beside it: DIR.toml, DIR.log). `cost` weighs it for the
   // ETA (grain-steps). Returns false without starting when the point was run before (summary.json there).
-  bool start(const std::string& name, scene::Scene scene, const std::filesystem::path& dir, double cost);
-  // Waits for a running point to end: its name, and why it failed ("" when it did not), naming its log.
-  struct Finished {
-    std::string name, failure;
-  };
+  bool start(const std::string& name, scene::Scene scene, const std::filesystem::path& dir, double cost) override;
   // On SIGTERM, SIGINT or SIGHUP (while the pool exists) the running points get the same signal, checkpoint
   // and stop (a second signal ends the whole process group at once); waitOne then throws Stopped once they have.
-  Finished waitOne();
-  struct Stopped : std::runtime_error {
-    int signal;
-    Stopped(int s, const std::string& what) : std::runtime_error(what), signal(s) {}
-  };
+  Finished waitOne() override;
   // The total cost of the points that the caller will start, for the ETA.
-  void expect(double cost) { m_expected += cost; }
+  void expect(double cost) override { m_expected += cost; }
 
  private:
   struct Running {

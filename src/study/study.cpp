@@ -15,6 +15,7 @@
 #include "io/h5md.hpp"
 #include "io/text_file.hpp"
 #include "study/point_pool.hpp"
+#include "study/segment_runner.hpp"
 
 namespace booming::study {
 
@@ -586,7 +587,8 @@ Survey runStudy(const Plan& plan, const fs::path& root, const StudyOptions& opti
     }
     return sv;
   }
-  PointPool pool(options.jobs, false);
+  const std::unique_ptr<SegmentRunner> runner = makeSegmentRunner(options.jobs, false);
+  SegmentRunner& pool = *runner;
   pool.expect(std::max(estimate - done, 0.0));
   std::map<std::string, PointStatus> running;  // by the pool's name: point/segment
   std::vector<std::string> failures;
@@ -613,7 +615,7 @@ Survey runStudy(const Plan& plan, const fs::path& root, const StudyOptions& opti
       }
     }
     if (!pool.busy()) break;
-    const PointPool::Finished finished = pool.waitOne();
+    const SegmentRunner::Finished finished = pool.waitOne();
     const PointStatus point = running.at(finished.name);
     running.erase(finished.name);
     if (!finished.failure.empty()) {

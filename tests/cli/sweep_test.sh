@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # booming sweep end to end on a tiny bed (3 stiffnesses x 2 seeds, resting after the protocol): one table
 # row per run with a frequency, a fitted exponent of f_v against kn near the chain model's 1/2 (within
-# 0.1), a rerun that skips every done point, the same table from `mpirun -n 2` (points spread over two
-# ranks, one engine thread each), and a scene without [sweep] refused with exit 2.
+# 0.1), a rerun that skips every done point, the same table from `mpirun -n 2` (the study's segment runner
+# over MPI: rank 0 schedules, rank 1 runs, one engine thread), and a scene without [sweep] refused with exit 2.
 set -euo pipefail
 booming=$1
 work=$(mktemp -d)
