@@ -36,3 +36,16 @@ PY
 "$booming" reproduce --smoke -o "$work/r" > "$work/again" 2>&1
 if grep -q "started" "$work/again"; then cat "$work/again"; echo "FAILED: the rerun started segments again"; exit 1; fi
 echo "rerun: no segment started"
+# The same study under mpirun (rank 0 schedules, ranks 1 and 2 run the segments): the same points, the same
+# measurements (the engine is bit-identical whatever runs it), the same verdicts.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+mpirun -n 3 "$booming" reproduce --smoke -o "$work/mpi" > "$work/mpi.log" 2>&1 || { tail -30 "$work/mpi.log"; exit 1; }
+/usr/bin/python3 - "$work/r/report.json" "$work/mpi/report.json" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+key = lambda r: (r["point"], r.get("f_v"), r["state"])
+ok = sorted(map(key, a["runs"])) == sorted(map(key, b["runs"])) and \
+     [s["verdict"] for s in a["statements"]] == [s["verdict"] for s in b["statements"]]
+print(f"mpirun -n 3: {len(b['runs'])} points, " + ("the same measurements and verdicts" if ok else "FAILED: another study"))
+sys.exit(0 if ok else 1)
+PY
