@@ -317,6 +317,8 @@ class Explorer {
     }
     const double range = colourRange(mode);
     const std::string label = colourLabel(mode, m_snap.modeCentre, 0.3);
+    // The controls stand in a column of their own at the right, so the bed and the spectra stay visible at every size.
+    m_composer->setReservedRight(m_showControls ? static_cast<int>(controlsWidth()) + 12 : 0);
     m_composer->setCamera(cameraOf(m_camera, m_sim.box(), m_top,
                                    static_cast<float>(m_composer->viewWidth()) / static_cast<float>(m_height)));
     FrameComposer::Hooks hooks;
@@ -583,6 +585,11 @@ class Explorer {
     ImGui::TextDisabled("vz_bed %.1f..%.1f (spectrum record)", t0, t1);
   }
 
+  // The controls' column: at most 270 pixels, at most 45% of what the spectrum panel leaves.
+  float controlsWidth() const {
+    return std::min(270.0f, 0.45f * static_cast<float>(m_width - m_composer->panelWidth()));
+  }
+
   void buildInterface() {
     handleView();
     handleKeys();
@@ -595,9 +602,11 @@ class Explorer {
       draw->AddText(at, IM_COL32(255, 255, 255, 255), m_caption.c_str());
     }
     if (!m_showControls) return;
-    const float width = std::min(270.0f, 0.5f * (static_cast<float>(m_width) - viewLeft));
+    const float width = controlsWidth();
     ImGui::SetNextWindowPos(ImVec2(static_cast<float>(m_width) - 6.0f, 6.0f), ImGuiCond_Always, ImVec2(1.0f, 0.0f));
     ImGui::SetNextWindowSize(ImVec2(width, 0.0f), ImGuiCond_Always);
+    // Never taller than the frame: a small frame scrolls the controls instead of hiding them.
+    ImGui::SetNextWindowSizeConstraints(ImVec2(width, 0.0f), ImVec2(width, static_cast<float>(m_height) - 12.0f));
     ImGui::SetNextWindowBgAlpha(0.78f);
     ImGui::Begin("booming explore", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings);
     ImGui::PushItemWidth(width * 0.55f);

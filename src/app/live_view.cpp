@@ -189,7 +189,7 @@ const std::vector<std::uint8_t>& FrameComposer::draw(double time, const std::vec
     std::copy(c.begin(), c.end(), m_batch.rgba.begin() + static_cast<std::ptrdiff_t>(4 * i));
   }
   const int panel = panelWidth();
-  m_renderer.render(m_batch, m_camera, m_setup.width - panel, m_setup.height, m_style, static_cast<float>(m_setup.box.lx),
+  m_renderer.render(m_batch, m_camera, viewWidth(), m_setup.height, m_style, static_cast<float>(m_setup.box.lx),
                     static_cast<float>(m_setup.box.ly), static_cast<float>(m_setup.top), panel);
   if (m_imgui) {
     m_panel.frequency = spectra.frequency;

@@ -4,6 +4,7 @@
 // (culled ray-cast impostors) beside the panel into an OSMesa framebuffer it owns (so it lives on the
 // thread that draws). Used by `booming render` (offline and live) and `booming explore`.
 #include <cstdint>
+#include <algorithm>
 #include <functional>
 #include <memory>
 #include <string>
@@ -120,7 +121,9 @@ class FrameComposer {
   explicit FrameComposer(const Setup& s);
 
   int panelWidth() const { return m_setup.panel ? m_panelWidth : 0; }
-  int viewWidth() const { return m_setup.width - panelWidth(); }
+  int viewWidth() const { return m_setup.width - panelWidth() - m_reservedRight; }
+  // Columns at the right kept free of the bed (the explorer's controls stand there), pixels.
+  void setReservedRight(int pixels) { m_reservedRight = std::clamp(pixels, 0, m_setup.width / 2); }
   std::string description() const { return m_context.description(); }
   void setPanel(bool shown) { m_setup.panel = shown && m_imgui; }
   void setCamera(const render::Camera& camera) { m_camera = camera; }
@@ -141,6 +144,7 @@ class FrameComposer {
  private:
   Setup m_setup;
   int m_panelWidth;
+  int m_reservedRight = 0;
   render::OffscreenContext m_context;
   render::SphereRenderer m_renderer;
   render::Camera m_camera;

@@ -61,24 +61,37 @@ struct VideoFacts {
   double rangeMin = 0.0, rangeMax = 0.0;
   std::string rangeRule, renderer, audio, source;
   int panelWidth = 0;
+  // Which window mode_frequency belongs to, and the mode as tracked through the video (as the panel tracks it).
+  std::string modeWindow, trackRule;
+  std::vector<double> trackTimes, trackFrequencies;
 };
+
+// At most ~120 evenly spread entries of a track, as a JSON array.
+std::string jsonArray(const std::vector<double>& v, std::size_t stride) {
+  std::string out = "[";
+  for (std::size_t k = 0; k < v.size(); k += stride) out += fmt::format("{}{:.5g}", k ? ", " : "", v[k]);
+  return out + "]";
+}
 
 void writeSidecar(const RenderOptions& o, int width, int height, const VideoFacts& v) {
   const double framesPerPeriod = v.modeFrequency > 0.0 && v.frameDt > 0.0 ? 1.0 / (v.modeFrequency * v.frameDt) : 0.0;
   const render::ColourMode mode = render::parseColourMode(o.colour);
   const fs::path sidecar = fs::path(v.out).replace_extension(".json");
+  const std::size_t stride = std::max<std::size_t>(1, (v.trackTimes.size() + 119) / 120);
   io::writeTextAtomically(sidecar, fmt::format(
         "{{\n  \"video\": \"{}\",\n  \"source\": \"{}\",\n  \"frames\": {},\n  \"fps\": {},\n  \"size\": [{}, {}],\n"
         "  \"view_columns\": [{}, {}],\n"
         "  \"simulated_time\": [{}, {}],\n  \"simulated_time_per_frame\": {:.6g},\n"
-        "  \"simulated_time_per_video_second\": {:.6g},\n  \"mode_frequency\": {},\n"
+        "  \"simulated_time_per_video_second\": {:.6g},\n  \"mode_frequency\": {},\n  \"mode_frequency_window\": \"{}\",\n"
+        "  \"tracked_mode\": {{\"rule\": \"{}\", \"time\": {}, \"frequency\": {}}},\n"
         "  \"frames_per_mode_period\": {:.3f},\n  \"camera\": \"{}\",\n  \"colour\": \"{}\",\n"
         "  \"colour_range\": [{:.6g}, {:.6g}],\n  \"colour_scale\": \"{}\",\n  \"colour_map\": \"{}\",\n"
         "  \"renderer\": \"{}\",\n"
         "  \"audio\": \"{}\",\n"
         "  \"units\": \"time sqrt(d/g), velocity sqrt(g d), frequency sqrt(g/d)\"\n}}\n",
         v.out.filename().string(), v.source, v.frames, o.fps, width, height, v.panelWidth, width, v.t0, v.t1, v.frameDt,
-        v.frameDt * o.fps, v.modeFrequency, framesPerPeriod, o.camera, o.colour, v.rangeMin, v.rangeMax, v.rangeRule,
+        v.frameDt * o.fps, v.modeFrequency, v.modeWindow, v.trackRule, jsonArray(v.trackTimes, stride),
+        jsonArray(v.trackFrequencies, stride), framesPerPeriod, o.camera, o.colour, v.rangeMin, v.rangeMax, v.rangeRule,
         render::isSigned(mode) ? "diverging: blue -range, white 0, red +range; fixed grains gray"
                                : "sequential: dark blue 0 to yellow range; fixed grains gray",
         v.renderer, v.audio));
@@ -271,6 +284,21 @@ int renderFolder(const RenderOptions& o, const fs::path& dir) {
   facts2.t1 = times.back();
   facts2.frameDt = frameDt;
   facts2.modeFrequency = modeFrequency.value_or(0.0);
+  {
+    // The window the analysis took mode_frequency from, and the mode tracked over +-4 periods around each frame.
+    const auto from = io::readJsonNumber(dir / "analysis.json", "from");
+    const auto samples = io::readJsonNumber(dir / "analysis.json", "samples");
+    const auto interval = io::readJsonNumber(dir / "analysis.json", "sample_interval");
+    facts2.modeWindow = from && samples && interval
+                            ? fmt::format("analysis.json: the peak of vz_bed over t = {:.4g} .. {:.4g}", *from, *from + *samples * *interval)
+                            : "no analysis.json: the peak of the running spectrum of the whole series (or the chain model)";
+    const double f = modeFrequency.value_or(0.0);
+    if (f > 0.0 && series.time.size() >= 64) {
+      facts2.trackTimes = times;
+      facts2.trackFrequencies = analysis::peakTrack(series.vz, series.time, times, 4.0 / f, 4.0 / f, f / 1.6, 1.6 * f, f);
+      facts2.trackRule = fmt::format("the peak of vz_bed over +-4 periods around each frame, within a factor 1.6 of {:.4g}", f);
+    }
+  }
   facts2.rangeRule = o.range ? "fixed (--range)"
                              : fmt::format("envelope: {:.0f}th percentile of |value| per frame, maximised over +-{} frames",
                                            100 * rangePercentile, window);
@@ -455,6 +483,7 @@ int renderScene(const RenderOptions& o) {
         encoder.addFrame(composer.draw(f.time, f.x, values, radius, f.fixed, range,
                                        o.panel ? spectra : RunningSpectra{}, label).data());
         frameTimes.push_back(f.time);
+        facts.trackFrequencies.push_back(peak);
         renderBusy += std::chrono::duration<double>(std::chrono::steady_clock::now() - busyFrom).count();
       }
       std::vector<float> soundtrack;
@@ -472,6 +501,9 @@ int renderScene(const RenderOptions& o) {
       facts.t1 = frameTimes.back();
       facts.frameDt = frameTimes.size() > 1 ? (facts.t1 - facts.t0) / static_cast<double>(frameTimes.size() - 1) : 0.0;
       facts.modeFrequency = peak;
+      facts.modeWindow = "the panel's running spectrum of vz_bed over the whole record, at its last frame";
+      facts.trackTimes = frameTimes;
+      facts.trackRule = "the panel's running spectrum's peak at each frame (the series so far)";
       facts.rangeRule = o.range ? "fixed (--range)"
                                 : fmt::format("live envelope: {:.0f}th percentile of |value| per frame, maximised over the "
                                               "last 4 mode periods",
