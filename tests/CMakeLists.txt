@@ -38,7 +38,7 @@ target_compile_definitions(booming_physics_tests PRIVATE BOOMING_TEST_DATA="${BO
 gtest_discover_tests(booming_physics_tests PROPERTIES LABELS physics PROCESSORS 2 DISCOVERY_TIMEOUT 60)
 
 if(BOOMING_BUILD_RENDER)
-  add_executable(booming_render_tests render/render_test.cpp render/panel_test.cpp)
+  add_executable(booming_render_tests render/render_test.cpp render/panel_test.cpp render/plot_layout_test.cpp)
   target_link_libraries(booming_render_tests PRIVATE booming_render booming_ui booming_analysis booming_io
                                                      GTest::gtest_main booming_options)
   target_compile_definitions(booming_render_tests PRIVATE BOOMING_TEST_DATA="${BOOMING_TEST_DATA}")

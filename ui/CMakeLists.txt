@@ -7,6 +7,7 @@ find_file(IMGUI_OPENGL3_BACKEND imgui_impl_opengl3.cpp
 add_library(booming_ui
   imgui_gl.cpp
   plot.cpp
+  plot_layout.cpp
   spectrum_panel.cpp
   figure.cpp
   ${IMGUI_OPENGL3_BACKEND}

@@ -4,20 +4,14 @@
 #include <cmath>
 #include <cstdio>
 
+#include "plot_layout.hpp"
+
 namespace booming::ui {
 
 namespace {
 
-std::string tickLabel(double v, bool log) {
-  char text[32];
-  if (log) {
-    std::snprintf(text, sizeof text, "1e%d", static_cast<int>(std::lround(std::log10(v))));
-  } else if (std::abs(v) >= 1000 || (std::abs(v) < 0.01 && v != 0.0)) {
-    std::snprintf(text, sizeof text, "%.0e", v);
-  } else {
-    std::snprintf(text, sizeof text, "%g", v);
-  }
-  return text;
+TextWidth measured() {
+  return [](const std::string& s) { return ImGui::CalcTextSize(s.c_str()).x; };
 }
 
 }  // namespace
@@ -43,48 +37,57 @@ std::vector<double> niceTicks(const Axis& a, int count) {
 Plot::Plot(ImDrawList* list, ImVec2 topLeft, ImVec2 size, Axis x, Axis y, const std::string& title)
     : m_list(list), m_x(std::move(x)), m_y(std::move(y)) {
   const float font = ImGui::GetFontSize();
-  m_min = ImVec2(topLeft.x + 4.2f * font, topLeft.y + 1.6f * font);
+  const TextWidth width = measured();
+  // The title wrapped to the plot's width; the data area starts below its lines.
+  const std::vector<std::string> titleLines = wrapText(title, size.x - 1.0f * font, width);
+  // The y axis' label stands on a line of its own above the data area, at its left.
+  const float titleHeight = (static_cast<float>(std::max<std::size_t>(1, titleLines.size())) + (m_y.label.empty() ? 0.6f : 1.7f)) * font;
   const bool secondary = m_x.secondaryScale > 0.0 && !m_x.log;
-  m_max = ImVec2(topLeft.x + size.x - 0.8f * font, topLeft.y + size.y - (secondary ? 3.7f : 2.6f) * font);
+  // The y labels' column is as wide as its widest label.
+  const float top = topLeft.y + titleHeight;
+  const float bottom = topLeft.y + size.y - (secondary ? 3.7f : 2.6f) * font;
+  std::vector<Tick> yTicks = layoutTicks(m_y.min, m_y.max, m_y.log, bottom - top, false, font, width, 8.0f, 6);
+  float yLabels = 0.0f;
+  for (const auto& t : yTicks) yLabels = std::max(yLabels, width(t.label));
+  m_min = ImVec2(topLeft.x + yLabels + 0.8f * font, top);
+  m_max = ImVec2(topLeft.x + size.x - 0.8f * font, bottom);
   const ImU32 frame = IM_COL32(200, 200, 200, 255);
   const ImU32 grid = IM_COL32(70, 72, 78, 255);
   list->AddRectFilled(m_min, m_max, IM_COL32(24, 26, 30, 255));
-  list->AddText(ImVec2(topLeft.x + 0.5f * font, topLeft.y), IM_COL32(235, 235, 235, 255), title.c_str());
-  for (double t : niceTicks(m_x, 5)) {
-    const float px = toScreen(t, m_y.log ? m_y.min : m_y.min).x;
-    list->AddLine(ImVec2(px, m_min.y), ImVec2(px, m_max.y), grid);
-    const std::string label = tickLabel(t, m_x.log);
-    const ImVec2 s = ImGui::CalcTextSize(label.c_str());
-    list->AddText(ImVec2(px - 0.5f * s.x, m_max.y + 0.2f * font), frame, label.c_str());
+  for (std::size_t k = 0; k < titleLines.size(); ++k) {
+    list->AddText(ImVec2(topLeft.x + 0.5f * font, topLeft.y + static_cast<float>(k) * font), IM_COL32(235, 235, 235, 255),
+                  titleLines[k].c_str());
   }
-  for (double t : niceTicks(m_y, 4)) {
-    const float py = toScreen(m_x.min, t).y;
+  for (const Tick& t : layoutTicks(m_x.min, m_x.max, m_x.log, m_max.x - m_min.x, true, font, width, 1.0f * font, 9)) {
+    const float px = toScreen(t.value, m_y.min).x;
+    list->AddLine(ImVec2(px, m_min.y), ImVec2(px, m_max.y), grid);
+    const float w = width(t.label);
+    const float at = std::clamp(px - 0.5f * w, m_min.x - 0.5f * w, m_max.x + 0.8f * font - w);
+    list->AddText(ImVec2(at, m_max.y + 0.2f * font), frame, t.label.c_str());
+  }
+  for (const Tick& t : yTicks) {
+    const float py = toScreen(m_x.min, t.value).y;
     list->AddLine(ImVec2(m_min.x, py), ImVec2(m_max.x, py), grid);
-    const std::string label = tickLabel(t, m_y.log);
-    const ImVec2 s = ImGui::CalcTextSize(label.c_str());
-    list->AddText(ImVec2(m_min.x - s.x - 0.3f * font, py - 0.5f * s.y), frame, label.c_str());
+    list->AddText(ImVec2(m_min.x - width(t.label) - 0.3f * font, py - 0.5f * font), frame, t.label.c_str());
   }
   list->AddRect(m_min, m_max, frame);
+  if (!m_y.label.empty()) list->AddText(ImVec2(topLeft.x + 0.5f * font, m_min.y - 1.15f * font), frame, m_y.label.c_str());
   float labelRow = 1.3f;
   if (secondary) {
-    // The second unit's round numbers, placed where they fall on the first unit's axis, with short ticks.
-    const Axis other{m_x.min * m_x.secondaryScale, m_x.max * m_x.secondaryScale, false, ""};
+    // The second unit's round numbers (with its prefix: "1.5 kHz"), placed where they fall on the first axis.
     const ImU32 colour = IM_COL32(255, 200, 120, 255);
-    for (double t : niceTicks(other, 5)) {
-      const float px = toScreen(t / m_x.secondaryScale, m_y.min).x;
+    for (const Tick& t : layoutTicks(m_x.min * m_x.secondaryScale, m_x.max * m_x.secondaryScale, false, m_max.x - m_min.x, true,
+                                     font, width, 1.0f * font, 7, m_x.secondaryUnit)) {
+      const float px = toScreen(t.value / m_x.secondaryScale, m_y.min).x;
       list->AddLine(ImVec2(px, m_max.y), ImVec2(px, m_max.y + 0.3f * font), colour, 2.0f);
-      const std::string label = tickLabel(t, false);
-      const ImVec2 s = ImGui::CalcTextSize(label.c_str());
-      list->AddText(ImVec2(px - 0.5f * s.x, m_max.y + 1.2f * font), colour, label.c_str());
+      const float w = width(t.label);
+      const float at = std::clamp(px - 0.5f * w, m_min.x - 0.5f * w, m_max.x + 0.8f * font - w);
+      list->AddText(ImVec2(at, m_max.y + 1.2f * font), colour, t.label.c_str());
     }
     labelRow = 2.4f;
-    const std::string unit = m_x.secondaryUnit;
-    const ImVec2 us = ImGui::CalcTextSize(unit.c_str());
-    list->AddText(ImVec2(m_max.x - us.x, m_max.y + labelRow * font), colour, unit.c_str());
   }
-  const ImVec2 xs = ImGui::CalcTextSize(m_x.label.c_str());
-  list->AddText(ImVec2(secondary ? m_min.x : 0.5f * (m_min.x + m_max.x - xs.x), m_max.y + labelRow * font), frame,
-                m_x.label.c_str());
+  const float xs = width(m_x.label);
+  list->AddText(ImVec2(0.5f * (m_min.x + m_max.x - xs), m_max.y + labelRow * font), frame, m_x.label.c_str());
 }
 
 double Plot::normal(const Axis& a, double v) const {
@@ -103,17 +106,36 @@ ImVec2 Plot::toScreen(double x, double y) const {
 }
 
 void Plot::line(const std::vector<double>& x, const std::vector<double>& y, ImU32 colour, float thickness) {
+  // A non-finite value breaks the line (a missing bin is not joined across).
   std::vector<ImVec2> points;
-  points.reserve(x.size());
+  const auto flush = [&] {
+    if (points.size() >= 2) {
+      m_list->PushClipRect(m_min, m_max, true);
+      m_list->AddPolyline(points.data(), static_cast<int>(points.size()), colour, ImDrawFlags_None, thickness);
+      m_list->PopClipRect();
+    }
+    points.clear();
+  };
   for (std::size_t k = 0; k < x.size() && k < y.size(); ++k) {
+    if (!std::isfinite(x[k]) || !std::isfinite(y[k]) || (m_y.log && !(y[k] > 0.0)) || (m_x.log && !(x[k] > 0.0))) {
+      flush();
+      continue;
+    }
     if (x[k] < m_x.min || x[k] > m_x.max) continue;
     points.push_back(toScreen(x[k], y[k]));
+    m_drawn.push_back(points.back().x);
+    m_drawn.push_back(points.back().y);
   }
-  if (points.size() >= 2) {
-    m_list->PushClipRect(m_min, m_max, true);
-    m_list->AddPolyline(points.data(), static_cast<int>(points.size()), colour, ImDrawFlags_None, thickness);
-    m_list->PopClipRect();
-  }
+  flush();
+}
+
+void Plot::dot(double x, double y, ImU32 colour, float radius, bool filled) {
+  if (!std::isfinite(x) || !std::isfinite(y)) return;
+  const ImVec2 c = toScreen(x, y);
+  if (filled) m_list->AddCircleFilled(c, radius, colour);
+  else m_list->AddCircle(c, radius, colour, 0, 2.0f);
+  m_drawn.push_back(c.x);
+  m_drawn.push_back(c.y);
 }
 
 void Plot::marker(double x, ImU32 colour, const std::string& label, bool dashed, float labelRow) {
@@ -129,17 +151,50 @@ void Plot::marker(double x, ImU32 colour, const std::string& label, bool dashed,
   const ImVec2 s = ImGui::CalcTextSize(label.c_str());
   const float lx = std::min(px + 4.0f, m_max.x - s.x - 2.0f);
   m_list->AddText(ImVec2(lx, m_min.y + 2.0f + labelRow * ImGui::GetFontSize()), colour, label.c_str());
+  for (float y = m_min.y; y < m_max.y; y += 4.0f) {
+    m_drawn.push_back(px);
+    m_drawn.push_back(y);
+  }
 }
 
 void Plot::legend(const std::vector<std::pair<std::string, ImU32>>& entries) {
   const float font = ImGui::GetFontSize();
-  float y = m_max.y - font * (static_cast<float>(entries.size()) + 0.3f);
+  float textWidth = 0.0f;
+  for (const auto& e : entries) textWidth = std::max(textWidth, ImGui::CalcTextSize(e.first.c_str()).x);
+  const float w = textWidth + 2.6f * font, h = font * (static_cast<float>(entries.size()) + 0.4f);
+  // Inside the data area, in the corner that hides the fewest of the points drawn so far, on a backing box.
+  const int corner = leastCoveredCorner(m_min.x, m_min.y, m_max.x, m_max.y, w, h, m_drawn);
+  const float x0 = corner % 2 == 0 ? m_max.x - 4.0f - w : m_min.x + 4.0f;
+  const float y0 = corner < 2 ? m_min.y + 4.0f : m_max.y - 4.0f - h;
+  m_list->AddRectFilled(ImVec2(x0, y0), ImVec2(x0 + w, y0 + h), IM_COL32(24, 26, 30, 220), 3.0f);
+  m_list->AddRect(ImVec2(x0, y0), ImVec2(x0 + w, y0 + h), IM_COL32(90, 92, 98, 255), 3.0f);
+  float y = y0 + 0.2f * font;
   for (const auto& [text, colour] : entries) {
-    const ImVec2 at(m_max.x - 11.0f * font, y);
-    m_list->AddLine(ImVec2(at.x, at.y + 0.5f * font), ImVec2(at.x + 1.5f * font, at.y + 0.5f * font), colour, 3.0f);
-    m_list->AddText(ImVec2(at.x + 2.0f * font, at.y), IM_COL32(230, 230, 230, 255), text.c_str());
+    m_list->AddLine(ImVec2(x0 + 0.3f * font, y + 0.5f * font), ImVec2(x0 + 1.8f * font, y + 0.5f * font), colour, 3.0f);
+    m_list->AddText(ImVec2(x0 + 2.2f * font, y), IM_COL32(230, 230, 230, 255), text.c_str());
     y += font;
   }
+}
+
+void colourBar(ImDrawList* list, ImVec2 topLeft, ImVec2 size, double min, double max, bool log, const std::string& label,
+               const std::function<ImU32(double)>& colourOf) {
+  const float font = ImGui::GetFontSize();
+  const int steps = std::max(2, static_cast<int>(size.y / 2.0f));
+  for (int k = 0; k < steps; ++k) {
+    const double f = (k + 0.5) / steps;
+    const float y0 = topLeft.y + size.y * (1.0f - static_cast<float>(k + 1) / static_cast<float>(steps));
+    const float y1 = topLeft.y + size.y * (1.0f - static_cast<float>(k) / static_cast<float>(steps));
+    list->AddRectFilled(ImVec2(topLeft.x, y0), ImVec2(topLeft.x + size.x, y1 + 0.5f), colourOf(f));
+  }
+  list->AddRect(topLeft, ImVec2(topLeft.x + size.x, topLeft.y + size.y), IM_COL32(200, 200, 200, 255));
+  const TextWidth width = measured();
+  for (const Tick& t : layoutTicks(min, max, log, size.y, false, font, width, 8.0f, 6)) {
+    const double n = log ? (std::log10(t.value) - std::log10(min)) / (std::log10(max) - std::log10(min)) : (t.value - min) / (max - min);
+    const float y = topLeft.y + size.y * (1.0f - static_cast<float>(n));
+    list->AddLine(ImVec2(topLeft.x + size.x, y), ImVec2(topLeft.x + size.x + 4.0f, y), IM_COL32(200, 200, 200, 255));
+    list->AddText(ImVec2(topLeft.x + size.x + 6.0f, y - 0.5f * font), IM_COL32(200, 200, 200, 255), t.label.c_str());
+  }
+  list->AddText(ImVec2(topLeft.x, topLeft.y - 1.2f * font), IM_COL32(200, 200, 200, 255), label.c_str());
 }
 
 }  // namespace booming::ui

@@ -163,7 +163,12 @@ std::vector<fs::path> writeAnalysisPlots(const fs::path& dir, const analysis::Be
       for (std::size_t j = 0; j < g.columns(); ++j) {
         for (std::size_t k = 1; k < bins; ++k) top = std::max(top, g.at(j, k));
       }
-      ui::Plot plot(list, ImVec2(10, 10), ImVec2(size.x - 20, size.y - 20),
+      // The colour bar at the right: each cell's power over the record's highest, over 4 decades.
+      ui::colourBar(list, ImVec2(size.x - 96, 70), ImVec2(22, size.y - 150), 1e-4, 1.0, true, "power / max", [](double f) {
+        const render::Rgba c = render::sequential(f, 1.0);
+        return IM_COL32(c[0], c[1], c[2], 255);
+      });
+      ui::Plot plot(list, ImVec2(10, 10), ImVec2(size.x - 126, size.y - 20),
                     ui::Axis{t0 - 0.5 * dtColumn, t1 + 0.5 * dtColumn, false, "time, sqrt(d/g)"},
                     ui::Axis{0.0, fmax, false, "frequency, sqrt(g/d)"},
                     fmt::format("spectrogram of the bed's mean vz: {} segments of {} samples, every {} (log power, 4 decades)",
@@ -256,8 +261,13 @@ std::vector<fs::path> writeAnalysisPlots(const fs::path& dir, const analysis::Be
     written.push_back(prof);
   }
 
-  // Mode shape: amplitude and phase against height, the quarter wave beside.
+  // Mode shape: amplitude and phase against height, the quarter wave beside; only for a detected mode (a
+  // peak that failed the detection gate has no shape to show).
   const fs::path shape = dir / "mode_shape.png";
+  if (!r.detection.empty() && !r.detected) {
+    fs::remove(shape);
+    return written;
+  }
   ui::writeFigure(shape, 960, 540, [&](ImVec2 size) {
     ImDrawList* list = ImGui::GetForegroundDrawList();
     std::vector<double> z, amplitude, phase, quarter, zFine, quarterFine;
