@@ -71,6 +71,20 @@ std::vector<Tick> layoutTicks(double min, double max, bool log, float pixels, bo
   };
   if (log) {
     const int from = static_cast<int>(std::ceil(std::log10(min) - 1e-9)), to = static_cast<int>(std::floor(std::log10(max) + 1e-9));
+    // An axis of one or two decades also gets 2 and 5 times each decade, when their labels fit.
+    if (to - from < 2) {
+      std::vector<Tick> ticks;
+      std::vector<float> at;
+      for (int e = from - 1; e <= to; ++e) {
+        for (double m : {1.0, 2.0, 5.0}) {
+          const double v = m * std::pow(10.0, e);
+          if (v < min * (1.0 - 1e-9) || v > max * (1.0 + 1e-9)) continue;
+          ticks.push_back({v, formatTick(v, v, unit)});
+          at.push_back(position(v));
+        }
+      }
+      if (ticks.size() >= 3 && fits(ticks, at)) return ticks;
+    }
     for (int every = 1; every <= std::max(1, to - from + 1); ++every) {
       std::vector<Tick> ticks;
       std::vector<float> at;
