@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Fuzzes the scene parser and the LAMMPS data/dump readers with libFuzzer (clang, with AddressSanitizer and
+# Fuzzes the scene parser, the LAMMPS data/dump readers and the explorer's HTTP server with libFuzzer (clang, with AddressSanitizer and
 # UndefinedBehaviorSanitizer), SECONDS seconds each (default 300), from the shipped scenes and small data
-# files. Not part of CI. Prints the executions and whether a crash was found (reproducers in build-fuzz/).
+# files and requests (bench/fuzz/corpus/). CI runs it for 20 s each (scripts/fuzz-short). Prints the executions and whether a crash was found (reproducers in build-fuzz/).
 #   bench/fuzz.sh [SECONDS]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -11,7 +11,7 @@ build="$root/build-fuzz"
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DBOOMING_SANITIZE=address,undefined -DBOOMING_BUILD_FUZZ=ON -DBOOMING_BUILD_TESTS=OFF \
   -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link" > "$build.log"
-cmake --build "$build" --target fuzz_scene fuzz_lammps_data >> "$build.log"
+cmake --build "$build" --target fuzz_scene fuzz_lammps_data fuzz_explore_server >> "$build.log"
 status=0
 run() {  # run NAME CORPUS...
   local name=$1
@@ -29,4 +29,5 @@ run() {  # run NAME CORPUS...
 }
 run fuzz_scene "$root/assets/scenes"
 run fuzz_lammps_data "$root/bench/fuzz/corpus/data"
+run fuzz_explore_server "$root/bench/fuzz/corpus/server"
 exit $status

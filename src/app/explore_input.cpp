@@ -47,17 +47,19 @@ void mapKeysToScancodes(ImGuiIO& io) {
 
 void RemoteInput::push(const RemoteEvent& event) {
   const std::lock_guard lock(m_mutex);
+  // Bounded: a client that posts faster than the frames consume loses its oldest pointer moves first (each
+  // later move says where the pointer is), then, past twice the bound, the oldest events of any kind.
+  if (m_queue.size() >= kMaxQueued) {
+    const auto move = std::find_if(m_queue.begin(), m_queue.end(), [](const RemoteEvent& e) { return e.kind == RemoteEvent::Kind::Move; });
+    if (move != m_queue.end()) m_queue.erase(move);
+    else if (m_queue.size() >= 2 * kMaxQueued) m_queue.pop_front();
+  }
   m_queue.push_back(event);
 }
 
 std::size_t RemoteInput::handled() const {
   const std::lock_guard lock(m_mutex);
   return m_handled;
-}
-
-bool RemoteInput::pending() const {
-  const std::lock_guard lock(m_mutex);
-  return !m_queue.empty();
 }
 
 void RemoteInput::feed(ImGuiIO& io) {

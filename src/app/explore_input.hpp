@@ -29,7 +29,8 @@ class RemoteInput {
   // Hands this frame's share of the queue to `io` (call just before ImGui's new frame).
   void feed(ImGuiIO& io);
   std::size_t handled() const;  // events handed to ImGui so far
-  bool pending() const;
+
+  static constexpr std::size_t kMaxQueued = 4096;
 
  private:
   mutable std::mutex m_mutex;

@@ -1,12 +1,12 @@
 #include "app/explore_server.hpp"
 
+#include "app/explore_requests.hpp"
 #include "app/explorer.hpp"
 
 #include <fmt/format.h>
 #include <httplib.h>
 
 #include <chrono>
-#include <regex>
 #include <stdexcept>
 
 namespace booming::app {
@@ -74,50 +74,6 @@ pull();
 </script></body></html>
 )";
 
-// The events of a POST /input body: [{"type":"move","x":1,"y":2}, {"type":"key","code":"Space"}, ...].
-std::vector<RemoteEvent> parseEvents(const std::string& body) {
-  static const std::regex object(R"(\{[^{}]*\})");
-  static const std::regex field(R"re("(\w+)"\s*:\s*("([^"]*)"|-?[0-9.eE+-]+))re");
-  std::vector<RemoteEvent> events;
-  for (auto o = std::sregex_iterator(body.begin(), body.end(), object); o != std::sregex_iterator(); ++o) {
-    const std::string text = o->str();
-    std::string type, code;
-    double x = 0.0, y = 0.0, dy = 0.0;
-    int button = 0;
-    for (auto f = std::sregex_iterator(text.begin(), text.end(), field); f != std::sregex_iterator(); ++f) {
-      const std::string key = (*f)[1];
-      const bool quoted = (*f)[3].matched;
-      const std::string value = quoted ? (*f)[3].str() : (*f)[2].str();
-      if (key == "type") type = value;
-      else if (key == "code") code = value;
-      else if (!quoted && key == "x") x = std::stod(value);
-      else if (!quoted && key == "y") y = std::stod(value);
-      else if (!quoted && key == "dy") dy = std::stod(value);
-      else if (!quoted && key == "button") button = std::stoi(value);
-    }
-    RemoteEvent e;
-    if (type == "move") {
-      e.kind = RemoteEvent::Kind::Move;
-      e.x = static_cast<float>(x);
-      e.y = static_cast<float>(y);
-    } else if (type == "down" || type == "up") {
-      e.kind = type == "down" ? RemoteEvent::Kind::Down : RemoteEvent::Kind::Up;
-      e.button = button;
-    } else if (type == "wheel") {
-      e.kind = RemoteEvent::Kind::Wheel;
-      e.wheel = static_cast<float>(dy);
-    } else if (type == "key") {
-      e.kind = RemoteEvent::Kind::Key;
-      e.scancode = scancodeOf(code);
-      if (e.scancode == 0) continue;
-    } else {
-      continue;
-    }
-    events.push_back(e);
-  }
-  return events;
-}
-
 }  // namespace
 
 FrameServer::FrameServer(const std::string& bind, int port, int width, int height, RemoteInput& input)
@@ -126,12 +82,28 @@ FrameServer::FrameServer(const std::string& bind, int port, int width, int heigh
   const std::string page = fmt::format(fmt::runtime(kPage), width, height);
   s.Get("/", [page](const httplib::Request&, httplib::Response& res) { res.set_content(page, "text/html"); });
   s.Get("/frame.jpg", [this](const httplib::Request& req, httplib::Response& res) {
-    std::uint64_t after = req.has_param("after") ? std::stoull(req.get_param_value("after")) : 0;
+    std::uint64_t after = 0;
+    if (req.has_param("after")) {
+      const auto parsed = parseSequence(req.get_param_value("after"));
+      if (!parsed) {
+        res.status = 400;
+        res.set_content("after= must be the decimal number of the last frame received (or absent)\n", "text/plain");
+        return;
+      }
+      after = *parsed;
+    }
     std::unique_lock lock(m_mutex);
+    // Long polls are bounded: past kMaxWaiting at once, the next is answered at once (no new frame yet).
+    if (m_waiting >= kMaxWaiting) {
+      res.status = 204;
+      return;
+    }
+    ++m_waiting;
     m_lastAsked = now();
     if (after > m_sequence) after = 0;  // a page left open across a restart of the explorer
     m_newFrame.wait_for(lock, std::chrono::seconds(1),
                         [&] { return m_stopping || (m_sequence > after && !m_jpeg.empty()); });
+    --m_waiting;
     if (m_jpeg.empty() || m_sequence <= after) {
       res.status = 204;
       return;
@@ -156,9 +128,33 @@ FrameServer::FrameServer(const std::string& bind, int port, int width, int heigh
     res.set_content(reinterpret_cast<const char*>(m_wav.data()), m_wav.size(), "audio/wav");
   });
   s.Post("/input", [this](const httplib::Request& req, httplib::Response& res) {
-    for (const RemoteEvent& e : parseEvents(req.body)) m_input.push(e);
+    const InputParse parsed = parseInputEvents(req.body);
+    if (!parsed.error.empty()) {
+      res.status = 400;
+      res.set_content(parsed.error + "\n", "text/plain");
+      return;
+    }
+    for (const RemoteEvent& e : parsed.events) m_input.push(e);
     res.set_content("ok\n", "text/plain");
   });
+  // Whatever else goes wrong in a handler is the server's fault, said as such (never a bare 500 page).
+  s.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr e) {
+    std::string what = "unknown error";
+    try {
+      std::rethrow_exception(e);
+    } catch (const std::exception& x) {
+      what = x.what();
+    } catch (...) {
+    }
+    res.status = 500;
+    res.set_content("internal error: " + what + "\n", "text/plain");
+  });
+  // Bounded work per client: 8 worker threads, bodies of at most 64 KiB, and clients that read or write
+  // slower than 2 s per operation dropped, so that a slow or stalled reader cannot hold a worker.
+  s.new_task_queue = [] { return new httplib::ThreadPool(8); };
+  s.set_payload_max_length(kMaxInputBody);
+  s.set_read_timeout(2, 0);
+  s.set_write_timeout(2, 0);
   if (port == 0) {
     m_port = s.bind_to_any_port(bind);
   } else {
