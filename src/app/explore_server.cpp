@@ -42,6 +42,8 @@ async function pull() {{
         img.onload = () => URL.revokeObjectURL(url);
         img.src = url;
         document.getElementById('frames').textContent = ++frames;
+      }} else if (r.status !== 204) {{
+        await new Promise(done => setTimeout(done, 100));
       }}
     }} catch (e) {{ await new Promise(done => setTimeout(done, 250)); }}
   }}
@@ -93,9 +95,12 @@ FrameServer::FrameServer(const std::string& bind, int port, int width, int heigh
       after = *parsed;
     }
     std::unique_lock lock(m_mutex);
-    // Long polls are bounded: past kMaxWaiting at once, the next is answered at once (no new frame yet).
+    // Long polls are bounded: past kMaxWaiting at once, the next is told to come back shortly (the page waits
+    // 100 ms), so that the workers stay free for the other requests.
     if (m_waiting >= kMaxWaiting) {
-      res.status = 204;
+      res.status = 503;
+      res.set_header("Retry-After", "1");
+      res.set_content("too many frame requests waiting: retry shortly\n", "text/plain");
       return;
     }
     ++m_waiting;
@@ -149,9 +154,9 @@ FrameServer::FrameServer(const std::string& bind, int port, int width, int heigh
     res.status = 500;
     res.set_content("internal error: " + what + "\n", "text/plain");
   });
-  // Bounded work per client: 8 worker threads, bodies of at most 64 KiB, and clients that read or write
+  // Bounded work per client: 16 worker threads, bodies of at most 64 KiB, and clients that read or write
   // slower than 2 s per operation dropped, so that a slow or stalled reader cannot hold a worker.
-  s.new_task_queue = [] { return new httplib::ThreadPool(8); };
+  s.new_task_queue = [] { return new httplib::ThreadPool(16); };
   s.set_payload_max_length(kMaxInputBody);
   s.set_read_timeout(2, 0);
   s.set_write_timeout(2, 0);

@@ -47,7 +47,7 @@ class FrameServer {
   std::string m_state = "{}";
   std::uint64_t m_sequence = 0;
   std::uint64_t m_served = 0;
-  static constexpr int kMaxWaiting = 6;  // long polls held at once (of the 8 workers)
+  static constexpr int kMaxWaiting = 12;  // long polls held at once (of the 16 workers)
   int m_waiting = 0;
   double m_lastAsked = -1e9;  // steady seconds
   bool m_stopping = false;
