@@ -75,9 +75,12 @@ Plot::Plot(ImDrawList* list, ImVec2 topLeft, ImVec2 size, Axis x, Axis y, const 
   float labelRow = 1.3f;
   if (secondary) {
     // The second unit's round numbers (with its prefix: "1.5 kHz"), placed where they fall on the first axis.
+    // Its ticks carry the unit's first word with a prefix ("1 kHz"); the whole unit ("Hz at d = 200 um") stands
+    // at the right of the label row.
     const ImU32 colour = IM_COL32(255, 200, 120, 255);
+    const std::string tickUnit = m_x.secondaryUnit.substr(0, m_x.secondaryUnit.find(' '));
     for (const Tick& t : layoutTicks(m_x.min * m_x.secondaryScale, m_x.max * m_x.secondaryScale, false, m_max.x - m_min.x, true,
-                                     font, width, 1.0f * font, 7, m_x.secondaryUnit)) {
+                                     font, width, 1.0f * font, 7, tickUnit)) {
       const float px = toScreen(t.value / m_x.secondaryScale, m_y.min).x;
       list->AddLine(ImVec2(px, m_max.y), ImVec2(px, m_max.y + 0.3f * font), colour, 2.0f);
       const float w = width(t.label);
@@ -85,9 +88,11 @@ Plot::Plot(ImDrawList* list, ImVec2 topLeft, ImVec2 size, Axis x, Axis y, const 
       list->AddText(ImVec2(at, m_max.y + 1.2f * font), colour, t.label.c_str());
     }
     labelRow = 2.4f;
+    list->AddText(ImVec2(m_max.x - width(m_x.secondaryUnit), m_max.y + labelRow * font), colour, m_x.secondaryUnit.c_str());
   }
+  // The x label centred, or at the left when the second unit's caption takes the right.
   const float xs = width(m_x.label);
-  list->AddText(ImVec2(0.5f * (m_min.x + m_max.x - xs), m_max.y + labelRow * font), frame, m_x.label.c_str());
+  list->AddText(ImVec2(secondary ? m_min.x : 0.5f * (m_min.x + m_max.x - xs), m_max.y + labelRow * font), frame, m_x.label.c_str());
 }
 
 double Plot::normal(const Axis& a, double v) const {
