@@ -627,6 +627,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 64));
   reproduceCmd->add_option("--diameter", reproduceOptions.diameter, "Grain diameter d for the Hz, m")->capture_default_str();
   reproduceCmd->add_flag("--dry-run", reproduceOptions.dryRun, "Print what the study has done and runs next; run nothing");
+  reproduceCmd->add_flag("--report-only", reproduceOptions.reportOnly,
+                         "Write the study's report and figures from what it has done so far; run nothing");
 
   app::HertzOptions hertzOptions;
   auto* hertzCmd = cli.add_subcommand("hertz", "The paper's Hertz estimate for real grains: K, kn d/mg, kn in N/m, the "

@@ -219,7 +219,7 @@ int reproduceCommand(const ReproduceOptions& o) {
     options.dryRun = o.dryRun;
     study::Survey survey;
     try {
-      survey = study::runStudy(plan, o.output, options);
+      survey = o.reportOnly ? study::survey(plan, o.output) : study::runStudy(plan, o.output, options);
     } catch (const study::SegmentRunner::Stopped& stop) {
       // What was done so far is reported; the study goes on with the same command.
       study::writeReport(study::makeReport(plan, study::survey(plan, o.output), o.diameter), o.output);

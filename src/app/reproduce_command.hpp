@@ -21,6 +21,7 @@ struct ReproduceOptions {
   int jobs = 2;              // points at once, each a process with one engine thread (1: one at a time, in this process)
   double diameter = 200e-6;  // m, for the report's Hz
   bool dryRun = false;       // the study: print what runs next, run nothing
+  bool reportOnly = false;   // the study: write its report and figures from what is done so far, run nothing
 };
 
 int reproduceCommand(const ReproduceOptions& options);
