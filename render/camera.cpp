@@ -1,5 +1,6 @@
 #include "camera.hpp"
 
+#include <numbers>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -66,7 +67,7 @@ Camera frameCell(CameraPreset preset, float lx, float ly, float height, float as
       distance = distanceFor(0.5f * lx, 0.5f * ly) + height;
       break;
   }
-  const float a = orbitDegrees * 3.14159265f / 180.0f;
+  const float a = orbitDegrees * std::numbers::pi_v<float> / 180.0f;
   const Eigen::Vector3f orbited(std::cos(a) * direction.x() - std::sin(a) * direction.y(),
                                 std::sin(a) * direction.x() + std::cos(a) * direction.y(), direction.z());
   c.eye = centre + orbited * (distance / std::max(zoom, 1e-3f));

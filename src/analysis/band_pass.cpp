@@ -1,5 +1,6 @@
 #include "band_pass.hpp"
 
+#include <numbers>
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -9,7 +10,7 @@
 namespace booming::analysis {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 }
 
 BandPassDesign designBandPass(double centre, double bandwidth, double sampleRate) {

@@ -1,5 +1,6 @@
 #include "analysis/bed_modes.hpp"
 
+#include <numbers>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -100,10 +101,10 @@ void addStressProfiles(const fs::path& dir, const io::SavedState& state, double 
   double mass = 0.0, volume = 0.0;
   for (std::size_t i = 0; i < state.particles.size(); ++i) {
     mass += state.particles.mass[i];
-    volume += 4.0 / 3.0 * 3.14159265358979323846 * std::pow(state.particles.radius[i], 3.0);
+    volume += 4.0 / 3.0 * std::numbers::pi * std::pow(state.particles.radius[i], 3.0);
   }
   const double density = volume > 0.0 ? mass / volume : 0.0;
-  const double cosTheta = std::cos(theta * 3.14159265358979323846 / 180.0);
+  const double cosTheta = std::cos(theta * std::numbers::pi / 180.0);
   // The profiles stop 1 d above the surface: what lies above them is negligible.
   double above = 0.0;
   for (std::size_t b = r.profiles.size(); b-- > 0;) {
@@ -279,11 +280,11 @@ BedModeReport analyseBed(const fs::path& dir, const AnalysisWindow& window) {
     BedModeReport::Layer l;
     l.z = (static_cast<double>(b) + 0.5) * width;
     l.amplitude = std::abs(h);
-    l.phase = std::arg(h) * 180.0 / 3.14159265358979323846;
+    l.phase = std::arg(h) * 180.0 / std::numbers::pi;
     l.coherence = c.coherence(peak.index);
     const double height = r.surfaceHeight - r.baseHeight;
-    l.quarterWave = height > 0.0 ? std::sin(0.5 * 3.14159265358979323846 * std::clamp((l.z - r.baseHeight) / height, 0.0, 1.0)) /
-                                       std::sin(0.5 * 3.14159265358979323846 * std::clamp(((static_cast<double>(r.topLayer) + 0.5) * width - r.baseHeight) / height, 1e-6, 1.0))
+    l.quarterWave = height > 0.0 ? std::sin(0.5 * std::numbers::pi * std::clamp((l.z - r.baseHeight) / height, 0.0, 1.0)) /
+                                       std::sin(0.5 * std::numbers::pi * std::clamp(((static_cast<double>(r.topLayer) + 0.5) * width - r.baseHeight) / height, 1e-6, 1.0))
                                  : 0.0;
     deviation += (l.amplitude - l.quarterWave) * (l.amplitude - l.quarterWave);
     r.modeShape.push_back(l);

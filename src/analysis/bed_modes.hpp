@@ -4,6 +4,7 @@
 // that frequency (the lowest mode moves the whole depth in phase), compared with the chain model
 // f = sqrt(kn) / (4 nL).
 
+#include <numbers>
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -80,7 +81,7 @@ struct BedModeReport {
     double frictionSlope = 0.0;   // the least-squares slope of -stress_xz against stress_zz over the bulk
     double weightRatio = 0.0;     // stress_zz / overburden, mean over the bulk's bins
     double weightSpread = 0.0;
-    double tanTheta() const { return std::tan(theta * 3.14159265358979323846 / 180.0); }
+    double tanTheta() const { return std::tan(theta * std::numbers::pi / 180.0); }
   };
   StressBalance stressBalance;
   double baseHeight = 0.0;     // top of the fixed base (highest fixed grain's top), d

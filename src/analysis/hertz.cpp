@@ -1,11 +1,12 @@
 #include "analysis/hertz.hpp"
 
+#include <numbers>
 #include <cmath>
 
 namespace booming::analysis {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 }
 
 double hertzK(const Material& m, HertzContact contact) {

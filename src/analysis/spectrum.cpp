@@ -1,5 +1,6 @@
 #include "analysis/spectrum.hpp"
 
+#include <numbers>
 #include <fftw3.h>
 
 #include <algorithm>
@@ -13,7 +14,7 @@ namespace booming::analysis {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 // One FFTW real-to-complex plan and its buffers; FFTW's planner is not thread-safe, so plans are made
 // by the caller's thread only.

@@ -1,5 +1,6 @@
 #include "app/analysis_outputs.hpp"
 
+#include <numbers>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -278,10 +279,10 @@ std::vector<fs::path> writeAnalysisPlots(const fs::path& dir, const analysis::Be
     }
     const double zTop = r.modeShape.empty() ? 1.0 : r.modeShape.back().z;
     const double height = r.surfaceHeight - r.baseHeight;
-    const double norm = std::sin(0.5 * 3.14159265358979 * std::clamp((zTop - r.baseHeight) / height, 1e-6, 1.0));
+    const double norm = std::sin(0.5 * std::numbers::pi * std::clamp((zTop - r.baseHeight) / height, 1e-6, 1.0));
     for (double zz = r.baseHeight; zz <= r.surfaceHeight + 1e-9; zz += 0.05) {
       zFine.push_back(zz);
-      quarterFine.push_back(std::sin(0.5 * 3.14159265358979 * (zz - r.baseHeight) / height) / norm);
+      quarterFine.push_back(std::sin(0.5 * std::numbers::pi * (zz - r.baseHeight) / height) / norm);
     }
     const float w = 0.5f * (size.x - 30);
     // Height on the vertical axis, as in a bed.

@@ -1,5 +1,6 @@
 #include "app/explorer.hpp"
 
+#include <numbers>
 #include <SDL.h>
 #include <fmt/format.h>
 #include <imgui.h>
@@ -80,7 +81,7 @@ render::Camera cameraOf(const CameraState& c, const core::Box& box, double top, 
                                          static_cast<float>(box.ly), static_cast<float>(top), aspect, c.orbit, c.zoom);
   const Eigen::Vector3f forward = (cam.target - cam.eye).normalized();
   const Eigen::Vector3f right = forward.cross(cam.up).normalized();
-  const Eigen::AngleAxisf raise(c.elevation * 3.14159265f / 180.0f, right);
+  const Eigen::AngleAxisf raise(c.elevation * std::numbers::pi_v<float> / 180.0f, right);
   cam.eye = cam.target + raise * (cam.eye - cam.target);
   cam.up = raise * cam.up;
   const float distance = (cam.target - cam.eye).norm();

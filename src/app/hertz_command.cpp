@@ -1,5 +1,6 @@
 #include "app/hertz_command.hpp"
 
+#include <numbers>
 #include <fmt/format.h>
 
 #include <cmath>
@@ -15,7 +16,7 @@ namespace booming::app {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 struct Estimate {
   double k = 0.0;           // m^(2/3)

@@ -1,5 +1,6 @@
 #include "app/live_view.hpp"
 
+#include <numbers>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -155,7 +156,7 @@ void FrameComposer::setDiameter(double diameter) {
 
 void FrameComposer::setStiffness(double kn) {
   m_setup.kn = kn;
-  const double newtonsPerMetre = kn * 2500.0 * 3.14159265358979 * m_setup.diameter * m_setup.diameter * kGravity / 6.0;
+  const double newtonsPerMetre = kn * 2500.0 * std::numbers::pi * m_setup.diameter * m_setup.diameter * kGravity / 6.0;
   m_stiffnessLine = fmt::format(fmt::runtime(m_setup.facts.stiffnessLine), newtonsPerMetre);
 }
 

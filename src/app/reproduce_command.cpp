@@ -1,5 +1,6 @@
 #include "app/reproduce_command.hpp"
 
+#include <numbers>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -41,7 +42,7 @@ using study::pointCost;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 // A study's settings: the quick one and the paper's, both from prepared steady flows at kn = 2e4 and theta = 20
 // (assets/reproduce: five shipped, N = 24000 and 32000 made by scripts/prepare-reproduce for the full study),

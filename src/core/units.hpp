@@ -1,4 +1,6 @@
 #pragma once
+
+#include <numbers>
 // Unit system of the whole engine (dimensionless, as in the paper):
 //   length  d          (nominal grain diameter)
 //   time    sqrt(d/g)
@@ -8,7 +10,7 @@
 
 namespace booming::core {
 
-inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kPi = std::numbers::pi;
 
 // Density that gives a grain of diameter 1 the mass 1.
 inline constexpr double kUnitDensity = 6.0 / kPi;

@@ -1,5 +1,6 @@
 #include "study/study.hpp"
 
+#include <numbers>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -25,7 +26,7 @@ using nlohmann::json;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kDegree = 3.14159265358979323846 / 180.0;
+constexpr double kDegree = std::numbers::pi / 180.0;
 
 // JSON has no NaN: unmeasured values are null.
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }

@@ -3,6 +3,7 @@
 // and then its contacts carry its weight (the stress profile's balance).
 // The flows start from the state.h5 that the pour and tilt left (a stage started from a saved state).
 
+#include <numbers>
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -140,7 +141,7 @@ TEST_F(Protocol, StoppedBedCarriesItsWeightThroughItsContacts) {
   const io::SeriesColumn zz = io::readSeries(root / "fifteen" / "series.h5", "stress_zz_layers");
   const io::SeriesColumn xz = io::readSeries(root / "fifteen" / "series.h5", "stress_xz_layers");
   const std::size_t bins = zz.columns, last = zz.value.size() / bins - 1;
-  const double area = state.box.lx * state.box.ly, theta = 15.0 * 3.14159265358979323846 / 180.0;
+  const double area = state.box.lx * state.box.ly, theta = 15.0 * std::numbers::pi / 180.0;
   double base = 0.0, surface = 0.0;
   for (std::size_t i = 0; i < state.particles.size(); ++i) {
     if (state.particles.fixed[i]) base = std::max(base, state.particles.z[i]);

@@ -3,6 +3,7 @@
 // chain model's marker (green) at its own frequency; the Hz axis (amber) is drawn; a PNG figure holds its
 // curve where its axes put it.
 
+#include <numbers>
 #include <gtest/gtest.h>
 
 #include <array>
@@ -28,7 +29,7 @@ TEST(SpectrumPanel, PeakMarkerSitsAtTheTonesFrequency) {
   ImGuiLayer layer(kW, kH, 13.0f);
   const double dt = 0.0025;
   std::vector<double> x(8192);
-  for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::sin(2.0 * 3.14159265358979 * 5.0 * dt * static_cast<double>(i));
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::sin(2.0 * std::numbers::pi * 5.0 * dt * static_cast<double>(i));
   const analysis::Spectrum s = analysis::welch(x, dt, 1024);
   SpectrumPanelData d;
   d.frequency = s.frequency;

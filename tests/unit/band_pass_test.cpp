@@ -2,6 +2,7 @@
 // attenuation |H|^2 = 1 / (1 + Q^2 (f/f0 - f0/f)^2) away from it, the causal bank equal to the offline
 // filter's forward pass, and a clear error when the sampling is too sparse for the centre.
 
+#include <numbers>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,7 +13,7 @@
 namespace booming::analysis {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 // Amplitude and phase (radians) of the least-squares sinusoid at f over samples [from, to).
 std::pair<double, double> sinusoid(const std::vector<float>& x, double f, double rate, std::size_t from, std::size_t to) {

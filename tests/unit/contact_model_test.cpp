@@ -1,3 +1,4 @@
+#include <numbers>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -162,7 +163,7 @@ TEST(ContactModel, MaterialStiffnessIsTheHertzLawInTheUnitsOfTheGrains) {
   const Material glass = materialPreset("glass");
   EXPECT_EQ(glass.young, 50e9);
   const double d = 200e-6, g = 9.81, delta = 1e-8;
-  const double mass = glass.density * 3.14159265358979 / 6.0 * d * d * d;
+  const double mass = glass.density * std::numbers::pi / 6.0 * d * d * d;
   const double estar = glass.young / (2.0 * (1.0 - glass.poisson * glass.poisson));
   const double force = 4.0 / 3.0 * estar * std::sqrt(d / 4.0) * std::pow(delta, 1.5);
   const double kn = hertzStiffnessOf(glass, d, g);
@@ -203,7 +204,7 @@ TEST(ChainModel, HertzChainScalesAsKnToTheThirdAndDepthToMinusFiveSixths) {
   soft.law = NormalLaw::SoftHertz;
   soft.softKn = 2e4;
   soft.softOverlap = 0.5;
-  const double uniform = std::sqrt(2e4) / 3.141592653589793 * std::sin(3.141592653589793 / (2.0 * 81.0));
+  const double uniform = std::sqrt(2e4) / std::numbers::pi * std::sin(std::numbers::pi / (2.0 * 81.0));
   EXPECT_NEAR(chainModeFrequency(soft, 40.0), uniform, 1e-9 * uniform);
   // A thinner layer lets the Hertz core carry the deep contacts: the bed rings higher, up to the Hertz chain.
   soft.softOverlap = 1e-3;

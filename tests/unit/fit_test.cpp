@@ -2,6 +2,7 @@
 // often as they should; and the new spectral estimators recover a tone's frequency within 0.1 bin and its
 // amplitude within 1% (alone, in noise, beside a second tone), and a known mode shape from cross-spectra.
 
+#include <numbers>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,7 +15,7 @@
 namespace booming::analysis {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 TEST(PowerLaw, RecoversKnownExponentsFromNoisyPoints) {
   // f = 0.013 kn^0.5 with 2% scatter over kn = 2e4 .. 2e6 (the paper's law), 200 trials: the exponent's

@@ -2,6 +2,7 @@
 // bookkeeping); a series resumed from a checkpoint keeps exactly the rows the checkpoint counts; the
 // H5MD header and units are there.
 
+#include <numbers>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -128,7 +129,7 @@ TEST(H5md, SolidFractionAndGranularTemperatureProfiles) {
   // Bins 0 to 3 hold pi/6 each (bin 0 lacks the fixed layer's cap below z = 0 and gains the next layer's
   // equal cap above z = 0.8); bin 4 holds the top layer above z = 4, that is all but its cap of u in
   // [-0.5, -0.3]: pi (r^2 u - u^3 / 3) over it; bin 5 is empty.
-  const double pi = 3.14159265358979;
+  const double pi = std::numbers::pi;
   const auto slice = [&](double u) { return pi * (0.25 * u - u * u * u / 3.0); };
   for (std::size_t b = 0; b <= 3; ++b) EXPECT_NEAR(s.phiLayers[b], pi / 6.0, 1e-12) << "bin " << b;
   EXPECT_NEAR(s.phiLayers[4], pi / 6.0 - (slice(-0.3) - slice(-0.5)), 1e-12);
@@ -151,7 +152,7 @@ TEST(H5md, SolidFractionAndGranularTemperatureProfiles) {
   const booming::io::SeriesColumn phi = booming::io::readSeries(dir / "series.h5", "phi_layers");
   const booming::io::SeriesColumn temperature = booming::io::readSeries(dir / "series.h5", "temperature_layers");
   ASSERT_EQ(phi.columns, observer.layers());
-  EXPECT_NEAR(phi.value[2], 3.14159265358979 / 6.0, 1e-12);
+  EXPECT_NEAR(phi.value[2], std::numbers::pi / 6.0, 1e-12);
   EXPECT_NEAR(temperature.value[2], 0.12, 1e-12);
   std::filesystem::remove_all(dir);
 }

@@ -2,6 +2,7 @@
 // K = 2.34e4 m^(2/3) for glass (1.86e4 with the two-sphere prefactor), kn d/mg = 5.4e7 at nL = 500 and
 // d = 200 um, an overlap of 2.76 nm; frequencies carried by f ~ sqrt(kn) / nL.
 
+#include <numbers>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,7 +14,7 @@ namespace {
 
 TEST(Hertz, ThePapersNumbersForGlass) {
   const Material glass;  // E = 50 GPa, nu = 0.2, rho = 2400 kg/m^3, g = 10 m/s^2
-  const double pi = 3.14159265358979323846;
+  const double pi = std::numbers::pi;
   const double expectedK = 1.5 * std::pow(2.0 * std::sqrt(2.0) * 50e9 / (pi * 0.96 * 2400.0 * 10.0), 2.0 / 3.0);
   const double k = hertzK(glass);
   EXPECT_NEAR(k, expectedK, 1e-9 * expectedK);

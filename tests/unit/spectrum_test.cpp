@@ -2,6 +2,7 @@
 // integrates to the variance (Parseval); coherence is 1 for two scaled copies of a signal and small for
 // independent noise.
 
+#include <numbers>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,7 +13,7 @@
 namespace booming::analysis {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 std::vector<double> noise(std::size_t n, double sigma, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
@@ -77,7 +78,7 @@ TEST(PeakTrack, FollowsADriftingTone) {
   std::vector<double> t, x;
   for (double s = 0.0; s < 40.0; s += dt) {
     t.push_back(s);
-    x.push_back(std::sin(2.0 * 3.14159265358979 * (4.0 * s + s * s / 40.0)));
+    x.push_back(std::sin(2.0 * std::numbers::pi * (4.0 * s + s * s / 40.0)));
   }
   const std::vector<double> at = {5.0, 20.0, 35.0};
   const std::vector<double> track = peakTrack(x, t, at, 2.0, 2.0, 2.0, 10.0, -1.0);
@@ -91,7 +92,7 @@ TEST(Spectrogram, ItsRidgeFollowsADriftingToneAndEachColumnHoldsTheVariance) {
   // the column's centre within one bin, and a column's PSD sums to the segment's variance (Parseval).
   const double dt = 0.0025;
   std::vector<double> x;
-  for (double s = 0.0; s < 40.0; s += dt) x.push_back(std::sin(2.0 * 3.14159265358979 * (4.0 * s + s * s / 40.0)));
+  for (double s = 0.0; s < 40.0; s += dt) x.push_back(std::sin(2.0 * std::numbers::pi * (4.0 * s + s * s / 40.0)));
   const std::size_t n = 1024;
   const Spectrogram g = spectrogram(x, dt, n, n / 4);
   ASSERT_EQ(g.columns(), (x.size() - n) / (n / 4) + 1);

@@ -2,6 +2,7 @@
 // bracketed; what counts as a detected mode (on synthetic spectra: a coherent tone in noise, noise alone,
 // a tone in a record too short to resolve it); and how exponents get their verdicts.
 
+#include <numbers>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,7 +17,7 @@
 namespace booming::study {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 Window window(double meanVx, double friction, double tanTheta, double finalVx = -1.0) {
   Window w;
