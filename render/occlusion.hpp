@@ -22,7 +22,6 @@ class OcclusionCuller {
   // view and proj (camera looking along -z, perspective). Returns the number of spheres kept.
   std::size_t cull(const SphereBatch& spheres, const Eigen::Matrix4f& view, const Eigen::Matrix4f& proj, int width,
                    int height, std::vector<std::uint8_t>& visible);
-  int cellSize() const { return m_cell; }
 
  private:
   struct Projected {

@@ -3,7 +3,7 @@ include(GoogleTest)
 
 set(BOOMING_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
-# Engine-core tests: link only the core (and the LAMMPS file reader for the cross-code test).
+# Unit tests: the core, the file formats, scenes, analysis, sound and the study's rules (no rendering).
 add_executable(booming_unit_tests
   unit/contact_model_test.cpp
   unit/neighbor_list_test.cpp

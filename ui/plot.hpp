@@ -7,11 +7,16 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace booming::ui {
 
 struct Axis {
+  Axis(double min_ = 0.0, double max_ = 1.0, bool log_ = false, std::string label_ = {}, double secondaryScale_ = 0.0,
+       std::string secondaryUnit_ = {})
+      : min(min_), max(max_), log(log_), label(std::move(label_)), secondaryScale(secondaryScale_),
+        secondaryUnit(std::move(secondaryUnit_)) {}
   double min = 0.0;
   double max = 1.0;
   bool log = false;

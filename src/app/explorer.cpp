@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <tuple>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -960,8 +961,10 @@ void apply(Explorer& ex, RemoteInput& remote, const ScriptAction& a, int fps, in
 }
 
 void parseSize(const std::string& size, int& width, int& height) {
-  if (std::sscanf(size.c_str(), "%dx%d", &width, &height) != 2 || width < 320 || height < 240 || width % 2 || height % 2) {
-    throw ExploreError("--size must be WIDTHxHEIGHT, even and at least 320x240, e.g. 960x540, not '" + size + "'");
+  try {
+    std::tie(width, height) = parseFrameSize(size);
+  } catch (const std::invalid_argument& e) {
+    throw ExploreError(e.what());
   }
 }
 

@@ -1,5 +1,8 @@
 #include "app/live_view.hpp"
 
+#include <cstdio>
+#include <stdexcept>
+
 #include <numbers>
 #include <fmt/format.h>
 
@@ -218,6 +221,15 @@ const std::vector<std::uint8_t>& FrameComposer::draw(double time, const std::vec
   }
   m_context.readPixels(m_pixels);
   return m_pixels;
+}
+
+std::pair<int, int> parseFrameSize(const std::string& text) {
+  int width = 0, height = 0;
+  char rest = 0;
+  if (std::sscanf(text.c_str(), "%dx%d%c", &width, &height, &rest) != 2 || width < 160 || height < 120 || width % 2 || height % 2) {
+    throw std::invalid_argument("--size must be WIDTHxHEIGHT, even and at least 160x120, e.g. 960x540, not '" + text + "'");
+  }
+  return {width, height};
 }
 
 }  // namespace booming::app

@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "analysis/band_pass.hpp"
@@ -155,5 +156,9 @@ class FrameComposer {
   render::SphereBatch m_batch;
   std::vector<std::uint8_t> m_pixels;
 };
+
+// A frame size "WIDTHxHEIGHT" (--size of render and explore): even (H.264's 4:2:0) and at least 160x120.
+// Throws std::invalid_argument naming the rule and the text.
+std::pair<int, int> parseFrameSize(const std::string& text);
 
 }  // namespace booming::app

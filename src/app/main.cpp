@@ -1,8 +1,15 @@
 // booming: command-line front end. Subcommands:
-//   run       a scene through the protocol (default: teaching-demo), outputs under recordings/<scene>/
-//   scene     print a scene (or the defaults) as complete TOML
-//   export    a run's state as a LAMMPS dump, extended XYZ or LAMMPS data file
-//   run-data  a LAMMPS data file with LAMMPS-style parameters (the cross-code workload)
+//   run        a scene through the protocol (default: teaching-demo), outputs under recordings/<scene>/
+//   scene      print a scene (or the defaults) as complete TOML, or list the shipped ones
+//   analyse    the bed's lowest mode from a run's series (analysis.json, spectrum.h5, PNG plots)
+//   sonify     a run's tone as audio at the physical scale of a grain diameter
+//   hertz      the paper's Hertz estimate for real grains
+//   sweep      every point of a scene's [sweep], with fitted power laws
+//   reproduce  the study of the paper's claims (src/study/), or its quick plan
+//   render     a run folder or a scene as a video (with the spectrum panel and sound)
+//   explore    the interactive explorer: a window, a browser, or a scripted demo
+//   export     a run's state as a LAMMPS dump, extended XYZ or LAMMPS data file
+//   run-data   a LAMMPS data file with LAMMPS-style parameters (the cross-code workload)
 
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>

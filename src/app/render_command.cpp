@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <tuple>
 #include <cmath>
 #include <condition_variable>
 #include <deque>
@@ -116,8 +117,10 @@ std::string audioNote(const RenderOptions& o, double grainUnits) {
 }
 
 void parseSize(const RenderOptions& o, int& width, int& height) {
-  if (std::sscanf(o.size.c_str(), "%dx%d", &width, &height) != 2) {
-    throw render::RenderError("--size must be WIDTHxHEIGHT, e.g. 1280x720, not '" + o.size + "'");
+  try {
+    std::tie(width, height) = parseFrameSize(o.size);
+  } catch (const std::invalid_argument& e) {
+    throw render::RenderError(e.what());
   }
 }
 

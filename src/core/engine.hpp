@@ -132,7 +132,7 @@ class ForceBackend {
                            ContactWork& work) const = 0;
   virtual std::vector<ContactHistory> history(const Particles& particles) const = 0;
   // Every contact of the last force computation (grain pairs; not the pour's floor), into `out` (resized).
-  // Empty when no force pass has run since the list was dropped (contactsReady() false).
+  // Empty when no force pass has run since the neighbour list was last dropped.
   virtual void contactForces(const Particles& particles, std::vector<ContactForce>& out) const = 0;
   // Replaces the history (by grain id); the next compute rebuilds the neighbour list.
   virtual void setHistory(const Particles& particles, const std::vector<ContactHistory>& history) = 0;

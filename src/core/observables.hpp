@@ -62,7 +62,6 @@ class BedObserver {
   void accumulate(const Particles& particles, int threads = 1, const std::vector<ContactForce>* contacts = nullptr);
   // The same for an engine's current step, with its contacts' forces on the steps that sample the stress.
   void accumulate(const Engine& engine);
-  std::size_t accumulated() const { return m_steps; }
   // The average since the last call (or construction); resets the running sums.
   BedSample take();
 

@@ -61,15 +61,15 @@ struct Plan {
   double settle = 25.0;        // sqrt(d/g) at the default accuracy after equilibrating, before the record
   double ramp = 10.0;          // sqrt(d/g): a point's first segment ramps kn (and sets theta) over this
   std::string equilibrationAccuracy = "draft";  // t_c/dt = 20 (docs/accuracy.md); settle and record: default
-  Bed main{"n8000", 8000, 0.0, "n8000"};
+  Bed main{"n8000", 8000, 0.0, "n8000", "", {}};
   std::vector<double> kn = {2e4, 2e5, 2e6};       // repose, flows and rests at each
   std::vector<double> offsets = {0.4, 0.9};       // flows at repose + these, degrees (the paper's distances)
   double reposeFirst = 18.5;                      // degrees: the first candidates (kn 2e4), then that bracket's
   double reposeStep = 0.5;
   double depthKn = 2e6;
-  std::vector<Bed> depthBeds = {{"n12000", 12000, 0.0, "n12000"}, {"n16000", 16000, 0.0, "n16000"}};
+  std::vector<Bed> depthBeds = {{"n12000", 12000, 0.0, "n12000", "", {}}, {"n16000", 16000, 0.0, "n16000", "", {}}};
   double sigmaKn = 2e5;
-  std::vector<Bed> sigmaBeds = {{"sigma005", 8000, 0.05, "sigma005"}, {"sigma02", 8000, 0.2, "sigma02"}};
+  std::vector<Bed> sigmaBeds = {{"sigma005", 8000, 0.05, "sigma005", "", {}}, {"sigma02", 8000, 0.2, "sigma02", "", {}}};
   double sigmaOffset = 0.5;
   // Beyond the paper: beds at rest with Hertz contacts over depth and a soft surface layer on a Hertz core over
   // its thickness (shipped prepared at rest: assets/reproduce/hertz-n-*.h5, soft-*.h5), recorded as they ring.

@@ -97,7 +97,6 @@ Report makeReport(const Plan& plan, const Survey& sv, double diameter) {
   Report rep;
   rep.planName = plan.name;
   const auto add = [&](Statement s) { rep.statements.push_back(std::move(s)); };
-  const double knTop = plan.kn.back();
 
   // --- the brackets ---
   std::vector<double> reposeAt(plan.kn.size(), kNaN);

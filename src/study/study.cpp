@@ -151,13 +151,13 @@ Plan fullPlan() { return Plan{}; }
 Plan smokePlan() {
   Plan p;
   p.name = "smoke";
-  p.main = {"b400", 400, 0.0, ""};
+  p.main = {"b400", 400, 0.0, "", "", {}};
   p.kn = {2e4, 8e4};
   p.offsets = {0.4};
   p.depthKn = 8e4;
-  p.depthBeds = {{"b600", 600, 0.0, ""}};
+  p.depthBeds = {{"b600", 600, 0.0, "", "", {}}};
   p.sigmaKn = 2e4;
-  p.sigmaBeds = {{"b400s02", 400, 0.2, ""}};
+  p.sigmaBeds = {{"b400s02", 400, 0.2, "", "", {}}};
   p.window = 3.0;
   p.settle = 1.0;
   // Loose rules, short caps: the machinery end to end, not the physics.

@@ -56,7 +56,7 @@ expect 2 "no such state file" -- "$booming" export "$work/empty-folder" --format
 # The explorer: nothing to show, a bad size, no display for a window, a preset in conflict with tc_over_dt.
 if "$booming" explore --help > /dev/null 2>&1; then
   expect 2 "needs --serve PORT" -- "$booming" explore --headless -o "$work/explore"
-  expect 2 "even and at least 320x240" -- "$booming" explore --serve 0 --size 961x540 -o "$work/explore"
+  expect 2 "even and at least 160x120" -- "$booming" explore --serve 0 --size 961x540 -o "$work/explore"
   expect 2 "no display for a window" -- env -u DISPLAY -u WAYLAND_DISPLAY "$booming" explore -o "$work/explore"
 fi
 expect 2 "is set by integration.accuracy" -- "$booming" --accuracy draft run --set integration.tc_over_dt=30 -o "$work/out"
