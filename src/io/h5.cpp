@@ -190,6 +190,25 @@ std::string readStringAttribute(hid_t object, const std::string& name) {
   return out;
 }
 
+std::vector<std::string> readStringsAttribute(hid_t object, const std::string& name) {
+  Handle attribute(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose, "opening attribute " + name);
+  Handle type(H5Aget_type(attribute.id()), H5Tclose, "reading the type of attribute " + name);
+  Handle space(H5Aget_space(attribute.id()), H5Sclose, "reading the shape of attribute " + name);
+  if (H5Tis_variable_str(type.id()) > 0) throw H5Error("HDF5: attribute " + name + " holds variable-length strings");
+  const hssize_t count = H5Sget_simple_extent_npoints(space.id());
+  if (count < 0) throw H5Error("HDF5: reading the size of attribute " + name + " failed");
+  const std::size_t width = H5Tget_size(type.id());
+  std::string packed(width * static_cast<std::size_t>(count), '\0');
+  check(H5Aread(attribute.id(), type.id(), packed.data()), "reading attribute " + name);
+  std::vector<std::string> out;
+  for (hssize_t k = 0; k < count; ++k) {
+    std::string v = packed.substr(static_cast<std::size_t>(k) * width, width);
+    while (!v.empty() && v.back() == '\0') v.pop_back();
+    out.push_back(v);
+  }
+  return out;
+}
+
 double readDoubleAttribute(hid_t object, const std::string& name) {
   Handle attribute(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose, "opening attribute " + name);
   double value = 0.0;
@@ -217,6 +236,32 @@ std::vector<double> readDoubles(hid_t parent, const std::string& name) { return 
 std::vector<float> readFloats(hid_t parent, const std::string& name) { return readTyped<float>(parent, name); }
 std::vector<std::int64_t> readIntegers(hid_t parent, const std::string& name) {
   return readTyped<std::int64_t>(parent, name);
+}
+
+void hardLink(hid_t location, const std::string& target, const std::string& name) {
+  check(H5Lcreate_hard(location, target.c_str(), location, name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+        "linking " + name + " to " + target);
+}
+
+void writeRowView(hid_t parent, const std::string& name, hid_t type, const std::string& source, std::size_t row,
+                  const std::vector<std::size_t>& rowShape) {
+  std::vector<hsize_t> viewDims(rowShape.begin(), rowShape.end());
+  std::vector<hsize_t> sourceDims{row + 1}, start{row}, count{1};
+  for (std::size_t d : rowShape) {
+    sourceDims.push_back(d);
+    start.push_back(0);
+    count.push_back(d);
+  }
+  Handle view(H5Screate_simple(static_cast<int>(viewDims.size()), viewDims.data(), nullptr), H5Sclose,
+              "creating the dataspace of " + name);
+  Handle from(H5Screate_simple(static_cast<int>(sourceDims.size()), sourceDims.data(), nullptr), H5Sclose,
+              "creating the source dataspace of " + name);
+  check(H5Sselect_hyperslab(from.id(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
+        "selecting row " + std::to_string(row) + " of " + source);
+  Handle plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "creating properties for " + name);
+  check(H5Pset_virtual(plist.id(), view.id(), ".", source.c_str(), from.id()), "mapping " + name + " to " + source);
+  Handle set(H5Dcreate2(parent, name.c_str(), type, view.id(), H5P_DEFAULT, plist.id(), H5P_DEFAULT), H5Dclose,
+             "creating the view " + name);
 }
 
 Appendable::Appendable(hid_t parent, const std::string& name, hid_t type, std::vector<std::size_t> rowShape,

@@ -63,6 +63,7 @@ void writeAttribute(hid_t object, const std::string& name, std::int64_t value);
 void writeAttribute(hid_t object, const std::string& name, const std::vector<int>& value);
 void writeAttribute(hid_t object, const std::string& name, const std::vector<std::string>& value);
 std::string readStringAttribute(hid_t object, const std::string& name);
+std::vector<std::string> readStringsAttribute(hid_t object, const std::string& name);  // a 1-D array of strings
 double readDoubleAttribute(hid_t object, const std::string& name);
 std::int64_t readIntAttribute(hid_t object, const std::string& name);
 
@@ -73,6 +74,14 @@ void writeDataset(hid_t parent, const std::string& name, const std::vector<std::
 std::vector<double> readDoubles(hid_t parent, const std::string& name);
 std::vector<std::int64_t> readIntegers(hid_t parent, const std::string& name);
 std::vector<float> readFloats(hid_t parent, const std::string& name);
+
+// A second name `name` (relative to `location`) for the existing object `target`: a hard link, one object.
+void hardLink(hid_t location, const std::string& target, const std::string& name);
+
+// A dataset `name` of shape `rowShape` that shows row `row` of `source` (a dataset of this file, path from the
+// root, rows of `rowShape`): an HDF5 virtual dataset, no copy of the data.
+void writeRowView(hid_t parent, const std::string& name, hid_t type, const std::string& source, std::size_t row,
+                  const std::vector<std::size_t>& rowShape);
 
 // A dataset that grows along its first dimension: rows of shape `rowShape` ({} for scalars, {3} for
 // vectors, {N, 3} for per-grain vectors).
