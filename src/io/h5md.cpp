@@ -15,7 +15,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kCreatorVersion = "0.3";
+constexpr const char* kCreatorVersion = "0.4";
+
+// Our quantities are in reduced units (lengths in d, times in sqrt(d/g), masses in m). H5MD's "unit" attribute
+// (its units module) takes SI symbols only: "m" would be the metre, "d" a bare prefix, and a reader that knows it
+// (MDAnalysis) refuses the file. So no dataset carries "unit": each states its reduced unit in "reduced_unit", and
+// /parameters states the system; H5MD readers see quantities without units, which is what they are to them.
+constexpr const char* kUnitAttribute = "reduced_unit";
 
 void writeH5mdHeader(hid_t file) {
   h5::Handle root = h5::requireGroup(file, "h5md");
@@ -26,9 +32,20 @@ void writeH5mdHeader(hid_t file) {
   h5::writeAttribute(creator.id(), "name", std::string("booming"));
   h5::writeAttribute(creator.id(), "version", std::string(kCreatorVersion));
   h5::Handle parameters = h5::requireGroup(file, "parameters");
+  h5::writeAttribute(parameters.id(), "unit_system",
+                     std::string("reduced: lengths in d, times in sqrt(d/g), masses in m, g = 1; each dataset states its "
+                                 "unit in its attribute reduced_unit (none carries H5MD's unit attribute, which takes SI "
+                                 "symbols)"));
   h5::writeAttribute(parameters.id(), "unit_length", std::string("d (nominal grain diameter)"));
   h5::writeAttribute(parameters.id(), "unit_time", std::string("sqrt(d/g)"));
   h5::writeAttribute(parameters.id(), "unit_mass", std::string("m (mass of a grain of diameter d)"));
+}
+
+void unit(hid_t object, const std::string& value) { h5::writeAttribute(object, kUnitAttribute, value); }
+
+void unit(hid_t parent, const std::string& dataset, const std::string& value) {
+  h5::Handle set(H5Dopen2(parent, dataset.c_str(), H5P_DEFAULT), H5Dclose, "opening " + dataset);
+  unit(set.id(), value);
 }
 
 void writeBox(hid_t file, const std::string& group, const core::Box& box) {
@@ -37,11 +54,6 @@ void writeBox(hid_t file, const std::string& group, const core::Box& box) {
   h5::writeAttribute(g.id(), "boundary",
                      std::vector<std::string>{"periodic", "periodic", box.periodicZ() ? "periodic" : "none"});
   h5::writeDataset(g.id(), "edges", std::vector<double>{box.lx, box.ly, box.lz});
-}
-
-void unit(hid_t parent, const std::string& dataset, const std::string& value) {
-  h5::Handle set(H5Dopen2(parent, dataset.c_str(), H5P_DEFAULT), H5Dclose, "opening " + dataset);
-  h5::writeAttribute(set.id(), "unit", value);
 }
 
 std::vector<double> interleave(const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& c) {
@@ -285,8 +297,8 @@ SeriesWriter::SeriesWriter(const fs::path& path, std::size_t layers, double laye
     Element e{h5::Appendable(group.id(), "value", H5T_NATIVE_DOUBLE, shape, 1024),
               h5::Appendable(group.id(), "step", H5T_NATIVE_INT64, {}, 1024),
               h5::Appendable(group.id(), "time", H5T_NATIVE_DOUBLE, {}, 1024)};
-    h5::writeAttribute(e.value.id(), "unit", unitText);
-    h5::writeAttribute(e.time.id(), "unit", std::string("sqrt(d/g)"));
+    unit(e.value.id(), unitText);
+    unit(e.time.id(), "sqrt(d/g)");
     h5::writeAttribute(e.value.id(), "averaging",
                        std::string(name.rfind("energy_", 0) == 0
                                        ? "the value at time (the energy ledger; NaN when integration.energy_audit = off)"
@@ -423,8 +435,10 @@ TrajectoryWriter::TrajectoryWriter(const fs::path& path, const core::Particles& 
   m_velocity = h5::Appendable(vel.id(), "value", H5T_NATIVE_FLOAT, {m_grains, 3}, chunk);
   m_velocityStep = h5::Appendable(vel.id(), "step", H5T_NATIVE_INT64, {}, 256);
   m_velocityTime = h5::Appendable(vel.id(), "time", H5T_NATIVE_DOUBLE, {}, 256);
-  h5::writeAttribute(m_position.id(), "unit", std::string("d"));
-  h5::writeAttribute(m_velocity.id(), "unit", std::string("sqrt(g d)"));
+  unit(m_position.id(), "d");
+  unit(m_velocity.id(), "sqrt(g d)");
+  unit(m_positionTime.id(), "sqrt(d/g)");
+  unit(m_velocityTime.id(), "sqrt(d/g)");
   if (copy && keepFrames > 0) {
     m_position.append(oldPosition.data(), keepFrames);
     m_velocity.append(oldVelocity.data(), keepFrames);

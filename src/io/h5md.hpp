@@ -1,6 +1,7 @@
 #pragma once
-// The run's files in the H5MD 1.1 layout (/h5md, /particles/all/..., /observables/...), units as "unit"
-// attributes in d, sqrt(d/g), m:
+// The run's files in the H5MD 1.1 layout (/h5md, /particles/all/..., /observables/...), in reduced units (d,
+// sqrt(d/g), m) stated by each dataset's "reduced_unit" attribute and by /parameters (not by H5MD's "unit", which
+// takes SI symbols):
 //   state.h5       a complete checkpoint, written under a temporary name and renamed
 //   series.h5      time series of bed observables, grown sample by sample, readable while written (SWMR)
 //   trajectory.h5  float32 positions and velocities of every grain (by id) at chosen times, + an XDMF file

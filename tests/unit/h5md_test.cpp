@@ -1,6 +1,6 @@
 // The H5MD files: a state written and read back is the same state (every array, the history, the
 // bookkeeping); a series resumed from a checkpoint keeps exactly the rows the checkpoint counts; the
-// H5MD header and units are there.
+// H5MD header and the reduced units are there (never in H5MD's "unit" attribute).
 
 #include <gtest/gtest.h>
 
@@ -97,7 +97,10 @@ TEST(H5md, SeriesResumesWithTheCheckpointsRows) {
   EXPECT_TRUE(h5::exists(file.id(), "h5md/creator"));
   h5::Handle g(H5Gopen2(file.id(), "observables/vz_bed", H5P_DEFAULT), H5Gclose, "open");
   h5::Handle d(H5Dopen2(g.id(), "value", H5P_DEFAULT), H5Dclose, "open");
-  EXPECT_EQ(h5::readStringAttribute(d.id(), "unit"), "sqrt(g d)");
+  EXPECT_EQ(h5::readStringAttribute(d.id(), "reduced_unit"), "sqrt(g d)");
+  EXPECT_EQ(H5Aexists(d.id(), "unit"), 0);
+  h5::Handle parameters(H5Gopen2(file.id(), "parameters", H5P_DEFAULT), H5Gclose, "open");
+  EXPECT_EQ(h5::readStringAttribute(parameters.id(), "unit_time"), "sqrt(d/g)");
   fs::remove_all(path.parent_path());
 }
 
