@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <limits>
 #include <numeric>
 
@@ -48,12 +49,35 @@ void unit(hid_t parent, const std::string& dataset, const std::string& value) {
   unit(set.id(), value);
 }
 
+// /particles/all/box without its edges: every side periodic but z where it is open (the chute).
 void writeBox(hid_t file, const std::string& group, const core::Box& box) {
   h5::Handle g = h5::requireGroup(file, group);
   h5::writeAttribute(g.id(), "dimension", std::int64_t{3});
   h5::writeAttribute(g.id(), "boundary",
                      std::vector<std::string>{"periodic", "periodic", box.periodicZ() ? "periodic" : "none"});
-  h5::writeDataset(g.id(), "edges", std::vector<double>{box.lx, box.ly, box.lz});
+}
+
+// One sample of the box's edges, as the rows of a 3 x 3 matrix: H5MD also takes a cuboid as a vector (lx, ly, lz),
+// but MDAnalysis (2.4) reads a box only from the matrix. Where z is open H5MD makes its edge a placeholder; ours is
+// twice the height of the highest grain's top (`top`, d), so that a tool which takes every side as periodic
+// (MDAnalysis does) finds every grain inside the box and no pair of grains nearer through an image in z than
+// directly.
+std::array<double, 9> edgesOf(const core::Box& box, double top) {
+  const double lz = box.periodicZ() ? box.lz : std::max(1.0, 2.0 * top);
+  return {box.lx, 0.0, 0.0, 0.0, box.ly, 0.0, 0.0, 0.0, lz};
+}
+
+// The box as written by writeBox and the edges' first sample (or, in files written before 0.4, the edges vector).
+core::Box readBox(hid_t group, const std::string& file) {
+  const bool matrix = h5::exists(group, "edges/value");
+  const auto edges = h5::readDoubles(group, matrix ? "edges/value" : "edges");
+  if (edges.size() < (matrix ? 9u : 3u)) throw FormatError(file + ": the box edges are not a 3-vector or a 3 x 3 matrix");
+  const auto boundary = h5::readStringsAttribute(group, "boundary");
+  core::Box box;
+  box.lx = edges[0];
+  box.ly = matrix ? edges[4] : edges[1];
+  box.lz = boundary.size() == 3 && boundary[2] == "none" ? 0.0 : (matrix ? edges[8] : edges[2]);
+  return box;
 }
 
 std::vector<double> interleave(const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& c) {
@@ -90,26 +114,46 @@ void writeState(const fs::path& path, const SavedState& s) {
   {
     h5::File file(temporary, h5::Mode::Create);
     writeH5mdHeader(file.id());
-    writeBox(file.id(), "particles/all/box", s.box);
     h5::Handle all = h5::requireGroup(file.id(), "particles/all");
     const core::Particles& p = s.particles;
     h5::writeDataset(all.id(), "id", p.id);
     h5::writeDataset(all.id(), "species", widen(p.type));
     h5::writeDataset(all.id(), "fixed", widen(p.fixed));
-    h5::writeDataset(all.id(), "position", interleave(p.x, p.y, p.z), 3);
-    h5::writeDataset(all.id(), "velocity", interleave(p.vx, p.vy, p.vz), 3);
-    h5::writeDataset(all.id(), "angular_velocity", interleave(p.wx, p.wy, p.wz), 3);
-    h5::writeDataset(all.id(), "force", interleave(p.fx, p.fy, p.fz), 3);
-    h5::writeDataset(all.id(), "torque", interleave(p.tx, p.ty, p.tz), 3);
     h5::writeDataset(all.id(), "radius", p.radius);
     h5::writeDataset(all.id(), "mass", p.mass);
-    unit(all.id(), "position", "d");
-    unit(all.id(), "velocity", "sqrt(g d)");
-    unit(all.id(), "angular_velocity", "sqrt(g/d)");
-    unit(all.id(), "force", "m g");
-    unit(all.id(), "torque", "m g d");
     unit(all.id(), "radius", "d");
     unit(all.id(), "mass", "m");
+    // The moving quantities as time-dependent elements of one sample, sharing position's step and time: H5MD
+    // readers (MDAnalysis) read position, velocity, force and the box only in that form.
+    h5::Handle position = h5::requireGroup(all.id(), "position");
+    h5::writeDataset(position.id(), "step", std::vector<std::int64_t>{s.step});
+    h5::writeDataset(position.id(), "time", std::vector<double>{s.time});
+    unit(position.id(), "time", "sqrt(d/g)");
+    const std::size_t n = p.size();
+    auto sample = [&](const std::string& name, const std::vector<double>& values, const char* u) {
+      h5::Handle g = h5::requireGroup(all.id(), name);
+      h5::Appendable value(g.id(), "value", H5T_NATIVE_DOUBLE, {n, 3}, 1);
+      value.append(values.data(), 1);
+      unit(value.id(), u);
+      if (name == "position") return;
+      h5::hardLink(all.id(), "position/step", name + "/step");
+      h5::hardLink(all.id(), "position/time", name + "/time");
+    };
+    sample("position", interleave(p.x, p.y, p.z), "d");
+    sample("velocity", interleave(p.vx, p.vy, p.vz), "sqrt(g d)");
+    sample("angular_velocity", interleave(p.wx, p.wy, p.wz), "sqrt(g/d)");
+    sample("force", interleave(p.fx, p.fy, p.fz), "m g");
+    sample("torque", interleave(p.tx, p.ty, p.tz), "m g d");
+    writeBox(file.id(), "particles/all/box", s.box);
+    double top = 0.0;
+    for (std::size_t i = 0; i < n; ++i) top = std::max(top, p.z[i] + p.radius[i]);
+    const auto edges = edgesOf(s.box, top);
+    h5::Handle box = h5::requireGroup(all.id(), "box/edges");
+    h5::Appendable edgesValue(box.id(), "value", H5T_NATIVE_DOUBLE, {3, 3}, 1);
+    edgesValue.append(edges.data(), 1);
+    unit(edgesValue.id(), "d");
+    h5::hardLink(all.id(), "position/step", "box/edges/step");
+    h5::hardLink(all.id(), "position/time", "box/edges/time");
 
     h5::Handle contacts = h5::requireGroup(file.id(), "booming/contacts");
     std::vector<std::int64_t> a, b;
@@ -128,7 +172,7 @@ void writeState(const fs::path& path, const SavedState& s) {
     unit(contacts.id(), "shear", "d");
 
     h5::Handle run = h5::requireGroup(file.id(), "booming");
-    h5::writeAttribute(run.id(), "format", std::string("booming state 1"));
+    h5::writeAttribute(run.id(), "format", std::string("booming state 2"));
     h5::writeAttribute(run.id(), "step", s.step);
     h5::writeAttribute(run.id(), "time", s.time);
     h5::writeAttribute(run.id(), "scene", s.scene);
@@ -166,22 +210,22 @@ SavedState readState(const fs::path& path) {
   SavedState s;
   h5::Handle all(H5Gopen2(file.id(), "particles/all", H5P_DEFAULT), H5Gclose, "opening /particles/all");
   h5::Handle boxGroup(H5Gopen2(file.id(), "particles/all/box", H5P_DEFAULT), H5Gclose, "opening the box");
-  const auto edges = h5::readDoubles(boxGroup.id(), "edges");
-  if (edges.size() != 3) throw FormatError(path.string() + ": the box edges are not 3 numbers");
-  s.box.lx = edges[0];
-  s.box.ly = edges[1];
-  s.box.lz = edges[2];
+  s.box = readBox(boxGroup.id(), path.string());
+  // A moving quantity: the one sample of its element, or (states written before 0.4) a plain dataset.
+  auto sample = [&](const std::string& name) {
+    return h5::readDoubles(all.id(), h5::exists(all.id(), name + "/value") ? name + "/value" : name);
+  };
   core::Particles& p = s.particles;
   p.id = h5::readIntegers(all.id(), "id");
   const auto species = h5::readIntegers(all.id(), "species");
   const auto fixed = h5::readIntegers(all.id(), "fixed");
   p.type.assign(species.begin(), species.end());
   p.fixed.assign(fixed.begin(), fixed.end());
-  split(h5::readDoubles(all.id(), "position"), p.x, p.y, p.z);
-  split(h5::readDoubles(all.id(), "velocity"), p.vx, p.vy, p.vz);
-  split(h5::readDoubles(all.id(), "angular_velocity"), p.wx, p.wy, p.wz);
-  split(h5::readDoubles(all.id(), "force"), p.fx, p.fy, p.fz);
-  split(h5::readDoubles(all.id(), "torque"), p.tx, p.ty, p.tz);
+  split(sample("position"), p.x, p.y, p.z);
+  split(sample("velocity"), p.vx, p.vy, p.vz);
+  split(sample("angular_velocity"), p.wx, p.wy, p.wz);
+  split(sample("force"), p.fx, p.fy, p.fz);
+  split(sample("torque"), p.tx, p.ty, p.tz);
   p.radius = h5::readDoubles(all.id(), "radius");
   p.mass = h5::readDoubles(all.id(), "mass");
   const std::size_t n = p.id.size();
@@ -385,7 +429,7 @@ SeriesColumn readSeries(const fs::path& path, const std::string& name) {
 
 TrajectoryWriter::TrajectoryWriter(const fs::path& path, const core::Particles& p, const core::Box& box, bool resume,
                                    std::size_t keepFrames)
-    : m_path(path), m_grains(p.size()) {
+    : m_path(path), m_box(box), m_grains(p.size()) {
   const bool copy = resume && fs::exists(path);
   const fs::path target = copy ? fs::path(path.string() + ".tmp") : path;
   std::vector<float> oldPosition, oldVelocity;
@@ -412,40 +456,45 @@ TrajectoryWriter::TrajectoryWriter(const fs::path& path, const core::Particles& 
   std::iota(m_byId.begin(), m_byId.end(), 0u);
   std::sort(m_byId.begin(), m_byId.end(), [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
   writeH5mdHeader(m_file->id());
-  writeBox(m_file->id(), "particles/all/box", box);
   h5::Handle all = h5::requireGroup(m_file->id(), "particles/all");
   std::vector<std::int64_t> ids(p.size());
-  std::vector<double> radius(p.size());
+  m_radius.resize(p.size());
   for (std::size_t k = 0; k < p.size(); ++k) {
     ids[k] = p.id[m_byId[k]];
-    radius[k] = p.radius[m_byId[k]];
+    m_radius[k] = p.radius[m_byId[k]];
   }
   std::vector<std::int64_t> fixed(p.size());
   for (std::size_t k = 0; k < p.size(); ++k) fixed[k] = p.fixed[m_byId[k]];
   h5::writeDataset(all.id(), "id", ids);
-  h5::writeDataset(all.id(), "radius", radius);
+  h5::writeDataset(all.id(), "radius", m_radius);
   h5::writeDataset(all.id(), "fixed", fixed);
   unit(all.id(), "radius", "d");
   h5::Handle pos = h5::requireGroup(m_file->id(), "particles/all/position");
   h5::Handle vel = h5::requireGroup(m_file->id(), "particles/all/velocity");
   const std::size_t chunk = std::max<std::size_t>(1, 262144 / (3 * std::max<std::size_t>(m_grains, 1)));
   m_position = h5::Appendable(pos.id(), "value", H5T_NATIVE_FLOAT, {m_grains, 3}, chunk);
-  m_positionStep = h5::Appendable(pos.id(), "step", H5T_NATIVE_INT64, {}, 256);
-  m_positionTime = h5::Appendable(pos.id(), "time", H5T_NATIVE_DOUBLE, {}, 256);
+  m_step = h5::Appendable(pos.id(), "step", H5T_NATIVE_INT64, {}, 256);
+  m_time = h5::Appendable(pos.id(), "time", H5T_NATIVE_DOUBLE, {}, 256);
   m_velocity = h5::Appendable(vel.id(), "value", H5T_NATIVE_FLOAT, {m_grains, 3}, chunk);
-  m_velocityStep = h5::Appendable(vel.id(), "step", H5T_NATIVE_INT64, {}, 256);
-  m_velocityTime = h5::Appendable(vel.id(), "time", H5T_NATIVE_DOUBLE, {}, 256);
   unit(m_position.id(), "d");
   unit(m_velocity.id(), "sqrt(g d)");
-  unit(m_positionTime.id(), "sqrt(d/g)");
-  unit(m_velocityTime.id(), "sqrt(d/g)");
+  unit(m_time.id(), "sqrt(d/g)");
+  // The box changes in time only in its placeholder for an open z (edgesOf); H5MD wants a time-dependent box
+  // to share position's step and time, and MDAnalysis reads no other box.
+  writeBox(m_file->id(), "particles/all/box", box);
+  h5::Handle edges = h5::requireGroup(m_file->id(), "particles/all/box/edges");
+  m_edges = h5::Appendable(edges.id(), "value", H5T_NATIVE_DOUBLE, {3, 3}, 256);
+  unit(m_edges.id(), "d");
+  for (const char* element : {"velocity", "box/edges"}) {
+    h5::hardLink(all.id(), "position/step", std::string(element) + "/step");
+    h5::hardLink(all.id(), "position/time", std::string(element) + "/time");
+  }
   if (copy && keepFrames > 0) {
     m_position.append(oldPosition.data(), keepFrames);
     m_velocity.append(oldVelocity.data(), keepFrames);
-    m_positionStep.append(oldSteps.data(), keepFrames);
-    m_velocityStep.append(oldSteps.data(), keepFrames);
-    m_positionTime.append(m_times.data(), keepFrames);
-    m_velocityTime.append(m_times.data(), keepFrames);
+    m_step.append(oldSteps.data(), keepFrames);
+    m_time.append(m_times.data(), keepFrames);
+    for (std::size_t f = 0; f < keepFrames; ++f) appendEdges(oldPosition.data() + 3 * m_grains * f);
     m_frames = keepFrames;
   }
   if (copy) {
@@ -454,6 +503,13 @@ TrajectoryWriter::TrajectoryWriter(const fs::path& path, const core::Particles& 
   }
   m_file->startSwmr();
   writeXdmf();
+}
+
+void TrajectoryWriter::appendEdges(const float* position) {
+  double top = 0.0;
+  for (std::size_t k = 0; k < m_grains; ++k) top = std::max(top, static_cast<double>(position[3 * k + 2]) + m_radius[k]);
+  const auto edges = edgesOf(m_box, top);
+  m_edges.append(edges.data(), 1);
 }
 
 void TrajectoryWriter::append(std::int64_t step, double time, const core::Particles& p) {
@@ -472,20 +528,17 @@ void TrajectoryWriter::append(std::int64_t step, double time, const core::Partic
   std::sort(m_byId.begin(), m_byId.end(), [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
   fill(p.x, p.y, p.z);
   m_position.append(m_buffer.data(), 1);
+  appendEdges(m_buffer.data());
   fill(p.vx, p.vy, p.vz);
   m_velocity.append(m_buffer.data(), 1);
-  m_positionStep.append(&step, 1);
-  m_velocityStep.append(&step, 1);
-  m_positionTime.append(&time, 1);
-  m_velocityTime.append(&time, 1);
+  m_step.append(&step, 1);
+  m_time.append(&time, 1);
   ++m_frames;
   m_times.push_back(time);
 }
 
 void TrajectoryWriter::flush() {
-  for (auto* a : {&m_position, &m_positionStep, &m_positionTime, &m_velocity, &m_velocityStep, &m_velocityTime}) {
-    a->flush();
-  }
+  for (auto* a : {&m_position, &m_step, &m_time, &m_velocity, &m_edges}) a->flush();
   writeXdmf();
 }
 
@@ -535,12 +588,7 @@ TrajectoryReader::TrajectoryReader(const fs::path& path) {
   m_fixed = h5::exists(all.id(), "fixed") ? h5::readIntegers(all.id(), "fixed") : std::vector<std::int64_t>(m_radius.size(), 0);
   m_times = h5::readDoubles(pos.id(), "time");
   m_steps = h5::readIntegers(pos.id(), "step");
-  const auto edges = h5::readDoubles(box.id(), "edges");
-  if (edges.size() == 3) {
-    m_box.lx = edges[0];
-    m_box.ly = edges[1];
-    m_box.lz = edges[2];
-  }
+  m_box = readBox(box.id(), path.string());
   // A run killed mid-write may hold more times than complete frames: keep the complete ones.
   h5::Handle value(H5Dopen2(pos.id(), "value", H5P_DEFAULT), H5Dclose, "opening position/value");
   h5::Handle space(H5Dget_space(value.id()), H5Sclose, "reading the shape of position/value");

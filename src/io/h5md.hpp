@@ -19,7 +19,9 @@
 
 namespace booming::io {
 
-// Everything a run needs to continue exactly: the grains (in the engine's current order, with the forces
+// state.h5: /particles/all/{position, velocity, angular_velocity, force, torque}/{value (1, N, 3), step, time}
+// (time-dependent elements of one sample, as H5MD readers expect them), {id, species, fixed, radius, mass} and
+// the box; /booming/contacts and /booming/{numbers, strings}. Everything a run needs to continue exactly: the grains (in the engine's current order, with the forces
 // and torques of the step they were saved at), the contact history, and the run's own bookkeeping.
 struct SavedState {
   core::Particles particles;
@@ -58,8 +60,9 @@ class SeriesWriter {
   std::size_t m_rows = 0;
 };
 
-// trajectory.h5: /particles/all/{position, velocity}/{value (frames, N, 3) float32, step, time}, grains in
-// id order; trajectory.xdmf beside it. Resumes like SeriesWriter, keeping `keepFrames` frames.
+// trajectory.h5: /particles/all/{position, velocity}/{value (frames, N, 3) float32, step, time} and the box's
+// edges per frame, grains in id order; trajectory.xdmf beside it. Readable while written (SWMR); resumes like
+// SeriesWriter, keeping `keepFrames` frames.
 class TrajectoryWriter {
  public:
   TrajectoryWriter(const std::filesystem::path& path, const core::Particles& particles, const core::Box& box,
@@ -69,10 +72,13 @@ class TrajectoryWriter {
   std::size_t frames() const { return m_frames; }
 
  private:
+  void appendEdges(const float* position);
   void writeXdmf() const;
   std::filesystem::path m_path;
+  core::Box m_box;
   std::unique_ptr<h5::File> m_file;
-  h5::Appendable m_position, m_positionStep, m_positionTime, m_velocity, m_velocityStep, m_velocityTime;
+  h5::Appendable m_position, m_step, m_time, m_velocity, m_edges;
+  std::vector<double> m_radius;  // d, in id order
   std::size_t m_grains = 0;
   std::size_t m_frames = 0;
   std::vector<double> m_times;

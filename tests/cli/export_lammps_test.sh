@@ -20,7 +20,7 @@ fi
 ours=$("$py" - "$work/run/state.h5" <<'PY'
 import h5py, numpy as np, sys
 with h5py.File(sys.argv[1], "r") as f:
-    v = f["particles/all/velocity"][()]; m = f["particles/all/mass"][()]
+    v = f["particles/all/velocity/value"][0]; m = f["particles/all/mass"][()]
     print(repr(0.5 * float(np.sum(m[:, None] * v * v))))
 PY
 )

@@ -1,6 +1,8 @@
 // The H5MD files: a state written and read back is the same state (every array, the history, the
-// bookkeeping); a series resumed from a checkpoint keeps exactly the rows the checkpoint counts; the
-// H5MD header and the reduced units are there (never in H5MD's "unit" attribute).
+// bookkeeping), in the layout H5MD readers take (time-dependent elements of one sample), and the shipped states
+// of the older layout still read; a series resumed from a checkpoint keeps exactly the rows the checkpoint counts;
+// a trajectory's box; the H5MD header and the reduced units
+// (never in H5MD's "unit" attribute).
 
 #include <gtest/gtest.h>
 
@@ -11,6 +13,7 @@
 #include "core/packing.hpp"
 #include "io/h5md.hpp"
 #include "io/lammps_data.hpp"
+#include "scene/scene.hpp"
 
 namespace booming::io {
 namespace {
@@ -63,7 +66,60 @@ TEST(H5md, StateRoundTripsExactly) {
   EXPECT_EQ(r.numbers.at("kn"), 2e5);
   EXPECT_EQ(r.strings.at("stage"), "tilt");
   EXPECT_EQ(r.box.lx, box.lx);
+  EXPECT_EQ(r.box.lz, 0.0);  // the chute: z open
   EXPECT_THROW(readState(scratch("missing.h5")), FormatError);
+
+  // The layout: one-sample elements sharing position's step and time (hard links), the box with them, whose open
+  // z holds the placeholder (twice the highest top); units as reduced_unit, none as H5MD's unit.
+  h5::File file(path, h5::Mode::ReadOnly);
+  h5::Handle all(H5Gopen2(file.id(), "particles/all", H5P_DEFAULT), H5Gclose, "open");
+  std::vector<double> force;
+  for (std::size_t i = 0; i < s.particles.size(); ++i) {
+    force.insert(force.end(), {s.particles.fx[i], s.particles.fy[i], s.particles.fz[i]});
+  }
+  EXPECT_EQ(h5::readDoubles(all.id(), "force/value"), force);
+  for (const char* element : {"position", "velocity", "angular_velocity", "force", "torque", "box/edges"}) {
+    const std::string name(element);
+    EXPECT_EQ(h5::readIntegers(all.id(), name + "/step"), std::vector<std::int64_t>{s.step}) << name;
+    EXPECT_EQ(h5::readDoubles(all.id(), name + "/time"), std::vector<double>{s.time}) << name;
+    H5O_info_t step, shared;
+    ASSERT_GE(H5Oget_info_by_name2(all.id(), (name + "/step").c_str(), &step, H5O_INFO_BASIC, H5P_DEFAULT), 0);
+    ASSERT_GE(H5Oget_info_by_name2(all.id(), "position/step", &shared, H5O_INFO_BASIC, H5P_DEFAULT), 0);
+    EXPECT_EQ(step.addr, shared.addr) << name << "/step is not position/step";
+  }
+  double top = 0.0;
+  for (std::size_t i = 0; i < s.particles.size(); ++i) top = std::max(top, s.particles.z[i] + s.particles.radius[i]);
+  EXPECT_EQ(h5::readDoubles(all.id(), "box/edges/value"),
+            (std::vector<double>{box.lx, 0, 0, 0, box.ly, 0, 0, 0, 2.0 * top}));
+  h5::Handle boxGroup(H5Gopen2(all.id(), "box", H5P_DEFAULT), H5Gclose, "open");
+  EXPECT_EQ(h5::readStringsAttribute(boxGroup.id(), "boundary"),
+            (std::vector<std::string>{"periodic", "periodic", "none"}));
+  h5::Handle position(H5Dopen2(all.id(), "position/value", H5P_DEFAULT), H5Dclose, "open");
+  EXPECT_EQ(h5::readStringAttribute(position.id(), "reduced_unit"), "d");
+  EXPECT_EQ(H5Aexists(position.id(), "unit"), 0);
+  fs::remove_all(path.parent_path());
+}
+
+TEST(H5md, PeriodicBoxKeepsItsHeight) {
+  SavedState s;
+  s.box.lz = 7.5;
+  s.particles.add(1, 1.0, 1.0, 1.0, 0.5, 1.0, false);
+  const fs::path path = scratch("periodic.h5");
+  writeState(path, s);
+  EXPECT_EQ(readState(path).box.lz, 7.5);
+  fs::remove_all(path.parent_path());
+}
+
+TEST(H5md, ShippedStatesOfTheOlderLayoutStillRead) {
+  // assets/reproduce/*.h5 were written with plain (N, 3) datasets and the box's edges as one dataset.
+  const fs::path shipped = scene::sceneDirectory().parent_path() / "reproduce" / "hertz-n-500.h5";
+  ASSERT_TRUE(fs::exists(shipped)) << shipped;
+  const SavedState s = readState(shipped);
+  ASSERT_EQ(s.particles.size(), 500u);
+  EXPECT_EQ(s.particles.vz.size(), 500u);
+  EXPECT_EQ(s.box.lz, 0.0);
+  EXPECT_GT(s.box.lx, 0.0);
+  EXPECT_FALSE(s.history.empty());
 }
 
 TEST(H5md, SeriesResumesWithTheCheckpointsRows) {
@@ -101,6 +157,52 @@ TEST(H5md, SeriesResumesWithTheCheckpointsRows) {
   EXPECT_EQ(H5Aexists(d.id(), "unit"), 0);
   h5::Handle parameters(H5Gopen2(file.id(), "parameters", H5P_DEFAULT), H5Gclose, "open");
   EXPECT_EQ(h5::readStringAttribute(parameters.id(), "unit_time"), "sqrt(d/g)");
+  fs::remove_all(path.parent_path());
+}
+
+TEST(H5md, TrajectoryBoxHoldsThePlaceholderPerFrame) {
+  // Two grains (ids 2 and 1, stored by id), three frames: the box (a 3 x 3 matrix) holds in its open z twice the
+  // highest top of each frame, with position's steps, and a writer resumed with two frames keeps them exactly.
+  core::Particles p;
+  p.add(2, 1.0, 2.0, 3.0, 0.5, 1.0, false);
+  p.add(1, 4.0, 5.0, 0.5, 0.25, 1.0, true);
+  core::Box box;
+  box.lx = 6.0;
+  box.ly = 7.0;
+  const fs::path path = scratch("trajectory.h5");
+  const fs::path again = scratch("trajectory-resumed.h5");
+  {
+    TrajectoryWriter w(path, p, box, false, 0);
+    for (int f = 0; f < 3; ++f) {
+      p.z[0] = 3.0 + f;
+      p.vx[0] = 0.5 * f;
+      w.append(10 * f, 0.1 * f, p);
+    }
+    w.flush();
+  }
+  h5::File file(path, h5::Mode::ReadOnly);
+  const auto box3 = [](double lz) { return std::vector<double>{6, 0, 0, 0, 7, 0, 0, 0, lz}; };
+  std::vector<double> edges;
+  for (double lz : {7.0, 9.0, 11.0}) {
+    const auto row = box3(lz);
+    edges.insert(edges.end(), row.begin(), row.end());
+  }
+  EXPECT_EQ(h5::readDoubles(file.id(), "particles/all/box/edges/value"), edges);
+  EXPECT_EQ(h5::readIntegers(file.id(), "particles/all/box/edges/step"), (std::vector<std::int64_t>{0, 10, 20}));
+  EXPECT_EQ(h5::readIntegers(file.id(), "particles/all/velocity/step"), (std::vector<std::int64_t>{0, 10, 20}));
+  const TrajectoryReader reader(path);
+  EXPECT_EQ(reader.frames(), 3u);
+  EXPECT_EQ(reader.box().lx, 6.0);
+  EXPECT_EQ(reader.box().lz, 0.0);
+
+  fs::copy_file(path, again);
+  {
+    TrajectoryWriter w(again, p, box, true, 2);
+    EXPECT_EQ(w.frames(), 2u);
+  }
+  h5::File resumed(again, h5::Mode::ReadOnly);
+  edges.resize(18);
+  EXPECT_EQ(h5::readDoubles(resumed.id(), "particles/all/box/edges/value"), edges);
   fs::remove_all(path.parent_path());
 }
 
