@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <limits>
 #include <numeric>
 
@@ -502,7 +503,6 @@ TrajectoryWriter::TrajectoryWriter(const fs::path& path, const core::Particles& 
     fs::rename(target, path);
   }
   m_file->startSwmr();
-  writeXdmf();
 }
 
 void TrajectoryWriter::appendEdges(const float* position) {
@@ -513,6 +513,7 @@ void TrajectoryWriter::appendEdges(const float* position) {
 }
 
 void TrajectoryWriter::append(std::int64_t step, double time, const core::Particles& p) {
+  assert(m_file && "append after finish");
   m_buffer.resize(3 * m_grains);
   auto fill = [&](const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& c) {
     for (std::size_t k = 0; k < m_grains; ++k) {
@@ -538,34 +539,57 @@ void TrajectoryWriter::append(std::int64_t step, double time, const core::Partic
 }
 
 void TrajectoryWriter::flush() {
+  if (!m_file) return;
   for (auto* a : {&m_position, &m_step, &m_time, &m_velocity, &m_edges}) a->flush();
+}
+
+void TrajectoryWriter::finish() {
+  if (!m_file) return;
+  flush();
+  for (auto* a : {&m_position, &m_step, &m_time, &m_velocity, &m_edges}) *a = h5::Appendable();
+  m_file.reset();
+  // Out of SWMR mode, the file can take new objects: each frame of position and velocity as its own (N, 3)
+  // dataset. Only a whole dataset reads in every ParaView XDMF reader: the Xdmf3 ones load no points from a
+  // HyperSlab of the (frames, N, 3) value (they ask a slab for its number type before reading it, and it has none).
+  {
+    h5::File file(m_path, h5::Mode::ReadWrite);
+    for (const char* element : {"position", "velocity"}) {
+      h5::Handle frames = h5::requireGroup(file.id(), std::string("booming/frames/") + element);
+      h5::writeAttribute(frames.id(), "description",
+                         fmt::format("dataset k: frame k of /particles/all/{}/value (a virtual dataset: no copy), "
+                                     "for trajectory.xdmf",
+                                     element));
+      const std::string source = std::string("/particles/all/") + element + "/value";
+      for (std::size_t f = 0; f < m_frames; ++f) {
+        h5::writeRowView(frames.id(), std::to_string(f), H5T_NATIVE_FLOAT, source, f, {m_grains, 3});
+      }
+    }
+  }
   writeXdmf();
 }
 
 void TrajectoryWriter::writeXdmf() const {
   const fs::path xdmf = fs::path(m_path).replace_extension(".xdmf");
   const std::string h5 = m_path.filename().string();
-  const std::size_t n = m_grains;
+  const std::string n = std::to_string(m_grains);
+  auto item = [&](const std::string& dataset, const std::string& dimensions, int precision) {
+    return fmt::format("     <DataItem Dimensions=\"{}\" NumberType=\"Float\" Precision=\"{}\" Format=\"HDF\">{}:{}"
+                       "</DataItem>\n",
+                       dimensions, precision, h5, dataset);
+  };
   std::string out = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
                     "  <Grid Name=\"bed\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  auto slab = [&](std::size_t frame, const char* element) {
-    return "       <DataItem ItemType=\"HyperSlab\" Dimensions=\"" + std::to_string(n) + " 3\">\n"
-           "        <DataItem Dimensions=\"3 3\" Format=\"XML\">" + std::to_string(frame) + " 0 0 1 1 1 1 " +
-           std::to_string(n) + " 3</DataItem>\n"
-           "        <DataItem Dimensions=\"" + std::to_string(m_frames) + " " + std::to_string(n) +
-           " 3\" NumberType=\"Float\" Precision=\"4\" Format=\"HDF\">" + h5 + ":/particles/all/" + element +
-           "/value</DataItem>\n       </DataItem>\n";
-  };
   for (std::size_t f = 0; f < m_frames; ++f) {
-    out += "   <Grid Name=\"frame" + std::to_string(f) + "\" GridType=\"Uniform\">\n";
-    out += "    <Time Value=\"" + std::to_string(m_times[f]) + "\"/>\n";
-    out += "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + std::to_string(n) + "\"/>\n";
-    out += "    <Geometry GeometryType=\"XYZ\">\n" + slab(f, "position") + "    </Geometry>\n";
-    out += "    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n" + slab(f, "velocity") +
-           "    </Attribute>\n";
-    out += "    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-           "     <DataItem Dimensions=\"" + std::to_string(n) + "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" +
-           h5 + ":/particles/all/radius</DataItem>\n    </Attribute>\n";
+    const std::string frame = std::to_string(f);
+    out += "   <Grid Name=\"frame" + frame + "\" GridType=\"Uniform\">\n";
+    out += fmt::format("    <Time Value=\"{:.17g}\"/>\n", m_times[f]);
+    out += "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + n + "\"/>\n";
+    out += "    <Geometry GeometryType=\"XYZ\">\n" + item("/booming/frames/position/" + frame, n + " 3", 4) +
+           "    </Geometry>\n";
+    out += "    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n" +
+           item("/booming/frames/velocity/" + frame, n + " 3", 4) + "    </Attribute>\n";
+    out += "    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n" +
+           item("/particles/all/radius", n, 8) + "    </Attribute>\n";
     out += "   </Grid>\n";
   }
   out += "  </Grid>\n </Domain>\n</Xdmf>\n";

@@ -61,14 +61,17 @@ class SeriesWriter {
 };
 
 // trajectory.h5: /particles/all/{position, velocity}/{value (frames, N, 3) float32, step, time} and the box's
-// edges per frame, grains in id order; trajectory.xdmf beside it. Readable while written (SWMR); resumes like
-// SeriesWriter, keeping `keepFrames` frames.
+// edges per frame, grains in id order. Readable while written (SWMR); resumes like SeriesWriter, keeping
+// `keepFrames` frames. finish() adds /booming/frames/{position, velocity}/<k> (each frame as its own dataset,
+// virtual: no copy) and writes trajectory.xdmf beside it, which ParaView opens with any of its XDMF readers.
 class TrajectoryWriter {
  public:
   TrajectoryWriter(const std::filesystem::path& path, const core::Particles& particles, const core::Box& box,
                    bool resume, std::size_t keepFrames);
   void append(std::int64_t step, double time, const core::Particles& particles);
   void flush();
+  // Closes the file (no append after it) and writes the frames' views and trajectory.xdmf.
+  void finish();
   std::size_t frames() const { return m_frames; }
 
  private:

@@ -229,7 +229,7 @@ struct Runner::Impl {
     }
     if (!cause.empty()) {
       if (series) series->flush();
-      if (trajectory) trajectory->flush();
+      if (trajectory) trajectory->finish();
       std::string saved = " No good state was kept (the run failed before its first sqrt(d/g)).";
       if (lastGood) {
         io::writeState(out / "state.h5", *lastGood);
@@ -436,7 +436,7 @@ struct Runner::Impl {
       checkpoint();
     }
     if (series) series->flush();
-    if (trajectory) trajectory->flush();
+    if (trajectory) trajectory->finish();
     series.reset();
     trajectory.reset();
     RunResult result;

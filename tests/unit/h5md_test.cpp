@@ -1,7 +1,7 @@
 // The H5MD files: a state written and read back is the same state (every array, the history, the
 // bookkeeping), in the layout H5MD readers take (time-dependent elements of one sample), and the shipped states
 // of the older layout still read; a series resumed from a checkpoint keeps exactly the rows the checkpoint counts;
-// a trajectory's box; the H5MD header and the reduced units
+// a trajectory's box, its frames as datasets of their own and its XDMF; the H5MD header and the reduced units
 // (never in H5MD's "unit" attribute).
 
 #include <gtest/gtest.h>
@@ -9,6 +9,9 @@
 #include <cmath>
 #include <filesystem>
 #include <unistd.h>
+
+#include <fstream>
+#include <iterator>
 
 #include "core/packing.hpp"
 #include "io/h5md.hpp"
@@ -160,9 +163,10 @@ TEST(H5md, SeriesResumesWithTheCheckpointsRows) {
   fs::remove_all(path.parent_path());
 }
 
-TEST(H5md, TrajectoryBoxHoldsThePlaceholderPerFrame) {
-  // Two grains (ids 2 and 1, stored by id), three frames: the box (a 3 x 3 matrix) holds in its open z twice the
-  // highest top of each frame, with position's steps, and a writer resumed with two frames keeps them exactly.
+TEST(H5md, TrajectoryFramesOpenAsDatasetsOfTheirOwn) {
+  // Two grains (ids 2 and 1, stored by id), three frames; after finish() each frame of position and velocity is a
+  // dataset of its own, the XDMF reads those (no HyperSlab), the box (a 3 x 3 matrix) holds in its open z twice
+  // the highest top of each frame, and a writer resumed with two frames keeps them and their edges exactly.
   core::Particles p;
   p.add(2, 1.0, 2.0, 3.0, 0.5, 1.0, false);
   p.add(1, 4.0, 5.0, 0.5, 0.25, 1.0, true);
@@ -178,9 +182,12 @@ TEST(H5md, TrajectoryBoxHoldsThePlaceholderPerFrame) {
       p.vx[0] = 0.5 * f;
       w.append(10 * f, 0.1 * f, p);
     }
-    w.flush();
+    w.finish();
   }
   h5::File file(path, h5::Mode::ReadOnly);
+  EXPECT_EQ(h5::readFloats(file.id(), "booming/frames/position/2"),
+            (std::vector<float>{4.0f, 5.0f, 0.5f, 1.0f, 2.0f, 5.0f}));
+  EXPECT_EQ(h5::readFloats(file.id(), "booming/frames/velocity/1"), (std::vector<float>{0, 0, 0, 0.5f, 0, 0}));
   const auto box3 = [](double lz) { return std::vector<double>{6, 0, 0, 0, 7, 0, 0, 0, lz}; };
   std::vector<double> edges;
   for (double lz : {7.0, 9.0, 11.0}) {
@@ -194,15 +201,24 @@ TEST(H5md, TrajectoryBoxHoldsThePlaceholderPerFrame) {
   EXPECT_EQ(reader.frames(), 3u);
   EXPECT_EQ(reader.box().lx, 6.0);
   EXPECT_EQ(reader.box().lz, 0.0);
+  std::ifstream in(fs::path(path).replace_extension(".xdmf"));
+  const std::string xdmf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(xdmf.find("trajectory.h5:/booming/frames/position/2</DataItem>"), std::string::npos) << xdmf;
+  EXPECT_NE(xdmf.find("trajectory.h5:/booming/frames/velocity/0</DataItem>"), std::string::npos) << xdmf;
+  EXPECT_EQ(xdmf.find("HyperSlab"), std::string::npos);
+  EXPECT_NE(xdmf.find("<Time Value=\"0.20000000000000001\"/>"), std::string::npos) << xdmf;
 
   fs::copy_file(path, again);
   {
     TrajectoryWriter w(again, p, box, true, 2);
     EXPECT_EQ(w.frames(), 2u);
+    w.finish();
   }
   h5::File resumed(again, h5::Mode::ReadOnly);
   edges.resize(18);
   EXPECT_EQ(h5::readDoubles(resumed.id(), "particles/all/box/edges/value"), edges);
+  EXPECT_FALSE(h5::exists(resumed.id(), "booming/frames/position/2"));
+  EXPECT_TRUE(h5::exists(resumed.id(), "booming/frames/position/1"));
   fs::remove_all(path.parent_path());
 }
 
