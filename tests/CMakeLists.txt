@@ -81,4 +81,12 @@ if(BOOMING_BUILD_APP)
   add_test(NAME cli.export_opens_in_lammps COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_lammps_test.sh
                                                    $<TARGET_FILE:booming>)
   set_tests_properties(cli.export_opens_in_lammps PROPERTIES LABELS physics PROCESSORS 2)
+  # The run's files in other tools: trajectory.h5 and state.h5 in MDAnalysis, trajectory.xdmf in every XDMF
+  # reader of ParaView (skipped, and reported so, where pvpython is not installed).
+  add_test(NAME cli.trajectory_opens_in_mdanalysis COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/mdanalysis_test.sh
+                                                           $<TARGET_FILE:booming>)
+  add_test(NAME cli.trajectory_opens_in_paraview COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/paraview_test.sh
+                                                         $<TARGET_FILE:booming>)
+  set_tests_properties(cli.trajectory_opens_in_mdanalysis cli.trajectory_opens_in_paraview PROPERTIES LABELS unit)
+  set_tests_properties(cli.trajectory_opens_in_paraview PROPERTIES SKIP_REGULAR_EXPRESSION "^skipped:")
 endif()
