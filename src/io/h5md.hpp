@@ -1,6 +1,7 @@
 #pragma once
-// The run's files in the H5MD 1.1 layout (/h5md, /particles/all/..., /observables/...), units as "unit"
-// attributes in d, sqrt(d/g), m:
+// The run's files in the H5MD 1.1 layout (/h5md, /particles/all/..., /observables/...), in reduced units (d,
+// sqrt(d/g), m) stated by each dataset's "reduced_unit" attribute and by /parameters (not by H5MD's "unit", which
+// takes SI symbols):
 //   state.h5       a complete checkpoint, written under a temporary name and renamed
 //   series.h5      time series of bed observables, grown sample by sample, readable while written (SWMR)
 //   trajectory.h5  float32 positions and velocities of every grain (by id) at chosen times, + an XDMF file
@@ -18,7 +19,9 @@
 
 namespace booming::io {
 
-// Everything a run needs to continue exactly: the grains (in the engine's current order, with the forces
+// state.h5: /particles/all/{position, velocity, angular_velocity, force, torque}/{value (1, N, 3), step, time}
+// (time-dependent elements of one sample, as H5MD readers expect them), {id, species, fixed, radius, mass} and
+// the box; /booming/contacts and /booming/{numbers, strings}. Everything a run needs to continue exactly: the grains (in the engine's current order, with the forces
 // and torques of the step they were saved at), the contact history, and the run's own bookkeeping.
 struct SavedState {
   core::Particles particles;
@@ -57,21 +60,28 @@ class SeriesWriter {
   std::size_t m_rows = 0;
 };
 
-// trajectory.h5: /particles/all/{position, velocity}/{value (frames, N, 3) float32, step, time}, grains in
-// id order; trajectory.xdmf beside it. Resumes like SeriesWriter, keeping `keepFrames` frames.
+// trajectory.h5: /particles/all/{position, velocity}/{value (frames, N, 3) float32, step, time} and the box's
+// edges per frame, grains in id order. Readable while written (SWMR); resumes like SeriesWriter, keeping
+// `keepFrames` frames. finish() adds /booming/frames/{position, velocity}/<k> (each frame as its own dataset,
+// virtual: no copy) and writes trajectory.xdmf beside it, which ParaView opens with any of its XDMF readers.
 class TrajectoryWriter {
  public:
   TrajectoryWriter(const std::filesystem::path& path, const core::Particles& particles, const core::Box& box,
                    bool resume, std::size_t keepFrames);
   void append(std::int64_t step, double time, const core::Particles& particles);
   void flush();
+  // Closes the file (no append after it) and writes the frames' views and trajectory.xdmf.
+  void finish();
   std::size_t frames() const { return m_frames; }
 
  private:
+  void appendEdges(const float* position);
   void writeXdmf() const;
   std::filesystem::path m_path;
+  core::Box m_box;
   std::unique_ptr<h5::File> m_file;
-  h5::Appendable m_position, m_positionStep, m_positionTime, m_velocity, m_velocityStep, m_velocityTime;
+  h5::Appendable m_position, m_step, m_time, m_velocity, m_edges;
+  std::vector<double> m_radius;  // d, in id order
   std::size_t m_grains = 0;
   std::size_t m_frames = 0;
   std::vector<double> m_times;
