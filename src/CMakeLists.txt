@@ -16,6 +16,7 @@ target_link_libraries(booming_core PUBLIC Eigen3::Eigen PRIVATE OpenMP::OpenMP_C
 add_library(booming_io
   io/lammps_data.cpp
   io/export.cpp
+  io/errors.cpp
   io/h5.cpp
   io/h5md.cpp
   io/text_file.cpp

@@ -11,6 +11,7 @@ add_executable(booming_unit_tests
   unit/scene_test.cpp
   unit/spectrum_test.cpp
   unit/h5md_test.cpp
+  unit/damaged_file_test.cpp
   unit/sonify_test.cpp
   unit/hertz_test.cpp
   unit/band_pass_test.cpp

@@ -33,6 +33,7 @@
 #include "app/sweep_command.hpp"
 #include "core/engine.hpp"
 #include "core/protocol.hpp"
+#include "io/errors.hpp"
 #include "io/export.hpp"
 #include "io/h5md.hpp"
 #include "io/lammps_data.hpp"
@@ -458,9 +459,12 @@ int runDataFile(const DataRunOptions& o, int threads) {
 
 namespace {
 
-// Bad input (a scene, a file, an option, a parameter) exits with 2; anything else that fails, with 1.
+// The exit codes (README.md): 2 bad input (a scene, a file, an option, a parameter, a damaged file of ours),
+// 3 the watchdog stopped the run, 4 the operating system refused (no space, no permission, a read-only
+// folder, a path that vanished); anything else that fails, 1.
 int exitCodeFor(const std::exception& e) {
   if (dynamic_cast<const run::WatchdogError*>(&e)) return 3;  // the run stopped itself: cause and fix named
+  if (dynamic_cast<const io::SystemError*>(&e) || dynamic_cast<const fs::filesystem_error*>(&e)) return 4;
   const bool badInput = dynamic_cast<const core::ParameterError*>(&e) || dynamic_cast<const io::FormatError*>(&e) ||
                         dynamic_cast<const scene::SceneError*>(&e) || dynamic_cast<const sound::SoundError*>(&e) ||
                         dynamic_cast<const UsageError*>(&e) || dynamic_cast<const std::invalid_argument*>(&e)

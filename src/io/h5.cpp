@@ -1,8 +1,18 @@
 #include "io/h5.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <array>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+
+#include "io/errors.hpp"
 
 namespace booming::io::h5 {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -12,8 +22,121 @@ struct SilenceErrors {
 };
 const SilenceErrors kSilence;
 
+// What HDF5's error stack says about the call that just failed: the reason in words and, when the operating
+// system refused, its errno and the file it named.
+struct Failure {
+  std::string reason;
+  int error = 0;
+  std::string file;
+};
+
+herr_t collect(unsigned, const H5E_error2_t* entry, void* data) {
+  static_cast<std::vector<std::string>*>(data)->emplace_back(entry->desc ? entry->desc : "");
+  return 0;
+}
+
+std::string quoted(const std::string& text, const std::string& key) {
+  const std::size_t at = text.find(key);
+  if (at == std::string::npos) return {};
+  const std::size_t from = at + key.size();
+  const std::size_t to = text.find('\'', from);
+  return to == std::string::npos ? std::string() : text.substr(from, to - from);
+}
+
+Failure currentFailure() {
+  std::vector<std::string> stack;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect, &stack);
+  H5Eclear2(H5E_DEFAULT);
+  Failure f;
+  auto any = [&](const char* word) {
+    return std::any_of(stack.begin(), stack.end(), [&](const std::string& d) { return d.find(word) != std::string::npos; });
+  };
+  for (const auto& d : stack) {
+    const std::size_t at = d.find("errno = ");
+    if (at == std::string::npos) continue;
+    const int code = std::atoi(d.c_str() + at + 8);
+    if (code <= 0) continue;
+    f.error = code;
+    f.file = quoted(d, "filename = '");
+    if (f.file.empty()) f.file = quoted(d, "name = '");
+  }
+  if (any("Fletcher32")) {
+    f.reason = "the checksum of its data fails (bytes were overwritten)";
+  } else if (any("metadata checksum") || any("checksum verification")) {
+    f.reason = "a checksum of its metadata fails (bytes were overwritten)";
+  } else if (any("truncated file")) {
+    f.reason = "it is truncated (shorter than HDF5 wrote it)";
+  } else if (any("signature")) {
+    f.reason = "it is not an HDF5 file (no HDF5 signature)";
+  } else if (any("inflate") || any("filter returned failure")) {
+    f.reason = "its compressed data do not decompress (bytes were overwritten)";
+  } else if (any("bad object header") || any("bad version") || any("wrong B-tree signature") ||
+             any("bad heap") || any("unable to decode")) {
+    f.reason = "its structure does not decode (bytes were overwritten): " + stack.back();
+  } else if (!stack.empty()) {
+    f.reason = stack.back();
+  } else {
+    f.reason = "HDF5 gave no reason";
+  }
+  return f;
+}
+
+[[noreturn]] void fail(const std::string& what) {
+  const Failure f = currentFailure();
+  if (f.error > 0) {
+    const fs::path file = f.file;
+    const std::string message = file.empty() || what.find(f.file) != std::string::npos
+                                    ? fmt::format("{} failed: {}", what, systemReason(f.error, file))
+                                    : fmt::format("{} failed on {}: {}", what, f.file, systemReason(f.error, file));
+    throw SystemError(file, f.error, what, message);
+  }
+  throw H5Error(what + " failed: " + f.reason);
+}
+
 void check(herr_t status, const std::string& what) {
-  if (status < 0) throw H5Error("HDF5: " + what + " failed");
+  if (status < 0) fail(what);
+}
+
+// A file about to be read: it must exist, carry an HDF5 signature (at 0, or after a user block of 512 B,
+// 1 kB, 2 kB, ...) and be no shorter than the end-of-file address its superblock records.
+void checkBeforeReading(const fs::path& path) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (!fs::exists(status)) throw FormatError(path.string() + ": no such file");
+  if (fs::is_directory(status)) throw FormatError(path.string() + " is a folder, not an HDF5 file");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) throw SystemError(path, ec.value(), "reading the size of");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SystemError(path, errno != 0 ? errno : EACCES, "opening");
+  static constexpr unsigned char kSignature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+  std::array<unsigned char, 64> b{};
+  std::uintmax_t at = 0;
+  for (;;) {
+    if (at + 8 > size) {
+      throw H5Error(size == 0 ? "it is empty (0 bytes)" : "it is not an HDF5 file (no HDF5 signature)");
+    }
+    in.seekg(static_cast<std::streamoff>(at));
+    in.read(reinterpret_cast<char*>(b.data()), static_cast<std::streamsize>(std::min<std::uintmax_t>(b.size(), size - at)));
+    if (std::memcmp(b.data(), kSignature, 8) == 0) break;
+    at = at == 0 ? 512 : 2 * at;
+  }
+  // Superblock versions 0 and 1: the offsets' size at byte 13, the base and end-of-file addresses after 24
+  // (28 for version 1) bytes; versions 2 and 3: the size at byte 9, the addresses after 12 bytes.
+  const unsigned version = b[8];
+  const unsigned offsetSize = version >= 2 ? b[9] : b[13];
+  const std::size_t addresses = version >= 2 ? 12 : version == 1 ? 28 : 24;
+  if (version > 3 || (offsetSize != 2 && offsetSize != 4 && offsetSize != 8)) return;  // HDF5 judges it
+  if (size - at < addresses + 3 * offsetSize) throw H5Error(fmt::format("it is truncated: {} bytes, not even a whole superblock", size));
+  auto address = [&](std::size_t from) {
+    std::uint64_t v = 0;
+    for (unsigned k = 0; k < offsetSize; ++k) v |= static_cast<std::uint64_t>(b[from + k]) << (8 * k);
+    return v;
+  };
+  const std::uint64_t undefined = offsetSize == 8 ? ~std::uint64_t{0} : (std::uint64_t{1} << (8 * offsetSize)) - 1;
+  const std::uint64_t end = address(addresses + 2 * offsetSize);
+  if (end != undefined && size < end) {
+    throw H5Error(fmt::format("it is truncated: it holds {} bytes of the {} its superblock records", size, end));
+  }
 }
 
 template <typename T>
@@ -24,7 +147,20 @@ template <>
 hid_t nativeType<float>() { return H5T_NATIVE_FLOAT; }
 template <>
 hid_t nativeType<std::int64_t>() { return H5T_NATIVE_INT64; }
+template <>
+hid_t nativeType<std::uint32_t>() { return H5T_NATIVE_UINT32; }
+template <>
+hid_t nativeType<std::uint8_t>() { return H5T_NATIVE_UINT8; }
 
+std::string shapeText(const std::vector<std::size_t>& shape) {
+  std::string out;
+  for (std::size_t d : shape) out += (out.empty() ? "" : " x ") + (d == 0 ? std::string("any") : std::to_string(d));
+  return out.empty() ? "scalar" : out;
+}
+
+// Every dataset with data is chunked and carries a Fletcher32 checksum of each chunk, computed last (on the
+// bytes written), so that overwritten bytes are refused rather than read; large ones are also shuffled and
+// deflated.
 template <typename T>
 void writeTyped(hid_t parent, const std::string& name, const std::vector<T>& values, std::size_t cols) {
   cols = std::max<std::size_t>(cols, 1);
@@ -33,11 +169,14 @@ void writeTyped(hid_t parent, const std::string& name, const std::vector<T>& val
   const int rank = cols == 1 ? 1 : 2;
   Handle space(H5Screate_simple(rank, dims, nullptr), H5Sclose, "creating the dataspace of " + name);
   Handle plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "creating properties for " + name);
-  if (rows >= 1024) {
-    const hsize_t chunk[2] = {std::min<hsize_t>(rows, 65536 / cols + 1), cols};
+  if (rows > 0) {
+    const hsize_t chunk[2] = {rows >= 1024 ? std::min<hsize_t>(rows, 65536 / cols + 1) : rows, cols};
     check(H5Pset_chunk(plist.id(), rank, chunk), "chunking " + name);
-    check(H5Pset_shuffle(plist.id()), "shuffle filter for " + name);
-    check(H5Pset_deflate(plist.id(), 4), "deflate filter for " + name);
+    if (rows >= 1024) {
+      check(H5Pset_shuffle(plist.id()), "shuffle filter for " + name);
+      check(H5Pset_deflate(plist.id(), 4), "deflate filter for " + name);
+    }
+    check(H5Pset_fletcher32(plist.id()), "checksum filter for " + name);
   }
   Handle set(H5Dcreate2(parent, name.c_str(), nativeType<T>(), space.id(), H5P_DEFAULT, plist.id(), H5P_DEFAULT),
              H5Dclose, "creating dataset " + name);
@@ -46,23 +185,41 @@ void writeTyped(hid_t parent, const std::string& name, const std::vector<T>& val
   }
 }
 
+std::vector<std::size_t> dimensions(hid_t set, const std::string& name) {
+  Handle space(H5Dget_space(set), H5Sclose, "reading the shape of " + name);
+  const int rank = H5Sget_simple_extent_ndims(space.id());
+  if (rank < 0) fail("reading the rank of " + name);
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  if (rank > 0 && H5Sget_simple_extent_dims(space.id(), dims.data(), nullptr) < 0) fail("reading the shape of " + name);
+  return {dims.begin(), dims.end()};
+}
+
 template <typename T>
-std::vector<T> readTyped(hid_t parent, const std::string& name) {
-  Handle set(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose, "opening dataset " + name);
-  Handle space(H5Dget_space(set.id()), H5Sclose, "reading the shape of " + name);
-  const hssize_t count = H5Sget_simple_extent_npoints(space.id());
-  if (count < 0) throw H5Error("HDF5: reading the size of " + name + " failed");
-  std::vector<T> out(static_cast<std::size_t>(count));
+std::vector<T> readTyped(hid_t parent, const std::string& name, const std::vector<std::size_t>& shape) {
+  const std::string full = nameOf(parent) + (nameOf(parent) == "/" ? "" : "/") + name;
+  if (!exists(parent, name)) throw H5Error("it has no dataset " + full);
+  Handle set(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose, "opening dataset " + full);
+  const std::vector<std::size_t> dims = dimensions(set.id(), full);
+  if (!shape.empty()) {
+    bool fits = dims.size() == shape.size();
+    for (std::size_t k = 0; fits && k < dims.size(); ++k) fits = shape[k] == 0 || shape[k] == dims[k];
+    if (!fits) throw H5Error(fmt::format("its dataset {} has the shape {}, not {}", full, shapeText(dims), shapeText(shape)));
+  }
+  std::size_t count = 1;
+  for (std::size_t d : dims) count *= d;
+  std::vector<T> out(count);
   if (count > 0) {
-    check(H5Dread(set.id(), nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "reading " + name);
+    check(H5Dread(set.id(), nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "reading " + full);
   }
   return out;
 }
 
 }  // namespace
 
+H5Error::H5Error(const std::string& what) : std::runtime_error("HDF5: " + what), problem(what) {}
+
 Handle::Handle(hid_t id, Closer closer, const std::string& what) : m_id(id), m_closer(closer) {
-  if (id < 0) throw H5Error("HDF5: " + what + " failed");
+  if (id < 0) fail(what);
 }
 
 Handle::~Handle() {
@@ -82,8 +239,10 @@ Handle& Handle::operator=(Handle&& other) noexcept {
 }
 
 File::File(const std::filesystem::path& path, Mode mode) : m_path(path.string()) {
+  if (mode != Mode::Create) checkBeforeReading(path);
   Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "creating file access properties");
   check(H5Pset_libver_bounds(access.id(), H5F_LIBVER_LATEST, H5F_LIBVER_LATEST), "pinning the file format");
+  check(H5Pset_metadata_read_attempts(access.id(), kMetadataReadAttempts), "bounding the metadata read attempts");
   hid_t id = -1;
   if (mode == Mode::Create) {
     id = H5Fcreate(m_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.id());
@@ -100,13 +259,23 @@ void File::startSwmr() { check(H5Fstart_swmr_write(m_file.id()), "starting SWMR 
 
 void File::flush() { check(H5Fflush(m_file.id(), H5F_SCOPE_GLOBAL), "flushing " + m_path); }
 
+void File::close() {
+  if (!m_file) return;
+  // H5Fclose releases the identifier even when its last writes fail: the handle must not close it again.
+  check(H5Fclose(m_file.release()), "closing " + m_path);
+}
+
 bool exists(hid_t parent, const std::string& path) {
   std::string partial;
   std::size_t start = 0;
   while (start <= path.size()) {
     const std::size_t slash = path.find('/', start);
     partial = path.substr(0, slash == std::string::npos ? path.size() : slash);
-    if (!partial.empty() && partial != "/" && H5Lexists(parent, partial.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (!partial.empty() && partial != "/") {
+      const htri_t found = H5Lexists(parent, partial.c_str(), H5P_DEFAULT);
+      if (found < 0) fail("looking up " + partial);
+      if (found == 0) return false;
+    }
     if (slash == std::string::npos) break;
     start = slash + 1;
   }
@@ -213,10 +382,40 @@ void writeDataset(hid_t parent, const std::string& name, const std::vector<float
 void writeDataset(hid_t parent, const std::string& name, const std::vector<std::int64_t>& values, std::size_t cols) {
   writeTyped(parent, name, values, cols);
 }
-std::vector<double> readDoubles(hid_t parent, const std::string& name) { return readTyped<double>(parent, name); }
-std::vector<float> readFloats(hid_t parent, const std::string& name) { return readTyped<float>(parent, name); }
-std::vector<std::int64_t> readIntegers(hid_t parent, const std::string& name) {
-  return readTyped<std::int64_t>(parent, name);
+void writeDataset(hid_t parent, const std::string& name, const std::vector<std::uint32_t>& values, std::size_t cols) {
+  writeTyped(parent, name, values, cols);
+}
+void writeDataset(hid_t parent, const std::string& name, const std::vector<std::uint8_t>& values, std::size_t cols) {
+  writeTyped(parent, name, values, cols);
+}
+std::vector<double> readDoubles(hid_t parent, const std::string& name, const std::vector<std::size_t>& shape) {
+  return readTyped<double>(parent, name, shape);
+}
+std::vector<float> readFloats(hid_t parent, const std::string& name, const std::vector<std::size_t>& shape) {
+  return readTyped<float>(parent, name, shape);
+}
+std::vector<std::int64_t> readIntegers(hid_t parent, const std::string& name, const std::vector<std::size_t>& shape) {
+  return readTyped<std::int64_t>(parent, name, shape);
+}
+std::vector<std::uint32_t> readUnsigned(hid_t parent, const std::string& name, const std::vector<std::size_t>& shape) {
+  return readTyped<std::uint32_t>(parent, name, shape);
+}
+std::vector<std::uint8_t> readBytes(hid_t parent, const std::string& name, const std::vector<std::size_t>& shape) {
+  return readTyped<std::uint8_t>(parent, name, shape);
+}
+
+std::vector<std::size_t> shapeOf(hid_t parent, const std::string& name) {
+  if (!exists(parent, name)) throw H5Error("it has no dataset " + nameOf(parent) + "/" + name);
+  Handle set(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose, "opening dataset " + name);
+  return dimensions(set.id(), name);
+}
+
+std::string nameOf(hid_t object) {
+  const ssize_t size = H5Iget_name(object, nullptr, 0);
+  if (size <= 0) return "?";
+  std::string name(static_cast<std::size_t>(size), '\0');
+  H5Iget_name(object, name.data(), name.size() + 1);
+  return name;
 }
 
 Appendable::Appendable(hid_t parent, const std::string& name, hid_t type, std::vector<std::size_t> rowShape,
@@ -235,6 +434,7 @@ Appendable::Appendable(hid_t parent, const std::string& name, hid_t type, std::v
   check(H5Pset_chunk(plist.id(), rank, chunk.data()), "chunking " + name);
   check(H5Pset_shuffle(plist.id()), "shuffle filter for " + name);
   check(H5Pset_deflate(plist.id(), 4), "deflate filter for " + name);
+  check(H5Pset_fletcher32(plist.id()), "checksum filter for " + name);
   m_dataset = Handle(H5Dcreate2(parent, name.c_str(), type, space.id(), H5P_DEFAULT, plist.id(), H5P_DEFAULT),
                      H5Dclose, "creating dataset " + name);
 }

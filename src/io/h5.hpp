@@ -1,6 +1,10 @@
 #pragma once
 // A small RAII wrapper over the HDF5 C API: every handle closes itself, every failing call throws
-// H5Error naming what failed and on which object.
+// H5Error naming what failed, on which object, and why (from HDF5's error stack); a call the operating system
+// refused (no space, no permission, ...) throws io::SystemError with the path and the system's reason.
+// Files opened for reading are checked first (an HDF5 signature, no shorter than their superblock records)
+// and read with a bounded number of metadata read attempts, so a damaged file fails at once instead of
+// HDF5 retrying its checksums for ever. Every dataset written carries a Fletcher32 checksum.
 
 #include <hdf5.h>
 
@@ -13,8 +17,16 @@
 namespace booming::io::h5 {
 
 struct H5Error : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  // `problem`: what failed and why, in words (the message is "HDF5: " + problem).
+  explicit H5Error(const std::string& problem);
+  std::string problem;
 };
+
+// Metadata read attempts of a reader. HDF5's default for SWMR readers is 100, with a sleep doubling from
+// 1 ns between attempts: a checksum that fails because bytes were overwritten is retried for 2^100 ns. 20
+// attempts still ride over a writer's torn update (about a millisecond of retries) and refuse a damaged
+// file in milliseconds.
+constexpr unsigned kMetadataReadAttempts = 20;
 
 // Owns one hid_t and closes it with the matching H5*close.
 class Handle {
@@ -29,6 +41,12 @@ class Handle {
   Handle& operator=(const Handle&) = delete;
   hid_t id() const { return m_id; }
   explicit operator bool() const { return m_id >= 0; }
+  // Gives up ownership: the caller closes the identifier.
+  hid_t release() {
+    const hid_t id = m_id;
+    m_id = -1;
+    return id;
+  }
 
  private:
   hid_t m_id = -1;
@@ -47,6 +65,8 @@ class File {
   // leaves it readable up to the last flush. Every dataset must exist before this call.
   void startSwmr();
   void flush();
+  // Closes the file, throwing if HDF5 cannot write what it still holds (the destructor cannot report it).
+  void close();
 
  private:
   std::string m_path;
@@ -70,9 +90,19 @@ std::int64_t readIntAttribute(hid_t object, const std::string& name);
 void writeDataset(hid_t parent, const std::string& name, const std::vector<double>& values, std::size_t cols = 1);
 void writeDataset(hid_t parent, const std::string& name, const std::vector<float>& values, std::size_t cols = 1);
 void writeDataset(hid_t parent, const std::string& name, const std::vector<std::int64_t>& values, std::size_t cols = 1);
-std::vector<double> readDoubles(hid_t parent, const std::string& name);
-std::vector<std::int64_t> readIntegers(hid_t parent, const std::string& name);
-std::vector<float> readFloats(hid_t parent, const std::string& name);
+void writeDataset(hid_t parent, const std::string& name, const std::vector<std::uint32_t>& values, std::size_t cols = 1);
+void writeDataset(hid_t parent, const std::string& name, const std::vector<std::uint8_t>& values, std::size_t cols = 1);
+// Reads a whole dataset; throws H5Error naming it when it is missing or unreadable. `shape`, when given, is
+// the shape it must have (0: any length in that dimension).
+std::vector<double> readDoubles(hid_t parent, const std::string& name, const std::vector<std::size_t>& shape = {});
+std::vector<std::int64_t> readIntegers(hid_t parent, const std::string& name, const std::vector<std::size_t>& shape = {});
+std::vector<float> readFloats(hid_t parent, const std::string& name, const std::vector<std::size_t>& shape = {});
+std::vector<std::uint32_t> readUnsigned(hid_t parent, const std::string& name, const std::vector<std::size_t>& shape = {});
+std::vector<std::uint8_t> readBytes(hid_t parent, const std::string& name, const std::vector<std::size_t>& shape = {});
+// The dimensions of a dataset.
+std::vector<std::size_t> shapeOf(hid_t parent, const std::string& name);
+// The HDF5 path of an object ("/particles/all"), for messages.
+std::string nameOf(hid_t object);
 
 // A dataset that grows along its first dimension: rows of shape `rowShape` ({} for scalars, {3} for
 // vectors, {N, 3} for per-grain vectors).

@@ -3,10 +3,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numeric>
 
-#include "io/lammps_data.hpp"
+#include "io/errors.hpp"
 #include "io/text_file.hpp"
 
 namespace booming::io {
@@ -73,59 +74,109 @@ std::vector<std::int64_t> widen(const std::vector<T>& v) {
 
 }  // namespace
 
+fs::path previousCheckpoint(const fs::path& path) {
+  return path.parent_path() / (path.stem().string() + ".prev" + path.extension().string());
+}
+
+namespace {
+
+void writeStateFile(const fs::path& temporary, const SavedState& s) {
+  h5::File file(temporary, h5::Mode::Create);
+  writeH5mdHeader(file.id());
+  writeBox(file.id(), "particles/all/box", s.box);
+  h5::Handle all = h5::requireGroup(file.id(), "particles/all");
+  const core::Particles& p = s.particles;
+  h5::writeDataset(all.id(), "id", p.id);
+  h5::writeDataset(all.id(), "species", widen(p.type));
+  h5::writeDataset(all.id(), "fixed", widen(p.fixed));
+  h5::writeDataset(all.id(), "position", interleave(p.x, p.y, p.z), 3);
+  h5::writeDataset(all.id(), "velocity", interleave(p.vx, p.vy, p.vz), 3);
+  h5::writeDataset(all.id(), "angular_velocity", interleave(p.wx, p.wy, p.wz), 3);
+  h5::writeDataset(all.id(), "force", interleave(p.fx, p.fy, p.fz), 3);
+  h5::writeDataset(all.id(), "torque", interleave(p.tx, p.ty, p.tz), 3);
+  h5::writeDataset(all.id(), "radius", p.radius);
+  h5::writeDataset(all.id(), "mass", p.mass);
+  unit(all.id(), "position", "d");
+  unit(all.id(), "velocity", "sqrt(g d)");
+  unit(all.id(), "angular_velocity", "sqrt(g/d)");
+  unit(all.id(), "force", "m g");
+  unit(all.id(), "torque", "m g d");
+  unit(all.id(), "radius", "d");
+  unit(all.id(), "mass", "m");
+
+  h5::Handle contacts = h5::requireGroup(file.id(), "booming/contacts");
+  std::vector<std::int64_t> a, b;
+  std::vector<double> shear;
+  a.reserve(s.history.size());
+  b.reserve(s.history.size());
+  shear.reserve(3 * s.history.size());
+  for (const auto& h : s.history) {
+    a.push_back(h.idA);
+    b.push_back(h.idB);
+    shear.insert(shear.end(), h.shear.begin(), h.shear.end());
+  }
+  h5::writeDataset(contacts.id(), "id_a", a);
+  h5::writeDataset(contacts.id(), "id_b", b);
+  h5::writeDataset(contacts.id(), "shear", shear, 3);
+  unit(contacts.id(), "shear", "d");
+
+  h5::Handle run = h5::requireGroup(file.id(), "booming");
+  h5::writeAttribute(run.id(), "format", std::string("booming state 1"));
+  h5::writeAttribute(run.id(), "step", s.step);
+  h5::writeAttribute(run.id(), "time", s.time);
+  h5::writeAttribute(run.id(), "scene", s.scene);
+  h5::Handle numbers = h5::requireGroup(file.id(), "booming/numbers");
+  for (const auto& [k, v] : s.numbers) h5::writeAttribute(numbers.id(), k, v);
+  h5::Handle strings = h5::requireGroup(file.id(), "booming/strings");
+  for (const auto& [k, v] : s.strings) h5::writeAttribute(strings.id(), k, v);
+  file.close();
+}
+
+}  // namespace
+
 void writeState(const fs::path& path, const SavedState& s) {
   const fs::path temporary = path.string() + ".tmp";
-  {
-    h5::File file(temporary, h5::Mode::Create);
-    writeH5mdHeader(file.id());
-    writeBox(file.id(), "particles/all/box", s.box);
-    h5::Handle all = h5::requireGroup(file.id(), "particles/all");
-    const core::Particles& p = s.particles;
-    h5::writeDataset(all.id(), "id", p.id);
-    h5::writeDataset(all.id(), "species", widen(p.type));
-    h5::writeDataset(all.id(), "fixed", widen(p.fixed));
-    h5::writeDataset(all.id(), "position", interleave(p.x, p.y, p.z), 3);
-    h5::writeDataset(all.id(), "velocity", interleave(p.vx, p.vy, p.vz), 3);
-    h5::writeDataset(all.id(), "angular_velocity", interleave(p.wx, p.wy, p.wz), 3);
-    h5::writeDataset(all.id(), "force", interleave(p.fx, p.fy, p.fz), 3);
-    h5::writeDataset(all.id(), "torque", interleave(p.tx, p.ty, p.tz), 3);
-    h5::writeDataset(all.id(), "radius", p.radius);
-    h5::writeDataset(all.id(), "mass", p.mass);
-    unit(all.id(), "position", "d");
-    unit(all.id(), "velocity", "sqrt(g d)");
-    unit(all.id(), "angular_velocity", "sqrt(g/d)");
-    unit(all.id(), "force", "m g");
-    unit(all.id(), "torque", "m g d");
-    unit(all.id(), "radius", "d");
-    unit(all.id(), "mass", "m");
-
-    h5::Handle contacts = h5::requireGroup(file.id(), "booming/contacts");
-    std::vector<std::int64_t> a, b;
-    std::vector<double> shear;
-    a.reserve(s.history.size());
-    b.reserve(s.history.size());
-    shear.reserve(3 * s.history.size());
-    for (const auto& h : s.history) {
-      a.push_back(h.idA);
-      b.push_back(h.idB);
-      shear.insert(shear.end(), h.shear.begin(), h.shear.end());
-    }
-    h5::writeDataset(contacts.id(), "id_a", a);
-    h5::writeDataset(contacts.id(), "id_b", b);
-    h5::writeDataset(contacts.id(), "shear", shear, 3);
-    unit(contacts.id(), "shear", "d");
-
-    h5::Handle run = h5::requireGroup(file.id(), "booming");
-    h5::writeAttribute(run.id(), "format", std::string("booming state 1"));
-    h5::writeAttribute(run.id(), "step", s.step);
-    h5::writeAttribute(run.id(), "time", s.time);
-    h5::writeAttribute(run.id(), "scene", s.scene);
-    h5::Handle numbers = h5::requireGroup(file.id(), "booming/numbers");
-    for (const auto& [k, v] : s.numbers) h5::writeAttribute(numbers.id(), k, v);
-    h5::Handle strings = h5::requireGroup(file.id(), "booming/strings");
-    for (const auto& [k, v] : s.strings) h5::writeAttribute(strings.id(), k, v);
+  try {
+    writeStateFile(temporary, s);
+    syncFile(temporary);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(temporary, ignored);  // a half checkpoint would only take room; the last whole one is kept
+    throw;
   }
-  fs::rename(temporary, path);
+  // The checkpoint being replaced becomes state.prev.h5: a hard link to it renamed over the older one, then
+  // the new one renamed over state.h5, so that both names hold a whole checkpoint at every moment.
+  std::error_code ec;
+  if (fs::exists(path, ec)) {
+    const fs::path previous = previousCheckpoint(path);
+    const fs::path link = previous.string() + ".tmp";
+    fs::remove(link, ec);
+    fs::create_hard_link(path, link, ec);
+    if (ec) fs::copy_file(path, link, fs::copy_options::overwrite_existing);  // a file system without hard links
+    renameFile(link, previous);
+  }
+  renameFile(temporary, path);
+  syncFolder(path.parent_path().empty() ? fs::path(".") : path.parent_path());
+}
+
+std::string damageAdvice(const fs::path& file) {
+  const std::string name = file.filename().string();
+  const fs::path parent = file.parent_path();
+  const std::string folder = parent.empty() ? std::string(".") : parent.string();
+  if (parent.filename() == "reproduce" && parent.parent_path().filename() == "assets") {
+    return fmt::format("restore the shipped state (git checkout -- {}) or prepare it again (scripts/prepare-reproduce {})",
+                       file.string(), file.stem().string());
+  }
+  if (name == "state.h5" || name == "state.prev.h5") {
+    return fmt::format("booming run --resume {0} continues an unfinished run from the checkpoint before it ({0}/state.prev.h5); "
+                       "otherwise run the scene again (booming run SCENE -o {0} --force)",
+                       folder);
+  }
+  if (name == "series.h5" || name == "trajectory.h5") {
+    return fmt::format("the run's record is lost: run its scene again (booming run SCENE -o {} --force)", folder);
+  }
+  if (name == "spectrum.h5") return fmt::format("write it again: booming analyse {} --force", folder);
+  return "replace it with an intact copy";
 }
 
 namespace {
@@ -133,9 +184,10 @@ namespace {
 std::vector<std::string> attributeNames(hid_t object) {
   std::vector<std::string> names;
   H5O_info_t info;
-  if (H5Oget_info2(object, &info, H5O_INFO_NUM_ATTRS) < 0) return names;
+  if (H5Oget_info2(object, &info, H5O_INFO_NUM_ATTRS) < 0) throw h5::H5Error("reading the attributes of " + h5::nameOf(object) + " failed");
   for (hsize_t k = 0; k < info.num_attrs; ++k) {
     const ssize_t size = H5Aget_name_by_idx(object, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+    if (size < 0) throw h5::H5Error("reading the attribute names of " + h5::nameOf(object) + " failed");
     std::string name(static_cast<std::size_t>(size), '\0');
     H5Aget_name_by_idx(object, ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size() + 1, H5P_DEFAULT);
     names.push_back(name);
@@ -145,52 +197,79 @@ std::vector<std::string> attributeNames(hid_t object) {
 
 }  // namespace
 
-SavedState readState(const fs::path& path) {
-  if (!fs::exists(path)) throw FormatError(path.string() + ": no such state file");
+namespace {
+
+constexpr const char* kStateFormat = "booming state 1";
+
+// A problem inside one of our files: h5::H5Error's words, which the readers turn into DamagedFileError.
+[[noreturn]] void damaged(const std::string& problem) { throw h5::H5Error(problem); }
+
+template <typename T>
+void requireFinite(const std::vector<T>& values, const std::string& dataset) {
+  for (const T v : values) {
+    if (!std::isfinite(v)) damaged("its dataset " + dataset + " holds non-finite values");
+  }
+}
+
+SavedState readStateFile(const fs::path& path) {
   h5::File file(path, h5::Mode::ReadOnly);
   if (!h5::exists(file.id(), "booming/contacts") || !h5::exists(file.id(), "particles/all/position")) {
     throw FormatError(path.string() + ": not a booming state.h5 (no /booming/contacts or /particles/all/position)");
   }
   SavedState s;
+  h5::Handle run(H5Gopen2(file.id(), "booming", H5P_DEFAULT), H5Gclose, "opening /booming");
+  if (H5Aexists(run.id(), "format") > 0) {
+    const std::string format = h5::readStringAttribute(run.id(), "format");
+    if (format != kStateFormat) {
+      throw FormatError(fmt::format("{}: a state of the format '{}', which this build does not read (it reads '{}'): use "
+                                    "the booming that wrote it",
+                                    path.string(), format, kStateFormat));
+    }
+  }
   h5::Handle all(H5Gopen2(file.id(), "particles/all", H5P_DEFAULT), H5Gclose, "opening /particles/all");
   h5::Handle boxGroup(H5Gopen2(file.id(), "particles/all/box", H5P_DEFAULT), H5Gclose, "opening the box");
-  const auto edges = h5::readDoubles(boxGroup.id(), "edges");
-  if (edges.size() != 3) throw FormatError(path.string() + ": the box edges are not 3 numbers");
+  const auto edges = h5::readDoubles(boxGroup.id(), "edges", {3});
+  requireFinite(edges, "/particles/all/box/edges");
   s.box.lx = edges[0];
   s.box.ly = edges[1];
   s.box.lz = edges[2];
   core::Particles& p = s.particles;
-  p.id = h5::readIntegers(all.id(), "id");
-  const auto species = h5::readIntegers(all.id(), "species");
-  const auto fixed = h5::readIntegers(all.id(), "fixed");
+  p.id = h5::readIntegers(all.id(), "id", {0});
+  const std::size_t n = p.id.size();
+  const auto species = h5::readIntegers(all.id(), "species", {n});
+  const auto fixed = h5::readIntegers(all.id(), "fixed", {n});
   p.type.assign(species.begin(), species.end());
   p.fixed.assign(fixed.begin(), fixed.end());
-  split(h5::readDoubles(all.id(), "position"), p.x, p.y, p.z);
-  split(h5::readDoubles(all.id(), "velocity"), p.vx, p.vy, p.vz);
-  split(h5::readDoubles(all.id(), "angular_velocity"), p.wx, p.wy, p.wz);
-  split(h5::readDoubles(all.id(), "force"), p.fx, p.fy, p.fz);
-  split(h5::readDoubles(all.id(), "torque"), p.tx, p.ty, p.tz);
-  p.radius = h5::readDoubles(all.id(), "radius");
-  p.mass = h5::readDoubles(all.id(), "mass");
-  const std::size_t n = p.id.size();
-  for (const auto* v : {&p.x, &p.vx, &p.wx, &p.fx, &p.tx, &p.radius, &p.mass}) {
-    if (v->size() != n) throw FormatError(path.string() + ": per-grain arrays of different lengths");
+  for (const char* name : {"position", "velocity", "angular_velocity", "force", "torque"}) {
+    const auto values = h5::readDoubles(all.id(), name, {n, 3});
+    requireFinite(values, std::string("/particles/all/") + name);
+    const std::string which = name;
+    if (which == "position") split(values, p.x, p.y, p.z);
+    if (which == "velocity") split(values, p.vx, p.vy, p.vz);
+    if (which == "angular_velocity") split(values, p.wx, p.wy, p.wz);
+    if (which == "force") split(values, p.fx, p.fy, p.fz);
+    if (which == "torque") split(values, p.tx, p.ty, p.tz);
   }
-  if (p.type.size() != n || p.fixed.size() != n) {
-    throw FormatError(path.string() + ": per-grain arrays of different lengths");
+  p.radius = h5::readDoubles(all.id(), "radius", {n});
+  p.mass = h5::readDoubles(all.id(), "mass", {n});
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(p.radius[i] > 0.0) || !(p.mass[i] > 0.0) || !std::isfinite(p.radius[i]) || !std::isfinite(p.mass[i])) {
+      damaged(fmt::format("grain {} has radius {} and mass {}: both must be positive numbers", p.id[i], p.radius[i], p.mass[i]));
+    }
+    if (fixed[i] != 0 && fixed[i] != 1) damaged(fmt::format("grain {} has fixed = {}, not 0 or 1", p.id[i], fixed[i]));
   }
+  std::vector<std::int64_t> ids = p.id;
+  std::sort(ids.begin(), ids.end());
+  if (std::adjacent_find(ids.begin(), ids.end()) != ids.end()) damaged("two grains have the same id");
   h5::Handle contacts(H5Gopen2(file.id(), "booming/contacts", H5P_DEFAULT), H5Gclose, "opening the contacts");
-  const auto a = h5::readIntegers(contacts.id(), "id_a");
-  const auto b = h5::readIntegers(contacts.id(), "id_b");
-  const auto shear = h5::readDoubles(contacts.id(), "shear");
-  if (b.size() != a.size() || shear.size() != 3 * a.size()) {
-    throw FormatError(path.string() + ": contact arrays of different lengths");
-  }
+  const auto a = h5::readIntegers(contacts.id(), "id_a", {0});
+  const auto b = h5::readIntegers(contacts.id(), "id_b", {a.size()});
+  const auto shear = a.empty() ? std::vector<double>{} : h5::readDoubles(contacts.id(), "shear", {a.size(), 3});
+  requireFinite(shear, "/booming/contacts/shear");
   s.history.resize(a.size());
   for (std::size_t k = 0; k < a.size(); ++k) {
     s.history[k] = {a[k], b[k], {shear[3 * k], shear[3 * k + 1], shear[3 * k + 2]}};
   }
-  h5::Handle run(H5Gopen2(file.id(), "booming", H5P_DEFAULT), H5Gclose, "opening /booming");
   s.step = h5::readIntAttribute(run.id(), "step");
   s.time = h5::readDoubleAttribute(run.id(), "time");
   s.scene = h5::readStringAttribute(run.id(), "scene");
@@ -199,6 +278,17 @@ SavedState readState(const fs::path& path) {
   h5::Handle strings(H5Gopen2(file.id(), "booming/strings", H5P_DEFAULT), H5Gclose, "opening /booming/strings");
   for (const auto& name : attributeNames(strings.id())) s.strings[name] = h5::readStringAttribute(strings.id(), name);
   return s;
+}
+
+}  // namespace
+
+SavedState readState(const fs::path& path) {
+  if (!fs::exists(path)) throw FormatError(path.string() + ": no such state file");
+  try {
+    return readStateFile(path);
+  } catch (const h5::H5Error& e) {
+    throw DamagedFileError(path, e.problem, damageAdvice(path));
+  }
 }
 
 namespace {
@@ -267,15 +357,19 @@ SeriesWriter::SeriesWriter(const fs::path& path, std::size_t layers, double laye
   };
   std::map<std::string, Column> old;
   if (copy) {
-    h5::File previous(path, h5::Mode::ReadOnly);
-    std::vector<std::string> names;
-    for (const auto& l : kLayered) names.emplace_back(l.name);
-    for (const auto& scalar : kScalars) names.emplace_back(scalar.name);
-    for (const auto& name : names) {
-      const std::string group = "observables/" + name;
-      if (!h5::exists(previous.id(), group)) continue;
-      h5::Handle g(H5Gopen2(previous.id(), group.c_str(), H5P_DEFAULT), H5Gclose, "opening " + group);
-      old[name] = {h5::readDoubles(g.id(), "value"), h5::readDoubles(g.id(), "time"), h5::readIntegers(g.id(), "step")};
+    try {
+      h5::File previous(path, h5::Mode::ReadOnly);
+      std::vector<std::string> names;
+      for (const auto& l : kLayered) names.emplace_back(l.name);
+      for (const auto& scalar : kScalars) names.emplace_back(scalar.name);
+      for (const auto& name : names) {
+        const std::string group = "observables/" + name;
+        if (!h5::exists(previous.id(), group)) continue;
+        h5::Handle g(H5Gopen2(previous.id(), group.c_str(), H5P_DEFAULT), H5Gclose, "opening " + group);
+        old[name] = {h5::readDoubles(g.id(), "value"), h5::readDoubles(g.id(), "time"), h5::readIntegers(g.id(), "step")};
+      }
+    } catch (const h5::H5Error& e) {
+      throw DamagedFileError(path, e.problem, damageAdvice(path));
     }
   }
   m_file = std::make_unique<h5::File>(target, h5::Mode::Create);
@@ -360,15 +454,25 @@ void SeriesWriter::flush() {
 }
 
 SeriesColumn readSeries(const fs::path& path, const std::string& name) {
-  h5::File file(path, h5::Mode::ReadOnly);
-  const std::string group = "observables/" + name;
-  if (!h5::exists(file.id(), group)) throw FormatError(path.string() + ": no observable " + name);
-  h5::Handle g(H5Gopen2(file.id(), group.c_str(), H5P_DEFAULT), H5Gclose, "opening " + group);
-  SeriesColumn c;
-  c.value = h5::readDoubles(g.id(), "value");
-  c.time = h5::readDoubles(g.id(), "time");
-  c.columns = c.time.empty() ? 1 : c.value.size() / c.time.size();
-  return c;
+  try {
+    h5::File file(path, h5::Mode::ReadOnly);
+    const std::string group = "observables/" + name;
+    if (!h5::exists(file.id(), group)) throw FormatError(path.string() + ": no observable " + name);
+    h5::Handle g(H5Gopen2(file.id(), group.c_str(), H5P_DEFAULT), H5Gclose, "opening " + group);
+    SeriesColumn c;
+    const std::vector<std::size_t> shape = h5::shapeOf(g.id(), "value");
+    if (shape.empty() || shape.size() > 2) damaged("its dataset /" + group + "/value is not one row per sample");
+    c.value = h5::readDoubles(g.id(), "value");
+    c.time = h5::readDoubles(g.id(), "time", {0});
+    c.columns = shape.size() == 2 ? shape[1] : 1;
+    // A run killed mid-write may hold a row more in one dataset than in the other: keep the whole rows.
+    const std::size_t rows = std::min(c.time.size(), c.value.size() / std::max<std::size_t>(c.columns, 1));
+    c.time.resize(rows);
+    c.value.resize(rows * c.columns);
+    return c;
+  } catch (const h5::H5Error& e) {
+    throw DamagedFileError(path, e.problem, damageAdvice(path));
+  }
 }
 
 TrajectoryWriter::TrajectoryWriter(const fs::path& path, const core::Particles& p, const core::Box& box, bool resume,
@@ -379,13 +483,17 @@ TrajectoryWriter::TrajectoryWriter(const fs::path& path, const core::Particles& 
   std::vector<float> oldPosition, oldVelocity;
   std::vector<std::int64_t> oldSteps;
   if (copy) {
-    h5::File previous(path, h5::Mode::ReadOnly);
-    h5::Handle pos(H5Gopen2(previous.id(), "particles/all/position", H5P_DEFAULT), H5Gclose, "opening position");
-    h5::Handle vel(H5Gopen2(previous.id(), "particles/all/velocity", H5P_DEFAULT), H5Gclose, "opening velocity");
-    oldPosition = h5::readFloats(pos.id(), "value");
-    oldVelocity = h5::readFloats(vel.id(), "value");
-    oldSteps = h5::readIntegers(pos.id(), "step");
-    m_times = h5::readDoubles(pos.id(), "time");
+    try {
+      h5::File previous(path, h5::Mode::ReadOnly);
+      h5::Handle pos(H5Gopen2(previous.id(), "particles/all/position", H5P_DEFAULT), H5Gclose, "opening position");
+      h5::Handle vel(H5Gopen2(previous.id(), "particles/all/velocity", H5P_DEFAULT), H5Gclose, "opening velocity");
+      oldPosition = h5::readFloats(pos.id(), "value", {0, m_grains, 3});
+      oldVelocity = h5::readFloats(vel.id(), "value", {0, m_grains, 3});
+      oldSteps = h5::readIntegers(pos.id(), "step");
+      m_times = h5::readDoubles(pos.id(), "time");
+    } catch (const h5::H5Error& e) {
+      throw DamagedFileError(path, e.problem, damageAdvice(path));
+    }
     const std::size_t frame = 3 * m_grains;
     const std::size_t have = std::min({oldSteps.size(), m_times.size(), oldPosition.size() / std::max<std::size_t>(frame, 1),
                                        oldVelocity.size() / std::max<std::size_t>(frame, 1)});
@@ -505,53 +613,61 @@ void TrajectoryWriter::writeXdmf() const {
   writeTextAtomically(xdmf, out);
 }
 
-TrajectoryReader::TrajectoryReader(const fs::path& path) {
+TrajectoryReader::TrajectoryReader(const fs::path& path) : m_path(path) {
   if (!fs::exists(path)) {
     throw FormatError(path.string() + ": no trajectory: run the scene with output.frame_interval > 0 "
                       "(e.g. --set output.frame_interval=0.025)");
   }
-  m_file = std::make_unique<h5::File>(path, h5::Mode::ReadOnly);
-  if (!h5::exists(m_file->id(), "particles/all/position/value")) {
-    throw FormatError(path.string() + ": not a booming trajectory.h5 (no /particles/all/position/value)");
-  }
-  h5::Handle all(H5Gopen2(m_file->id(), "particles/all", H5P_DEFAULT), H5Gclose, "opening /particles/all");
-  h5::Handle pos(H5Gopen2(m_file->id(), "particles/all/position", H5P_DEFAULT), H5Gclose, "opening position");
-  h5::Handle box(H5Gopen2(m_file->id(), "particles/all/box", H5P_DEFAULT), H5Gclose, "opening the box");
-  m_radius = h5::readDoubles(all.id(), "radius");
-  m_fixed = h5::exists(all.id(), "fixed") ? h5::readIntegers(all.id(), "fixed") : std::vector<std::int64_t>(m_radius.size(), 0);
-  m_times = h5::readDoubles(pos.id(), "time");
-  m_steps = h5::readIntegers(pos.id(), "step");
-  const auto edges = h5::readDoubles(box.id(), "edges");
-  if (edges.size() == 3) {
+  try {
+    m_file = std::make_unique<h5::File>(path, h5::Mode::ReadOnly);
+    if (!h5::exists(m_file->id(), "particles/all/position/value")) {
+      throw FormatError(path.string() + ": not a booming trajectory.h5 (no /particles/all/position/value)");
+    }
+    h5::Handle all(H5Gopen2(m_file->id(), "particles/all", H5P_DEFAULT), H5Gclose, "opening /particles/all");
+    h5::Handle pos(H5Gopen2(m_file->id(), "particles/all/position", H5P_DEFAULT), H5Gclose, "opening position");
+    h5::Handle box(H5Gopen2(m_file->id(), "particles/all/box", H5P_DEFAULT), H5Gclose, "opening the box");
+    m_radius = h5::readDoubles(all.id(), "radius", {0});
+    const std::size_t n = m_radius.size();
+    m_fixed = h5::exists(all.id(), "fixed") ? h5::readIntegers(all.id(), "fixed", {n}) : std::vector<std::int64_t>(n, 0);
+    m_times = h5::readDoubles(pos.id(), "time", {0});
+    m_steps = h5::readIntegers(pos.id(), "step", {0});
+    const auto edges = h5::readDoubles(box.id(), "edges", {3});
     m_box.lx = edges[0];
     m_box.ly = edges[1];
     m_box.lz = edges[2];
+    // A run killed mid-write may hold more times than complete frames: keep the complete ones.
+    const std::vector<std::size_t> shape = h5::shapeOf(pos.id(), "value");
+    const std::vector<std::size_t> velocity = h5::shapeOf(m_file->id(), "particles/all/velocity/value");
+    if (shape.size() != 3 || shape[1] != n || shape[2] != 3 || velocity.size() != 3 || velocity[1] != n || velocity[2] != 3) {
+      damaged(fmt::format("its frames are not {} grains x 3 (position/value and velocity/value)", n));
+    }
+    m_times.resize(std::min({m_times.size(), m_steps.size(), shape[0], velocity[0]}));
+  } catch (const h5::H5Error& e) {
+    throw DamagedFileError(path, e.problem, damageAdvice(path));
   }
-  // A run killed mid-write may hold more times than complete frames: keep the complete ones.
-  h5::Handle value(H5Dopen2(pos.id(), "value", H5P_DEFAULT), H5Dclose, "opening position/value");
-  h5::Handle space(H5Dget_space(value.id()), H5Sclose, "reading the shape of position/value");
-  hsize_t dims[3] = {0, 0, 0};
-  H5Sget_simple_extent_dims(space.id(), dims, nullptr);
-  m_times.resize(std::min<std::size_t>(m_times.size(), dims[0]));
 }
 
 void TrajectoryReader::frame(std::size_t k, std::vector<float>& position, std::vector<float>& velocity) const {
   const std::size_t n = grains();
   position.resize(3 * n);
   velocity.resize(3 * n);
-  for (const auto& [name, out] : {std::pair<const char*, std::vector<float>*>{"particles/all/position/value", &position},
-                                  {"particles/all/velocity/value", &velocity}}) {
-    h5::Handle set(H5Dopen2(m_file->id(), name, H5P_DEFAULT), H5Dclose, std::string("opening ") + name);
-    h5::Handle space(H5Dget_space(set.id()), H5Sclose, "selecting a frame");
-    const hsize_t start[3] = {k, 0, 0};
-    const hsize_t count[3] = {1, n, 3};
-    if (H5Sselect_hyperslab(space.id(), H5S_SELECT_SET, start, nullptr, count, nullptr) < 0) {
-      throw h5::H5Error("HDF5: selecting frame " + std::to_string(k) + " failed");
+  try {
+    for (const auto& [name, out] : {std::pair<const char*, std::vector<float>*>{"particles/all/position/value", &position},
+                                    {"particles/all/velocity/value", &velocity}}) {
+      h5::Handle set(H5Dopen2(m_file->id(), name, H5P_DEFAULT), H5Dclose, std::string("opening ") + name);
+      h5::Handle space(H5Dget_space(set.id()), H5Sclose, "selecting a frame");
+      const hsize_t start[3] = {k, 0, 0};
+      const hsize_t count[3] = {1, n, 3};
+      if (H5Sselect_hyperslab(space.id(), H5S_SELECT_SET, start, nullptr, count, nullptr) < 0) {
+        damaged("selecting frame " + std::to_string(k) + " failed");
+      }
+      h5::Handle memory(H5Screate_simple(3, count, nullptr), H5Sclose, "creating a frame space");
+      if (H5Dread(set.id(), H5T_NATIVE_FLOAT, memory.id(), space.id(), H5P_DEFAULT, out->data()) < 0) {
+        damaged(fmt::format("frame {} of /{} does not read (bytes were overwritten)", k, name));
+      }
     }
-    h5::Handle memory(H5Screate_simple(3, count, nullptr), H5Sclose, "creating a frame space");
-    if (H5Dread(set.id(), H5T_NATIVE_FLOAT, memory.id(), space.id(), H5P_DEFAULT, out->data()) < 0) {
-      throw h5::H5Error(std::string("HDF5: reading frame ") + std::to_string(k) + " of " + name + " failed");
-    }
+  } catch (const h5::H5Error& e) {
+    throw DamagedFileError(m_path, e.problem, damageAdvice(m_path));
   }
 }
 

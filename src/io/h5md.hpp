@@ -14,6 +14,7 @@
 
 #include "core/engine.hpp"
 #include "core/observables.hpp"
+#include "io/errors.hpp"
 #include "io/h5.hpp"
 
 namespace booming::io {
@@ -31,10 +32,19 @@ struct SavedState {
   std::map<std::string, std::string> strings;  // the runner's words (stage, RNG state, ...)
 };
 
-// Writes `path` atomically (path.tmp, then rename).
+// Writes `path` atomically: path.tmp, synced to the disk, then renamed over `path`; the checkpoint it
+// replaces is kept as previousCheckpoint(path) (state.h5 -> state.prev.h5), so that both names hold a whole
+// checkpoint at every moment and a damaged last checkpoint costs one interval. Throws io::SystemError when
+// the system refuses (the temporary file is removed, the earlier checkpoints kept).
 void writeState(const std::filesystem::path& path, const SavedState& state);
-// Throws H5Error (or FormatError for a file that is not a booming state) naming the file.
+std::filesystem::path previousCheckpoint(const std::filesystem::path& path);
+// Throws DamagedFileError (truncated, a failing checksum, a missing or misshapen dataset, non-finite or
+// impossible values) or FormatError (not a booming state, an unknown format) naming the file.
 SavedState readState(const std::filesystem::path& path);
+
+// What to do about a damaged file of ours, from its name and folder (a run's checkpoints, its record, a
+// shipped prepared state, an analysis' spectrum.h5).
+std::string damageAdvice(const std::filesystem::path& file);
 
 // series.h5: /observables/<name>/{value, step, time}, in SWMR mode so readers can follow it. Resuming
 // from a checkpoint rewrites it with its first `keepRows` rows (a killed SWMR writer leaves a file that
@@ -79,7 +89,8 @@ class TrajectoryWriter {
   std::vector<std::uint32_t> m_byId;
 };
 
-// Reads trajectory.h5 frame by frame (grains in id order).
+// Reads trajectory.h5 frame by frame (grains in id order). Throws DamagedFileError when the file (or, in
+// frame(), that frame) does not read.
 class TrajectoryReader {
  public:
   explicit TrajectoryReader(const std::filesystem::path& path);
@@ -94,6 +105,7 @@ class TrajectoryReader {
   void frame(std::size_t k, std::vector<float>& position, std::vector<float>& velocity) const;
 
  private:
+  std::filesystem::path m_path;
   std::unique_ptr<h5::File> m_file;
   std::vector<double> m_times;
   std::vector<std::int64_t> m_steps;
@@ -102,7 +114,8 @@ class TrajectoryReader {
   core::Box m_box;
 };
 
-// Reads one observable's values of series.h5 (rows x columns, flattened) and its times.
+// Reads one observable's values of series.h5 (rows x columns, flattened) and its times (whole rows only).
+// Throws DamagedFileError, or FormatError when the observable is not there.
 struct SeriesColumn {
   std::vector<double> value;
   std::vector<double> time;

@@ -10,13 +10,9 @@
 #include <vector>
 
 #include "core/engine.hpp"
+#include "io/errors.hpp"
 
 namespace booming::io {
-
-// A malformed file: the message names the file, the line and what is wrong.
-struct FormatError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 struct LammpsData {
   core::Particles particles;  // in file order

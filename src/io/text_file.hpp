@@ -1,6 +1,7 @@
 #pragma once
 // Small text outputs (summary.json, analysis.json, sidecars, XDMF): written under a temporary name and
-// renamed, so a failure never leaves a half file; and one number read back from our own JSON files.
+// renamed, so a failure never leaves a half file; and one number read back from our own JSON files. Also the
+// steps of an atomic replacement that other writers share (sync, rename), failing with io::SystemError.
 
 #include <filesystem>
 #include <optional>
@@ -8,8 +9,17 @@
 
 namespace booming::io {
 
-// Throws std::runtime_error naming the file when the write fails.
+// Throws io::SystemError naming the file and the system's reason when the write fails (the temporary file
+// is removed; an earlier `path` is left as it was).
 void writeTextAtomically(const std::filesystem::path& path, const std::string& text);
+
+// Forces a written file's data to the disk (fsync), so that a rename after it never exposes a file whose
+// data a crash of the machine could still lose.
+void syncFile(const std::filesystem::path& path);
+// Forces a folder's entries (a rename into it) to the disk; best effort (some file systems refuse).
+void syncFolder(const std::filesystem::path& folder);
+// std::filesystem::rename, throwing io::SystemError.
+void renameFile(const std::filesystem::path& from, const std::filesystem::path& to);
 
 // The number after "key": in a JSON file written by booming (flat keys, one per line); nullopt when the
 // file or the key is missing.

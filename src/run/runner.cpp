@@ -68,7 +68,7 @@ void jitter(core::Particles& p, double amount, std::mt19937_64& rng) {
 }  // namespace
 
 std::vector<std::string> outputFiles() {
-  return {"summary.json", "state.h5", "series.h5", "trajectory.h5", "trajectory.xdmf"};
+  return {"summary.json", "state.h5", "state.prev.h5", "series.h5", "trajectory.h5", "trajectory.xdmf"};
 }
 
 struct Runner::Impl {
