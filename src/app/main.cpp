@@ -108,13 +108,18 @@ void printCost(const scene::Scene& s) {
 int runScene(const SceneRunOptions& o, int threads, bool threadsGiven) {
   run::StageProgress progress;
   if (!o.resume.empty()) {
-    if (!fs::exists(o.resume / "state.h5")) {
+    if (!fs::exists(o.resume / "state.h5") && !fs::exists(o.resume / "state.prev.h5")) {
       throw UsageError(fmt::format("{} holds no state.h5 checkpoint to resume from", o.resume.string()));
     }
     if (fs::exists(o.resume / "summary.json")) {
       throw UsageError(fmt::format("{} holds a finished run (summary.json): nothing to resume", o.resume.string()));
     }
     auto runner = run::Runner::resume(o.resume, &progress, threadsGiven ? threads : 0);
+    const run::ResumePoint& from = runner->resumedFrom();
+    if (!from.note.empty()) fmt::print("warning: {}\n", from.note);
+    fmt::print("resuming from {}{}: the {} stage at t = {:.4g} sqrt(d/g)\n", from.file.string(),
+               from.note.empty() ? "" : " (the checkpoint before it)", from.stage, from.time);
+    std::fflush(stdout);
     printResult(runner->run(), o.resume);
     return 0;
   }

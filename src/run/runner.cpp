@@ -99,6 +99,7 @@ struct Runner::Impl {
   double nextGood = 0.0;
   double stageResidual = std::numeric_limits<double>::quiet_NaN();
   double stageThroughput = std::numeric_limits<double>::quiet_NaN();
+  ResumePoint resumedFrom;
 
   double dtFor(double stiffness) const {
     return scene.timeStepAt(stiffness, lightest).dt;
@@ -545,11 +546,57 @@ Runner::Runner(scene::Scene scene, fs::path outDir, ProgressSink* progress) : m_
   }
 }
 
+namespace {
+
+// The checkpoint a resume starts from: state.h5, or, when it is damaged, state.prev.h5 (the damaged one is
+// moved aside, never read again nor overwritten).
+io::SavedState readCheckpoint(const fs::path& outDir, ResumePoint& from) {
+  const fs::path latest = outDir / "state.h5";
+  const fs::path previous = io::previousCheckpoint(latest);
+  if (!fs::exists(latest) && fs::exists(previous)) {
+    from.file = previous;
+    from.note = fmt::format("{} is missing", latest.string());
+    return io::readState(previous);
+  }
+  try {
+    from.file = latest;
+    return io::readState(latest);
+  } catch (const io::DamagedFileError& e) {
+    if (!fs::exists(previous)) {
+      throw io::DamagedFileError(latest, e.problem,
+                                 fmt::format("there is no earlier checkpoint ({}) to resume from: run the scene again "
+                                             "(booming run SCENE -o {} --force)",
+                                             previous.filename().string(), outDir.string()));
+    }
+    io::SavedState saved;
+    try {
+      saved = io::readState(previous);
+    } catch (const io::DamagedFileError& p) {
+      throw io::DamagedFileError(latest, fmt::format("{}; so is {} ({})", e.problem, previous.string(), p.problem),
+                                 fmt::format("nothing is left to resume from: run the scene again (booming run SCENE -o {} "
+                                             "--force)",
+                                             outDir.string()));
+    }
+    fs::path aside = outDir / "state.damaged.h5";
+    for (int k = 2; fs::exists(aside); ++k) aside = outDir / fmt::format("state.damaged-{}.h5", k);
+    io::renameFile(latest, aside);
+    from.file = previous;
+    from.note = fmt::format("{} is damaged ({}); it was moved to {}", latest.string(), e.problem, aside.string());
+    return saved;
+  }
+}
+
+}  // namespace
+
 std::unique_ptr<Runner> Runner::resume(const fs::path& outDir, ProgressSink* progress, std::int64_t threads) {
-  io::SavedState saved = io::readState(outDir / "state.h5");
+  ResumePoint from;
+  io::SavedState saved = readCheckpoint(outDir, from);
   auto impl = std::make_unique<Impl>();
   Impl& m = *impl;
-  m.scene = scene::parseScene(saved.scene, (outDir / "state.h5").string() + " (saved scene)");
+  from.time = saved.time;
+  from.stage = saved.strings.count("stage") ? saved.strings.at("stage") : "run";
+  m.resumedFrom = from;
+  m.scene = scene::parseScene(saved.scene, from.file.string() + " (saved scene)");
   if (threads > 0) m.scene.threads = threads;
   m.out = outDir;
   m.progress = progress;
@@ -599,6 +646,8 @@ Runner::~Runner() = default;
 RunResult Runner::run() { return m_impl->runAll(); }
 
 const scene::Scene& Runner::scene() const { return m_impl->scene; }
+
+const ResumePoint& Runner::resumedFrom() const { return m_impl->resumedFrom; }
 
 void Runner::setObserver(RunObserver* observer, int runStageThreads) {
   m_impl->follower = observer;

@@ -76,11 +76,21 @@ struct RunResult {
   std::int64_t rebuilds = 0;
 };
 
+// Where a resumed run started: the checkpoint read, its time and stage, and why it is not state.h5.
+struct ResumePoint {
+  std::filesystem::path file;
+  double time = 0.0;   // sqrt(d/g)
+  std::string stage;
+  std::string note;    // empty, or why the earlier checkpoint (state.prev.h5) was taken
+};
+
 class Runner {
  public:
   // A new run of `scene` into `outDir` (which must be free of a previous result: the caller checks).
   Runner(scene::Scene scene, std::filesystem::path outDir, ProgressSink* progress);
-  // Continues the run whose checkpoint is outDir/state.h5. Throws if there is none.
+  // Continues the run whose checkpoint is outDir/state.h5, or outDir/state.prev.h5 (one checkpoint earlier)
+  // when state.h5 is damaged (it is then moved to state.damaged.h5). Throws io::DamagedFileError when neither
+  // reads, io::FormatError when there is none.
   static std::unique_ptr<Runner> resume(const std::filesystem::path& outDir, ProgressSink* progress,
                                         std::int64_t threads = 0);
   ~Runner();
@@ -90,6 +100,8 @@ class Runner {
   // Runs every remaining stage, writes summary.json, and returns what was done.
   RunResult run();
   const scene::Scene& scene() const;
+  // After resume(): the checkpoint it started from.
+  const ResumePoint& resumedFrom() const;
   // Follows the run stage (not owned; null: none). Set before run(). runStageThreads > 0 runs the engine
   // with that many threads during the run stage (a live consumer on the other cores), the same results.
   void setObserver(RunObserver* observer, int runStageThreads = 0);
