@@ -383,10 +383,14 @@ Particles& Engine::editParticles() {
 }
 
 void Engine::restoreState(Particles particles, const std::vector<ContactHistory>& history, std::int64_t step,
-                          double time) {
+                          double time, const NeighbourList* list) {
   validateSetup(particles, m_box, m_config);
   m_particles = std::move(particles);
-  m_backend->setHistory(m_particles, history);
+  if (list) {
+    m_backend->restoreNeighbourList(m_particles, m_box, *list, history);
+  } else {
+    m_backend->setHistory(m_particles, history);
+  }
   m_step = step;
   m_time = time;
   m_forcesCurrent = true;
@@ -411,6 +415,8 @@ void Engine::startLedgerIfNeeded() {
 }
 
 std::vector<ContactHistory> Engine::history() const { return m_backend->history(m_particles); }
+
+std::optional<NeighbourList> Engine::neighbourList() const { return m_backend->neighbourList(); }
 
 void Engine::contactForces(std::vector<ContactForce>& out) const {
   out.clear();

@@ -108,6 +108,17 @@ struct ContactForce {
   std::array<double, 3> force{0.0, 0.0, 0.0};
 };
 
+// The Verlet backend's neighbour list as its last rebuild left it (grains in the particles' current order),
+// for a checkpoint taken where a run stops: a run restored with it steps exactly as the uninterrupted one,
+// where a rebuild would re-sort the grains and change the order of every force sum.
+struct NeighbourList {
+  std::vector<std::uint32_t> rowStart;  // N + 1: grain i's pairs are the slots [rowStart[i], rowStart[i + 1])
+  std::vector<std::uint32_t> partner;   // each slot's second grain j (> i)
+  std::vector<std::uint8_t> image;      // each slot's periodic image of j, code (ix + 1) 9 + (iy + 1) 3 + (iz + 1)
+  std::vector<float> hold;              // 3 per grain: the positions at the rebuild (the skin criterion's reference), d
+  double holdScale = 0.0;               // the largest |coordinate| then, d
+};
+
 struct EngineStats {
   std::uint64_t rebuilds = 0;  // neighbour-list builds so far
   std::size_t pairs = 0;       // pairs in the current neighbour list
@@ -144,6 +155,14 @@ class ForceBackend {
   virtual void setThreads(int /*threads*/) {}
   // Whether elasticEnergy() can be evaluated now (a deferred rebuild may have dropped the contact list).
   virtual bool energyReady() const { return true; }
+  // The current neighbour list; none for a backend without one, or while a rebuild is pending.
+  virtual std::optional<NeighbourList> neighbourList() const { return std::nullopt; }
+  // Takes a list saved by neighbourList() for the same grains in the same order, and the history (by grain id),
+  // instead of rebuilding at the next compute. Throws ParameterError when the list does not fit the grains.
+  virtual void restoreNeighbourList(const Particles& particles, const Box&, const NeighbourList&,
+                                    const std::vector<ContactHistory>& history) {
+    setHistory(particles, history);
+  }
 };
 
 class Engine {
@@ -182,9 +201,13 @@ class Engine {
   Particles& editParticles();
 
   // Replaces the whole state with a saved one whose force and torque arrays are those of the step it was
-  // saved at (a checkpoint): the run then continues exactly as if never stopped, with no setup pass.
+  // saved at (a checkpoint): the run then continues exactly as if never stopped, with no setup pass. Without
+  // `list` the next step rebuilds the neighbour list (as requestRebuild() makes a running engine do); with
+  // the list the engine held when the state was saved (neighbourList()), it continues with that one.
   void restoreState(Particles particles, const std::vector<ContactHistory>& history, std::int64_t step,
-                    double time);
+                    double time, const NeighbourList* list = nullptr);
+  // The neighbour list now (see NeighbourList); none for the reference backend or while a rebuild is pending.
+  std::optional<NeighbourList> neighbourList() const;
 
   std::vector<ContactHistory> history() const;
   // The contacts of the last force pass with their forces (see ContactForce); empty before the first step or

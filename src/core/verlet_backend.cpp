@@ -193,6 +193,68 @@ class VerletBackend final : public ForceBackend {
 
   bool energyReady() const override { return m_valid; }
 
+  std::optional<NeighbourList> neighbourList() const override {
+    if (!m_valid) return std::nullopt;
+    NeighbourList list;
+    list.rowStart = m_rowStart;
+    list.partner = m_pairJ;
+    list.image = m_pairImage;
+    list.hold.resize(3 * m_holdX.size());
+    for (std::size_t i = 0; i < m_holdX.size(); ++i) {
+      list.hold[3 * i] = m_holdX[i];
+      list.hold[3 * i + 1] = m_holdY[i];
+      list.hold[3 * i + 2] = m_holdZ[i];
+    }
+    list.holdScale = m_holdScale;
+    return list;
+  }
+
+  void restoreNeighbourList(const Particles& p, const Box& box, const NeighbourList& list,
+                            const std::vector<ContactHistory>& history) override {
+    const std::size_t n = p.size();
+    const std::size_t total = list.partner.size();
+    bool fits = list.rowStart.size() == n + 1 && list.image.size() == total && list.hold.size() == 3 * n &&
+                list.rowStart.front() == 0 && list.rowStart.back() == total && std::isfinite(list.holdScale);
+    for (std::size_t i = 0; fits && i < n; ++i) {
+      fits = list.rowStart[i] <= list.rowStart[i + 1];
+      for (std::uint32_t s = list.rowStart[i]; fits && s < list.rowStart[i + 1]; ++s) {
+        fits = list.partner[s] > i && list.partner[s] < n && list.image[s] < 27;
+      }
+    }
+    if (!fits) throw ParameterError("the saved neighbour list does not fit the saved grains");
+    m_rowStart = list.rowStart;
+    m_pairJ = list.partner;
+    m_pairImage = list.image;
+    m_pairI.resize(total);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::uint32_t s = m_rowStart[i]; s < m_rowStart[i + 1]; ++s) m_pairI[s] = static_cast<std::uint32_t>(i);
+    }
+    m_lastPairCount = total;
+    setImages(box);
+    m_holdX.resize(n);
+    m_holdY.resize(n);
+    m_holdZ.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      m_holdX[i] = list.hold[3 * i];
+      m_holdY[i] = list.hold[3 * i + 1];
+      m_holdZ[i] = list.hold[3 * i + 2];
+    }
+    m_holdScale = list.holdScale;
+    m_pendingHistory.clear();
+    m_carried.clear();
+    m_historyById.clear();
+    for (const auto& h : history) m_historyById.push_back({h.idA, h.idB, h.shear});
+    if (m_historyById.empty()) {
+      m_contactSlot.clear();
+      m_shearX.clear();
+      m_shearY.clear();
+      m_shearZ.clear();
+    } else {
+      attachHistory(p);
+    }
+    m_valid = true;
+  }
+
   EngineStats stats() const override {
     EngineStats s;
     s.rebuilds = m_rebuilds;
@@ -382,13 +444,8 @@ class VerletBackend final : public ForceBackend {
     }
   }
 
-  // Half list: every pair (i, j), i < j, closer than r_i + r_j + skin, except pairs of two fixed grains.
-  void buildPairs(const Particles& p, const Box& box) {
-    const std::size_t n = p.size();
-    m_pairI.clear();
-    m_pairJ.clear();
-    m_pairImage.clear();
-    m_rowStart.assign(n + 1, 0);
+  // The offsets of the 27 periodic images.
+  void setImages(const Box& box) {
     m_imageX = {};
     m_imageY = {};
     m_imageZ = {};
@@ -401,6 +458,16 @@ class VerletBackend final : public ForceBackend {
         }
       }
     }
+  }
+
+  // Half list: every pair (i, j), i < j, closer than r_i + r_j + skin, except pairs of two fixed grains.
+  void buildPairs(const Particles& p, const Box& box) {
+    const std::size_t n = p.size();
+    m_pairI.clear();
+    m_pairJ.clear();
+    m_pairImage.clear();
+    m_rowStart.assign(n + 1, 0);
+    setImages(box);
     const bool periodicZ = box.periodicZ();
     const int perLayer = m_cellsX * m_cellsY;
     // Rows are built in parallel, each thread over a contiguous range of grains into its own buffers,

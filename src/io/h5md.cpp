@@ -129,6 +129,17 @@ void writeStateFile(const fs::path& temporary, const SavedState& s) {
   for (const auto& [k, v] : s.numbers) h5::writeAttribute(numbers.id(), k, v);
   h5::Handle strings = h5::requireGroup(file.id(), "booming/strings");
   for (const auto& [k, v] : s.strings) h5::writeAttribute(strings.id(), k, v);
+  if (s.neighbours) {
+    h5::Handle list = h5::requireGroup(file.id(), "booming/neighbour_list");
+    h5::writeDataset(list.id(), "row_start", s.neighbours->rowStart);
+    h5::writeDataset(list.id(), "partner", s.neighbours->partner);
+    h5::writeDataset(list.id(), "image", s.neighbours->image);
+    h5::writeDataset(list.id(), "hold", s.neighbours->hold, 3);
+    h5::writeAttribute(list.id(), "hold_scale", s.neighbours->holdScale);
+    h5::writeAttribute(list.id(), "meaning", std::string("the Verlet list at its last rebuild, grains in the saved order: "
+                                                         "slots [row_start[i], row_start[i+1]) pair grain i with partner, "
+                                                         "across periodic image code image; hold: positions then (d)"));
+  }
   file.close();
 }
 
@@ -277,6 +288,16 @@ SavedState readStateFile(const fs::path& path) {
   for (const auto& name : attributeNames(numbers.id())) s.numbers[name] = h5::readDoubleAttribute(numbers.id(), name);
   h5::Handle strings(H5Gopen2(file.id(), "booming/strings", H5P_DEFAULT), H5Gclose, "opening /booming/strings");
   for (const auto& name : attributeNames(strings.id())) s.strings[name] = h5::readStringAttribute(strings.id(), name);
+  if (h5::exists(file.id(), "booming/neighbour_list")) {
+    h5::Handle list(H5Gopen2(file.id(), "booming/neighbour_list", H5P_DEFAULT), H5Gclose, "opening /booming/neighbour_list");
+    core::NeighbourList l;
+    l.rowStart = h5::readUnsigned(list.id(), "row_start", {n + 1});
+    l.partner = h5::readUnsigned(list.id(), "partner", {0});
+    l.image = h5::readBytes(list.id(), "image", {l.partner.size()});
+    l.hold = n == 0 ? std::vector<float>{} : h5::readFloats(list.id(), "hold", {n, 3});
+    l.holdScale = h5::readDoubleAttribute(list.id(), "hold_scale");
+    s.neighbours = std::move(l);
+  }
   return s;
 }
 

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,10 @@ struct SavedState {
   std::string scene;                           // the resolved scene, TOML
   std::map<std::string, double> numbers;       // the runner's counters (stage step, kn, dt, rows written, ...)
   std::map<std::string, std::string> strings;  // the runner's words (stage, RNG state, ...)
+  // The engine's neighbour list, saved where a run stops between two checkpoints (the resumed run continues
+  // with it, bit for bit); none in a periodic checkpoint, after which the running engine rebuilds as a
+  // resumed one does.
+  std::optional<core::NeighbourList> neighbours;
 };
 
 // Writes `path` atomically: path.tmp, synced to the disk, then renamed over `path`; the checkpoint it

@@ -628,7 +628,9 @@ std::unique_ptr<Runner> Runner::resume(const fs::path& outDir, ProgressSink* pro
   config.dt = number("dt");
   config.gravity = core::chuteGravity(m.thetaOf(m.stage));
   m.engine = std::make_unique<core::Engine>(saved.particles, saved.box, config);
-  m.engine->restoreState(std::move(saved.particles), saved.history, saved.step, saved.time);
+  // A checkpoint taken where a run stopped carries its neighbour list: the run continues with it.
+  m.engine->restoreState(std::move(saved.particles), saved.history, saved.step, saved.time,
+                         saved.neighbours ? &*saved.neighbours : nullptr);
   if (saved.numbers.count("ledger_gravity")) {
     core::EnergyLedger l;
     l.start = number("ledger_start");

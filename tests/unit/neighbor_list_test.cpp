@@ -356,3 +356,54 @@ TEST(NeighborList, RejectsABoxSmallerThanThreeCutoffs) {
     EXPECT_NE(std::string(e.what()).find("enlarge the box"), std::string::npos) << e.what();
   }
 }
+
+// A state saved between two chunks with the engine's neighbour list, and restored with it into a new engine,
+// continues bit for bit as the engine that never stopped (with an energy audit on); restored without it, the
+// new engine rebuilds and re-sorts, which changes the order of the force sums (so the comparison would see
+// a lost list).
+TEST(NeighborList, StateRestoredWithItsListContinuesBitForBit) {
+  Box box;
+  const Particles start = randomPacking(11, box, 0.05);
+  EngineConfig config = frictionalConfig(NeighborMethod::VerletList, 0.1);
+  config.energyAudit = true;
+  Engine through(start, box, config);
+  through.run(237);
+  const std::optional<NeighbourList> list = through.neighbourList();
+  ASSERT_TRUE(list.has_value());
+  const Particles saved = through.particles();
+  const auto history = through.history();
+  const EnergyLedger ledger = through.energyLedger();
+  const std::int64_t step = through.stepCount();
+  const double time = through.time();
+  through.run(500);
+
+  auto resumed = [&](bool withList) {
+    Engine e(saved, box, config);
+    e.restoreState(saved, history, step, time, withList ? &*list : nullptr);
+    e.restoreEnergyLedger(ledger);
+    e.run(500);
+    return e.particles();
+  };
+  const Particles exact = resumed(true);
+  const Particles rebuilt = resumed(false);
+  ASSERT_EQ(exact.size(), through.particles().size());
+  bool rebuiltDiffers = false;
+  std::map<std::int64_t, std::size_t> rebuiltIndex;
+  for (std::size_t i = 0; i < rebuilt.size(); ++i) rebuiltIndex[rebuilt.id[i]] = i;
+  for (std::size_t i = 0; i < exact.size(); ++i) {
+    const Particles& p = through.particles();
+    ASSERT_EQ(exact.id[i], p.id[i]);
+    ASSERT_EQ(exact.x[i], p.x[i]);
+    ASSERT_EQ(exact.vz[i], p.vz[i]);
+    ASSERT_EQ(exact.wx[i], p.wx[i]);
+    ASSERT_EQ(exact.fy[i], p.fy[i]);
+    const std::size_t k = rebuiltIndex.at(p.id[i]);
+    rebuiltDiffers = rebuiltDiffers || rebuilt.vz[k] != p.vz[i] || rebuilt.x[k] != p.x[i];
+  }
+  EXPECT_TRUE(rebuiltDiffers) << "a rebuild at the restore left every bit unchanged: this test cannot see a lost list";
+
+  NeighbourList bad = *list;
+  bad.partner.front() = static_cast<std::uint32_t>(saved.size());
+  Engine e(saved, box, config);
+  EXPECT_THROW(e.restoreState(saved, history, step, time, &bad), ParameterError);
+}
