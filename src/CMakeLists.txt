@@ -36,6 +36,7 @@ target_link_libraries(booming_scene PUBLIC booming_core PRIVATE tomlplusplus::to
 add_library(booming_run
   run/runner.cpp
   run/progress.cpp
+  run/stop_request.cpp
 )
 target_include_directories(booming_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(booming_run PUBLIC booming_scene booming_io PRIVATE fmt::fmt booming_options)

@@ -39,6 +39,7 @@
 #include "io/lammps_data.hpp"
 #include "io/text_file.hpp"
 #include "run/runner.hpp"
+#include "run/stop_request.hpp"
 #include "scene/scene.hpp"
 #include "sound/sonify.hpp"
 
@@ -106,6 +107,7 @@ void printCost(const scene::Scene& s) {
 }
 
 int runScene(const SceneRunOptions& o, int threads, bool threadsGiven) {
+  run::catchStopSignals();  // TERM, INT, HUP: the runner checkpoints at its next chunk and throws run::Stopped
   run::StageProgress progress;
   if (!o.resume.empty()) {
     if (!fs::exists(o.resume / "state.h5") && !fs::exists(o.resume / "state.prev.h5")) {
@@ -141,6 +143,11 @@ int runScene(const SceneRunOptions& o, int threads, bool threadsGiven) {
   }
   for (const auto& r : runs) {
     const fs::path out = root / r.folder;
+    if (const int signal = run::stopSignal()) {
+      throw run::Stopped(signal, fmt::format("{}: stopped before point {} of the sweep's {} ({}); the points before it "
+                                             "are finished in their folders",
+                                             run::signalName(signal), &r - runs.data() + 1, runs.size(), out.string()));
+    }
     if (runs.size() > 1) fmt::print("sweep: {} ({} of {})\n", r.folder, &r - runs.data() + 1, runs.size());
     run::Runner runner(r.scene, out, &progress);  // every parameter is checked before anything is written
     printCost(r.scene);
@@ -723,6 +730,9 @@ int main(int argc, char** argv) {
     }
 #endif
     if (dataCmd->parsed()) return runDataFile(data, threads);
+  } catch (const run::Stopped& e) {
+    fmt::print(stderr, "\n{}\n", e.what());
+    return run::stopExitCode(e.signal);
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return exitCodeFor(e);

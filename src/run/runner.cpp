@@ -16,6 +16,7 @@
 #include "io/h5md.hpp"
 #include "io/lammps_data.hpp"
 #include "io/text_file.hpp"
+#include "run/stop_request.hpp"
 
 namespace booming::run {
 
@@ -100,6 +101,15 @@ struct Runner::Impl {
   double stageResidual = std::numeric_limits<double>::quiet_NaN();
   double stageThroughput = std::numeric_limits<double>::quiet_NaN();
   ResumePoint resumedFrom;
+  std::int64_t checkpointStep = -1;  // the step of the last periodic checkpoint
+  // The stage segment under way (timed()): what a checkpoint adds to its stage's report, so that a run resumed
+  // from it reports the whole stage.
+  struct Segment {
+    bool open = false;
+    std::int64_t step = 0;
+    double time = 0.0;
+    std::chrono::steady_clock::time_point start;
+  } segment;
 
   double dtFor(double stiffness) const {
     return scene.timeStepAt(stiffness, lightest).dt;
@@ -133,6 +143,7 @@ struct Runner::Impl {
     if (series) series->flush();
     if (trajectory) trajectory->flush();
     io::writeState(out / "state.h5", makeState());
+    checkpointStep = engine->stepCount();
     // The continuing run rebuilds its lists exactly as a run resumed from this file does.
     engine->requestRebuild();
   }
@@ -169,7 +180,16 @@ struct Runner::Impl {
         s.numbers["ledger_tangential"] = l.tangential;
       }
     }
-    for (const auto& [name, r] : reports) {
+    std::map<std::string, StageReport> saved = reports;
+    if (segment.open) {
+      StageReport& r = saved[stage];
+      r.steps += engine->stepCount() - segment.step;
+      r.simulatedTime += engine->time() - segment.time;
+      r.wallSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - segment.start).count();
+      r.kn = kn;
+      r.dt = engine->config().dt;
+    }
+    for (const auto& [name, r] : saved) {
       s.numbers["report_" + name + "_steps"] = static_cast<double>(r.steps);
       s.numbers["report_" + name + "_time"] = r.simulatedTime;
       s.numbers["report_" + name + "_wall"] = r.wallSeconds;
@@ -252,6 +272,40 @@ struct Runner::Impl {
     checkpoint();
   }
 
+  // --- a stop asked for by a signal (run/stop_request.hpp) ---------------------------------------------
+  // Polled between chunks: the state at this chunk boundary is saved with the engine's neighbour list (the
+  // resumed run then steps exactly as this one would have), the series and trajectory flushed and closed.
+  void stopIfAsked() {
+    const int signal = stopSignal();
+    if (signal == 0) return;
+    // A periodic checkpoint at this very step is the one to resume from (the engine rebuilds after it, as the
+    // resumed run will).
+    if (checkpointStep == engine->stepCount()) stopped(signal);
+    io::SavedState s = makeState();
+    s.neighbours = engine->neighbourList();  // none while a rebuild is pending: the resumed run rebuilds too
+    if (series) series->flush();
+    if (trajectory) trajectory->flush();
+    io::writeState(out / "state.h5", s);
+    stopped(signal);
+  }
+
+  // The checkpoint for this moment is written: closes the files and says what they hold.
+  [[noreturn]] void stopped(int signal) {
+    series.reset();
+    trajectory.reset();
+    std::string record;
+    if (stage == "run" || seriesRows > 0) {
+      record = fmt::format("; series.h5 holds {} samples{}", seriesRows,
+                           scene.frameInterval > 0.0 ? fmt::format(" and trajectory.h5 {} frames", frames) : std::string());
+    }
+    const std::string folder = (out.has_filename() ? out : out.parent_path()).string();
+    throw Stopped(signal, fmt::format("{}: stopped at t = {:.4g} sqrt(d/g) in the {} stage and saved in {}: the checkpoint "
+                                      "state.h5 at this step (and state.prev.h5, the one before it){}. Continue with: "
+                                      "booming run --resume {}",
+                                      signalName(signal), engine->time(), stage == "done" ? "last" : stage, folder,
+                                      record, folder));
+  }
+
   // Grains that reached the floor height through a hole in the base join the base.
   void fixFallen() { core::fixFallenGrains(*engine, scene.fixGap); }
 
@@ -270,7 +324,9 @@ struct Runner::Impl {
     if (progress) progress->beginStage(name, total, static_cast<std::int64_t>(engine->particles().size()));
     if (stageStep == 0) engine->resetEnergyLedger();  // each stage's own balance (a resumed stage continues its own)
     stageResidual = stageThroughput = std::numeric_limits<double>::quiet_NaN();
+    segment = {true, step0, time0, start};
     body();
+    segment.open = false;
     if (progress) progress->endStage(engine->time());
     StageReport& r = report(name);
     r.steps += engine->stepCount() - step0;
@@ -298,6 +354,7 @@ struct Runner::Impl {
         settled = ke < scene.settleEnergy ? settled + 1 : 0;
         if (progress) progress->update(stageStep, engine->time());
         maybeCheckpoint();
+        stopIfAsked();
       }
       core::fixGrainsNearFloor(engine->editParticles(), 0.0, scene.fixGap);
       engine->setFloor(std::nullopt);
@@ -317,6 +374,7 @@ struct Runner::Impl {
         fixFallen();
         if (progress) progress->update(stageStep, engine->time());
         maybeCheckpoint();
+        stopIfAsked();
       }
     });
   }
@@ -344,6 +402,7 @@ struct Runner::Impl {
         fixFallen();
         if (progress) progress->update(stageStep, engine->time());
         maybeCheckpoint();
+        stopIfAsked();
       }
     });
     setStiffness(to);
@@ -418,6 +477,7 @@ struct Runner::Impl {
         }
         if (progress) progress->update(stageStep, engine->time());
         maybeCheckpoint(ledger);
+        stopIfAsked();
       }
     });
     if (followerThreads > 0) engine->setThreads(static_cast<int>(scene.threads));
@@ -435,6 +495,7 @@ struct Runner::Impl {
       settled = 0;
       resumedRunStage = false;
       checkpoint();
+      if (stage != "done" && stopSignal() != 0) stopped(stopSignal());  // this stage-end checkpoint is the one to resume
     }
     if (series) series->flush();
     if (trajectory) trajectory->flush();
