@@ -69,6 +69,9 @@ if(BOOMING_BUILD_APP)
     set_tests_properties(cli.hertz PROPERTIES LABELS unit)
     add_test(NAME cli.render_video COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_video_test.sh $<TARGET_FILE:booming>)
     set_tests_properties(cli.render_video PROPERTIES LABELS render PROCESSORS 2)
+    add_test(NAME cli.stop_render_and_explore COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/signal_render_explore_test.sh
+                                                      $<TARGET_FILE:booming>)
+    set_tests_properties(cli.stop_render_and_explore PROPERTIES LABELS render)
     # The explorer: a window under Xvfb driven by xdotool, a browser (headless Chromium through ChromeDriver),
     # a scripted demo into a video.
     add_test(NAME cli.explore_window COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/explore_window_test.sh $<TARGET_FILE:booming>)

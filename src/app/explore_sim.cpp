@@ -9,6 +9,7 @@
 #include "core/protocol.hpp"
 #include "io/h5md.hpp"
 #include "run/runner.hpp"
+#include "run/stop_request.hpp"
 
 namespace booming::app {
 
@@ -25,9 +26,10 @@ constexpr double kPublishSeconds = 1.0 / 60.0;
 class StatusSink : public run::ProgressSink {
  public:
   StatusSink(std::mutex& mutex, SimStatus& status) : m_mutex(mutex), m_status(status) {}
+  void setNote(const std::string& note) { m_note = note; }
   void beginStage(const std::string& stage, std::int64_t totalSteps, std::int64_t) override {
     const std::lock_guard lock(m_mutex);
-    m_status.phase = "preparing the bed: " + stage;
+    m_status.phase = "preparing the bed" + m_note + ": " + stage;
     m_status.fraction = 0.0;
     m_total = std::max<std::int64_t>(1, totalSteps);
   }
@@ -40,6 +42,7 @@ class StatusSink : public run::ProgressSink {
  private:
   std::mutex& m_mutex;
   SimStatus& m_status;
+  std::string m_note;
   std::int64_t m_total = 1;
 };
 
@@ -50,7 +53,9 @@ Simulation::Simulation(scene::Scene scene, fs::path prepared, int threads)
   m_thread = std::thread([this] { main(); });
 }
 
-Simulation::~Simulation() {
+Simulation::~Simulation() { stop(); }
+
+void Simulation::stop() {
   {
     const std::lock_guard lock(m_mutex);
     m_quit = true;
@@ -58,6 +63,26 @@ Simulation::~Simulation() {
   m_wake.notify_all();
   if (m_thread.joinable()) m_thread.join();
 }
+
+void Simulation::save(const fs::path& file) const {
+  if (m_thread.joinable()) throw std::logic_error("Simulation::save needs the thread stopped (stop())");
+  if (!m_engine) throw std::logic_error("Simulation::save: the bed was never prepared");
+  io::SavedState s;
+  s.particles = m_engine->particles();
+  s.box = m_engine->box();
+  s.history = m_engine->history();
+  s.step = m_engine->stepCount();
+  s.time = m_engine->time();
+  s.scene = scene::toToml(m_scene);
+  s.strings["stage"] = "done";  // a scene starting from it (start.from = "state") runs its run stage
+  s.numbers["kn"] = m_kn;
+  s.numbers["theta"] = m_theta;
+  s.numbers["dt"] = m_engine->config().dt;
+  io::writeState(file, s);
+}
+
+double Simulation::liveTheta() const { return m_theta; }
+double Simulation::liveKn() const { return m_kn; }
 
 void Simulation::send(const SimCommand& command) {
   {
@@ -113,21 +138,40 @@ void Simulation::prepare() {
   if (m_threads > 0) prep.threads = m_threads;
   const fs::path state = m_prepared / "state.h5";
   bool cached = false;
+  bool unfinished = false;  // this scene's preparation, stopped by a signal (or killed) at a checkpoint
+  std::string damaged;      // the cache is the explorer's own: a damaged one is prepared again, and said so
   if (fs::exists(state)) {
     try {
       const io::SavedState saved = io::readState(state);
       scene::Scene again = prep;
       again.threads = scene::parseScene(saved.scene, state.string()).threads;
-      cached = saved.scene == scene::toToml(again) && saved.strings.count("stage") && saved.strings.at("stage") == "done";
+      const bool same = saved.scene == scene::toToml(again);
+      const bool done = saved.strings.count("stage") && saved.strings.at("stage") == "done";
+      cached = same && done;
+      unfinished = same && !done;
+    } catch (const io::DamagedFileError& e) {
+      damaged = " (the cached one was damaged: " + e.problem + ")";
     } catch (const std::exception&) {
       cached = false;
     }
   }
   if (!cached) {
-    fs::remove_all(m_prepared);  // the explorer's own cache: a different scene's preparation
     StatusSink sink(m_mutex, m_status);
-    run::Runner runner(prep, m_prepared, &sink);
-    runner.run();
+    try {
+      if (unfinished) {
+        auto runner = run::Runner::resume(m_prepared, &sink, prep.threads);
+        sink.setNote(fmt::format(" (continued from t = {:.4g})", runner->resumedFrom().time));
+        runner->run();
+      } else {
+        fs::remove_all(m_prepared);  // the explorer's own cache: a different scene's preparation
+        sink.setNote(damaged);
+        run::Runner runner(prep, m_prepared, &sink);
+        runner.run();
+      }
+    } catch (const run::Stopped& stop) {
+      throw run::Stopped(stop.signal, stop.saved + " (the explorer's preparation of the bed)",
+                         "booming explore with the same scene and options (the preparation continues from it)");
+    }
   }
   io::SavedState saved = io::readState(state);
   m_lightest = core::lightestMass(saved.particles);

@@ -4,7 +4,8 @@
 // commands between chunks of steps: play, pause, step, speed, theta (the chute re-tilts at once) and kn
 // (reached by the protocol's geometric ramp, at most a factor 1.25 per 0.25 sqrt(d/g), gamma_n and dt
 // following: never a sudden jump). The UI thread takes snapshots (the grains as floats, the series rows since
-// the last snapshot); it never touches the engine. No rendering, UI or encoder here.
+// the last snapshot); it never touches the engine. A preparation stopped by a signal (run/stop_request.hpp)
+// is continued by the next start with the same scene. No rendering, UI or encoder here.
 #include <condition_variable>
 #include <exception>
 #include <cstdint>
@@ -72,6 +73,13 @@ class Simulation {
   SimStatus status() const;
   // Lockstep (scripted demos): the thread stops at this simulated time until it is raised (inf: free run).
   void setLimit(double time);
+  // Stops the thread once its chunk of steps is done (idempotent); the engine is then still there to save.
+  void stop();
+  // After stop(): the bed as it is now, written as a state.h5 that a scene can start from (start.from =
+  // "state"), with the theta and kn it has now (liveTheta(), liveKn()).
+  void save(const std::filesystem::path& file) const;
+  double liveTheta() const;  // degrees, after stop()
+  double liveKn() const;     // mg/d, after stop()
   // Valid once ready.
   const scene::Scene& scene() const { return m_scene; }
   core::Box box() const;

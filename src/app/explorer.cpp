@@ -23,6 +23,7 @@
 #include "app/explore_sim.hpp"
 #include "app/live_view.hpp"
 #include "run/progress.hpp"
+#include "run/stop_request.hpp"
 #include "backends/imgui_impl_sdl.h"
 #include "io/text_file.hpp"
 #include "render/jpeg.hpp"
@@ -136,6 +137,7 @@ class Explorer {
 
   FrameComposer& composer() { return *m_composer; }
   bool quit() const { return m_quit; }
+  const std::vector<std::string>& records() const { return m_records; }
   void requestQuit() { m_quit = true; }
   std::int64_t frames() const { return m_frames; }
   double simTime() const { return m_snap.time; }
@@ -1008,6 +1010,13 @@ int runScript(const ExploreOptions& o) {
   const auto started = Clock::now();
   run::ProgressBar progress("demo", total, 0);
   for (std::int64_t k = 0; k < total; ++k) {
+    if (const int signal = run::stopSignal()) {
+      ex.stopRecording();
+      throw run::Stopped(signal,
+                         fmt::format("{}: the demo stopped after {} of its {} frames; their video is closed in {}",
+                                     run::signalName(signal), k, total, out.string()),
+                         "booming explore --script " + o.script.string() + " --force (a demo plays from its start)");
+    }
     const double now = static_cast<double>(k) / script.fps;
     while (next < script.actions.size() && script.actions[next].at <= now + 1e-9) {
       const ScriptAction& a = script.actions[next++];
@@ -1047,7 +1056,34 @@ int runScript(const ExploreOptions& o) {
 
 }  // namespace
 
+// After a stop signal in the explorer's loop: the records closed, the bed saved where a scene can start from
+// it, and the command that does.
+[[noreturn]] void stopExplorer(int signal, Simulation& sim, const Explorer& ex, const ExploreOptions& o,
+                               const scene::Scene& s) {
+  sim.stop();  // its chunk of steps finished
+  const fs::path file = o.output / "stopped" / (s.name + ".h5");
+  fs::create_directories(file.parent_path());
+  sim.save(file);
+  std::string records;
+  for (const auto& r : ex.records()) records += (records.empty() ? "" : ", ") + r;
+  std::string overrides;
+  for (const auto& a : o.overrides) overrides += " --set " + a;
+  // Its own scene name: the preparation cached for this scene stays as it is.
+  const std::string resume = fmt::format(
+      "booming explore {}{} --set start.from=state --set start.file={} --set run.theta={:g} --set contact.kn={:g} "
+      "--set scene.name={}-stopped{}",
+      o.source, overrides, fs::absolute(file).string(), sim.liveTheta(), sim.liveKn(), s.name,
+      o.output == ExploreOptions{}.output ? std::string() : " -o " + o.output.string());
+  throw run::Stopped(signal,
+                     fmt::format("{}: the explorer stopped at t = {:.4g} sqrt(d/g) and saved the bed (theta = {:g} degrees, "
+                                 "kn = {:g}) in {}{}",
+                                 run::signalName(signal), ex.simTime(), sim.liveTheta(), sim.liveKn(), file.string(),
+                                 records.empty() ? std::string() : "; its records are closed: " + records),
+                     resume);
+}
+
 int exploreCommand(const ExploreOptions& o) {
+  run::catchStopSignals();  // TERM, INT, HUP: the records are closed and the bed saved (a preparation checkpointed)
   if (!o.script.empty()) return runScript(o);
   int width = 0, height = 0;
   parseSize(o.size, width, height);
@@ -1089,7 +1125,7 @@ int exploreCommand(const ExploreOptions& o) {
   auto last = Clock::now(), lastState = Clock::now() - std::chrono::seconds(1);
   std::vector<std::uint8_t> encoded;
   constexpr double kMinFrame = 1.0 / 60.0;  // at most 60 frames/s: the rest of the core is the simulation's
-  while (!ex.quit()) {
+  while (!ex.quit() && run::stopSignal() == 0) {
     if (win && !win->pump([&](float x, float y) { ex.notePress(x, y); })) break;
     const double dt = std::max(1e-4, seconds(last));
     last = Clock::now();
@@ -1115,6 +1151,7 @@ int exploreCommand(const ExploreOptions& o) {
   ex.stopRecording();
   const std::string state = ex.stateJson();
   if (!o.stateFile.empty()) io::writeTextAtomically(o.stateFile, state);
+  if (const int signal = run::stopSignal()) stopExplorer(signal, sim, ex, o, s);
   fmt::print("explore: {} frames in {:.1f} s, {:.1f} frames/s on average, 5th percentile {:.1f} over the last 60 s\n",
              ex.frames(), seconds(started), ex.fpsMean(), ex.fpsPercentile5());
   return 0;

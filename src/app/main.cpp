@@ -144,9 +144,11 @@ int runScene(const SceneRunOptions& o, int threads, bool threadsGiven) {
   for (const auto& r : runs) {
     const fs::path out = root / r.folder;
     if (const int signal = run::stopSignal()) {
-      throw run::Stopped(signal, fmt::format("{}: stopped before point {} of the sweep's {} ({}); the points before it "
-                                             "are finished in their folders",
-                                             run::signalName(signal), &r - runs.data() + 1, runs.size(), out.string()));
+      throw run::Stopped(signal,
+                         fmt::format("{}: stopped before point {} of the sweep's {} ({}); the points before it are finished "
+                                     "in their folders",
+                                     run::signalName(signal), &r - runs.data() + 1, runs.size(), out.string()),
+                         "");
     }
     if (runs.size() > 1) fmt::print("sweep: {} ({} of {})\n", r.folder, &r - runs.data() + 1, runs.size());
     run::Runner runner(r.scene, out, &progress);  // every parameter is checked before anything is written

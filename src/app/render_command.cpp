@@ -23,6 +23,7 @@
 #include "render/sphere_renderer.hpp"
 #include "render/video_encoder.hpp"
 #include "run/runner.hpp"
+#include "run/stop_request.hpp"
 #include "scene/scene.hpp"
 #include "sound/sonify.hpp"
 #include "ui/imgui_gl.hpp"
@@ -399,6 +400,7 @@ int renderScene(const RenderOptions& o) {
     throw render::RenderError("the scene '" + s.name + "' writes no frames: set output.frame_interval (e.g. --set "
                               "output.frame_interval=0.025, 8 or more frames per period of the mode)");
   }
+  run::catchStopSignals();  // TERM, INT, HUP: the run checkpoints at its next chunk, the video is closed
   run::StageProgress progress;
   run::Runner runner(s, dir, &progress);  // every parameter is checked before anything is written
   fs::create_directories(dir);
@@ -504,6 +506,22 @@ int renderScene(const RenderOptions& o) {
     fmt::print("pipeline: {} frames drawn and encoded beside the simulation: render thread busy {:.1f} s; "
                "run stage {:.1f} s; whole job {:.1f} s\n",
                facts.frames, renderBusy, runStage, wall);
+  } catch (const run::Stopped& stop) {
+    // The run saved its checkpoint: the frames drawn so far become a whole video (encoder finished, sidecar).
+    LiveFrame end;
+    end.last = true;
+    queue.push(std::move(end));
+    renderThread.join();
+    if (auto e = queue.error()) std::rethrow_exception(e);
+    std::string video = "; no frame was drawn yet, so no video was written";
+    if (facts.frames > 0) {
+      writeSidecar(o, width, height, facts);
+      video = fmt::format("; the video of the {} frames drawn so far (t = {:.4g} to {:.4g}) is closed in {} with its .json",
+                          facts.frames, facts.t0, facts.t1, out.string());
+    }
+    throw run::Stopped(stop.signal, stop.saved + video,
+                       stop.resume + ", then the whole video: booming render " + dir.string() +
+                           (o.output.empty() ? std::string() : " -o " + out.string()) + " --force");
   } catch (...) {
     if (renderThread.joinable()) {
       LiveFrame end;

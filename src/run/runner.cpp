@@ -299,11 +299,11 @@ struct Runner::Impl {
                            scene.frameInterval > 0.0 ? fmt::format(" and trajectory.h5 {} frames", frames) : std::string());
     }
     const std::string folder = (out.has_filename() ? out : out.parent_path()).string();
-    throw Stopped(signal, fmt::format("{}: stopped at t = {:.4g} sqrt(d/g) in the {} stage and saved in {}: the checkpoint "
-                                      "state.h5 at this step (and state.prev.h5, the one before it){}. Continue with: "
-                                      "booming run --resume {}",
-                                      signalName(signal), engine->time(), stage == "done" ? "last" : stage, folder,
-                                      record, folder));
+    throw Stopped(signal,
+                  fmt::format("{}: stopped at t = {:.4g} sqrt(d/g) in the {} stage and saved in {}: the checkpoint state.h5 "
+                              "at this step (and state.prev.h5, the one before it){}",
+                              signalName(signal), engine->time(), stage == "done" ? "last" : stage, folder, record),
+                  "booming run --resume " + folder);
   }
 
   // Grains that reached the floor height through a hole in the base join the base.

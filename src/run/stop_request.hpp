@@ -20,11 +20,17 @@ std::string signalName(int signal);
 // The exit code of a process stopped by `signal`: 128 + its number (SIGHUP 129, SIGINT 130, SIGTERM 143).
 int stopExitCode(int signal);
 
-// A run stopped by a signal after its checkpoint was written: the message says what was saved and how to go
-// on; the CLI prints it and exits with stopExitCode(signal).
+// A run stopped by a signal after its checkpoint was written: what was saved and the command that goes on
+// from it (the message joins them); the CLI prints it and exits with stopExitCode(signal).
 struct Stopped : std::runtime_error {
-  Stopped(int signal, const std::string& message) : std::runtime_error(message), signal(signal) {}
+  Stopped(int signal, const std::string& saved, const std::string& resume)
+      : std::runtime_error(resume.empty() ? saved : saved + ". Continue with: " + resume),
+        signal(signal),
+        saved(saved),
+        resume(resume) {}
   int signal;
+  std::string saved;
+  std::string resume;
 };
 
 }  // namespace booming::run

@@ -3,7 +3,7 @@
 # neighbour list, between two periodic checkpoints), closes series.h5 and trajectory.h5, says what it saved
 # and how to resume, and exits 143, 130, 129; resumed, it ends bit for bit where an uninterrupted run ends
 # (state.h5, series.h5 and trajectory.h5 compared dataset by dataset with h5py). A second signal ends the
-# process at once, leaving its files readable.
+# process at once, leaving its files readable (and resumable) as a kill does.
 set -euo pipefail
 booming=$1
 work=$(mktemp -d)
@@ -87,17 +87,23 @@ PY
   compare "$work/whole" "$dir" || fail=1
 done
 
-# Two signals: the second ends the process at once.
+# Two signals: the second ends the process at once, by that signal. (Two of the same kind sent at once may
+# merge into one, as the kernel queues one pending standard signal of each kind: TERM, then INT.)
 dir="$work/twice"
 "$booming" --threads 1 run teaching-demo "${small[@]}" -o "$dir" > "$dir.log" 2>&1 &
 pid=$!
 wait_for "$dir" run 300
 kill -TERM $pid
-kill -TERM $pid
+kill -INT $pid
 set +e
 wait $pid
 got=$?
 set -e
-if [ "$got" -ne 143 ]; then echo "FAILED: two SIGTERMs: exit $got (wanted 143)"; fail=1; fi
-h5dump -H "$dir/series.h5" > /dev/null || { echo "FAILED: two SIGTERMs left series.h5 unreadable"; fail=1; }
+if [ "$got" -ne 130 ]; then echo "FAILED: SIGTERM then SIGINT: exit $got (wanted 130, by SIGINT)"; fail=1; fi
+grep -q "a second signal: stopping at once" "$dir.log" || { echo "FAILED: two signals: $(tail -c 400 "$dir.log")"; fail=1; }
+# As after a kill: series.h5 reads up to its last flush (as a SWMR reader), and the run resumes from state.h5.
+"$py" -c 'import h5py, sys; h5py.File(sys.argv[1], "r", swmr=True)["observables/vz_bed/value"][()]' "$dir/series.h5" ||
+  { echo "FAILED: two signals left series.h5 unreadable"; fail=1; }
+"$booming" --threads 1 run --resume "$dir" > "$dir-resume.log" 2>&1 || { echo "FAILED: two signals: no resume"; fail=1; }
+compare "$work/whole" "$dir" || fail=1
 exit $fail
