@@ -5,7 +5,8 @@
 namespace booming::render {
 
 std::string avError(int code);
-// Throws EncodeError("libav: WHAT failed: REASON") when code < 0.
+// Throws EncodeError("libav: WHAT failed: REASON") when code < 0, with its systemError set when the reason is
+// the operating system's (no space, no permission, a read-only or vanished folder).
 void checkAv(int code, const std::string& what);
 
 }  // namespace booming::render

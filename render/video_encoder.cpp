@@ -2,6 +2,7 @@
 
 #include "av_check.hpp"
 
+#include <cerrno>
 #include <condition_variable>
 #include <deque>
 #include <exception>
@@ -25,7 +26,12 @@ std::string avError(int code) {
 }
 
 void checkAv(int code, const std::string& what) {
-  if (code < 0) throw EncodeError("libav: " + what + " failed: " + avError(code));
+  if (code >= 0) return;
+  int system = 0;
+  for (const int e : {ENOSPC, EDQUOT, EACCES, EPERM, EROFS, ENOENT, EIO}) {
+    if (code == AVERROR(e)) system = e;
+  }
+  throw EncodeError("libav: " + what + " failed: " + avError(code), system);
 }
 
 struct VideoEncoder::State {
@@ -44,6 +50,7 @@ struct VideoEncoder::State {
   bool lateAudio = false;
   std::size_t audioDone = 0;
   std::int64_t encoded = 0;  // video frames sent to the encoder
+  std::string file;          // the file being written, for messages
 
   ~State() {
     av_frame_free(&audioFrame);
@@ -66,7 +73,7 @@ struct VideoEncoder::State {
       checkAv(r, "encoding");
       av_packet_rescale_ts(packet, c->time_base, s->time_base);
       packet->stream_index = s->index;
-      checkAv(av_interleaved_write_frame(format, packet), "writing a packet");
+      checkAv(av_interleaved_write_frame(format, packet), "writing a packet to " + file);
     }
   }
 
@@ -140,6 +147,7 @@ struct VideoEncoder::Worker {
 
 VideoEncoder::VideoEncoder(const std::filesystem::path& path, const VideoSettings& s)
     : m_state(std::make_unique<State>()), m_path(path), m_temporary(path.string() + ".tmp.mp4") {
+  m_state->file = m_temporary.string();
   if (s.width < 16 || s.height < 16 || s.width % 2 || s.height % 2) {
     throw EncodeError("the video size must be even and at least 16x16, not " + std::to_string(s.width) + "x" +
                       std::to_string(s.height));
@@ -264,9 +272,14 @@ void VideoEncoder::finish(const std::vector<float>* lateAudio) {
     st.encodeAudio(st.audio->size(), true);
     st.drainCodec(st.audioCodec, st.audioStream, true);
   }
-  checkAv(av_write_trailer(st.format), "writing the MP4 index");
+  checkAv(av_write_trailer(st.format), "writing the MP4 index of " + m_temporary.string());
   checkAv(avio_closep(&st.format->pb), "closing " + m_temporary.string());
-  std::filesystem::rename(m_temporary, m_path);
+  std::error_code renamed;
+  std::filesystem::rename(m_temporary, m_path, renamed);
+  if (renamed) {
+    throw EncodeError("renaming " + m_temporary.string() + " to " + m_path.string() + " failed: " + renamed.message(),
+                      renamed.value());
+  }
   m_finished = true;
 }
 

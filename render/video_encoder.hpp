@@ -14,7 +14,10 @@
 namespace booming::render {
 
 struct EncodeError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  // `systemError`: the errno when the operating system refused (no space, no permission, ...), else 0.
+  explicit EncodeError(const std::string& message, int systemError = 0)
+      : std::runtime_error(message), systemError(systemError) {}
+  int systemError = 0;
 };
 
 struct VideoSettings {

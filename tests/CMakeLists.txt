@@ -61,6 +61,8 @@ if(BOOMING_BUILD_APP)
   set_tests_properties(cli.resume_after_kill PROPERTIES LABELS physics PROCESSORS 2)
   add_test(NAME cli.stop_on_signal COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/signal_test.sh $<TARGET_FILE:booming>)
   set_tests_properties(cli.stop_on_signal PROPERTIES LABELS physics)
+  add_test(NAME cli.os_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/os_errors_test.sh $<TARGET_FILE:booming>)
+  set_tests_properties(cli.os_errors PROPERTIES LABELS physics)
   if(BOOMING_BUILD_RENDER)
     add_test(NAME cli.teaching_demo_shows_the_mode COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/teaching_demo_test.sh
                                                           $<TARGET_FILE:booming>)

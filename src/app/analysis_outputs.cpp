@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "io/h5.hpp"
+#include "io/text_file.hpp"
 
 #ifdef BOOMING_WITH_RENDER
 #include "render/colormap.hpp"
@@ -19,7 +20,7 @@ namespace fs = std::filesystem;
 
 void writeSpectrumFile(const fs::path& path, const analysis::BedModeReport& r) {
   const fs::path temporary = path.string() + ".tmp";
-  {
+  try {
     io::h5::File file(temporary, io::h5::Mode::Create);
     io::h5::Handle spectra = io::h5::requireGroup(file.id(), "spectra");
     io::h5::writeDataset(spectra.id(), "frequency", r.vzSpectrum.frequency);
@@ -59,8 +60,13 @@ void writeSpectrumFile(const fs::path& path, const analysis::BedModeReport& r) {
     io::h5::writeAttribute(shape.id(), "frequency", r.refinedFrequency);
     io::h5::writeAttribute(shape.id(), "meaning", std::string("each layer's vz against the top layer's at the peak: "
                                                                "|S_kt|/S_tt and arg S_kt (degrees)"));
+    file.close();  // a write the system refuses fails here, before the rename
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    throw;
   }
-  fs::rename(temporary, path);
+  io::renameFile(temporary, path);
 }
 
 #ifdef BOOMING_WITH_RENDER

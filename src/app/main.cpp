@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -479,6 +480,9 @@ namespace {
 int exitCodeFor(const std::exception& e) {
   if (dynamic_cast<const run::WatchdogError*>(&e)) return 3;  // the run stopped itself: cause and fix named
   if (dynamic_cast<const io::SystemError*>(&e) || dynamic_cast<const fs::filesystem_error*>(&e)) return 4;
+#ifdef BOOMING_WITH_RENDER
+  if (const auto* video = dynamic_cast<const render::EncodeError*>(&e); video && video->systemError != 0) return 4;
+#endif
   const bool badInput = dynamic_cast<const core::ParameterError*>(&e) || dynamic_cast<const io::FormatError*>(&e) ||
                         dynamic_cast<const scene::SceneError*>(&e) || dynamic_cast<const sound::SoundError*>(&e) ||
                         dynamic_cast<const UsageError*>(&e) || dynamic_cast<const std::invalid_argument*>(&e)
@@ -487,6 +491,18 @@ int exitCodeFor(const std::exception& e) {
 #endif
       ;
   return badInput ? 2 : 1;
+}
+
+// "cannot create directories PATH: the system's reason and what to do" from the standard library's
+// "filesystem error: cannot create directories: Read-only file system [PATH]".
+std::string describe(const fs::filesystem_error& e) {
+  std::string operation = e.what();
+  const std::string prefix = "filesystem error: ";
+  if (operation.rfind(prefix, 0) == 0) operation = operation.substr(prefix.size());
+  const std::size_t reason = operation.find(": " + e.code().message());
+  if (reason != std::string::npos) operation = operation.substr(0, reason);
+  const std::string paths = e.path1().string() + (e.path2().empty() ? "" : " to " + e.path2().string());
+  return fmt::format("{} {}: {}", operation, paths, io::systemReason(e.code().value(), e.path1()));
 }
 
 }  // namespace
@@ -735,9 +751,20 @@ int main(int argc, char** argv) {
   } catch (const run::Stopped& e) {
     fmt::print(stderr, "\n{}\n", e.what());
     return run::stopExitCode(e.signal);
+  } catch (const fs::filesystem_error& e) {
+    fmt::print(stderr, "error: {}\n", describe(e));
+    return exitCodeFor(e);
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
-    return exitCodeFor(e);
+    const int code = exitCodeFor(e);
+    if (code == 4) {
+      // A write the system refused (a full disk) can leave HDF5 holding a file it failed to close; its exit
+      // handler would try that file's writes again, and has crashed doing so. Every file of ours is closed
+      // or abandoned by now: leave without it.
+      std::fflush(nullptr);
+      std::_Exit(code);
+    }
+    return code;
   }
   return 0;
 }

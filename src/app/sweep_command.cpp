@@ -296,8 +296,9 @@ int sweepCommand(const SweepOptions& o) {
       io::h5::writeAttribute(file.id(), "folders", folders);
       io::h5::writeAttribute(file.id(), "sweep_key", s.sweepKey);
       io::h5::writeAttribute(file.id(), "units", std::string("frequencies sqrt(g/d), amplitudes sqrt(g d), kn mg/d, times sqrt(d/g)"));
+      file.close();
     }
-    fs::rename(temporary, root / "sweep.h5");
+    io::renameFile(temporary, root / "sweep.h5");
   }
 
   // Power laws: frequency and amplitude against the swept key (when it varies), frequency against nL.

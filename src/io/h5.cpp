@@ -420,7 +420,7 @@ std::string nameOf(hid_t object) {
 
 Appendable::Appendable(hid_t parent, const std::string& name, hid_t type, std::vector<std::size_t> rowShape,
                        std::size_t chunkRows)
-    : m_type(type), m_shape(std::move(rowShape)), m_name(name) {
+    : m_type(type), m_shape(std::move(rowShape)), m_name(nameOf(parent) + "/" + name) {
   const int rank = 1 + static_cast<int>(m_shape.size());
   for (std::size_t d : m_shape) m_rowSize *= d;
   std::vector<hsize_t> dims{0}, maxDims{H5S_UNLIMITED}, chunk{std::max<std::size_t>(chunkRows, 1)};

@@ -1,6 +1,10 @@
 #include "run/runner.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <unistd.h>
+
+#include <cerrno>
 
 #include <algorithm>
 #include <chrono>
@@ -13,6 +17,7 @@
 #include "core/engine.hpp"
 #include "core/observables.hpp"
 #include "core/protocol.hpp"
+#include "io/errors.hpp"
 #include "io/h5md.hpp"
 #include "io/lammps_data.hpp"
 #include "io/text_file.hpp"
@@ -102,6 +107,8 @@ struct Runner::Impl {
   double stageThroughput = std::numeric_limits<double>::quiet_NaN();
   ResumePoint resumedFrom;
   std::int64_t checkpointStep = -1;  // the step of the last periodic checkpoint
+  double savedTime = -1.0;           // the time and stage of the last checkpoint written (any kind)
+  std::string savedStage;
   // The stage segment under way (timed()): what a checkpoint adds to its stage's report, so that a run resumed
   // from it reports the whole stage.
   struct Segment {
@@ -140,12 +147,60 @@ struct Runner::Impl {
 
   // --- checkpoints -----------------------------------------------------------------------------------
   void checkpoint() {
+    requireFolder();
     if (series) series->flush();
     if (trajectory) trajectory->flush();
     io::writeState(out / "state.h5", makeState());
     checkpointStep = engine->stepCount();
+    noteSaved();
     // The continuing run rebuilds its lists exactly as a run resumed from this file does.
     engine->requestRebuild();
+  }
+
+  void noteSaved() {
+    savedTime = engine->time();
+    savedStage = stage;
+  }
+
+  std::string folderName() const { return (out.has_filename() ? out : out.parent_path()).string(); }
+
+  // --- the operating system's refusals ------------------------------------------------------------------
+  // The output folder must take files before the first step (a read-only or full disk is named at once)...
+  void probeFolder() {
+    fs::create_directories(out);
+    const fs::path probe = out / ".booming-write-probe";
+    const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) throw io::SystemError(out, errno, "writing into the output folder");
+    const char byte = 0;
+    const int error = ::write(fd, &byte, 1) == 1 ? 0 : errno;
+    ::close(fd);
+    ::unlink(probe.c_str());
+    if (error != 0) throw io::SystemError(out, error, "writing into the output folder");
+  }
+
+  // ...and still be there (a run writing into a removed folder would write into files nobody can reach).
+  void requireFolder() const {
+    if (!fs::exists(out)) {
+      throw io::SystemError(out, ENOENT, "writing into the output folder",
+                            fmt::format("the output folder {} was removed while the run wrote into it", folderName()));
+    }
+  }
+
+  // A refusal during the run, with what is left and how to go on.
+  io::SystemError inContext(const io::SystemError& e) const {
+    std::string left;
+    if (!fs::exists(out)) {
+      left = fmt::format("{} is gone, and its files with it: run the scene again", folderName());
+    } else if (savedTime >= 0.0 && fs::exists(out / "state.h5")) {
+      left = fmt::format("The files written so far are left as they were, and readable: {}/state.h5 holds the checkpoint "
+                         "at t = {:.4g} sqrt(d/g) ({} stage){}. Once that is cured (free space, or move {} to a disk with "
+                         "room), continue with: booming run --resume {} (the folder where it is then)",
+                         folderName(), savedTime, savedStage == "done" ? "the end" : "the " + savedStage,
+                         seriesRows > 0 ? ", and series.h5 the samples up to it" : "", folderName(), folderName());
+    } else {
+      left = "No checkpoint was written yet: once that is cured, run the scene again";
+    }
+    return io::SystemError(e.path, e.code, e.doing, fmt::format("the run in {} stopped: {}. {}", folderName(), e.what(), left));
   }
 
   io::SavedState makeState() const {
@@ -254,6 +309,7 @@ struct Runner::Impl {
       std::string saved = " No good state was kept (the run failed before its first sqrt(d/g)).";
       if (lastGood) {
         io::writeState(out / "state.h5", *lastGood);
+        savedTime = lastGood->time;
         saved = fmt::format(" The last good state (t = {:.4g} sqrt(d/g)) is in {}.", lastGood->time, (out / "state.h5").string());
       }
       throw WatchdogError(cause + "." + saved);
@@ -278,6 +334,7 @@ struct Runner::Impl {
   void stopIfAsked() {
     const int signal = stopSignal();
     if (signal == 0) return;
+    requireFolder();
     // A periodic checkpoint at this very step is the one to resume from (the engine rebuilds after it, as the
     // resumed run will).
     if (checkpointStep == engine->stepCount()) stopped(signal);
@@ -286,6 +343,7 @@ struct Runner::Impl {
     if (series) series->flush();
     if (trajectory) trajectory->flush();
     io::writeState(out / "state.h5", s);
+    noteSaved();
     stopped(signal);
   }
 
@@ -471,6 +529,7 @@ struct Runner::Impl {
         fixFallen();
         const auto now = std::chrono::steady_clock::now();
         if (std::chrono::duration<double>(now - lastFlush).count() > kFlushSeconds) {
+          requireFolder();
           series->flush();
           if (trajectory) trajectory->flush();
           lastFlush = now;
@@ -484,7 +543,7 @@ struct Runner::Impl {
   }
 
   RunResult runAll() {
-    fs::create_directories(out);
+    probeFolder();
     while (stage != "done") {
       if (stage == "pour") pour();
       if (stage == "tilt") tilt();
@@ -657,6 +716,8 @@ std::unique_ptr<Runner> Runner::resume(const fs::path& outDir, ProgressSink* pro
   from.time = saved.time;
   from.stage = saved.strings.count("stage") ? saved.strings.at("stage") : "run";
   m.resumedFrom = from;
+  m.savedTime = from.time;
+  m.savedStage = from.stage;
   m.scene = scene::parseScene(saved.scene, from.file.string() + " (saved scene)");
   if (threads > 0) m.scene.threads = threads;
   m.out = outDir;
@@ -706,7 +767,16 @@ std::unique_ptr<Runner> Runner::resume(const fs::path& outDir, ProgressSink* pro
 
 Runner::~Runner() = default;
 
-RunResult Runner::run() { return m_impl->runAll(); }
+RunResult Runner::run() {
+  try {
+    return m_impl->runAll();
+  } catch (const io::SystemError& e) {
+    throw m_impl->inContext(e);
+  } catch (const fs::filesystem_error& e) {
+    const fs::path where = e.path1().empty() ? m_impl->out : e.path1();
+    throw m_impl->inContext(io::SystemError(where, e.code().value(), "", e.what()));
+  }
+}
 
 const scene::Scene& Runner::scene() const { return m_impl->scene; }
 

@@ -97,7 +97,9 @@ class Runner {
   Runner(const Runner&) = delete;
   Runner& operator=(const Runner&) = delete;
 
-  // Runs every remaining stage, writes summary.json, and returns what was done.
+  // Runs every remaining stage, writes summary.json, and returns what was done. Throws run::Stopped after a
+  // stop signal (the checkpoint written), WatchdogError, and io::SystemError when the operating system
+  // refuses (no space, no permission, the folder removed), saying what the folder still holds and how to go on.
   RunResult run();
   const scene::Scene& scene() const;
   // After resume(): the checkpoint it started from.
