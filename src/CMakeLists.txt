@@ -16,6 +16,7 @@ target_link_libraries(booming_core PUBLIC Eigen3::Eigen PRIVATE OpenMP::OpenMP_C
 add_library(booming_io
   io/lammps_data.cpp
   io/export.cpp
+  io/errors.cpp
   io/h5.cpp
   io/h5md.cpp
   io/text_file.cpp
@@ -35,6 +36,7 @@ target_link_libraries(booming_scene PUBLIC booming_core PRIVATE tomlplusplus::to
 add_library(booming_run
   run/runner.cpp
   run/progress.cpp
+  run/stop_request.cpp
 )
 target_include_directories(booming_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(booming_run PUBLIC booming_scene booming_io PRIVATE fmt::fmt booming_options)

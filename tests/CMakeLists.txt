@@ -11,6 +11,7 @@ add_executable(booming_unit_tests
   unit/scene_test.cpp
   unit/spectrum_test.cpp
   unit/h5md_test.cpp
+  unit/damaged_file_test.cpp
   unit/sonify_test.cpp
   unit/hertz_test.cpp
   unit/band_pass_test.cpp
@@ -68,6 +69,12 @@ if(BOOMING_BUILD_APP)
   set_tests_properties(cli.watchdog PROPERTIES LABELS physics PROCESSORS 2)
   add_test(NAME cli.resume_after_kill COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_test.sh $<TARGET_FILE:booming>)
   set_tests_properties(cli.resume_after_kill PROPERTIES LABELS physics PROCESSORS 2)
+  add_test(NAME cli.stop_on_signal COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/signal_test.sh $<TARGET_FILE:booming>)
+  set_tests_properties(cli.stop_on_signal PROPERTIES LABELS physics)
+  add_test(NAME cli.damaged_files COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/damaged_files_test.sh $<TARGET_FILE:booming>)
+  set_tests_properties(cli.damaged_files PROPERTIES LABELS physics)
+  add_test(NAME cli.os_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/os_errors_test.sh $<TARGET_FILE:booming>)
+  set_tests_properties(cli.os_errors PROPERTIES LABELS physics)
   if(BOOMING_BUILD_RENDER)
     add_test(NAME cli.teaching_demo_shows_the_mode COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/teaching_demo_test.sh
                                                           $<TARGET_FILE:booming>)
@@ -76,6 +83,9 @@ if(BOOMING_BUILD_APP)
     set_tests_properties(cli.hertz PROPERTIES LABELS unit)
     add_test(NAME cli.render_video COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_video_test.sh $<TARGET_FILE:booming>)
     set_tests_properties(cli.render_video PROPERTIES LABELS render PROCESSORS 2)
+    add_test(NAME cli.stop_render_and_explore COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/signal_render_explore_test.sh
+                                                      $<TARGET_FILE:booming>)
+    set_tests_properties(cli.stop_render_and_explore PROPERTIES LABELS render)
     # The explorer: a window under Xvfb driven by xdotool, a browser (headless Chromium through ChromeDriver),
     # a scripted demo into a video.
     add_test(NAME cli.explore_window COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/explore_window_test.sh $<TARGET_FILE:booming>)

@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -42,11 +43,13 @@
 #include "app/sweep_command.hpp"
 #include "core/engine.hpp"
 #include "core/protocol.hpp"
+#include "io/errors.hpp"
 #include "io/export.hpp"
 #include "io/h5md.hpp"
 #include "io/lammps_data.hpp"
 #include "io/text_file.hpp"
 #include "run/runner.hpp"
+#include "run/stop_request.hpp"
 #include "scene/scene.hpp"
 #include "sound/sonify.hpp"
 
@@ -114,15 +117,21 @@ void printCost(const scene::Scene& s) {
 }
 
 int runScene(const SceneRunOptions& o, int threads, bool threadsGiven) {
+  run::catchStopSignals();  // TERM, INT, HUP: the runner checkpoints at its next chunk and throws run::Stopped
   run::StageProgress progress;
   if (!o.resume.empty()) {
-    if (!fs::exists(o.resume / "state.h5")) {
+    if (!fs::exists(o.resume / "state.h5") && !fs::exists(o.resume / "state.prev.h5")) {
       throw UsageError(fmt::format("{} holds no state.h5 checkpoint to resume from", o.resume.string()));
     }
     if (fs::exists(o.resume / "summary.json")) {
       throw UsageError(fmt::format("{} holds a finished run (summary.json): nothing to resume", o.resume.string()));
     }
     auto runner = run::Runner::resume(o.resume, &progress, threadsGiven ? threads : 0);
+    const run::ResumePoint& from = runner->resumedFrom();
+    if (!from.note.empty()) fmt::print("warning: {}\n", from.note);
+    fmt::print("resuming from {}{}: the {} stage at t = {:.4g} sqrt(d/g)\n", from.file.string(),
+               from.note.empty() ? "" : " (the checkpoint before it)", from.stage, from.time);
+    std::fflush(stdout);
     printResult(runner->run(), o.resume);
     return 0;
   }
@@ -487,9 +496,15 @@ int runDataFile(const DataRunOptions& o, int threads) {
 
 namespace {
 
-// Bad input (a scene, a file, an option, a parameter) exits with 2; anything else that fails, with 1.
+// The exit codes (README.md): 2 bad input (a scene, a file, an option, a parameter, a damaged file of ours),
+// 3 the watchdog stopped the run, 4 the operating system refused (no space, no permission, a read-only
+// folder, a path that vanished); anything else that fails, 1.
 int exitCodeFor(const std::exception& e) {
   if (dynamic_cast<const run::WatchdogError*>(&e)) return 3;  // the run stopped itself: cause and fix named
+  if (dynamic_cast<const io::SystemError*>(&e) || dynamic_cast<const fs::filesystem_error*>(&e)) return 4;
+#ifdef BOOMING_WITH_RENDER
+  if (const auto* video = dynamic_cast<const render::EncodeError*>(&e); video && video->systemError != 0) return 4;
+#endif
   const bool badInput = dynamic_cast<const core::ParameterError*>(&e) || dynamic_cast<const io::FormatError*>(&e) ||
                         dynamic_cast<const scene::SceneError*>(&e) || dynamic_cast<const sound::SoundError*>(&e) ||
                         dynamic_cast<const UsageError*>(&e) || dynamic_cast<const std::invalid_argument*>(&e)
@@ -498,6 +513,18 @@ int exitCodeFor(const std::exception& e) {
 #endif
       ;
   return badInput ? 2 : 1;
+}
+
+// "cannot create directories PATH: the system's reason and what to do" from the standard library's
+// "filesystem error: cannot create directories: Read-only file system [PATH]".
+std::string describe(const fs::filesystem_error& e) {
+  std::string operation = e.what();
+  const std::string prefix = "filesystem error: ";
+  if (operation.rfind(prefix, 0) == 0) operation = operation.substr(prefix.size());
+  const std::size_t reason = operation.find(": " + e.code().message());
+  if (reason != std::string::npos) operation = operation.substr(0, reason);
+  const std::string paths = e.path1().string() + (e.path2().empty() ? "" : " to " + e.path2().string());
+  return fmt::format("{} {}: {}", operation, paths, io::systemReason(e.code().value(), e.path1()));
 }
 
 }  // namespace
@@ -745,9 +772,23 @@ int main(int argc, char** argv) {
     }
 #endif
     if (dataCmd->parsed()) return runDataFile(data, threads);
+  } catch (const run::Stopped& e) {
+    fmt::print(stderr, "\n{}\n", e.what());
+    return run::stopExitCode(e.signal);
+  } catch (const fs::filesystem_error& e) {
+    fmt::print(stderr, "error: {}\n", describe(e));
+    return exitCodeFor(e);
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
-    return exitCodeFor(e);
+    const int code = exitCodeFor(e);
+    if (code == 4) {
+      // A write the system refused (a full disk) can leave HDF5 holding a file it failed to close; its exit
+      // handler would try that file's writes again, and has crashed doing so. Every file of ours is closed
+      // or abandoned by now: leave without it.
+      std::fflush(nullptr);
+      std::_Exit(code);
+    }
+    return code;
   }
   return 0;
 }

@@ -18,6 +18,7 @@
 #include "study/point_pool.hpp"
 #include "study/segment_runner.hpp"
 #include "app/study.hpp"
+#include "run/stop_request.hpp"
 #include "study/figures.hpp"
 #include "study/point_pool.hpp"
 #include "study/segment_runner.hpp"
@@ -226,7 +227,7 @@ int reproduceCommand(const ReproduceOptions& o) {
       study::writeReport(study::makeReport(plan, study::survey(plan, o.output), o.diameter), o.output);
       fmt::print(stderr, "reproduce: {}; the report so far is in {}; resume with: booming reproduce{} -o {}\n", stop.what(),
                  (o.output / "report.md").string(), o.smoke ? " --smoke" : "", o.output.string());
-      return 128 + stop.signal;
+      return run::stopExitCode(stop.signal);
     }
     if (o.dryRun) return 0;
 #ifdef BOOMING_WITH_RENDER

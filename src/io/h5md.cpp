@@ -5,10 +5,11 @@
 #include <algorithm>
 #include <array>
 #include <cassert>
+#include <cmath>
 #include <limits>
 #include <numeric>
 
-#include "io/lammps_data.hpp"
+#include "io/errors.hpp"
 #include "io/text_file.hpp"
 
 namespace booming::io {
@@ -110,79 +111,140 @@ std::vector<std::int64_t> widen(const std::vector<T>& v) {
 
 }  // namespace
 
+fs::path previousCheckpoint(const fs::path& path) {
+  return path.parent_path() / (path.stem().string() + ".prev" + path.extension().string());
+}
+
+namespace {
+
+void writeStateFile(const fs::path& temporary, const SavedState& s) {
+  h5::File file(temporary, h5::Mode::Create);
+  writeH5mdHeader(file.id());
+  writeBox(file.id(), "particles/all/box", s.box);
+  h5::Handle all = h5::requireGroup(file.id(), "particles/all");
+  const core::Particles& p = s.particles;
+  h5::writeDataset(all.id(), "id", p.id);
+  h5::writeDataset(all.id(), "species", widen(p.type));
+  h5::writeDataset(all.id(), "fixed", widen(p.fixed));
+  h5::writeDataset(all.id(), "radius", p.radius);
+  h5::writeDataset(all.id(), "mass", p.mass);
+  unit(all.id(), "radius", "d");
+  unit(all.id(), "mass", "m");
+  // The moving quantities as time-dependent elements of one sample, sharing position's step and time: H5MD
+  // readers (MDAnalysis) read position, velocity, force and the box only in that form.
+  h5::Handle position = h5::requireGroup(all.id(), "position");
+  h5::writeDataset(position.id(), "step", std::vector<std::int64_t>{s.step});
+  h5::writeDataset(position.id(), "time", std::vector<double>{s.time});
+  unit(position.id(), "time", "sqrt(d/g)");
+  const std::size_t n = p.size();
+  auto sample = [&](const std::string& name, const std::vector<double>& values, const char* u) {
+    h5::Handle g = h5::requireGroup(all.id(), name);
+    h5::Appendable value(g.id(), "value", H5T_NATIVE_DOUBLE, {n, 3}, 1);
+    value.append(values.data(), 1);
+    unit(value.id(), u);
+    if (name == "position") return;
+    h5::hardLink(all.id(), "position/step", name + "/step");
+    h5::hardLink(all.id(), "position/time", name + "/time");
+  };
+  sample("position", interleave(p.x, p.y, p.z), "d");
+  sample("velocity", interleave(p.vx, p.vy, p.vz), "sqrt(g d)");
+  sample("angular_velocity", interleave(p.wx, p.wy, p.wz), "sqrt(g/d)");
+  sample("force", interleave(p.fx, p.fy, p.fz), "m g");
+  sample("torque", interleave(p.tx, p.ty, p.tz), "m g d");
+  double top = 0.0;
+  for (std::size_t i = 0; i < n; ++i) top = std::max(top, p.z[i] + p.radius[i]);
+  const auto edges = edgesOf(s.box, top);
+  h5::Handle box = h5::requireGroup(all.id(), "box/edges");
+  h5::Appendable edgesValue(box.id(), "value", H5T_NATIVE_DOUBLE, {3, 3}, 1);
+  edgesValue.append(edges.data(), 1);
+  unit(edgesValue.id(), "d");
+  h5::hardLink(all.id(), "position/step", "box/edges/step");
+  h5::hardLink(all.id(), "position/time", "box/edges/time");
+
+  h5::Handle contacts = h5::requireGroup(file.id(), "booming/contacts");
+  std::vector<std::int64_t> a, b;
+  std::vector<double> shear;
+  a.reserve(s.history.size());
+  b.reserve(s.history.size());
+  shear.reserve(3 * s.history.size());
+  for (const auto& h : s.history) {
+    a.push_back(h.idA);
+    b.push_back(h.idB);
+    shear.insert(shear.end(), h.shear.begin(), h.shear.end());
+  }
+  h5::writeDataset(contacts.id(), "id_a", a);
+  h5::writeDataset(contacts.id(), "id_b", b);
+  h5::writeDataset(contacts.id(), "shear", shear, 3);
+  unit(contacts.id(), "shear", "d");
+
+  h5::Handle run = h5::requireGroup(file.id(), "booming");
+  h5::writeAttribute(run.id(), "format", std::string("booming state 2"));
+  h5::writeAttribute(run.id(), "step", s.step);
+  h5::writeAttribute(run.id(), "time", s.time);
+  h5::writeAttribute(run.id(), "scene", s.scene);
+  h5::Handle numbers = h5::requireGroup(file.id(), "booming/numbers");
+  for (const auto& [k, v] : s.numbers) h5::writeAttribute(numbers.id(), k, v);
+  h5::Handle strings = h5::requireGroup(file.id(), "booming/strings");
+  for (const auto& [k, v] : s.strings) h5::writeAttribute(strings.id(), k, v);
+  if (s.neighbours) {
+    h5::Handle list = h5::requireGroup(file.id(), "booming/neighbour_list");
+    h5::writeDataset(list.id(), "row_start", s.neighbours->rowStart);
+    h5::writeDataset(list.id(), "partner", s.neighbours->partner);
+    h5::writeDataset(list.id(), "image", s.neighbours->image);
+    h5::writeDataset(list.id(), "hold", s.neighbours->hold, 3);
+    h5::writeAttribute(list.id(), "hold_scale", s.neighbours->holdScale);
+    h5::writeAttribute(list.id(), "meaning", std::string("the Verlet list at its last rebuild, grains in the saved order: "
+                                                         "slots [row_start[i], row_start[i+1]) pair grain i with partner, "
+                                                         "across periodic image code image; hold: positions then (d)"));
+  }
+  file.close();
+}
+
+}  // namespace
+
 void writeState(const fs::path& path, const SavedState& s) {
   const fs::path temporary = path.string() + ".tmp";
-  {
-    h5::File file(temporary, h5::Mode::Create);
-    writeH5mdHeader(file.id());
-    h5::Handle all = h5::requireGroup(file.id(), "particles/all");
-    const core::Particles& p = s.particles;
-    h5::writeDataset(all.id(), "id", p.id);
-    h5::writeDataset(all.id(), "species", widen(p.type));
-    h5::writeDataset(all.id(), "fixed", widen(p.fixed));
-    h5::writeDataset(all.id(), "radius", p.radius);
-    h5::writeDataset(all.id(), "mass", p.mass);
-    unit(all.id(), "radius", "d");
-    unit(all.id(), "mass", "m");
-    // The moving quantities as time-dependent elements of one sample, sharing position's step and time: H5MD
-    // readers (MDAnalysis) read position, velocity, force and the box only in that form.
-    h5::Handle position = h5::requireGroup(all.id(), "position");
-    h5::writeDataset(position.id(), "step", std::vector<std::int64_t>{s.step});
-    h5::writeDataset(position.id(), "time", std::vector<double>{s.time});
-    unit(position.id(), "time", "sqrt(d/g)");
-    const std::size_t n = p.size();
-    auto sample = [&](const std::string& name, const std::vector<double>& values, const char* u) {
-      h5::Handle g = h5::requireGroup(all.id(), name);
-      h5::Appendable value(g.id(), "value", H5T_NATIVE_DOUBLE, {n, 3}, 1);
-      value.append(values.data(), 1);
-      unit(value.id(), u);
-      if (name == "position") return;
-      h5::hardLink(all.id(), "position/step", name + "/step");
-      h5::hardLink(all.id(), "position/time", name + "/time");
-    };
-    sample("position", interleave(p.x, p.y, p.z), "d");
-    sample("velocity", interleave(p.vx, p.vy, p.vz), "sqrt(g d)");
-    sample("angular_velocity", interleave(p.wx, p.wy, p.wz), "sqrt(g/d)");
-    sample("force", interleave(p.fx, p.fy, p.fz), "m g");
-    sample("torque", interleave(p.tx, p.ty, p.tz), "m g d");
-    writeBox(file.id(), "particles/all/box", s.box);
-    double top = 0.0;
-    for (std::size_t i = 0; i < n; ++i) top = std::max(top, p.z[i] + p.radius[i]);
-    const auto edges = edgesOf(s.box, top);
-    h5::Handle box = h5::requireGroup(all.id(), "box/edges");
-    h5::Appendable edgesValue(box.id(), "value", H5T_NATIVE_DOUBLE, {3, 3}, 1);
-    edgesValue.append(edges.data(), 1);
-    unit(edgesValue.id(), "d");
-    h5::hardLink(all.id(), "position/step", "box/edges/step");
-    h5::hardLink(all.id(), "position/time", "box/edges/time");
-
-    h5::Handle contacts = h5::requireGroup(file.id(), "booming/contacts");
-    std::vector<std::int64_t> a, b;
-    std::vector<double> shear;
-    a.reserve(s.history.size());
-    b.reserve(s.history.size());
-    shear.reserve(3 * s.history.size());
-    for (const auto& h : s.history) {
-      a.push_back(h.idA);
-      b.push_back(h.idB);
-      shear.insert(shear.end(), h.shear.begin(), h.shear.end());
-    }
-    h5::writeDataset(contacts.id(), "id_a", a);
-    h5::writeDataset(contacts.id(), "id_b", b);
-    h5::writeDataset(contacts.id(), "shear", shear, 3);
-    unit(contacts.id(), "shear", "d");
-
-    h5::Handle run = h5::requireGroup(file.id(), "booming");
-    h5::writeAttribute(run.id(), "format", std::string("booming state 2"));
-    h5::writeAttribute(run.id(), "step", s.step);
-    h5::writeAttribute(run.id(), "time", s.time);
-    h5::writeAttribute(run.id(), "scene", s.scene);
-    h5::Handle numbers = h5::requireGroup(file.id(), "booming/numbers");
-    for (const auto& [k, v] : s.numbers) h5::writeAttribute(numbers.id(), k, v);
-    h5::Handle strings = h5::requireGroup(file.id(), "booming/strings");
-    for (const auto& [k, v] : s.strings) h5::writeAttribute(strings.id(), k, v);
+  try {
+    writeStateFile(temporary, s);
+    syncFile(temporary);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(temporary, ignored);  // a half checkpoint would only take room; the last whole one is kept
+    throw;
   }
-  fs::rename(temporary, path);
+  // The checkpoint being replaced becomes state.prev.h5: a hard link to it renamed over the older one, then
+  // the new one renamed over state.h5, so that both names hold a whole checkpoint at every moment.
+  std::error_code ec;
+  if (fs::exists(path, ec)) {
+    const fs::path previous = previousCheckpoint(path);
+    const fs::path link = previous.string() + ".tmp";
+    fs::remove(link, ec);
+    fs::create_hard_link(path, link, ec);
+    if (ec) fs::copy_file(path, link, fs::copy_options::overwrite_existing);  // a file system without hard links
+    renameFile(link, previous);
+  }
+  renameFile(temporary, path);
+  syncFolder(path.parent_path().empty() ? fs::path(".") : path.parent_path());
+}
+
+std::string damageAdvice(const fs::path& file) {
+  const std::string name = file.filename().string();
+  const fs::path parent = file.parent_path();
+  const std::string folder = parent.empty() ? std::string(".") : parent.string();
+  if (parent.filename() == "reproduce" && parent.parent_path().filename() == "assets") {
+    return fmt::format("restore the shipped state (git checkout -- {}) or prepare it again (scripts/prepare-reproduce {})",
+                       file.string(), file.stem().string());
+  }
+  if (name == "state.h5" || name == "state.prev.h5") {
+    return fmt::format("booming run --resume {0} continues an unfinished run from the checkpoint before it ({0}/state.prev.h5); "
+                       "otherwise run the scene again (booming run SCENE -o {0} --force)",
+                       folder);
+  }
+  if (name == "series.h5" || name == "trajectory.h5") {
+    return fmt::format("the run's record is lost: run its scene again (booming run SCENE -o {} --force)", folder);
+  }
+  if (name == "spectrum.h5") return fmt::format("write it again: booming analyse {} --force", folder);
+  return "replace it with an intact copy";
 }
 
 namespace {
@@ -190,9 +252,10 @@ namespace {
 std::vector<std::string> attributeNames(hid_t object) {
   std::vector<std::string> names;
   H5O_info_t info;
-  if (H5Oget_info2(object, &info, H5O_INFO_NUM_ATTRS) < 0) return names;
+  if (H5Oget_info2(object, &info, H5O_INFO_NUM_ATTRS) < 0) throw h5::H5Error("reading the attributes of " + h5::nameOf(object) + " failed");
   for (hsize_t k = 0; k < info.num_attrs; ++k) {
     const ssize_t size = H5Aget_name_by_idx(object, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+    if (size < 0) throw h5::H5Error("reading the attribute names of " + h5::nameOf(object) + " failed");
     std::string name(static_cast<std::size_t>(size), '\0');
     H5Aget_name_by_idx(object, ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size() + 1, H5P_DEFAULT);
     names.push_back(name);
@@ -202,52 +265,82 @@ std::vector<std::string> attributeNames(hid_t object) {
 
 }  // namespace
 
-SavedState readState(const fs::path& path) {
-  if (!fs::exists(path)) throw FormatError(path.string() + ": no such state file");
+namespace {
+
+constexpr const char* kStateFormat = "booming state 2";  // "booming state 1" (plain datasets) still reads
+
+// A problem inside one of our files: h5::H5Error's words, which the readers turn into DamagedFileError.
+[[noreturn]] void damaged(const std::string& problem) { throw h5::H5Error(problem); }
+
+template <typename T>
+void requireFinite(const std::vector<T>& values, const std::string& dataset) {
+  for (const T v : values) {
+    if (!std::isfinite(v)) damaged("its dataset " + dataset + " holds non-finite values");
+  }
+}
+
+SavedState readStateFile(const fs::path& path) {
   h5::File file(path, h5::Mode::ReadOnly);
   if (!h5::exists(file.id(), "booming/contacts") || !h5::exists(file.id(), "particles/all/position")) {
     throw FormatError(path.string() + ": not a booming state.h5 (no /booming/contacts or /particles/all/position)");
   }
   SavedState s;
+  h5::Handle run(H5Gopen2(file.id(), "booming", H5P_DEFAULT), H5Gclose, "opening /booming");
+  if (H5Aexists(run.id(), "format") > 0) {
+    const std::string format = h5::readStringAttribute(run.id(), "format");
+    if (format != kStateFormat && format != "booming state 1") {
+      throw FormatError(fmt::format("{}: a state of the format '{}', which this build does not read (it reads '{}'): use "
+                                    "the booming that wrote it",
+                                    path.string(), format, kStateFormat));
+    }
+  }
   h5::Handle all(H5Gopen2(file.id(), "particles/all", H5P_DEFAULT), H5Gclose, "opening /particles/all");
   h5::Handle boxGroup(H5Gopen2(file.id(), "particles/all/box", H5P_DEFAULT), H5Gclose, "opening the box");
   s.box = readBox(boxGroup.id(), path.string());
+  requireFinite(std::vector<double>{s.box.lx, s.box.ly, s.box.lz}, "/particles/all/box/edges");
   // A moving quantity: the one sample of its element, or (states written before 0.4) a plain dataset.
   auto sample = [&](const std::string& name) {
     return h5::readDoubles(all.id(), h5::exists(all.id(), name + "/value") ? name + "/value" : name);
   };
   core::Particles& p = s.particles;
-  p.id = h5::readIntegers(all.id(), "id");
-  const auto species = h5::readIntegers(all.id(), "species");
-  const auto fixed = h5::readIntegers(all.id(), "fixed");
+  p.id = h5::readIntegers(all.id(), "id", {0});
+  const std::size_t n = p.id.size();
+  const auto species = h5::readIntegers(all.id(), "species", {n});
+  const auto fixed = h5::readIntegers(all.id(), "fixed", {n});
   p.type.assign(species.begin(), species.end());
   p.fixed.assign(fixed.begin(), fixed.end());
-  split(sample("position"), p.x, p.y, p.z);
-  split(sample("velocity"), p.vx, p.vy, p.vz);
-  split(sample("angular_velocity"), p.wx, p.wy, p.wz);
-  split(sample("force"), p.fx, p.fy, p.fz);
-  split(sample("torque"), p.tx, p.ty, p.tz);
-  p.radius = h5::readDoubles(all.id(), "radius");
-  p.mass = h5::readDoubles(all.id(), "mass");
-  const std::size_t n = p.id.size();
-  for (const auto* v : {&p.x, &p.vx, &p.wx, &p.fx, &p.tx, &p.radius, &p.mass}) {
-    if (v->size() != n) throw FormatError(path.string() + ": per-grain arrays of different lengths");
+  for (const char* name : {"position", "velocity", "angular_velocity", "force", "torque"}) {
+    // The one sample of the element (1 x N x 3), or (states written before 0.4) a plain N x 3 dataset.
+    const std::string which = name;
+    const bool element = h5::exists(all.id(), which + "/value");
+    const auto values = element ? h5::readDoubles(all.id(), which + "/value", {1, n, 3}) : h5::readDoubles(all.id(), which, {n, 3});
+    requireFinite(values, "/particles/all/" + which + (element ? "/value" : ""));
+    if (which == "position") split(values, p.x, p.y, p.z);
+    if (which == "velocity") split(values, p.vx, p.vy, p.vz);
+    if (which == "angular_velocity") split(values, p.wx, p.wy, p.wz);
+    if (which == "force") split(values, p.fx, p.fy, p.fz);
+    if (which == "torque") split(values, p.tx, p.ty, p.tz);
   }
-  if (p.type.size() != n || p.fixed.size() != n) {
-    throw FormatError(path.string() + ": per-grain arrays of different lengths");
+  p.radius = h5::readDoubles(all.id(), "radius", {n});
+  p.mass = h5::readDoubles(all.id(), "mass", {n});
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(p.radius[i] > 0.0) || !(p.mass[i] > 0.0) || !std::isfinite(p.radius[i]) || !std::isfinite(p.mass[i])) {
+      damaged(fmt::format("grain {} has radius {} and mass {}: both must be positive numbers", p.id[i], p.radius[i], p.mass[i]));
+    }
+    if (fixed[i] != 0 && fixed[i] != 1) damaged(fmt::format("grain {} has fixed = {}, not 0 or 1", p.id[i], fixed[i]));
   }
+  std::vector<std::int64_t> ids = p.id;
+  std::sort(ids.begin(), ids.end());
+  if (std::adjacent_find(ids.begin(), ids.end()) != ids.end()) damaged("two grains have the same id");
   h5::Handle contacts(H5Gopen2(file.id(), "booming/contacts", H5P_DEFAULT), H5Gclose, "opening the contacts");
-  const auto a = h5::readIntegers(contacts.id(), "id_a");
-  const auto b = h5::readIntegers(contacts.id(), "id_b");
-  const auto shear = h5::readDoubles(contacts.id(), "shear");
-  if (b.size() != a.size() || shear.size() != 3 * a.size()) {
-    throw FormatError(path.string() + ": contact arrays of different lengths");
-  }
+  const auto a = h5::readIntegers(contacts.id(), "id_a", {0});
+  const auto b = h5::readIntegers(contacts.id(), "id_b", {a.size()});
+  const auto shear = a.empty() ? std::vector<double>{} : h5::readDoubles(contacts.id(), "shear", {a.size(), 3});
+  requireFinite(shear, "/booming/contacts/shear");
   s.history.resize(a.size());
   for (std::size_t k = 0; k < a.size(); ++k) {
     s.history[k] = {a[k], b[k], {shear[3 * k], shear[3 * k + 1], shear[3 * k + 2]}};
   }
-  h5::Handle run(H5Gopen2(file.id(), "booming", H5P_DEFAULT), H5Gclose, "opening /booming");
   s.step = h5::readIntAttribute(run.id(), "step");
   s.time = h5::readDoubleAttribute(run.id(), "time");
   s.scene = h5::readStringAttribute(run.id(), "scene");
@@ -255,7 +348,28 @@ SavedState readState(const fs::path& path) {
   for (const auto& name : attributeNames(numbers.id())) s.numbers[name] = h5::readDoubleAttribute(numbers.id(), name);
   h5::Handle strings(H5Gopen2(file.id(), "booming/strings", H5P_DEFAULT), H5Gclose, "opening /booming/strings");
   for (const auto& name : attributeNames(strings.id())) s.strings[name] = h5::readStringAttribute(strings.id(), name);
+  if (h5::exists(file.id(), "booming/neighbour_list")) {
+    h5::Handle list(H5Gopen2(file.id(), "booming/neighbour_list", H5P_DEFAULT), H5Gclose, "opening /booming/neighbour_list");
+    core::NeighbourList l;
+    l.rowStart = h5::readUnsigned(list.id(), "row_start", {n + 1});
+    l.partner = h5::readUnsigned(list.id(), "partner", {0});
+    l.image = h5::readBytes(list.id(), "image", {l.partner.size()});
+    l.hold = n == 0 ? std::vector<float>{} : h5::readFloats(list.id(), "hold", {n, 3});
+    l.holdScale = h5::readDoubleAttribute(list.id(), "hold_scale");
+    s.neighbours = std::move(l);
+  }
   return s;
+}
+
+}  // namespace
+
+SavedState readState(const fs::path& path) {
+  if (!fs::exists(path)) throw FormatError(path.string() + ": no such state file");
+  try {
+    return readStateFile(path);
+  } catch (const h5::H5Error& e) {
+    throw DamagedFileError(path, e.problem, damageAdvice(path));
+  }
 }
 
 namespace {
@@ -324,15 +438,19 @@ SeriesWriter::SeriesWriter(const fs::path& path, std::size_t layers, double laye
   };
   std::map<std::string, Column> old;
   if (copy) {
-    h5::File previous(path, h5::Mode::ReadOnly);
-    std::vector<std::string> names;
-    for (const auto& l : kLayered) names.emplace_back(l.name);
-    for (const auto& scalar : kScalars) names.emplace_back(scalar.name);
-    for (const auto& name : names) {
-      const std::string group = "observables/" + name;
-      if (!h5::exists(previous.id(), group)) continue;
-      h5::Handle g(H5Gopen2(previous.id(), group.c_str(), H5P_DEFAULT), H5Gclose, "opening " + group);
-      old[name] = {h5::readDoubles(g.id(), "value"), h5::readDoubles(g.id(), "time"), h5::readIntegers(g.id(), "step")};
+    try {
+      h5::File previous(path, h5::Mode::ReadOnly);
+      std::vector<std::string> names;
+      for (const auto& l : kLayered) names.emplace_back(l.name);
+      for (const auto& scalar : kScalars) names.emplace_back(scalar.name);
+      for (const auto& name : names) {
+        const std::string group = "observables/" + name;
+        if (!h5::exists(previous.id(), group)) continue;
+        h5::Handle g(H5Gopen2(previous.id(), group.c_str(), H5P_DEFAULT), H5Gclose, "opening " + group);
+        old[name] = {h5::readDoubles(g.id(), "value"), h5::readDoubles(g.id(), "time"), h5::readIntegers(g.id(), "step")};
+      }
+    } catch (const h5::H5Error& e) {
+      throw DamagedFileError(path, e.problem, damageAdvice(path));
     }
   }
   m_file = std::make_unique<h5::File>(target, h5::Mode::Create);
@@ -417,15 +535,25 @@ void SeriesWriter::flush() {
 }
 
 SeriesColumn readSeries(const fs::path& path, const std::string& name) {
-  h5::File file(path, h5::Mode::ReadOnly);
-  const std::string group = "observables/" + name;
-  if (!h5::exists(file.id(), group)) throw FormatError(path.string() + ": no observable " + name);
-  h5::Handle g(H5Gopen2(file.id(), group.c_str(), H5P_DEFAULT), H5Gclose, "opening " + group);
-  SeriesColumn c;
-  c.value = h5::readDoubles(g.id(), "value");
-  c.time = h5::readDoubles(g.id(), "time");
-  c.columns = c.time.empty() ? 1 : c.value.size() / c.time.size();
-  return c;
+  try {
+    h5::File file(path, h5::Mode::ReadOnly);
+    const std::string group = "observables/" + name;
+    if (!h5::exists(file.id(), group)) throw FormatError(path.string() + ": no observable " + name);
+    h5::Handle g(H5Gopen2(file.id(), group.c_str(), H5P_DEFAULT), H5Gclose, "opening " + group);
+    SeriesColumn c;
+    const std::vector<std::size_t> shape = h5::shapeOf(g.id(), "value");
+    if (shape.empty() || shape.size() > 2) damaged("its dataset /" + group + "/value is not one row per sample");
+    c.value = h5::readDoubles(g.id(), "value");
+    c.time = h5::readDoubles(g.id(), "time", {0});
+    c.columns = shape.size() == 2 ? shape[1] : 1;
+    // A run killed mid-write may hold a row more in one dataset than in the other: keep the whole rows.
+    const std::size_t rows = std::min(c.time.size(), c.value.size() / std::max<std::size_t>(c.columns, 1));
+    c.time.resize(rows);
+    c.value.resize(rows * c.columns);
+    return c;
+  } catch (const h5::H5Error& e) {
+    throw DamagedFileError(path, e.problem, damageAdvice(path));
+  }
 }
 
 TrajectoryWriter::TrajectoryWriter(const fs::path& path, const core::Particles& p, const core::Box& box, bool resume,
@@ -436,13 +564,17 @@ TrajectoryWriter::TrajectoryWriter(const fs::path& path, const core::Particles& 
   std::vector<float> oldPosition, oldVelocity;
   std::vector<std::int64_t> oldSteps;
   if (copy) {
-    h5::File previous(path, h5::Mode::ReadOnly);
-    h5::Handle pos(H5Gopen2(previous.id(), "particles/all/position", H5P_DEFAULT), H5Gclose, "opening position");
-    h5::Handle vel(H5Gopen2(previous.id(), "particles/all/velocity", H5P_DEFAULT), H5Gclose, "opening velocity");
-    oldPosition = h5::readFloats(pos.id(), "value");
-    oldVelocity = h5::readFloats(vel.id(), "value");
-    oldSteps = h5::readIntegers(pos.id(), "step");
-    m_times = h5::readDoubles(pos.id(), "time");
+    try {
+      h5::File previous(path, h5::Mode::ReadOnly);
+      h5::Handle pos(H5Gopen2(previous.id(), "particles/all/position", H5P_DEFAULT), H5Gclose, "opening position");
+      h5::Handle vel(H5Gopen2(previous.id(), "particles/all/velocity", H5P_DEFAULT), H5Gclose, "opening velocity");
+      oldPosition = h5::readFloats(pos.id(), "value", {0, m_grains, 3});
+      oldVelocity = h5::readFloats(vel.id(), "value", {0, m_grains, 3});
+      oldSteps = h5::readIntegers(pos.id(), "step");
+      m_times = h5::readDoubles(pos.id(), "time");
+    } catch (const h5::H5Error& e) {
+      throw DamagedFileError(path, e.problem, damageAdvice(path));
+    }
     const std::size_t frame = 3 * m_grains;
     const std::size_t have = std::min({oldSteps.size(), m_times.size(), oldPosition.size() / std::max<std::size_t>(frame, 1),
                                        oldVelocity.size() / std::max<std::size_t>(frame, 1)});
@@ -596,48 +728,58 @@ void TrajectoryWriter::writeXdmf() const {
   writeTextAtomically(xdmf, out);
 }
 
-TrajectoryReader::TrajectoryReader(const fs::path& path) {
+TrajectoryReader::TrajectoryReader(const fs::path& path) : m_path(path) {
   if (!fs::exists(path)) {
     throw FormatError(path.string() + ": no trajectory: run the scene with output.frame_interval > 0 "
                       "(e.g. --set output.frame_interval=0.025)");
   }
-  m_file = std::make_unique<h5::File>(path, h5::Mode::ReadOnly);
-  if (!h5::exists(m_file->id(), "particles/all/position/value")) {
-    throw FormatError(path.string() + ": not a booming trajectory.h5 (no /particles/all/position/value)");
+  try {
+    m_file = std::make_unique<h5::File>(path, h5::Mode::ReadOnly);
+    if (!h5::exists(m_file->id(), "particles/all/position/value")) {
+      throw FormatError(path.string() + ": not a booming trajectory.h5 (no /particles/all/position/value)");
+    }
+    h5::Handle all(H5Gopen2(m_file->id(), "particles/all", H5P_DEFAULT), H5Gclose, "opening /particles/all");
+    h5::Handle pos(H5Gopen2(m_file->id(), "particles/all/position", H5P_DEFAULT), H5Gclose, "opening position");
+    h5::Handle box(H5Gopen2(m_file->id(), "particles/all/box", H5P_DEFAULT), H5Gclose, "opening the box");
+    m_radius = h5::readDoubles(all.id(), "radius", {0});
+    const std::size_t n = m_radius.size();
+    m_fixed = h5::exists(all.id(), "fixed") ? h5::readIntegers(all.id(), "fixed", {n}) : std::vector<std::int64_t>(n, 0);
+    m_times = h5::readDoubles(pos.id(), "time", {0});
+    m_steps = h5::readIntegers(pos.id(), "step", {0});
+    m_box = readBox(box.id(), path.string());
+    // A run killed mid-write may hold more times than complete frames: keep the complete ones.
+    const std::vector<std::size_t> shape = h5::shapeOf(pos.id(), "value");
+    const std::vector<std::size_t> velocity = h5::shapeOf(m_file->id(), "particles/all/velocity/value");
+    if (shape.size() != 3 || shape[1] != n || shape[2] != 3 || velocity.size() != 3 || velocity[1] != n || velocity[2] != 3) {
+      damaged(fmt::format("its frames are not {} grains x 3 (position/value and velocity/value)", n));
+    }
+    m_times.resize(std::min({m_times.size(), m_steps.size(), shape[0], velocity[0]}));
+  } catch (const h5::H5Error& e) {
+    throw DamagedFileError(path, e.problem, damageAdvice(path));
   }
-  h5::Handle all(H5Gopen2(m_file->id(), "particles/all", H5P_DEFAULT), H5Gclose, "opening /particles/all");
-  h5::Handle pos(H5Gopen2(m_file->id(), "particles/all/position", H5P_DEFAULT), H5Gclose, "opening position");
-  h5::Handle box(H5Gopen2(m_file->id(), "particles/all/box", H5P_DEFAULT), H5Gclose, "opening the box");
-  m_radius = h5::readDoubles(all.id(), "radius");
-  m_fixed = h5::exists(all.id(), "fixed") ? h5::readIntegers(all.id(), "fixed") : std::vector<std::int64_t>(m_radius.size(), 0);
-  m_times = h5::readDoubles(pos.id(), "time");
-  m_steps = h5::readIntegers(pos.id(), "step");
-  m_box = readBox(box.id(), path.string());
-  // A run killed mid-write may hold more times than complete frames: keep the complete ones.
-  h5::Handle value(H5Dopen2(pos.id(), "value", H5P_DEFAULT), H5Dclose, "opening position/value");
-  h5::Handle space(H5Dget_space(value.id()), H5Sclose, "reading the shape of position/value");
-  hsize_t dims[3] = {0, 0, 0};
-  H5Sget_simple_extent_dims(space.id(), dims, nullptr);
-  m_times.resize(std::min<std::size_t>(m_times.size(), dims[0]));
 }
 
 void TrajectoryReader::frame(std::size_t k, std::vector<float>& position, std::vector<float>& velocity) const {
   const std::size_t n = grains();
   position.resize(3 * n);
   velocity.resize(3 * n);
-  for (const auto& [name, out] : {std::pair<const char*, std::vector<float>*>{"particles/all/position/value", &position},
-                                  {"particles/all/velocity/value", &velocity}}) {
-    h5::Handle set(H5Dopen2(m_file->id(), name, H5P_DEFAULT), H5Dclose, std::string("opening ") + name);
-    h5::Handle space(H5Dget_space(set.id()), H5Sclose, "selecting a frame");
-    const hsize_t start[3] = {k, 0, 0};
-    const hsize_t count[3] = {1, n, 3};
-    if (H5Sselect_hyperslab(space.id(), H5S_SELECT_SET, start, nullptr, count, nullptr) < 0) {
-      throw h5::H5Error("HDF5: selecting frame " + std::to_string(k) + " failed");
+  try {
+    for (const auto& [name, out] : {std::pair<const char*, std::vector<float>*>{"particles/all/position/value", &position},
+                                    {"particles/all/velocity/value", &velocity}}) {
+      h5::Handle set(H5Dopen2(m_file->id(), name, H5P_DEFAULT), H5Dclose, std::string("opening ") + name);
+      h5::Handle space(H5Dget_space(set.id()), H5Sclose, "selecting a frame");
+      const hsize_t start[3] = {k, 0, 0};
+      const hsize_t count[3] = {1, n, 3};
+      if (H5Sselect_hyperslab(space.id(), H5S_SELECT_SET, start, nullptr, count, nullptr) < 0) {
+        damaged("selecting frame " + std::to_string(k) + " failed");
+      }
+      h5::Handle memory(H5Screate_simple(3, count, nullptr), H5Sclose, "creating a frame space");
+      if (H5Dread(set.id(), H5T_NATIVE_FLOAT, memory.id(), space.id(), H5P_DEFAULT, out->data()) < 0) {
+        damaged(fmt::format("frame {} of /{} does not read (bytes were overwritten)", k, name));
+      }
     }
-    h5::Handle memory(H5Screate_simple(3, count, nullptr), H5Sclose, "creating a frame space");
-    if (H5Dread(set.id(), H5T_NATIVE_FLOAT, memory.id(), space.id(), H5P_DEFAULT, out->data()) < 0) {
-      throw h5::H5Error(std::string("HDF5: reading frame ") + std::to_string(k) + " of " + name + " failed");
-    }
+  } catch (const h5::H5Error& e) {
+    throw DamagedFileError(m_path, e.problem, damageAdvice(m_path));
   }
 }
 

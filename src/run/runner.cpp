@@ -1,6 +1,10 @@
 #include "run/runner.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <unistd.h>
+
+#include <cerrno>
 
 #include <algorithm>
 #include <chrono>
@@ -13,9 +17,11 @@
 #include "core/engine.hpp"
 #include "core/observables.hpp"
 #include "core/protocol.hpp"
+#include "io/errors.hpp"
 #include "io/h5md.hpp"
 #include "io/lammps_data.hpp"
 #include "io/text_file.hpp"
+#include "run/stop_request.hpp"
 
 namespace booming::run {
 
@@ -68,7 +74,7 @@ void jitter(core::Particles& p, double amount, std::mt19937_64& rng) {
 }  // namespace
 
 std::vector<std::string> outputFiles() {
-  return {"summary.json", "state.h5", "series.h5", "trajectory.h5", "trajectory.xdmf"};
+  return {"summary.json", "state.h5", "state.prev.h5", "series.h5", "trajectory.h5", "trajectory.xdmf"};
 }
 
 struct Runner::Impl {
@@ -99,6 +105,18 @@ struct Runner::Impl {
   double nextGood = 0.0;
   double stageResidual = std::numeric_limits<double>::quiet_NaN();
   double stageThroughput = std::numeric_limits<double>::quiet_NaN();
+  ResumePoint resumedFrom;
+  std::int64_t checkpointStep = -1;  // the step of the last periodic checkpoint
+  double savedTime = -1.0;           // the time and stage of the last checkpoint written (any kind)
+  std::string savedStage;
+  // The stage segment under way (timed()): what a checkpoint adds to its stage's report, so that a run resumed
+  // from it reports the whole stage.
+  struct Segment {
+    bool open = false;
+    std::int64_t step = 0;
+    double time = 0.0;
+    std::chrono::steady_clock::time_point start;
+  } segment;
 
   double dtFor(double stiffness) const {
     return scene.timeStepAt(stiffness, lightest).dt;
@@ -129,11 +147,60 @@ struct Runner::Impl {
 
   // --- checkpoints -----------------------------------------------------------------------------------
   void checkpoint() {
+    requireFolder();
     if (series) series->flush();
     if (trajectory) trajectory->flush();
     io::writeState(out / "state.h5", makeState());
+    checkpointStep = engine->stepCount();
+    noteSaved();
     // The continuing run rebuilds its lists exactly as a run resumed from this file does.
     engine->requestRebuild();
+  }
+
+  void noteSaved() {
+    savedTime = engine->time();
+    savedStage = stage;
+  }
+
+  std::string folderName() const { return (out.has_filename() ? out : out.parent_path()).string(); }
+
+  // --- the operating system's refusals ------------------------------------------------------------------
+  // The output folder must take files before the first step (a read-only or full disk is named at once)...
+  void probeFolder() {
+    fs::create_directories(out);
+    const fs::path probe = out / ".booming-write-probe";
+    const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) throw io::SystemError(out, errno, "writing into the output folder");
+    const char byte = 0;
+    const int error = ::write(fd, &byte, 1) == 1 ? 0 : errno;
+    ::close(fd);
+    ::unlink(probe.c_str());
+    if (error != 0) throw io::SystemError(out, error, "writing into the output folder");
+  }
+
+  // ...and still be there (a run writing into a removed folder would write into files nobody can reach).
+  void requireFolder() const {
+    if (!fs::exists(out)) {
+      throw io::SystemError(out, ENOENT, "writing into the output folder",
+                            fmt::format("the output folder {} was removed while the run wrote into it", folderName()));
+    }
+  }
+
+  // A refusal during the run, with what is left and how to go on.
+  io::SystemError inContext(const io::SystemError& e) const {
+    std::string left;
+    if (!fs::exists(out)) {
+      left = fmt::format("{} is gone, and its files with it: run the scene again", folderName());
+    } else if (savedTime >= 0.0 && fs::exists(out / "state.h5")) {
+      left = fmt::format("The files written so far are left as they were, and readable: {}/state.h5 holds the checkpoint "
+                         "at t = {:.4g} sqrt(d/g) ({} stage){}. Once that is cured (free space, or move {} to a disk with "
+                         "room), continue with: booming run --resume {} (the folder where it is then)",
+                         folderName(), savedTime, savedStage == "done" ? "the end" : "the " + savedStage,
+                         seriesRows > 0 ? ", and series.h5 the samples up to it" : "", folderName(), folderName());
+    } else {
+      left = "No checkpoint was written yet: once that is cured, run the scene again";
+    }
+    return io::SystemError(e.path, e.code, e.doing, fmt::format("the run in {} stopped: {}. {}", folderName(), e.what(), left));
   }
 
   io::SavedState makeState() const {
@@ -168,7 +235,16 @@ struct Runner::Impl {
         s.numbers["ledger_tangential"] = l.tangential;
       }
     }
-    for (const auto& [name, r] : reports) {
+    std::map<std::string, StageReport> saved = reports;
+    if (segment.open) {
+      StageReport& r = saved[stage];
+      r.steps += engine->stepCount() - segment.step;
+      r.simulatedTime += engine->time() - segment.time;
+      r.wallSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - segment.start).count();
+      r.kn = kn;
+      r.dt = engine->config().dt;
+    }
+    for (const auto& [name, r] : saved) {
       s.numbers["report_" + name + "_steps"] = static_cast<double>(r.steps);
       s.numbers["report_" + name + "_time"] = r.simulatedTime;
       s.numbers["report_" + name + "_wall"] = r.wallSeconds;
@@ -233,6 +309,7 @@ struct Runner::Impl {
       std::string saved = " No good state was kept (the run failed before its first sqrt(d/g)).";
       if (lastGood) {
         io::writeState(out / "state.h5", *lastGood);
+        savedTime = lastGood->time;
         saved = fmt::format(" The last good state (t = {:.4g} sqrt(d/g)) is in {}.", lastGood->time, (out / "state.h5").string());
       }
       throw WatchdogError(cause + "." + saved);
@@ -249,6 +326,42 @@ struct Runner::Impl {
     const double interval = scene.checkpointInterval;
     nextCheckpoint = (std::floor(engine->time() / interval + 1e-9) + 1.0) * interval;
     checkpoint();
+  }
+
+  // --- a stop asked for by a signal (run/stop_request.hpp) ---------------------------------------------
+  // Polled between chunks: the state at this chunk boundary is saved with the engine's neighbour list (the
+  // resumed run then steps exactly as this one would have), the series and trajectory flushed and closed.
+  void stopIfAsked() {
+    const int signal = stopSignal();
+    if (signal == 0) return;
+    requireFolder();
+    // A periodic checkpoint at this very step is the one to resume from (the engine rebuilds after it, as the
+    // resumed run will).
+    if (checkpointStep == engine->stepCount()) stopped(signal);
+    io::SavedState s = makeState();
+    s.neighbours = engine->neighbourList();  // none while a rebuild is pending: the resumed run rebuilds too
+    if (series) series->flush();
+    if (trajectory) trajectory->flush();
+    io::writeState(out / "state.h5", s);
+    noteSaved();
+    stopped(signal);
+  }
+
+  // The checkpoint for this moment is written: closes the files and says what they hold.
+  [[noreturn]] void stopped(int signal) {
+    series.reset();
+    trajectory.reset();
+    std::string record;
+    if (stage == "run" || seriesRows > 0) {
+      record = fmt::format("; series.h5 holds {} samples{}", seriesRows,
+                           scene.frameInterval > 0.0 ? fmt::format(" and trajectory.h5 {} frames", frames) : std::string());
+    }
+    const std::string folder = (out.has_filename() ? out : out.parent_path()).string();
+    throw Stopped(signal,
+                  fmt::format("{}: stopped at t = {:.4g} sqrt(d/g) in the {} stage and saved in {}: the checkpoint state.h5 "
+                              "at this step (and state.prev.h5, the one before it){}",
+                              signalName(signal), engine->time(), stage == "done" ? "last" : stage, folder, record),
+                  "booming run --resume " + folder);
   }
 
   // Grains that reached the floor height through a hole in the base join the base.
@@ -269,7 +382,9 @@ struct Runner::Impl {
     if (progress) progress->beginStage(name, total, static_cast<std::int64_t>(engine->particles().size()));
     if (stageStep == 0) engine->resetEnergyLedger();  // each stage's own balance (a resumed stage continues its own)
     stageResidual = stageThroughput = std::numeric_limits<double>::quiet_NaN();
+    segment = {true, step0, time0, start};
     body();
+    segment.open = false;
     if (progress) progress->endStage(engine->time());
     StageReport& r = report(name);
     r.steps += engine->stepCount() - step0;
@@ -297,6 +412,7 @@ struct Runner::Impl {
         settled = ke < scene.settleEnergy ? settled + 1 : 0;
         if (progress) progress->update(stageStep, engine->time());
         maybeCheckpoint();
+        stopIfAsked();
       }
       core::fixGrainsNearFloor(engine->editParticles(), 0.0, scene.fixGap);
       engine->setFloor(std::nullopt);
@@ -316,6 +432,7 @@ struct Runner::Impl {
         fixFallen();
         if (progress) progress->update(stageStep, engine->time());
         maybeCheckpoint();
+        stopIfAsked();
       }
     });
   }
@@ -343,6 +460,7 @@ struct Runner::Impl {
         fixFallen();
         if (progress) progress->update(stageStep, engine->time());
         maybeCheckpoint();
+        stopIfAsked();
       }
     });
     setStiffness(to);
@@ -411,19 +529,21 @@ struct Runner::Impl {
         fixFallen();
         const auto now = std::chrono::steady_clock::now();
         if (std::chrono::duration<double>(now - lastFlush).count() > kFlushSeconds) {
+          requireFolder();
           series->flush();
           if (trajectory) trajectory->flush();
           lastFlush = now;
         }
         if (progress) progress->update(stageStep, engine->time());
         maybeCheckpoint(ledger);
+        stopIfAsked();
       }
     });
     if (followerThreads > 0) engine->setThreads(static_cast<int>(scene.threads));
   }
 
   RunResult runAll() {
-    fs::create_directories(out);
+    probeFolder();
     while (stage != "done") {
       if (stage == "pour") pour();
       if (stage == "tilt") tilt();
@@ -434,6 +554,7 @@ struct Runner::Impl {
       settled = 0;
       resumedRunStage = false;
       checkpoint();
+      if (stage != "done" && stopSignal() != 0) stopped(stopSignal());  // this stage-end checkpoint is the one to resume
     }
     if (series) series->flush();
     if (trajectory) trajectory->finish();
@@ -545,11 +666,59 @@ Runner::Runner(scene::Scene scene, fs::path outDir, ProgressSink* progress) : m_
   }
 }
 
+namespace {
+
+// The checkpoint a resume starts from: state.h5, or, when it is damaged, state.prev.h5 (the damaged one is
+// moved aside, never read again nor overwritten).
+io::SavedState readCheckpoint(const fs::path& outDir, ResumePoint& from) {
+  const fs::path latest = outDir / "state.h5";
+  const fs::path previous = io::previousCheckpoint(latest);
+  if (!fs::exists(latest) && fs::exists(previous)) {
+    from.file = previous;
+    from.note = fmt::format("{} is missing", latest.string());
+    return io::readState(previous);
+  }
+  try {
+    from.file = latest;
+    return io::readState(latest);
+  } catch (const io::DamagedFileError& e) {
+    if (!fs::exists(previous)) {
+      throw io::DamagedFileError(latest, e.problem,
+                                 fmt::format("there is no earlier checkpoint ({}) to resume from: run the scene again "
+                                             "(booming run SCENE -o {} --force)",
+                                             previous.filename().string(), outDir.string()));
+    }
+    io::SavedState saved;
+    try {
+      saved = io::readState(previous);
+    } catch (const io::DamagedFileError& p) {
+      throw io::DamagedFileError(latest, fmt::format("{}; so is {} ({})", e.problem, previous.string(), p.problem),
+                                 fmt::format("nothing is left to resume from: run the scene again (booming run SCENE -o {} "
+                                             "--force)",
+                                             outDir.string()));
+    }
+    fs::path aside = outDir / "state.damaged.h5";
+    for (int k = 2; fs::exists(aside); ++k) aside = outDir / fmt::format("state.damaged-{}.h5", k);
+    io::renameFile(latest, aside);
+    from.file = previous;
+    from.note = fmt::format("{} is damaged ({}); it was moved to {}", latest.string(), e.problem, aside.string());
+    return saved;
+  }
+}
+
+}  // namespace
+
 std::unique_ptr<Runner> Runner::resume(const fs::path& outDir, ProgressSink* progress, std::int64_t threads) {
-  io::SavedState saved = io::readState(outDir / "state.h5");
+  ResumePoint from;
+  io::SavedState saved = readCheckpoint(outDir, from);
   auto impl = std::make_unique<Impl>();
   Impl& m = *impl;
-  m.scene = scene::parseScene(saved.scene, (outDir / "state.h5").string() + " (saved scene)");
+  from.time = saved.time;
+  from.stage = saved.strings.count("stage") ? saved.strings.at("stage") : "run";
+  m.resumedFrom = from;
+  m.savedTime = from.time;
+  m.savedStage = from.stage;
+  m.scene = scene::parseScene(saved.scene, from.file.string() + " (saved scene)");
   if (threads > 0) m.scene.threads = threads;
   m.out = outDir;
   m.progress = progress;
@@ -581,7 +750,9 @@ std::unique_ptr<Runner> Runner::resume(const fs::path& outDir, ProgressSink* pro
   config.dt = number("dt");
   config.gravity = core::chuteGravity(m.thetaOf(m.stage));
   m.engine = std::make_unique<core::Engine>(saved.particles, saved.box, config);
-  m.engine->restoreState(std::move(saved.particles), saved.history, saved.step, saved.time);
+  // A checkpoint taken where a run stopped carries its neighbour list: the run continues with it.
+  m.engine->restoreState(std::move(saved.particles), saved.history, saved.step, saved.time,
+                         saved.neighbours ? &*saved.neighbours : nullptr);
   if (saved.numbers.count("ledger_gravity")) {
     core::EnergyLedger l;
     l.start = number("ledger_start");
@@ -596,9 +767,20 @@ std::unique_ptr<Runner> Runner::resume(const fs::path& outDir, ProgressSink* pro
 
 Runner::~Runner() = default;
 
-RunResult Runner::run() { return m_impl->runAll(); }
+RunResult Runner::run() {
+  try {
+    return m_impl->runAll();
+  } catch (const io::SystemError& e) {
+    throw m_impl->inContext(e);
+  } catch (const fs::filesystem_error& e) {
+    const fs::path where = e.path1().empty() ? m_impl->out : e.path1();
+    throw m_impl->inContext(io::SystemError(where, e.code().value(), "", e.what()));
+  }
+}
 
 const scene::Scene& Runner::scene() const { return m_impl->scene; }
+
+const ResumePoint& Runner::resumedFrom() const { return m_impl->resumedFrom; }
 
 void Runner::setObserver(RunObserver* observer, int runStageThreads) {
   m_impl->follower = observer;

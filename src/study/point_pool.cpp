@@ -19,6 +19,7 @@
 #include <stdexcept>
 
 #include "run/progress.hpp"
+#include "run/stop_request.hpp"
 #include "io/text_file.hpp"
 #include "run/runner.hpp"
 
@@ -39,32 +40,13 @@ double pointCost(const scene::Scene& s) {
   return static_cast<double>(s.count) * time / dt;
 }
 
-namespace {
-
-constexpr int kStopSignals[3] = {SIGTERM, SIGINT, SIGHUP};
-volatile std::sig_atomic_t g_stopSignal = 0;
-
-// First signal: remembered (the pool forwards it to its points); second: the whole process group ends at once.
-extern "C" void onStopSignal(int signal) {
-  if (g_stopSignal != 0) {
-    std::signal(SIGKILL, SIG_DFL);
-    kill(0, SIGKILL);
-  }
-  g_stopSignal = signal;
-}
-
-}  // namespace
-
 PointPool::PointPool(int workers, bool force) : m_workers(std::max(1, workers)), m_force(force) {
-  g_stopSignal = 0;
-  struct sigaction action {};
-  action.sa_handler = onStopSignal;
-  sigemptyset(&action.sa_mask);
-  for (int k = 0; k < 3; ++k) sigaction(kStopSignals[k], &action, &m_previous[k]);
+  // One stop mechanism for the whole program (run/stop_request): the first signal is recorded and forwarded to
+  // the running points, which checkpoint and stop; a second one ends this process at once.
+  run::catchStopSignals();
 }
 
 PointPool::~PointPool() {
-  for (int k = 0; k < 3; ++k) sigaction(kStopSignals[k], &m_previous[k], nullptr);
   // An exception left points running: stop them (their checkpoints stay for a rerun).
   for (const Running& r : m_running) {
     kill(r.pid, SIGTERM);
@@ -101,9 +83,16 @@ bool PointPool::start(const std::string& name, scene::Scene s, const fs::path& d
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
+  // Each point in a process group of its own: a terminal's Ctrl-C reaches this process only, which forwards it
+  // once (a point that got it twice would stop without its checkpoint).
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
   pid_t pid = 0;
-  const int error = posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, argv.data(), environ);
+  const int error = posix_spawn(&pid, "/proc/self/exe", &actions, &attributes, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attributes);
   if (error != 0) throw std::runtime_error(fmt::format("cannot start booming for {}: {}", name, std::strerror(error)));
   m_running.push_back({pid, name, dir, log, cost});
   fmt::print("{}: started (process {}, one thread; its log: {})\n", name, pid, log.string());
@@ -163,11 +152,11 @@ PointPool::Finished PointPool::waitOne() {
       }
     }
     if (pid > 0) break;
-    if (g_stopSignal != 0 && !m_forwarded) {
+    if (run::stopSignal() != 0 && !m_forwarded) {
       m_forwarded = true;
-      for (const Running& r : m_running) kill(r.pid, g_stopSignal);
-      fmt::print(stderr, "study: signal {} received: the {} running point(s) checkpoint and stop (a second signal ends everything "
-                         "at once)\n", static_cast<int>(g_stopSignal), m_running.size());
+      for (const Running& r : m_running) kill(r.pid, run::stopSignal());
+      fmt::print(stderr, "study: {} received: the {} running point(s) checkpoint and stop (a second signal ends this process "
+                         "at once)\n", run::signalName(run::stopSignal()), m_running.size());
     }
     if (tick % 100 == 99) showProgress();
     usleep(100000);
@@ -178,8 +167,8 @@ PointPool::Finished PointPool::waitOne() {
   if (m_forwarded) {
     // Stopping: the others are waited for too, then the caller is told.
     if (!m_running.empty()) return waitOne();
-    throw Stopped(g_stopSignal, fmt::format("stopped by signal {}: the running points stopped, each resumes from its last checkpoint",
-                                            static_cast<int>(g_stopSignal)));
+    throw Stopped(run::stopSignal(), fmt::format("stopped by {}: the running points stopped, each resumes from its last checkpoint",
+                                                 run::signalName(run::stopSignal())));
   }
   m_done += r.cost;
   showProgress();

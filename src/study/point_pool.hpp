@@ -7,7 +7,6 @@
 // again; one with a checkpoint and no summary resumes from it. Destroyed while points run (an exception), it
 // stops them: their last checkpoints stay for a rerun.
 
-#include <signal.h>
 #include <sys/types.h>
 
 #include <chrono>
@@ -56,7 +55,6 @@ class PointPool : public SegmentRunner {
   int m_workers;
   bool m_force;
   bool m_forwarded = false;
-  struct sigaction m_previous[3];
   std::vector<Running> m_running;
   double m_expected = 0.0, m_done = 0.0;
   std::chrono::steady_clock::time_point m_started = std::chrono::steady_clock::now();
