@@ -1006,7 +1006,7 @@ int runScript(const ExploreOptions& o) {
   std::size_t next = 0;
   double target = ex.simTime();
   const auto started = Clock::now();
-  run::ProgressBar progress("demo", total, 0);
+  run::ProgressBar progress("demo", total, run::ProgressUnit::Frames);
   for (std::int64_t k = 0; k < total; ++k) {
     const double now = static_cast<double>(k) / script.fps;
     while (next < script.actions.size() && script.actions[next].at <= now + 1e-9) {

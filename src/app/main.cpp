@@ -446,7 +446,7 @@ int runDataFile(const DataRunOptions& o, int threads) {
   core::Engine engine(std::move(data.particles), data.box, config);
   fmt::print("step {:>8}  ke_translational {:.10f}  ke_rotational {:.10f}\n", 0,
              engine.translationalKineticEnergy(), engine.rotationalKineticEnergy());
-  run::ProgressBar progress("run-data", o.steps, static_cast<std::int64_t>(engine.particles().size()));
+  run::ProgressBar progress("run-data", o.steps, run::ProgressUnit::Steps, static_cast<std::int64_t>(engine.particles().size()));
   engine.setup();
   const std::int64_t chunk = std::max<std::int64_t>(1, o.steps / 100);
   for (std::int64_t done = 0; done < o.steps;) {

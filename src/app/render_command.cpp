@@ -248,7 +248,7 @@ int renderFolder(const RenderOptions& o, const fs::path& dir) {
   std::string label = colourLabel(mode, modeFrequency.value_or(0.0), o.modeBand);
   VideoFacts facts2;
   facts2.rangeMin = 1e300;
-  run::ProgressBar progress("render", static_cast<std::int64_t>(frames), static_cast<std::int64_t>(n));
+  run::ProgressBar progress("render", static_cast<std::int64_t>(frames), run::ProgressUnit::Frames);
   std::size_t m = 0;
   for (std::size_t k = 0; k < frames; ++k) {
     valuesAt(k);

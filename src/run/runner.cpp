@@ -334,14 +334,28 @@ struct Runner::Impl {
     const auto parts = std::max<std::int64_t>(
         static_cast<std::int64_t>(std::ceil(scene.rampTime / kCheckEvery)),
         static_cast<std::int64_t>(std::ceil(std::abs(std::log(to / from)) / std::log(kRampFactor))));
-    timed("ramp", parts, [&] {
+    const auto knOf = [&](std::int64_t part) {
+      return from * std::pow(to / from, static_cast<double>(part + 1) / static_cast<double>(parts));
+    };
+    const auto stepsOf = [&](std::int64_t part) {
+      return std::max<std::int64_t>(1, std::llround(scene.rampTime / static_cast<double>(parts) / dtFor(knOf(part))));
+    };
+    // The progress counts engine steps, not sub-stages: dt shrinks as kn rises, so the later sub-stages take
+    // more steps, and a rate of sub-stages per second is no engine's rate.
+    std::int64_t totalSteps = 0, doneSteps = 0;
+    for (std::int64_t part = 0; part < parts; ++part) {
+      totalSteps += stepsOf(part);
+      if (part < stageStep) doneSteps += stepsOf(part);
+    }
+    timed("ramp", totalSteps, [&] {
       while (stageStep < parts) {
-        setStiffness(from * std::pow(to / from, static_cast<double>(stageStep + 1) / static_cast<double>(parts)));
-        const double dt = engine->config().dt;
-        engine->run(std::max<std::int64_t>(1, std::llround(scene.rampTime / static_cast<double>(parts) / dt)));
+        setStiffness(knOf(stageStep));
+        const std::int64_t n = stepsOf(stageStep);
+        engine->run(n);
+        doneSteps += n;
         ++stageStep;
         fixFallen();
-        if (progress) progress->update(stageStep, engine->time());
+        if (progress) progress->update(doneSteps, engine->time());
         maybeCheckpoint();
       }
     });
