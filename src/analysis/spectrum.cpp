@@ -51,9 +51,14 @@ std::vector<double> hann(std::size_t n) {
   return w;
 }
 
-// Copies x[start, start + n) into the FFT input, linearly detrended and windowed.
-void load(RealFft& fft, const std::vector<double>& x, std::size_t start, const std::vector<double>& window) {
+// Copies x[start, start + n) into the FFT input, linearly detrended (unless told not to) and windowed.
+void load(RealFft& fft, const std::vector<double>& x, std::size_t start, const std::vector<double>& window,
+          Detrend detrend = Detrend::Linear) {
   const std::size_t n = fft.size();
+  if (detrend == Detrend::None) {
+    for (std::size_t i = 0; i < n; ++i) fft.input()[i] = x[start + i] * window[i];
+    return;
+  }
   double st = 0.0, sx = 0.0, stt = 0.0, stx = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double t = static_cast<double>(i);
@@ -98,7 +103,9 @@ std::size_t segmentLengthFor(std::size_t samples, std::size_t segments) {
   return n;
 }
 
-Spectrum welch(const std::vector<double>& x, double dt, std::size_t n) {
+Spectrum welch(const std::vector<double>& x, double dt, std::size_t n) { return welch(x, dt, n, Detrend::Linear); }
+
+Spectrum welch(const std::vector<double>& x, double dt, std::size_t n, Detrend detrend) {
   checkArguments(x.size(), dt, n);
   RealFft fft(n);
   const std::vector<double> window = hann(n);
@@ -107,7 +114,7 @@ Spectrum welch(const std::vector<double>& x, double dt, std::size_t n) {
   Spectrum s;
   s.power.assign(n / 2 + 1, 0.0);
   s.segments = forEachSegment(x.size(), n, [&](std::size_t start) {
-    load(fft, x, start, window);
+    load(fft, x, start, window, detrend);
     fft.run();
     for (std::size_t k = 0; k <= n / 2; ++k) s.power[k] += std::norm(fft.output(k));
   });
@@ -243,6 +250,15 @@ double bandRms(const Spectrum& s, double fmin, double fmax) {
     if (s.frequency[k] >= fmin && s.frequency[k] <= fmax) sum += s.power[k] * s.resolution;
   }
   return std::sqrt(sum);
+}
+
+double powerShare(const Spectrum& s, double fmin, double fmax) {
+  double inside = 0.0, total = 0.0;
+  for (std::size_t k = 0; k < s.frequency.size(); ++k) {
+    total += s.power[k];
+    if (s.frequency[k] >= fmin && s.frequency[k] < fmax) inside += s.power[k];
+  }
+  return total > 0.0 ? inside / total : 0.0;
 }
 
 PeakEstimate estimatePeak(const std::vector<double>& x, double dt, double fmin, double fmax, std::size_t pieces) {

@@ -20,6 +20,9 @@ struct Spectrum {
 // detrended (a slowly stopping flow would otherwise leak into every bin). Throws std::invalid_argument
 // unless 8 <= segmentLength <= x.size() and dt > 0.
 Spectrum welch(const std::vector<double>& x, double dt, std::size_t segmentLength);
+// The same with the segments' trend kept (Detrend::None): for a sound, whose drift and offset are power too.
+enum class Detrend { Linear, None };
+Spectrum welch(const std::vector<double>& x, double dt, std::size_t segmentLength, Detrend detrend);
 
 // A spectrogram, for peaks that drift (a bed that slows, stops and compacts rings lower as it goes):
 // Hann-windowed, linearly detrended segments of `segmentLength` samples every `hop` samples, each one's
@@ -82,6 +85,9 @@ SinusoidFit fitSinusoid(const std::vector<double>& x, double dt, double frequenc
 
 // sqrt of the PSD integrated over [fmin, fmax]: the r.m.s. of the signal in that band.
 double bandRms(const Spectrum& spectrum, double fmin, double fmax);
+
+// The share of the spectrum's power (every bin, 0 Hz included) in fmin <= f < fmax.
+double powerShare(const Spectrum& spectrum, double fmin, double fmax);
 
 // The refined peak frequency of the whole series (refinedPeakFrequency) and its uncertainty: the standard
 // error of the same estimate over `pieces` consecutive non-overlapping pieces of the series (their scatter

@@ -1,6 +1,6 @@
 // Spectra against known signals: a sine's peak lands in its bin and towers over white noise; the PSD
 // integrates to the variance (Parseval); coherence is 1 for two scaled copies of a signal and small for
-// independent noise.
+// independent noise; power shares see an offset and a drift only when the segments are not detrended.
 
 #include <gtest/gtest.h>
 
@@ -60,6 +60,24 @@ TEST(Spectrum, CoherenceSeparatesSharedFromIndependentSignals) {
   double mean = 0.0;
   for (double v : independent) mean += v / static_cast<double>(independent.size());
   EXPECT_LT(mean, 0.2);  // about 1 / segments for independent noise
+}
+
+TEST(Spectrum, PowerSharesCountADriftOnlyWhenNotDetrended) {
+  // A sine of power 0.5 on an offset of 1 (power 1) and a ramp: detrended segments see the sine alone; kept,
+  // the offset and the ramp hold most of the power, at the lowest frequencies.
+  const double dt = 1.0 / 48000.0;
+  std::vector<double> x(65536);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double t = dt * static_cast<double>(i);
+    x[i] = 1.0 + 0.5 * t + std::sin(2.0 * kPi * 1000.0 * t);
+  }
+  const Spectrum detrended = welch(x, dt, 16384);
+  const Spectrum kept = welch(x, dt, 16384, Detrend::None);
+  EXPECT_GT(powerShare(detrended, 1000.0 / 1.4, 1400.0), 0.999);
+  EXPECT_LT(powerShare(detrended, 0.0, 100.0), 1e-3);
+  EXPECT_GT(powerShare(kept, 0.0, 100.0), 0.6);
+  EXPECT_NEAR(powerShare(kept, 0.0, 100.0) + powerShare(kept, 100.0, 1e9), 1.0, 1e-12);
+  EXPECT_NEAR(powerShare(kept, 1000.0 / 1.4, 1400.0), 1.0 - powerShare(kept, 0.0, 100.0), 0.01);
 }
 
 TEST(Spectrum, RefusesSegmentsThatDoNotFit) {
