@@ -83,6 +83,7 @@ endif()
 pkg_check_modules(SOUND_LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswresample)
 add_library(booming_sound
   sound/sonify.cpp
+  sound/dsp.cpp
 )
 target_include_directories(booming_sound PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(booming_sound PRIVATE PkgConfig::SOUND_LIBAV booming_options)

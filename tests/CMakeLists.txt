@@ -13,6 +13,7 @@ add_executable(booming_unit_tests
   unit/h5md_test.cpp
   unit/sonify_test.cpp
   unit/progress_test.cpp
+  unit/sound_dsp_test.cpp
   unit/hertz_test.cpp
   unit/band_pass_test.cpp
   unit/fit_test.cpp
