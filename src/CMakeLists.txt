@@ -97,6 +97,7 @@ if(BOOMING_BUILD_APP)
     app/sweep_command.cpp
     app/study.cpp
     app/reproduce_command.cpp
+    app/sonify_command.cpp
   )
   # Sweeps spread their points over MPI ranks when launched by mpirun (Open MPI from Debian).
   find_package(MPI COMPONENTS C)

@@ -66,6 +66,8 @@ if(BOOMING_BUILD_APP)
     set_tests_properties(cli.teaching_demo_shows_the_mode PROPERTIES LABELS physics PROCESSORS 2)
     add_test(NAME cli.hertz COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/hertz_test.sh $<TARGET_FILE:booming>)
     set_tests_properties(cli.hertz PROPERTIES LABELS unit)
+    add_test(NAME cli.sonify_is_the_tone COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sonify_test.sh $<TARGET_FILE:booming>)
+    set_tests_properties(cli.sonify_is_the_tone PROPERTIES LABELS physics)
     add_test(NAME cli.render_video COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_video_test.sh $<TARGET_FILE:booming>)
     set_tests_properties(cli.render_video PROPERTIES LABELS render PROCESSORS 2)
     # The explorer: a window under Xvfb driven by xdotool, a browser (headless Chromium through ChromeDriver),

@@ -247,8 +247,10 @@ class Explorer {
       return;
     }
     try {
-      const sound::AudifyResult a =
-          sound::audify(m_series.vz, m_sim.sampleInterval(), sound::PhysicalScale{m_diameter, kGravity}, 3.0);
+      const sound::PhysicalScale scale{m_diameter, kGravity};
+      sound::AudifyOptions options;
+      options.tone = scale.hertz(m_spectra.peakVz > 0.0 ? m_spectra.peakVz : m_chain);
+      const sound::AudifyResult a = sound::audify(m_series.vz, m_sim.sampleInterval(), scale, 3.0, options);
       const fs::path file = nextName("listen", ".wav");
       sound::writeAudio(file, a.samples);
       m_sounds.push_back(file.string());

@@ -17,7 +17,6 @@
 #include <optional>
 
 #include "analysis/bed_modes.hpp"
-#include "analysis/hertz.hpp"
 #include "analysis/spectrum.hpp"
 #include "run/progress.hpp"
 #ifdef BOOMING_WITH_RENDER
@@ -29,7 +28,7 @@
 #include "app/analysis_outputs.hpp"
 #include "app/hertz_command.hpp"
 #include "app/reproduce_command.hpp"
-#include "study/detection.hpp"
+#include "app/sonify_command.hpp"
 #include "study/point_pool.hpp"
 #include "study/segment_runner.hpp"
 #include "app/sweep_command.hpp"
@@ -182,36 +181,8 @@ int printScene(const std::string& name, const std::vector<std::string>& override
   return 0;
 }
 
-// With no window given, a bed that came to rest during its record is analysed where it rings by itself (from
-// 2 sqrt(d/g) after it stopped) when that part is long enough to resolve a mode at half the chain model's
-// frequency (8 Welch segments of 10 periods: 90 periods); else the whole record. Either way the peak is judged
-// by the study's detection gate, and a peak that fails it is not called the mode.
-analysis::BedModeReport analyseWhereItRings(const fs::path& dir, const analysis::AnalysisWindow& window) {
-  const bool given = window.from > 0.0 || window.afterStop || window.length;
-  analysis::BedModeReport r = analysis::analyseBed(dir, window);
-  r.windowRule = given ? "as given" : "the whole record";
-  if (!given && r.stopTime >= 0.0) {
-    const double end = r.from + r.sampleInterval * static_cast<double>(r.samples);
-    const double needed = 90.0 / (0.5 * r.chainFrequency);
-    if (end - (r.stopTime + 2.0) >= needed) {
-      analysis::AnalysisWindow ringing;
-      ringing.afterStop = 2.0;
-      r = analysis::analyseBed(dir, ringing);
-      r.windowRule = fmt::format("from 2 sqrt(d/g) after the bed came to rest at t = {:.2f} (where it rings by itself)", r.stopTime);
-    } else {
-      r.windowRule = fmt::format("the whole record: the bed came to rest at t = {:.2f}, and the {:.1f} sqrt(d/g) after it are too "
-                                 "short for a mode near half the chain model ({:.0f} needed)",
-                                 r.stopTime, std::max(0.0, end - r.stopTime - 2.0), needed);
-    }
-  }
-  const study::Detection d = study::detect(study::measurementOf(r));
-  r.detected = d.detected;
-  r.detection = d.why();
-  return r;
-}
-
 int analyseRun(const fs::path& dir, const analysis::AnalysisWindow& window, bool force) {
-  const analysis::BedModeReport r = analyseWhereItRings(dir, window);
+  const analysis::BedModeReport r = app::analyseWhereItRings(dir, window);
   const fs::path out = dir / "analysis.json";
   if (fs::exists(out) && !force) {
     throw UsageError(fmt::format("{} exists: pass --force to replace it", out.string()));
@@ -236,147 +207,6 @@ int analyseRun(const fs::path& dir, const analysis::AnalysisWindow& window, bool
              r.modeShapeDeviation);
   for (const auto& p : plots) fmt::print(", {}", p.filename().string());
   fmt::print("\n");
-  return 0;
-}
-
-struct SonifyOptions {
-  fs::path dir;
-  std::string mode = "audify";
-  std::string observable = "vz_bed";
-  double diameter = 200e-6;
-  double gravity = 9.81;
-  double duration = 3.0;
-  double from = 0.0;
-  fs::path output;
-  bool force = false;
-  // extrapolate
-  double layers = 500.0;          // target depth nL (the paper: H/d ~ 500)
-  std::string stiffness = "hertz";  // hertz | simulated | a number (kn d/mg)
-  double softer = 1.0;            // the target stiffness divided by this
-  std::string contact = "paper";  // paper | sphere-sphere
-};
-
-int sonifyRun(const SonifyOptions& o) {
-  const sound::PhysicalScale scale{o.diameter, o.gravity};
-  const fs::path out = o.output.empty() ? o.dir / ("sound-" + o.mode + ".wav") : o.output;
-  if (fs::exists(out) && !o.force) throw UsageError(fmt::format("{} exists: choose another -o or pass --force", out.string()));
-  std::string details;
-  std::vector<float> samples;
-  if (o.mode == "audify") {
-    const io::SeriesColumn series = io::readSeries(o.dir / "series.h5", o.observable);
-    std::size_t first = 0;
-    while (first < series.time.size() && series.time[first] < o.from) ++first;
-    if (series.time.size() < first + 64) throw UsageError("too few samples after --from to audify (64 at least)");
-    const std::vector<double> values(series.value.begin() + static_cast<std::ptrdiff_t>(first), series.value.end());
-    const double interval = (series.time.back() - series.time[first]) / static_cast<double>(values.size() - 1);
-    const sound::AudifyResult r = sound::audify(values, interval, scale, o.duration);
-    samples = r.samples;
-    details = fmt::format("\"hypothesis\": \"none: the simulated bed itself, heard at the physical scale of d\",\n"
-                          "  \"observable\": \"{}\",\n  \"from\": {},\n  \"record_seconds\": {:.6g},\n  \"loops\": {},\n"
-                          "  \"looping\": \"the record repeats with 20 ms linear crossfades to fill the duration\",\n"
-                          "  \"source_rate_hz\": {},\n",
-                          o.observable, o.from, r.recordSeconds, r.loops, r.sourceRate);
-  } else if (o.mode == "synth") {
-    // The record's spectral peaks (Welch, vz_bed): the main one and up to two more local maxima within
-    // [0.1, 3] x the chain model holding at least a tenth of its power, each with its amplitude (sqrt of
-    // the power) and half-power width.
-    const analysis::BedModeReport mode = analysis::analyseBed(o.dir, {});
-    const io::SeriesColumn vz = io::readSeries(o.dir / "series.h5", "vz_bed");
-    const double dt = (vz.time.back() - vz.time.front()) / static_cast<double>(vz.time.size() - 1);
-    const analysis::Spectrum s = analysis::welch(vz.value, dt, analysis::segmentLengthFor(vz.value.size()));
-    std::vector<std::size_t> maxima;
-    for (std::size_t k = 1; k + 1 < s.power.size(); ++k) {
-      const double f = s.frequency[k];
-      if (f < 0.1 * mode.chainFrequency || f > 3.0 * mode.chainFrequency) continue;
-      if (s.power[k] > s.power[k - 1] && s.power[k] >= s.power[k + 1]) maxima.push_back(k);
-    }
-    std::sort(maxima.begin(), maxima.end(), [&](std::size_t a, std::size_t b) { return s.power[a] > s.power[b]; });
-    std::vector<sound::Partial> partials;
-    std::string list;
-    for (std::size_t m = 0; m < maxima.size() && partials.size() < 3; ++m) {
-      const std::size_t k = maxima[m];
-      if (s.power[k] < 0.1 * s.power[maxima[0]]) break;
-      std::size_t lo = k, hi = k;
-      while (lo > 0 && s.power[lo] > 0.5 * s.power[k]) --lo;
-      while (hi + 1 < s.power.size() && s.power[hi] > 0.5 * s.power[k]) ++hi;
-      const double width = 0.5 * (s.frequency[hi] - s.frequency[lo]);
-      const double f = m == 0 ? mode.refinedFrequency : s.frequency[k];
-      partials.push_back({scale.hertz(f), std::sqrt(s.power[k] / s.power[maxima[0]]), scale.hertz(width)});
-      list += fmt::format("{}{{\"hz\": {:.6g}, \"amplitude\": {:.4g}, \"width_hz\": {:.4g}}}", list.empty() ? "" : ", ",
-                          partials.back().frequency, partials.back().amplitude, partials.back().width);
-    }
-    if (partials.empty()) partials.push_back({scale.hertz(mode.refinedFrequency), 1.0, 0.0});
-    samples = sound::synthesise(partials, o.duration);
-    details = fmt::format("\"hypothesis\": \"none: the simulated bed's spectral peaks, resynthesised at the physical "
-                          "scale of d\",\n  \"partials\": [{}],\n  \"partials_hz\": [{:.6g}],\n  \"from_frequency\": {:.6g},\n", list,
-                          partials.front().frequency, mode.refinedFrequency);
-  } else {
-    // The paper's argument: the measured frequency carried by the chain model of the run's own contact law
-    // (f ~ sqrt(kn) / nL for linear springs, kn^{1/3} nL^{-5/6} for Hertz) to a real bed's depth and to a
-    // stiffness (for linear springs the paper's Hertz estimate for glass at this diameter and depth; for the
-    // Hertz and soft-layer laws glass itself at this diameter), softened by a factor.
-    const analysis::BedModeReport mode = analysis::analyseBed(o.dir, {});
-    const scene::Scene simulated = scene::parseScene(io::readState(o.dir / "state.h5").scene, (o.dir / "state.h5").string());
-    const bool linear = simulated.law == "hooke";
-    analysis::Material glass;
-    const double k = analysis::hertzK(glass, o.contact == "sphere-sphere" ? analysis::HertzContact::SphereSphere
-                                                                        : analysis::HertzContact::Paper);
-    double knTarget = mode.kn;
-    std::string hypothesis;
-    if (o.stiffness == "hertz") {
-      knTarget = (linear ? analysis::hertzStiffness(k, o.layers, o.diameter)
-                         : core::hertzStiffnessOf(core::materialPreset("glass"), o.diameter, o.gravity)) /
-                 o.softer;
-      const std::string what = linear ? fmt::format("Hertz contacts of glass linearised at this depth ({} prefactor): kn d/mg = {:.3g}", o.contact, knTarget)
-                                      : fmt::format("{} contacts of glass (E = 50 GPa, nu = 0.2, rho = 2400): Hertz kn = {:.3g}", simulated.law, knTarget);
-      hypothesis = o.softer == 1.0 ? what : fmt::format("{:g} times softer than {}", o.softer, what);
-    } else if (o.stiffness == "simulated") {
-      knTarget = mode.kn / o.softer;
-      hypothesis = fmt::format("the simulated stiffness kn = {:.3g}", knTarget);
-    } else {
-      knTarget = std::stod(o.stiffness) / o.softer;
-      hypothesis = fmt::format("a given stiffness kn = {:.3g}", knTarget);
-    }
-    double target = 0.0;
-    std::string law;
-    if (linear) {
-      target = analysis::extrapolateFrequency(mode.refinedFrequency, mode.kn, mode.layers, knTarget, o.layers);
-      law = "f_target = f sqrt(kn_target / kn) nL / nL_target";
-    } else {
-      core::ContactParams from = simulated.contact();
-      core::ContactParams to = simulated.contactAt(knTarget);
-      target = mode.refinedFrequency * core::chainModeFrequency(to, o.layers) /
-               core::chainModeFrequency(from, std::max(1.0, mode.layers));
-      law = fmt::format("f_target = f chain(kn_target, nL_target) / chain(kn, nL), the chain model of the {} law "
-                        "(contact j carries j mg; {:.4g} / {:.4g})",
-                        simulated.law, core::chainModeFrequency(to, o.layers), core::chainModeFrequency(from, std::max(1.0, mode.layers)));
-    }
-    samples = sound::synthesise({{scale.hertz(target), 1.0}}, o.duration);
-    details = fmt::format(
-        "\"hypothesis\": \"{} at nL = {:g} layers, d = {:g} m\",\n  \"measured_frequency\": {:.6g},\n"
-        "  \"measured_law\": \"{}\",\n  \"measured_kn\": {:g},\n  \"measured_layers\": {:.4g},\n  \"target_kn\": {:.6g},\n"
-        "  \"target_layers\": {:g},\n  \"hertz_K\": {:.6g},\n  \"hertz_overlap_m\": {:.4g},\n"
-        "  \"target_frequency\": {:.6g},\n  \"partials_hz\": [{:.6g}],\n"
-        "  \"law\": \"{}\",\n",
-        hypothesis, o.layers, o.diameter, mode.refinedFrequency, simulated.law, mode.kn, mode.layers, knTarget, o.layers, k,
-        analysis::hertzOverlap(k, o.layers, o.diameter), target, scale.hertz(target), law);
-    fmt::print("extrapolated: {} at nL = {:g}: {:.3f} sqrt(g/d) = {:.1f} Hz (measured {:.3f} at kn = {:g}, nL = {:.2f})\n",
-               hypothesis, o.layers, target, scale.hertz(target), mode.refinedFrequency, mode.kn, mode.layers);
-  }
-  sound::writeAudio(out, samples);
-  const fs::path sidecar = fs::path(out).replace_extension(".json");
-  const std::optional<double> modeFrequency = io::readJsonNumber(o.dir / "analysis.json", "refined_frequency");
-  io::writeTextAtomically(sidecar, fmt::format("{{\n  \"audio\": \"{}\",\n  \"mode\": \"{}\",\n  \"diameter_m\": {},\n  \"gravity\": {},\n"
-                        "  \"tau_seconds\": {:.6g},\n  \"hz_per_sqrt_g_over_d\": {:.6g},\n  {}"
-                        "  \"mode_frequency_hz\": {:.6g},\n  \"sample_rate\": {},\n  \"seconds\": {:.6f},\n"
-                        "  \"mapping\": \"a simulated frequency f* sounds at f* sqrt(g/d) Hz\"\n}}\n",
-                        out.filename().string(), o.mode, o.diameter, o.gravity, scale.tau(), 1.0 / scale.tau(), details,
-                        modeFrequency ? scale.hertz(*modeFrequency) : 0.0, sound::kSampleRate,
-                        static_cast<double>(samples.size()) / sound::kSampleRate));
-  fmt::print("wrote {} ({:.2f} s, {} at d = {:g} m: 1 sqrt(g/d) = {:.1f} Hz{}) and {}\n", out.string(),
-             static_cast<double>(samples.size()) / sound::kSampleRate, o.mode, o.diameter, 1.0 / scale.tau(),
-             modeFrequency ? fmt::format(", the mode at {:.0f} Hz", scale.hertz(*modeFrequency)) : std::string(),
-             sidecar.filename().string());
   return 0;
 }
 
@@ -644,7 +474,7 @@ int main(int argc, char** argv) {
   hertzCmd->add_flag("--json", hertzOptions.json, "Print JSON");
   hertzCmd->add_option("--plot", hertzOptions.plot, "Write the paper's Fig. 4 (kn d/mg against d) as PNG");
 
-  SonifyOptions sonifyOptions;
+  app::SonifyOptions sonifyOptions;
   auto* sonifyCmd = cli.add_subcommand("sonify", "Hear the bed at the physical scale of a grain diameter: WAV or FLAC");
   sonifyCmd->add_option("dir", sonifyOptions.dir, "A run folder (series.h5)")->required();
   sonifyCmd->add_option("--mode", sonifyOptions.mode,
@@ -667,7 +497,13 @@ int main(int argc, char** argv) {
   sonifyCmd->add_option("--diameter", sonifyOptions.diameter, "Grain diameter d, m")->capture_default_str()->check(CLI::Range(1e-7, 1.0));
   sonifyCmd->add_option("--gravity", sonifyOptions.gravity, "g, m/s^2")->capture_default_str()->check(CLI::PositiveNumber);
   sonifyCmd->add_option("--duration", sonifyOptions.duration, "Seconds of sound")->capture_default_str()->check(CLI::Range(0.01, 600.0));
-  sonifyCmd->add_option("--from", sonifyOptions.from, "Audify samples from this simulated time on, sqrt(d/g)");
+  sonifyCmd->add_option("--from", sonifyOptions.window.from,
+                        "audify: play from this time on, sqrt(d/g) (default: where the bed rings, as analyse chooses)");
+  sonifyCmd->add_option("--after-stop", sonifyOptions.window.afterStop, "audify: play from this long after the flow stopped");
+  sonifyCmd->add_option("--length", sonifyOptions.window.length, "audify: the length of the record played, sqrt(d/g)");
+  sonifyCmd->add_option("--loudness", sonifyOptions.loudness, "Integrated loudness of the clip (ITU-R BS.1770), LUFS")
+      ->capture_default_str()
+      ->check(CLI::Range(-60.0, -1.0));
   sonifyCmd->add_option("-o,--output", sonifyOptions.output, "Audio file, .wav (float) or .flac (24-bit)");
   sonifyCmd->add_flag("--force", sonifyOptions.force, "Replace an existing file");
 
@@ -718,7 +554,7 @@ int main(int argc, char** argv) {
     if (sceneCmd->parsed()) return printScene(sceneName, sceneOverrides, sceneDefaults, sceneList);
     if (exportCmd->parsed()) return exportState(exportOptions);
     if (analyseCmd->parsed()) return analyseRun(analyseDir, analyseWindow, analyseForce);
-    if (sonifyCmd->parsed()) return sonifyRun(sonifyOptions);
+    if (sonifyCmd->parsed()) return app::sonifyCommand(sonifyOptions);
     if (hertzCmd->parsed()) return app::hertzCommand(hertzOptions);
     if (reproduceCmd->parsed()) {
       if (threadsOption->count() > 0) reproduceOptions.threads = threads;

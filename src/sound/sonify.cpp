@@ -33,15 +33,106 @@ void normalise(std::vector<float>& s, float peak = 0.9f) {
   }
 }
 
+// Resamples mono float samples from `from` Hz to 48 kHz (libswresample), exactly `count` samples out.
+std::vector<float> resample(const std::vector<float>& source, int from, std::size_t count) {
+  SwrContext* swr = nullptr;
+  AVChannelLayout mono = AV_CHANNEL_LAYOUT_MONO;
+  check(swr_alloc_set_opts2(&swr, &mono, AV_SAMPLE_FMT_FLT, kSampleRate, &mono, AV_SAMPLE_FMT_FLT, from, 0, nullptr),
+        "configuring the resampler");
+  struct Free {
+    SwrContext** s;
+    ~Free() { swr_free(s); }
+  } freeSwr{&swr};
+  check(swr_init(swr), "starting the resampler");
+  std::vector<float> out(count + 4096);
+  const std::uint8_t* in[1] = {reinterpret_cast<const std::uint8_t*>(source.data())};
+  std::uint8_t* dst[1] = {reinterpret_cast<std::uint8_t*>(out.data())};
+  int got = swr_convert(swr, dst, static_cast<int>(out.size()), in, static_cast<int>(source.size()));
+  check(got, "resampling");
+  std::size_t have = static_cast<std::size_t>(got);
+  dst[0] = reinterpret_cast<std::uint8_t*>(out.data() + have);
+  const int tail = swr_convert(swr, dst, static_cast<int>(out.size() - have), nullptr, 0);
+  check(tail, "flushing the resampler");
+  have += static_cast<std::size_t>(tail);
+  // The last few samples may lack (the rate is rounded to whole Hz): zeros.
+  if (have + 16 < count) throw SoundError("audify: the resampler returned fewer samples than the record holds");
+  out.resize(count);
+  return out;
+}
+
+// A fixed pseudo-random number in [-1, 1) for each index (splitmix64), the same on every platform.
+double unitNoise(std::uint64_t index) {
+  std::uint64_t z = index + 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z ^= z >> 31;
+  return 2.0 * static_cast<double>(z >> 11) * 0x1.0p-53 - 1.0;
+}
+
+// Overlap-add of Hann grains of `grain` output samples every grain / 2 (which sum to one), `total` samples
+// long. Output sample i of a grain read from position p is sampleAt(p + i step) (positions in the source's
+// time unit). The first grain reads from targetAt(0); each later one from within +-maxShift of
+// targetAt(start), candidates every `searchStep`, at the offset whose first half-grain best matches the
+// natural continuation of the previous grain (WSOLA), so the waveform goes on without a phase jump. Each
+// grain's mean is removed.
+template <typename SampleAt, typename TargetAt>
+std::vector<float> overlapAdd(const SampleAt& sampleAt, const TargetAt& targetAt, std::size_t total, std::size_t grain,
+                              double step, double searchStep, double maxShift) {
+  const std::size_t hop = grain / 2;
+  std::vector<float> out(total + grain, 0.0f);
+  std::vector<float> window(grain);
+  for (std::size_t i = 0; i < grain; ++i) {
+    window[i] = static_cast<float>(0.5 - 0.5 * std::cos(2.0 * kPi * static_cast<double>(i) / static_cast<double>(grain)));
+  }
+  const double hopUnits = static_cast<double>(hop) * step;
+  const auto candidates = static_cast<int>(std::ceil(maxShift / searchStep));
+  double read = 0.0;
+  std::vector<double> g(grain);
+  for (std::size_t start = 0; start < total; start += hop) {
+    const double target = targetAt(start);
+    if (start == 0) {
+      read = target;
+    } else {
+      const double natural = read + hopUnits;
+      double best = -1e300;
+      double chosen = target;
+      for (int j = -candidates; j <= candidates; ++j) {
+        const double c = target + j * searchStep;
+        double score = 0.0;
+        for (std::size_t i = 0; i < hop; i += 2) {
+          score += sampleAt(c + static_cast<double>(i) * step) * sampleAt(natural + static_cast<double>(i) * step);
+        }
+        if (score > best) {
+          best = score;
+          chosen = c;
+        }
+      }
+      read = chosen;
+    }
+    double mean = 0.0;
+    for (std::size_t i = 0; i < grain; ++i) {
+      g[i] = sampleAt(read + static_cast<double>(i) * step);
+      mean += g[i];
+    }
+    mean /= static_cast<double>(grain);
+    for (std::size_t i = 0; i < grain; ++i) out[start + i] += static_cast<float>(g[i] - mean) * window[i];
+  }
+  out.resize(total);
+  return out;
+}
+
 }  // namespace
 
 double PhysicalScale::tau() const { return std::sqrt(diameter / gravity); }
 
-AudifyResult audify(const std::vector<double>& values, double interval, const PhysicalScale& scale,
-                    double duration) {
+AudifyResult audify(const std::vector<double>& values, double interval, const PhysicalScale& scale, double duration,
+                    const AudifyOptions& options) {
   if (values.size() < 64) throw SoundError("the record is too short to play: 64 samples at least");
   if (!(interval > 0.0) || !(scale.diameter > 0.0) || !(scale.gravity > 0.0)) {
     throw SoundError("audify: the sample interval, the diameter and g must be positive");
+  }
+  if (!(options.tone > 0.0) || !(options.highPass > 0.0 && options.highPass < 1.0)) {
+    throw SoundError("audify: the tone must be positive and the high-pass a fraction of it");
   }
   AudifyResult r;
   const double sourceRate = 1.0 / (interval * scale.tau());
@@ -51,7 +142,7 @@ AudifyResult audify(const std::vector<double>& values, double interval, const Ph
   }
   r.sourceRate = static_cast<int>(std::lround(sourceRate));
   r.recordSeconds = static_cast<double>(values.size()) / sourceRate;
-  // Linear trend removed (a stopping flow is not a sound), then looped with crossfades to the duration.
+  // The linear trend out (a stopping flow is not a sound), at 48 kHz, then the high-pass.
   const std::size_t n = values.size();
   double st = 0, sx = 0, stt = 0, stx = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -66,42 +157,46 @@ AudifyResult audify(const std::vector<double>& values, double interval, const Ph
   const double offset = (sx - slope * st) / dn;
   std::vector<float> one(n);
   for (std::size_t i = 0; i < n; ++i) one[i] = static_cast<float>(values[i] - offset - slope * static_cast<double>(i));
+  std::vector<float> record = resample(one, r.sourceRate, static_cast<std::size_t>(std::floor(r.recordSeconds * kSampleRate)));
+  r.highPassHz = options.highPass * options.tone;
+  highPassZeroPhase(record, r.highPassHz);
+
   const double want = duration > 0.0 ? duration : r.recordSeconds;
-  const auto fade = std::min<std::size_t>(n / 4, static_cast<std::size_t>(0.02 * sourceRate));
-  std::vector<float> source(one);
-  while (static_cast<double>(source.size()) < want * sourceRate + 64.0) {
-    const std::size_t start = source.size() - fade;
-    for (std::size_t i = 0; i < fade; ++i) {
-      const float a = static_cast<float>(i) / static_cast<float>(fade);
-      source[start + i] = (1.0f - a) * source[start + i] + a * one[i];
+  const auto total = static_cast<std::size_t>(std::lround(want * kSampleRate));
+  std::vector<float> out;
+  if (total <= record.size()) {
+    out.assign(record.begin(), record.begin() + static_cast<std::ptrdiff_t>(total));
+  } else {
+    // Stretched: the read position moves evenly from the record's start to its last grain over the clip,
+    // never closer than the search range to either end.
+    const auto grain = static_cast<std::size_t>(std::lround(4.0 / options.tone * kSampleRate)) & ~std::size_t{1};
+    const double maxShift = 0.6 / options.tone * kSampleRate;  // samples
+    const double first = std::ceil(maxShift);
+    const double last = static_cast<double>(record.size()) - static_cast<double>(grain) - std::ceil(maxShift) - 1.0;
+    if (!(last > first)) {
+      throw SoundError("audify: the record holds " + std::to_string(r.recordSeconds * options.tone) +
+                       " periods of its tone: too few to stretch by grains of 4 periods (5.2 at least)");
     }
-    source.insert(source.end(), one.begin() + static_cast<std::ptrdiff_t>(fade), one.end());
-    ++r.loops;
+    const auto sampleAt = [&](double p) {
+      const double u = std::clamp(p, 0.0, static_cast<double>(record.size() - 1));
+      const auto k = std::min(static_cast<std::size_t>(u), record.size() - 2);
+      const double a = u - static_cast<double>(k);
+      return (1.0 - a) * record[k] + a * record[k + 1];
+    };
+    // About that sweep each grain's read position is offset by up to two grains (fixed pseudo-random offsets):
+    // a slow sweep alone reads nearly the same samples every hop, so the record's noise would repeat at the grain
+    // rate (a comb at half the tone and its multiples); WSOLA still keeps the tone's phase across the joins.
+    const double jitter = std::min(2.0 * static_cast<double>(grain), 0.25 * (last - first));
+    const auto targetAt = [&](std::size_t start) {
+      const double sweep = first + (last - first) * static_cast<double>(start) / static_cast<double>(total);
+      return std::clamp(sweep + jitter * unitNoise(start), first, last);
+    };
+    out = overlapAdd(sampleAt, targetAt, total, grain, 1.0, 1.0, maxShift);
+    r.stretch = want / r.recordSeconds;
+    r.grainSeconds = static_cast<double>(grain) / kSampleRate;
   }
-  SwrContext* swr = nullptr;
-  AVChannelLayout mono = AV_CHANNEL_LAYOUT_MONO;
-  check(swr_alloc_set_opts2(&swr, &mono, AV_SAMPLE_FMT_FLT, kSampleRate, &mono, AV_SAMPLE_FMT_FLT, r.sourceRate, 0,
-                            nullptr),
-        "configuring the resampler");
-  struct Free {
-    SwrContext** s;
-    ~Free() { swr_free(s); }
-  } freeSwr{&swr};
-  check(swr_init(swr), "starting the resampler");
-  const auto outCount = static_cast<std::size_t>(std::lround(want * kSampleRate));
-  std::vector<float> out(outCount + 4096);
-  const std::uint8_t* in[1] = {reinterpret_cast<const std::uint8_t*>(source.data())};
-  std::uint8_t* dst[1] = {reinterpret_cast<std::uint8_t*>(out.data())};
-  int got = swr_convert(swr, dst, static_cast<int>(out.size()), in, static_cast<int>(source.size()));
-  check(got, "resampling");
-  std::size_t have = static_cast<std::size_t>(got);
-  dst[0] = reinterpret_cast<std::uint8_t*>(out.data() + have);
-  const int tail = swr_convert(swr, dst, static_cast<int>(out.size() - have), nullptr, 0);
-  check(tail, "flushing the resampler");
-  have += static_cast<std::size_t>(tail);
-  if (have < outCount) throw SoundError("audify: the resampler returned fewer samples than the duration needs");
-  out.resize(outCount);
-  normalise(out);
+  fade(out, options.fadeIn, options.fadeOut);
+  r.loudness = normaliseLoudness(out, options.loudness);
   r.samples = std::move(out);
   return r;
 }
@@ -151,11 +246,7 @@ std::vector<float> granularTrack(const std::vector<double>& values, const std::v
   const std::size_t hop = grain / 2;
   const std::size_t perFrame = static_cast<std::size_t>(kSampleRate / fps);
   const std::size_t total = perFrame * frameTimes.size();
-  std::vector<float> out(total + grain, 0.0f);
-  std::vector<float> window(grain);
-  for (std::size_t i = 0; i < grain; ++i) window[i] = static_cast<float>(0.5 - 0.5 * std::cos(2.0 * kPi * static_cast<double>(i) / static_cast<double>(grain)));
   const double step = 1.0 / kSampleRate / scale.tau();  // simulated time per output sample
-  const double hopUnits = static_cast<double>(hop) * step;
   const double maxShift = modeFrequency > 0.0 ? 0.6 / modeFrequency : 0.5 * windowUnits;
   const auto sampleAt = [&](double t) {
     const double u = std::clamp((t - valueTimes.front()) / interval, 0.0, static_cast<double>(values.size() - 1));
@@ -163,41 +254,11 @@ std::vector<float> granularTrack(const std::vector<double>& values, const std::v
     const double a = u - static_cast<double>(k);
     return (1.0 - a) * values[k] + a * values[k + 1];
   };
-  double read = frameTimes.front() - 0.5 * windowUnits;
-  for (std::size_t start = 0; start < total; start += hop) {
-    const std::size_t frame = std::min(frameTimes.size() - 1, (start + hop) / perFrame);
-    const double target = frameTimes[frame] - 0.5 * windowUnits;
-    if (start == 0) {
-      read = target;
-    } else {
-      // WSOLA: near where the picture is, the offset whose first half-grain best matches the natural
-      // continuation of the previous grain (so the waveform goes on without a phase jump).
-      const double natural = read + hopUnits;
-      double best = -1e300;
-      double chosen = target;
-      const auto candidates = static_cast<int>(std::ceil(maxShift / interval));
-      for (int j = -candidates; j <= candidates; ++j) {
-        const double c = target + j * interval;
-        double score = 0.0;
-        for (std::size_t i = 0; i < hop; i += 2) score += sampleAt(c + static_cast<double>(i) * step) *
-                                                          sampleAt(natural + static_cast<double>(i) * step);
-        if (score > best) {
-          best = score;
-          chosen = c;
-        }
-      }
-      read = chosen;
-    }
-    double mean = 0.0;
-    std::vector<double> g(grain);
-    for (std::size_t i = 0; i < grain; ++i) {
-      g[i] = sampleAt(read + static_cast<double>(i) * step);
-      mean += g[i];
-    }
-    mean /= static_cast<double>(grain);
-    for (std::size_t i = 0; i < grain; ++i) out[start + i] += static_cast<float>(g[i] - mean) * window[i];
-  }
-  out.resize(total);
+  // Each grain near where the picture is.
+  const auto targetAt = [&](std::size_t start) {
+    return frameTimes[std::min(frameTimes.size() - 1, (start + hop) / perFrame)] - 0.5 * windowUnits;
+  };
+  std::vector<float> out = overlapAdd(sampleAt, targetAt, total, grain, step, interval, maxShift);
   normalise(out);
   return out;
 }

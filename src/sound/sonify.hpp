@@ -1,8 +1,10 @@
 #pragma once
 // Sonification at the physical scale of a grain diameter d: the time unit tau = sqrt(d/g) seconds, the
 // frequency unit sqrt(g/d) Hz, so a simulated frequency f* sounds at f* sqrt(g/d) Hz exactly.
-//   audify: the bed's signal itself, taken from simulated time to audio time (tau per unit) and resampled
-//           to 48 kHz by libswresample; a clip longer than the record loops it with crossfades
+//   audify: the bed's signal itself, taken from simulated time to audio time (tau per unit), resampled to
+//           48 kHz by libswresample, high-passed well below its tone, stretched to the clip's length by the
+//           granular extension of the video's soundtrack (no loop, so no seam that repeats), faded, and
+//           normalised in loudness (sound/dsp.hpp)
 //   synth:  a tone of any length from measured spectral peaks, with a natural attack and decay
 
 #include <cstdint>
@@ -10,6 +12,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "sound/dsp.hpp"
 
 namespace booming::sound {
 
@@ -24,19 +28,34 @@ struct PhysicalScale {
   double hertz(double simulatedFrequency) const { return simulatedFrequency / tau(); }
 };
 
-inline constexpr int kSampleRate = 48000;
+struct AudifyOptions {
+  double tone = 0.0;             // Hz: the frequency the record rings at, heard at this scale (its mode); > 0
+  double highPass = 1.0 / 3.0;   // the high-pass cutoff as a fraction of the tone
+  double loudness = kTargetLoudness;  // LUFS
+  double fadeIn = 0.02;          // s
+  double fadeOut = 0.1;          // s
+};
 
 struct AudifyResult {
-  std::vector<float> samples;  // mono, 48 kHz, peak-normalised to 0.9
+  std::vector<float> samples;  // mono, 48 kHz, at the loudness asked (or below it, at the peak ceiling)
   double recordSeconds = 0.0;  // the record's length at the physical scale
-  int loops = 1;               // how many times the record plays (crossfaded) to fill the duration
   int sourceRate = 0;          // the record's sample rate at the physical scale, Hz (rounded)
+  double highPassHz = 0.0;     // the zero-phase fourth-order Butterworth's cutoff
+  double stretch = 1.0;        // clip seconds per record second (1: the record as it is, cut to the duration)
+  double grainSeconds = 0.0;   // the granular extension's grains (4 periods of the tone; 0: none)
+  LoudnessNormalisation loudness;
 };
 
 // `values` sampled every `interval` simulated time units, played at `scale`, `duration` seconds long
-// (0: the record's own length). Throws SoundError when the record is too short to play (< 64 samples).
-AudifyResult audify(const std::vector<double>& values, double interval, const PhysicalScale& scale,
-                    double duration);
+// (0: the record's own length). The record is linearly detrended, resampled, high-passed at
+// options.highPass x options.tone; when shorter than the duration it is stretched by grains of 4 periods of
+// the tone, each taken where the read position has reached (moving evenly through the record over the clip) at
+// the offset that best continues the last one (WSOLA, as granularTrack), so the pitch is the physical one and
+// nothing repeats; then faded in and out and normalised in loudness. Throws SoundError when the record is too
+// short to play (< 64 samples, or to stretch: about 5.2 periods of the tone) or its rate at this scale is off
+// limits.
+AudifyResult audify(const std::vector<double>& values, double interval, const PhysicalScale& scale, double duration,
+                    const AudifyOptions& options);
 
 struct Partial {
   double frequency = 0.0;  // Hz
