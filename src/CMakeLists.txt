@@ -85,6 +85,7 @@ endif()
 pkg_check_modules(SOUND_LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswresample)
 add_library(booming_sound
   sound/sonify.cpp
+  sound/dsp.cpp
 )
 target_include_directories(booming_sound PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(booming_sound PRIVATE PkgConfig::SOUND_LIBAV booming_options)
@@ -98,6 +99,7 @@ if(BOOMING_BUILD_APP)
     app/sweep_command.cpp
     app/study.cpp
     app/reproduce_command.cpp
+    app/sonify_command.cpp
   )
   # Sweeps spread their points over MPI ranks when launched by mpirun (Open MPI from Debian).
   find_package(MPI COMPONENTS C)

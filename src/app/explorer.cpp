@@ -251,8 +251,10 @@ class Explorer {
       return;
     }
     try {
-      const sound::AudifyResult a =
-          sound::audify(m_series.vz, m_sim.sampleInterval(), sound::PhysicalScale{m_diameter, kGravity}, 3.0);
+      const sound::PhysicalScale scale{m_diameter, kGravity};
+      sound::AudifyOptions options;
+      options.tone = scale.hertz(m_spectra.peakVz > 0.0 ? m_spectra.peakVz : m_chain);
+      const sound::AudifyResult a = sound::audify(m_series.vz, m_sim.sampleInterval(), scale, 3.0, options);
       const fs::path file = nextName("listen", ".wav");
       sound::writeAudio(file, a.samples);
       m_sounds.push_back(file.string());
@@ -1021,7 +1023,7 @@ int runScript(const ExploreOptions& o) {
   std::size_t next = 0;
   double target = ex.simTime();
   const auto started = Clock::now();
-  run::ProgressBar progress("demo", total, 0);
+  run::ProgressBar progress("demo", total, run::ProgressUnit::Frames);
   for (std::int64_t k = 0; k < total; ++k) {
     if (const int signal = run::stopSignal()) {
       ex.stopRecording();
