@@ -275,6 +275,14 @@ bool exists(hid_t parent, const std::string& path) {
       const htri_t found = H5Lexists(parent, partial.c_str(), H5P_DEFAULT);
       if (found < 0) fail("looking up " + partial);
       if (found == 0) return false;
+      if (slash != std::string::npos) {
+        // A path goes on only through a group ("edges/value" where edges is a dataset, as in older files: no).
+        const hid_t object = H5Oopen(parent, partial.c_str(), H5P_DEFAULT);
+        if (object < 0) fail("opening " + partial);
+        const bool group = H5Iget_type(object) == H5I_GROUP;
+        H5Oclose(object);
+        if (!group) return false;
+      }
     }
     if (slash == std::string::npos) break;
     start = slash + 1;
