@@ -99,7 +99,9 @@ set +e
 wait $pid
 got=$?
 set -e
-if [ "$got" -ne 130 ]; then echo "FAILED: SIGTERM then SIGINT: exit $got (wanted 130, by SIGINT)"; fail=1; fi
+# Both may be pending when the process next runs; the kernel then delivers them in the order of their numbers
+# (INT before TERM), so the second is either: the exit is by that one, 130 or 143.
+if [ "$got" -ne 130 ] && [ "$got" -ne 143 ]; then echo "FAILED: SIGTERM then SIGINT: exit $got (wanted 130 or 143, by the second)"; fail=1; fi
 grep -q "a second signal: stopping at once" "$dir.log" || { echo "FAILED: two signals: $(tail -c 400 "$dir.log")"; fail=1; }
 # As after a kill: series.h5 reads up to its last flush (as a SWMR reader), and the run resumes from state.h5.
 "$py" -c 'import h5py, sys; h5py.File(sys.argv[1], "r", swmr=True)["observables/vz_bed/value"][()]' "$dir/series.h5" ||
