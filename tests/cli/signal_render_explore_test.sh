@@ -25,12 +25,9 @@ stopped() {  # stopped PID CODE LOG: waits for PID, checks its exit code
 "$booming" --threads 1 render teaching-demo "${small[@]}" --set output.frame_interval=0.05 --size 320x180 \
   --run-dir "$work/render" > "$work/render.log" 2>&1 &
 pid=$!
+# Once the run stage's progress line shows (every 10% of it off a terminal), frames have been drawn.
 for _ in $(seq 1 2400); do
-  if "$py" - "$work/render/trajectory.h5" <<'PY' 2>/dev/null; then break; fi
-import h5py, sys
-with h5py.File(sys.argv[1], "r", swmr=True) as f:
-    sys.exit(0 if f["particles/all/position/value"].shape[0] >= 10 else 1)
-PY
+  grep -q "^run .*[1-9]0\.0%" "$work/render.log" 2>/dev/null && break
   sleep 0.05
 done
 kill -INT $pid
