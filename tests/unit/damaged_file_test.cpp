@@ -1,9 +1,10 @@
 // Damaged files of ours are refused, never read silently: a state truncated, overwritten anywhere, missing a
 // dataset, with a dataset of the wrong shape or not HDF5 at all throws DamagedFileError (bad input) naming
 // the file and what is wrong, within a fraction of a second (HDF5's own retries of failing checksums would
-// wait for ever); and a checkpoint replaced keeps the one before it.
+// wait for ever), leaving no HDF5 identifier open; and a checkpoint replaced keeps the one before it.
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -52,6 +53,9 @@ void writeBytes(const fs::path& path, const std::string& bytes) {
   out << bytes;
 }
 
+// HDF5 identifiers (files, groups, datasets, types, spaces, attributes) still open in this process.
+ssize_t openHdf5Objects() { return H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL); }
+
 // readState(path) must throw DamagedFileError naming the file and containing `words`, within a second.
 void expectRefused(const fs::path& path, const std::string& words) {
   const auto start = std::chrono::steady_clock::now();
@@ -64,6 +68,7 @@ void expectRefused(const fs::path& path, const std::string& words) {
     EXPECT_NE(message.find(words), std::string::npos) << message;
   }
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
+  EXPECT_EQ(openHdf5Objects(), 0) << "identifiers left open after refusing " << path;
 }
 
 TEST(DamagedFile, TruncatedStateIsRefusedAsTruncated) {
@@ -109,6 +114,7 @@ TEST(DamagedFile, StateOverwrittenAnywhereIsRefusedOrReadsAsWritten) {
     } catch (const FormatError&) {
       ++refused;  // e.g. the signature itself: "not a booming state"
     }
+    ASSERT_EQ(openHdf5Objects(), 0) << "identifiers left open after reading with 512 bytes overwritten at " << at;
     slowest = std::max(slowest, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   EXPECT_GT(refused, 0);
