@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include "core/contact_laws.hpp"
 #include "core/engine.hpp"
 
 namespace booming::core {
@@ -175,7 +176,7 @@ class BruteForceBackend final : public ForceBackend {
         sum.normal += normalElasticEnergy(k, radsum - del.norm(), p.radius[i] * p.radius[j] / radsum);
       }
     }
-    if (k.law == NormalLaw::Hooke) {
+    if (tangentialSpringStoresEnergy(k)) {
       for (const auto& [key, shear] : m_history) sum.tangential += 0.5 * k.kt * shear.squaredNorm();
     }
     return sum;

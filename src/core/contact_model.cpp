@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/contact_laws.hpp"
 #include "core/units.hpp"
 
 namespace booming::core {

@@ -8,16 +8,11 @@
 
 namespace booming::core {
 
+// The normal force laws; each is written once, as an evaluator in contact_laws.hpp.
 enum class NormalLaw {
-  Hooke,  // LAMMPS gran/hooke/history: F_n = kn delta - m_eff gamma_n v_n
-  Hertz,  // LAMMPS gran/hertz/history: the Hooke forces (normal and tangential) times sqrt(delta R_eff)
-  // A soft surface layer in parallel with a Hertzian core (the paper's closing hypothesis): a linear spring
-  // ks (with its own dashpot) from first touch, joined by the Hertz force of the core once the layer is
-  // compressed by delta_s:
-  //   F_n = ks delta - m_eff gs v_n + H(delta - delta_s) sqrt(R_eff dc) (kn dc - m_eff gamma_n v_n),
-  //   dc = delta - delta_s,
-  // and the tangential force is the Hooke one scaled by ks/kn + sqrt(R_eff dc) (kt/kn held).
-  SoftHertz,
+  Hooke,      // LAMMPS gran/hooke/history: F_n = kn delta - m_eff gamma_n v_n
+  Hertz,      // LAMMPS gran/hertz/history: the Hooke forces (normal and tangential) times sqrt(delta R_eff)
+  SoftHertz,  // a soft surface layer (ks, delta_s, g_s) in parallel with a Hertzian core
 };
 
 struct ContactParams {
@@ -32,56 +27,6 @@ struct ContactParams {
   double softOverlap = 0.0;
   double softGammaN = 0.0;
 };
-
-// The normal force of one contact at overlap `overlap` > 0 (d), normal relative velocity `vn` (negative when
-// approaching), reduced radius `reff` and effective mass `meff`, along the normal (repulsive when positive).
-// Inline so that floors, the reference backend and the tests share the engine's law term by term.
-inline double normalContactForce(const ContactParams& c, double overlap, double vn, double reff, double meff) {
-  switch (c.law) {
-    case NormalLaw::Hooke:
-      return c.kn * overlap - meff * c.gammaN * vn;
-    case NormalLaw::Hertz:
-      return std::sqrt(overlap * reff) * (c.kn * overlap - meff * c.gammaN * vn);
-    case NormalLaw::SoftHertz: {
-      double force = c.softKn * overlap - meff * c.softGammaN * vn;
-      const double core = overlap - c.softOverlap;
-      if (core > 0.0) force += std::sqrt(core * reff) * (c.kn * core - meff * c.gammaN * vn);
-      return force;
-    }
-  }
-  return 0.0;
-}
-
-// The factor on the Hooke tangential force (kt shear + m_eff gamma_t v_t) at this overlap.
-inline double tangentialScale(const ContactParams& c, double overlap, double reff) {
-  switch (c.law) {
-    case NormalLaw::Hooke:
-      return 1.0;
-    case NormalLaw::Hertz:
-      return std::sqrt(overlap * reff);
-    case NormalLaw::SoftHertz: {
-      const double core = overlap - c.softOverlap;
-      return c.softKn / c.kn + (core > 0.0 ? std::sqrt(core * reff) : 0.0);
-    }
-  }
-  return 1.0;
-}
-
-// The elastic energy of the normal spring at this overlap (mgd).
-inline double normalElasticEnergy(const ContactParams& c, double overlap, double reff) {
-  switch (c.law) {
-    case NormalLaw::Hooke:
-      return 0.5 * c.kn * overlap * overlap;
-    case NormalLaw::Hertz:
-      return 0.4 * c.kn * std::sqrt(reff * overlap) * overlap * overlap;
-    case NormalLaw::SoftHertz: {
-      const double core = overlap - c.softOverlap;
-      return 0.5 * c.softKn * overlap * overlap +
-             (core > 0.0 ? 0.4 * c.kn * std::sqrt(reff * core) * core * core : 0.0);
-    }
-  }
-  return 0.0;
-}
 
 // A head-on collision of two grains (reduced radius reff, effective mass meff) meeting at relative speed
 // `speed`, integrated numerically (RK4, 4000+ steps per contact) until they separate.

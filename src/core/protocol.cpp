@@ -7,6 +7,7 @@
 #include <limits>
 #include <vector>
 
+#include "core/contact_laws.hpp"
 #include "core/packing.hpp"
 #include "core/units.hpp"
 

@@ -13,6 +13,7 @@
 #include <numeric>
 #include <sstream>
 
+#include "core/contact_laws.hpp"
 #include "core/engine.hpp"
 
 namespace booming::core {
@@ -64,17 +65,7 @@ class VerletBackend final : public ForceBackend {
 
   template <bool Audit>
   void dispatch(const Particles& p, const ContactParams& contact, double dt, bool updateHistory) {
-    switch (contact.law) {
-      case NormalLaw::Hooke:
-        computeContactForces<NormalLaw::Hooke, Audit>(p, contact, dt, updateHistory);
-        break;
-      case NormalLaw::Hertz:
-        computeContactForces<NormalLaw::Hertz, Audit>(p, contact, dt, updateHistory);
-        break;
-      case NormalLaw::SoftHertz:
-        computeContactForces<NormalLaw::SoftHertz, Audit>(p, contact, dt, updateHistory);
-        break;
-    }
+    withContactLaw(contact, [&](const auto& law) { computeContactForces<Audit>(p, law, contact, dt, updateHistory); });
   }
 
   // The work of the last audited pass's contact forces over one step, with the step's final velocities
@@ -184,7 +175,7 @@ class VerletBackend final : public ForceBackend {
       const double overlap = radsum - std::sqrt(dx * dx + dy * dy + dz * dz);
       sum.normal += normalElasticEnergy(k, overlap, p.radius[i] * p.radius[j] / radsum);
       // The tangential spring stores kt s^2 / 2 only for the Hooke law (a scaled spring is path dependent).
-      if (k.law == NormalLaw::Hooke) {
+      if (tangentialSpringStoresEnergy(k)) {
         sum.tangential += 0.5 * k.kt * (m_shearX[c] * m_shearX[c] + m_shearY[c] * m_shearY[c] + m_shearZ[c] * m_shearZ[c]);
       }
     }
@@ -761,8 +752,9 @@ class VerletBackend final : public ForceBackend {
   // inputs of a chunk are gathered into small contiguous arrays (they stay in L1), then the kernel runs over
   // them vectorised (no hardware gathers), writing the shear history in place and the force and torque
   // direction of each contact for the scatter.
-  template <NormalLaw Law, bool Audit>
-  void computeContactForces(const Particles& p, const ContactParams& contact, double dt, bool updateHistory) {
+  template <bool Audit, typename Law>
+  void computeContactForces(const Particles& p, const Law& law, const ContactParams& contact, double dt,
+                            bool updateHistory) {
     const std::size_t nc = m_contactSlot.size();
     m_out.resize(nc);
     if constexpr (Audit) {
@@ -772,15 +764,10 @@ class VerletBackend final : public ForceBackend {
     double* __restrict auditFx = m_auditFx.data();
     double* __restrict auditFy = m_auditFy.data();
     double* __restrict auditFz = m_auditFz.data();
-    const double kn = contact.kn;
+    const Law evaluate = law;  // a local copy: its constants stay in registers across the SIMD loop
     const double kt = contact.kt;
-    const double gammaN = contact.gammaN;
     const double gammaT = contact.gammaT;
     const double mu = contact.mu;
-    const double softKn = contact.softKn;
-    const double softOverKn = contact.softKn / contact.kn;
-    const double softOverlap = contact.softOverlap;
-    const double softGammaN = contact.softGammaN;
     const double gammaTOverKt = kt > 0.0 ? gammaT / kt : 0.0;
     const double step = updateHistory ? dt : 0.0;
     const double project = updateHistory ? 1.0 : 0.0;
@@ -853,25 +840,12 @@ class VerletBackend final : public ForceBackend {
         const double wr2 = wsy[k] * rinv;
         const double wr3 = wsz[k] * rinv;
 
-        // Normal force per unit distance along del: spring plus dashpot; the attractive part is kept.
-        const double damp = meff * gammaN * vnnr * rsqinv;
-        double ccel = kn * (radsum - r) * rinv - damp;
-        double scale = 1.0;
-        double dashpot = meff * gammaN;  // the normal dashpot's coefficient (force per normal speed)
-        if constexpr (Law == NormalLaw::Hertz) {
-          scale = std::sqrt((radsum - r) * reffs[k]);
-          ccel *= scale;
-          dashpot *= scale;
-        }
-        if constexpr (Law == NormalLaw::SoftHertz) {
-          const double overlap = radsum - r;
-          const double core = std::max(overlap - softOverlap, 0.0);
-          const double coreScale = std::sqrt(core * reffs[k]);
-          ccel = softKn * overlap * rinv - meff * softGammaN * vnnr * rsqinv +
-                 coreScale * (kn * core * rinv - damp);
-          scale = softOverKn + coreScale;
-          dashpot = meff * (softGammaN + coreScale * gammaN);
-        }
+        // Normal force per unit distance along del (the law's, term by term as LAMMPS): spring plus dashpot,
+        // the attractive part kept.
+        const NormalForce normal = evaluate(radsum - r, reffs[k], meff, vnnr, rinv, rsqinv);
+        const double ccel = normal.force;
+        const double scale = normal.tangentialScale;
+        const double dashpot = normal.dashpot;  // force per normal speed
 
         // Tangential relative velocity at the contact point, rotations included.
         const double vtr1 = vt1 - (delz * wr2 - dely * wr3);

@@ -49,10 +49,13 @@ TEST(EnergyAudit, ChuteFlowBalanceClosesAndEveryTermIsAtWork) {
   }
 }
 
-TEST(EnergyAudit, ResidualIsTheIntegratorsAndShrinksAsDtSquared) {
+// The two-grain ledger runs on both force backends (the fast kernel and the reference share the laws only).
+class EnergyAuditOfTwoGrains : public ::testing::TestWithParam<core::NeighborMethod> {};
+
+TEST_P(EnergyAuditOfTwoGrains, ResidualIsTheIntegratorsAndShrinksAsDtSquared) {
   // An oblique, spinning, damped, sliding collision of two grains (not chaotic, unlike a bed): the balance's
   // residual after the collision falls about 4 times when dt halves.
-  const auto residualAt = [](double stepsPerCollision) {
+  const auto residualAt = [backend = GetParam()](double stepsPerCollision) {
     core::Particles p;
     p.add(1, 4.45, 5.0, 5.0, 0.5, 1.0, false);
     p.add(2, 5.55, 5.0, 5.3, 0.5, 1.0, false);
@@ -65,6 +68,7 @@ TEST(EnergyAudit, ResidualIsTheIntegratorsAndShrinksAsDtSquared) {
     const double tc = core::collisionTime(config.contact.kn, config.contact.gammaN, 0.5);
     config.dt = tc / stepsPerCollision;
     config.skin = 0.05;
+    config.neighbors = backend;
     config.energyAudit = true;
     core::Engine engine(p, core::Box{10.0, 10.0, 10.0}, config);
     engine.run(static_cast<std::int64_t>(std::llround(0.2 / config.dt)));
@@ -87,6 +91,12 @@ TEST(EnergyAudit, ResidualIsTheIntegratorsAndShrinksAsDtSquared) {
   EXPECT_GT(sxy / sxx, 1.5);
   EXPECT_LT(std::abs(residualAt(50.0)), 1e-3);
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, EnergyAuditOfTwoGrains,
+                         ::testing::Values(core::NeighborMethod::VerletList, core::NeighborMethod::BruteForce),
+                         [](const ::testing::TestParamInfo<core::NeighborMethod>& info) {
+                           return info.param == core::NeighborMethod::VerletList ? "Verlet" : "Reference";
+                         });
 
 TEST(EnergyAudit, LedgerDoesNotChangeTheTrajectoryOrDependOnThreads) {
   const fs::path dir = fs::path(BOOMING_TEST_DATA) / "lammps-chute";

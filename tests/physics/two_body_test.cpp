@@ -19,15 +19,15 @@ struct Collision {
   double worstCoulombRatio = 0.0;  // max over steps of |f_t| / (mu |f_n|)
 };
 
-Collision collideWithStep(const ContactParams& contact, double dt, double spin);
+Collision collideWithStep(const ContactParams& contact, double dt, double spin, NeighborMethod backend);
 
 // Grain 1 at x = 5 - 0.5 - gap moving +x at v/2, grain 2 mirrored; optional spins about y of +/- w give the
 // surfaces a relative tangential (z) velocity 2 r w at the contact without translation.
-Collision collide(const ContactParams& contact, double stepsPerCollision, double spin) {
-  return collideWithStep(contact, collisionTime(contact.kn, contact.gammaN, 0.5) / stepsPerCollision, spin);
+Collision collide(const ContactParams& contact, double stepsPerCollision, double spin, NeighborMethod backend) {
+  return collideWithStep(contact, collisionTime(contact.kn, contact.gammaN, 0.5) / stepsPerCollision, spin, backend);
 }
 
-Collision collideWithStep(const ContactParams& contact, double dt, double spin) {
+Collision collideWithStep(const ContactParams& contact, double dt, double spin, NeighborMethod backend) {
   Box box{10.0, 10.0, 10.0};
   Particles p;
   const double gap = 1e-3;
@@ -42,6 +42,7 @@ Collision collideWithStep(const ContactParams& contact, double dt, double spin) 
   config.gravity.setZero();
   config.dt = dt;
   config.skin = 0.05;
+  config.neighbors = backend;
   Engine engine(p, box, config);
   engine.setup();
   auto grain1 = [&]() -> std::size_t { return engine.particles().id[0] == 1 ? 0 : 1; };
@@ -79,13 +80,17 @@ Collision collideWithStep(const ContactParams& contact, double dt, double spin) 
   return out;
 }
 
+// Every two-body test runs on both force backends: the fast Verlet kernel and the reference (every pair every
+// step), which share the contact laws (core/contact_laws.hpp) but not their neighbour search or bookkeeping.
+class TwoBody : public ::testing::TestWithParam<NeighborMethod> {};
+
 }  // namespace
 
-TEST(TwoBody, HeadOnRestitutionAndContactTimeMatchTheDampedOscillator) {
+TEST_P(TwoBody, HeadOnRestitutionAndContactTimeMatchTheDampedOscillator) {
   for (double kn : {2e4, 2e6}) {
     for (double e : {0.5, 0.88, 0.99}) {
       ContactParams contact = paperContact(kn, e, 0.5);
-      const Collision c = collide(contact, 200.0, 0.0);
+      const Collision c = collide(contact, 200.0, 0.0, GetParam());
       const double tc = collisionTime(kn, contact.gammaN, 0.5);
       EXPECT_NEAR(c.restitution, e, 0.005 * e) << "kn " << kn << " e " << e;
       EXPECT_NEAR(c.duration, tc, 0.01 * tc) << "kn " << kn << " e " << e;
@@ -93,7 +98,7 @@ TEST(TwoBody, HeadOnRestitutionAndContactTimeMatchTheDampedOscillator) {
   }
 }
 
-TEST(TwoBody, HertzAndSoftLayerCollisionsInTheEngineMatchTheIntegratedContactLaw) {
+TEST_P(TwoBody, HertzAndSoftLayerCollisionsInTheEngineMatchTheIntegratedContactLaw) {
   // The engine (velocity Verlet, the vectorised kernel) against an independent RK4 integration of the same
   // normal law (core::simulateCollision), for Hertz and for a soft layer thinner than the impact's overlap.
   ContactParams hertz;
@@ -109,7 +114,7 @@ TEST(TwoBody, HertzAndSoftLayerCollisionsInTheEngineMatchTheIntegratedContactLaw
   soft.softOverlap = 2e-3;
   for (const ContactParams& c : {hertz, soft}) {
     const CollisionOutcome expected = simulateCollision(c, 0.5, 0.25, 1.0);
-    const Collision got = collideWithStep(c, expected.duration / 200.0, 0.0);
+    const Collision got = collideWithStep(c, expected.duration / 200.0, 0.0, GetParam());
     EXPECT_NEAR(got.restitution, expected.restitution, 0.003 * expected.restitution);
     EXPECT_NEAR(got.duration, expected.duration, 0.01 * expected.duration);
   }
@@ -117,7 +122,7 @@ TEST(TwoBody, HertzAndSoftLayerCollisionsInTheEngineMatchTheIntegratedContactLaw
   EXPECT_GT(simulateCollision(soft, 0.5, 0.25, 1.0).maxOverlap, soft.softOverlap);
 }
 
-TEST(TwoBody, ObliqueSlidingImpulseRatioMatchesTheCoulombLawOnTheWholeNormalForce) {
+TEST_P(TwoBody, ObliqueSlidingImpulseRatioMatchesTheCoulombLawOnTheWholeNormalForce) {
   // With slip at the contact throughout, |f_t| = mu |f_n(t)| at every instant, where f_n includes the
   // dashpot and turns attractive near the end. So J_t / J_n = mu * int |f_n| dt / int f_n dt, slightly
   // above mu. Both integrals are evaluated here from the analytic solution
@@ -148,7 +153,7 @@ TEST(TwoBody, ObliqueSlidingImpulseRatioMatchesTheCoulombLawOnTheWholeNormalForc
     ASSERT_GT(expected, mu * 1.01);  // the attractive phase matters at e = 0.5
 
     // Spin w = 40: relative surface speed 40 d sqrt(g/d) against v_n = 1 (ratio 40, sliding throughout).
-    const Collision c = collide(contact, 200.0, 40.0);
+    const Collision c = collide(contact, 200.0, 40.0, GetParam());
     const double ratio = c.tangentialImpulse / c.normalImpulse;
     EXPECT_NEAR(ratio, expected, 0.005 * expected) << "kn " << kn;
     EXPECT_LE(c.worstCoulombRatio, 1.0 + 1e-12) << "kn " << kn;
@@ -156,11 +161,16 @@ TEST(TwoBody, ObliqueSlidingImpulseRatioMatchesTheCoulombLawOnTheWholeNormalForc
   }
 }
 
-TEST(TwoBody, CoulombLimitHoldsAndStickingContactsStayBelowIt) {
+TEST_P(TwoBody, CoulombLimitHoldsAndStickingContactsStayBelowIt) {
   // Slow slip: the tangential spring holds the contact (|f_t| < mu |f_n|) for part of the collision.
   ContactParams contact = paperContact(2e5, 0.88, 0.5);
-  const Collision c = collide(contact, 200.0, 0.2);
+  const Collision c = collide(contact, 200.0, 0.2, GetParam());
   EXPECT_LE(c.worstCoulombRatio, 1.0 + 1e-12);
   EXPECT_GT(c.tangentialImpulse, 0.0);
   EXPECT_LT(c.tangentialImpulse / c.normalImpulse, 0.5);
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, TwoBody, ::testing::Values(NeighborMethod::VerletList, NeighborMethod::BruteForce),
+                         [](const ::testing::TestParamInfo<NeighborMethod>& info) {
+                           return info.param == NeighborMethod::VerletList ? "Verlet" : "Reference";
+                         });

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "core/contact_model.hpp"
+#include "core/contact_laws.hpp"
 #include "core/protocol.hpp"
 
 using namespace booming::core;
