@@ -37,6 +37,7 @@ add_library(booming_run
   run/runner.cpp
   run/progress.cpp
   run/stop_request.cpp
+  run/ramp.cpp
 )
 target_include_directories(booming_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(booming_run PUBLIC booming_scene booming_io PRIVATE fmt::fmt booming_options)

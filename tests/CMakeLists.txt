@@ -17,6 +17,7 @@ add_executable(booming_unit_tests
   unit/sound_dsp_test.cpp
   unit/hertz_test.cpp
   unit/band_pass_test.cpp
+  unit/ramp_test.cpp
   unit/fit_test.cpp
   unit/study_test.cpp
 )

@@ -21,6 +21,7 @@
 #include "io/h5md.hpp"
 #include "io/lammps_data.hpp"
 #include "io/text_file.hpp"
+#include "run/ramp.hpp"
 #include "run/stop_request.hpp"
 
 namespace booming::run {
@@ -31,7 +32,6 @@ namespace {
 
 const std::vector<std::string> kStages = {"pour", "tilt", "ramp", "run"};
 constexpr double kCheckEvery = 0.25;    // sqrt(d/g): settle and fallen-grain checks during preparation
-constexpr double kRampFactor = 1.05;    // largest kn ratio between two ramp sub-stages
 constexpr double kFlushSeconds = 2.0;   // wall time between series.h5 flushes
 
 std::string nextStage(const std::string& stage) {
@@ -135,8 +135,7 @@ struct Runner::Impl {
 
   void setStiffness(double stiffness) {
     kn = stiffness;
-    engine->setContact(scene.contactAt(stiffness));
-    engine->setTimeStep(dtFor(stiffness));
+    applyStiffness(*engine, scene, stiffness, lightest);
   }
 
   double thetaOf(const std::string& s) const {
@@ -448,14 +447,11 @@ struct Runner::Impl {
       setStiffness(to);
       return;
     }
-    const auto parts = std::max<std::int64_t>(
-        static_cast<std::int64_t>(std::ceil(scene.rampTime / kCheckEvery)),
-        static_cast<std::int64_t>(std::ceil(std::abs(std::log(to / from)) / std::log(kRampFactor))));
-    const auto knOf = [&](std::int64_t part) {
-      return from * std::pow(to / from, static_cast<double>(part + 1) / static_cast<double>(parts));
-    };
+    const RampPlan plan = planRamp(from, to, scene.rampTime, kCheckEvery);
+    const std::int64_t parts = plan.parts;
+    const auto knOf = [&](std::int64_t part) { return plan.knOf(part); };
     const auto stepsOf = [&](std::int64_t part) {
-      return std::max<std::int64_t>(1, std::llround(scene.rampTime / static_cast<double>(parts) / dtFor(knOf(part))));
+      return std::max<std::int64_t>(1, std::llround(plan.time / static_cast<double>(parts) / dtFor(knOf(part))));
     };
     // The progress counts engine steps, not sub-stages: dt shrinks as kn rises, so the later sub-stages take
     // more steps, and a rate of sub-stages per second is no engine's rate.

@@ -1,0 +1,28 @@
+#include "run/ramp.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace booming::run {
+
+double RampPlan::knOf(std::int64_t part) const {
+  return from * std::pow(to / from, static_cast<double>(part + 1) / static_cast<double>(parts));
+}
+
+RampPlan planRamp(double from, double to, double time, double longest) {
+  RampPlan plan;
+  plan.from = from;
+  plan.to = to;
+  plan.time = time;
+  plan.parts = std::max<std::int64_t>(static_cast<std::int64_t>(std::ceil(time / longest)),
+                                      static_cast<std::int64_t>(std::ceil(std::abs(std::log(to / from)) / std::log(kRampFactor))));
+  plan.parts = std::max<std::int64_t>(1, plan.parts);
+  return plan;
+}
+
+void applyStiffness(core::Engine& engine, const scene::Scene& scene, double kn, double lightest) {
+  engine.setContact(scene.contactAt(kn));
+  engine.setTimeStep(scene.timeStepAt(kn, lightest).dt);
+}
+
+}  // namespace booming::run
