@@ -115,7 +115,7 @@ if(BOOMING_BUILD_APP)
     pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
     find_file(IMGUI_SDL_BACKEND imgui_impl_sdl.cpp PATHS /usr/share/doc/libimgui-dev/examples/backends NO_DEFAULT_PATH REQUIRED)
     set_source_files_properties(${IMGUI_SDL_BACKEND} PROPERTIES COMPILE_OPTIONS "-w")
-    target_sources(booming PRIVATE app/render_command.cpp app/live_view.cpp app/explore_sim.cpp app/explore_input.cpp
+    target_sources(booming PRIVATE app/render_command.cpp app/explore_sim.cpp app/explore_input.cpp
                    app/explore_server.cpp app/explore_requests.cpp app/explorer.cpp ${IMGUI_SDL_BACKEND})
     target_include_directories(booming PRIVATE /usr/include/imgui /usr/include/imgui/backends)
     target_link_libraries(booming PRIVATE booming_render booming_ui booming_sound booming_study_figures PkgConfig::SDL2 PkgConfig::HTTPLIB)

@@ -10,10 +10,13 @@ add_library(booming_ui
   plot_layout.cpp
   spectrum_panel.cpp
   figure.cpp
+  live_view.cpp
   ${IMGUI_OPENGL3_BACKEND}
 )
 set_source_files_properties(${IMGUI_OPENGL3_BACKEND} PROPERTIES
   COMPILE_DEFINITIONS IMGUI_IMPL_OPENGL_LOADER_CUSTOM
   COMPILE_OPTIONS "-include;${CMAKE_CURRENT_SOURCE_DIR}/gl_prototypes.h;-w")
 target_include_directories(booming_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. PRIVATE /usr/include/imgui /usr/include/imgui/backends)
-target_link_libraries(booming_ui PUBLIC booming_render PkgConfig::IMGUI PRIVATE PkgConfig::OSMESA booming_options)
+# live_view.hpp: what a video frame and the explorer's view share (the bed's colours, the running spectra).
+target_link_libraries(booming_ui PUBLIC booming_render booming_analysis booming_scene PkgConfig::IMGUI
+                      PRIVATE PkgConfig::OSMESA fmt::fmt booming_options)

@@ -23,7 +23,6 @@
 #include "app/explore_input.hpp"
 #include "app/explore_server.hpp"
 #include "app/explore_sim.hpp"
-#include "app/live_view.hpp"
 #include "run/progress.hpp"
 #include "run/stop_request.hpp"
 #include "backends/imgui_impl_sdl.h"
@@ -32,8 +31,11 @@
 #include "render/png.hpp"
 #include "render/video_encoder.hpp"
 #include "sound/sonify.hpp"
+#include "ui/live_view.hpp"
 
 namespace booming::app {
+
+using namespace ui;  // the rules the explorer's view shares with a video frame (ui/live_view.hpp)
 
 namespace fs = std::filesystem;
 

@@ -13,7 +13,7 @@
 
 #include "analysis/band_pass.hpp"
 #include "analysis/spectrum.hpp"
-#include "app/live_view.hpp"
+#include "ui/live_view.hpp"
 #include "run/progress.hpp"
 #include "core/protocol.hpp"
 #include "io/h5md.hpp"
@@ -31,6 +31,8 @@
 #include "ui/spectrum_panel.hpp"
 
 namespace booming::app {
+
+using namespace ui;  // the rules a video frame shares with the explorer (ui/live_view.hpp)
 
 namespace fs = std::filesystem;
 
@@ -465,7 +467,7 @@ int renderScene(const RenderOptions& o) {
       settings.lateAudio = o.audio;
       render::VideoEncoder encoder(out, settings);
 
-      // Live versions of the offline rules (app/live_view.hpp).
+      // Live versions of the offline rules (ui/live_view.hpp).
       const double frameDt = s.frameInterval;
       Series series;
       std::vector<double> frameTimes;

@@ -1,4 +1,4 @@
-#include "app/live_view.hpp"
+#include "ui/live_view.hpp"
 
 #include <cstdio>
 #include <stdexcept>
@@ -12,7 +12,7 @@
 #include "analysis/spectrum.hpp"
 #include "core/protocol.hpp"
 
-namespace booming::app {
+namespace booming::ui {
 
 float valueOf(render::ColourMode mode, std::size_t i, const std::vector<float>& x, const std::vector<float>& v) {
   switch (mode) {
@@ -232,4 +232,4 @@ std::pair<int, int> parseFrameSize(const std::string& text) {
   return {width, height};
 }
 
-}  // namespace booming::app
+}  // namespace booming::ui

@@ -22,7 +22,7 @@
 #include "ui/imgui_gl.hpp"
 #include "ui/spectrum_panel.hpp"
 
-namespace booming::app {
+namespace booming::ui {
 
 // The colour range follows the bulk of the bed, not its fastest grains: a few grains bouncing on the surface
 // would otherwise take the whole scale and leave the in-phase motion of the bulk white.
@@ -161,4 +161,4 @@ class FrameComposer {
 // Throws std::invalid_argument naming the rule and the text.
 std::pair<int, int> parseFrameSize(const std::string& text);
 
-}  // namespace booming::app
+}  // namespace booming::ui
