@@ -32,15 +32,17 @@ target_include_directories(booming_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(booming_scene PRIVATE BOOMING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(booming_scene PUBLIC booming_core PRIVATE tomlplusplus::tomlplusplus fmt::fmt booming_options)
 
-# The protocol runner: scene -> engine -> observers -> files.
+# The protocol runner: scene -> engine -> observers -> files; and a live run (the explorer's engine, steered
+# on a thread of its own, with the runner's stages and ramp; its mode filter from analysis).
 add_library(booming_run
   run/runner.cpp
   run/progress.cpp
   run/stop_request.cpp
   run/ramp.cpp
+  run/live_run.cpp
 )
 target_include_directories(booming_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(booming_run PUBLIC booming_scene booming_io PRIVATE fmt::fmt booming_options)
+target_link_libraries(booming_run PUBLIC booming_scene booming_io booming_analysis PRIVATE fmt::fmt booming_options)
 
 # Analysis: spectra (FFTW) and the bed's modes from a run's files.
 find_package(PkgConfig REQUIRED)
@@ -115,7 +117,7 @@ if(BOOMING_BUILD_APP)
     pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
     find_file(IMGUI_SDL_BACKEND imgui_impl_sdl.cpp PATHS /usr/share/doc/libimgui-dev/examples/backends NO_DEFAULT_PATH REQUIRED)
     set_source_files_properties(${IMGUI_SDL_BACKEND} PROPERTIES COMPILE_OPTIONS "-w")
-    target_sources(booming PRIVATE app/render_command.cpp app/explore_sim.cpp app/explore_input.cpp
+    target_sources(booming PRIVATE app/render_command.cpp app/explore_input.cpp
                    app/explore_server.cpp app/explore_requests.cpp app/explorer.cpp ${IMGUI_SDL_BACKEND})
     target_include_directories(booming PRIVATE /usr/include/imgui /usr/include/imgui/backends)
     target_link_libraries(booming PRIVATE booming_render booming_ui booming_sound booming_study_figures PkgConfig::SDL2 PkgConfig::HTTPLIB)

@@ -22,7 +22,7 @@
 
 #include "app/explore_input.hpp"
 #include "app/explore_server.hpp"
-#include "app/explore_sim.hpp"
+#include "run/live_run.hpp"
 #include "run/progress.hpp"
 #include "run/stop_request.hpp"
 #include "backends/imgui_impl_sdl.h"
@@ -113,7 +113,7 @@ struct Gesture {
 // The explorer's interface: what the person sees and changes. Runs on the UI thread only.
 class Explorer {
  public:
-  Explorer(Simulation& sim, const ExploreOptions& o, int width, int height, RemoteInput& remote)
+  Explorer(run::LiveRun& sim, const ExploreOptions& o, int width, int height, RemoteInput& remote)
       : m_sim(sim), m_options(o), m_width(width), m_height(height), m_remote(remote), m_diameter(o.diameter) {
     const core::Box box = sim.box();
     m_radius = sim.radius();
@@ -155,22 +155,22 @@ class Explorer {
   // --- the controls, as the widgets, keys and scripts change them ------------------------------------------
   void setPlaying(bool on) {
     m_playing = on;
-    m_sim.send({on ? SimCommand::Kind::Play : SimCommand::Kind::Pause, 0.0});
+    m_sim.send({on ? run::LiveCommand::Kind::Play : run::LiveCommand::Kind::Pause, 0.0});
   }
-  void step(int samples) { m_sim.send({SimCommand::Kind::Step, static_cast<double>(samples)}); }
+  void step(int samples) { m_sim.send({run::LiveCommand::Kind::Step, static_cast<double>(samples)}); }
   void setSpeed(double speed) {
     m_speed = static_cast<float>(speed);
-    m_sim.send({SimCommand::Kind::Speed, speed});
+    m_sim.send({run::LiveCommand::Kind::Speed, speed});
   }
   void setTheta(double theta) {
     if (!std::isfinite(theta)) throw ExploreError("theta must be a number of degrees, not " + std::to_string(theta));
     m_theta = static_cast<float>(std::clamp(theta, 0.0, 45.0));
-    m_sim.send({SimCommand::Kind::Theta, m_theta});
+    m_sim.send({run::LiveCommand::Kind::Theta, m_theta});
   }
   void setKn(double kn) {
     if (!std::isfinite(kn)) throw ExploreError("kn must be a number (mg/d), not " + std::to_string(kn));
     m_kn = static_cast<float>(std::clamp(kn, 2e3, 2e7));
-    m_sim.send({SimCommand::Kind::Stiffness, m_kn});
+    m_sim.send({run::LiveCommand::Kind::Stiffness, m_kn});
   }
   void setDiameter(double d) {
     m_diameter = std::clamp(d, 1e-6, 1e-2);
@@ -304,7 +304,7 @@ class Explorer {
   // `feed` hands ImGui the frame's input (a window's backend); remote input is always fed too.
   const std::vector<std::uint8_t>& frame(float deltaSeconds, const std::function<void()>& feed) {
     if (m_sim.take(m_snap)) appendRows();
-    const SimStatus status = m_sim.status();
+    const run::LiveStatus status = m_sim.status();
     if (!status.error.empty()) throw ExploreError("the simulation stopped: " + status.error);
     // Spectra 4 times a second (of wall time; of video time in lockstep, so that a script's video is the same
     // on any machine).
@@ -314,7 +314,7 @@ class Explorer {
       m_spectra = runningSpectra(m_series, m_series.time.size(), m_chain, kLowestPeak);
       m_lastSpectrum = Clock::now();
       m_lastSpectrumFrame = m_frames;
-      if (m_spectra.peakVz > 0.0) m_sim.send({SimCommand::Kind::ModeCentre, m_spectra.peakVz});
+      if (m_spectra.peakVz > 0.0) m_sim.send({run::LiveCommand::Kind::ModeCentre, m_spectra.peakVz});
     }
     pushGestures();
     const render::ColourMode mode = kColourModes[m_colour];
@@ -423,7 +423,7 @@ class Explorer {
   }
 
   void appendRows() {
-    auto add = [](Series& s, const SimSnapshot& snap, std::size_t keep) {
+    auto add = [](Series& s, const run::LiveSnapshot& snap, std::size_t keep) {
       s.time.insert(s.time.end(), snap.rowTime.begin(), snap.rowTime.end());
       s.vz.insert(s.vz.end(), snap.rowVz.begin(), snap.rowVz.end());
       s.ke.insert(s.ke.end(), snap.rowKe.begin(), snap.rowKe.end());
@@ -679,7 +679,7 @@ class Explorer {
     ImGui::End();
   }
 
-  Simulation& m_sim;
+  run::LiveRun& m_sim;
   const ExploreOptions& m_options;
   int m_width, m_height;
   RemoteInput& m_remote;
@@ -688,7 +688,7 @@ class Explorer {
   double m_top = 1.0;
   double m_chain = 0.0;
   double m_factsKn = 0.0, m_factsTheta = -1.0;
-  SimSnapshot m_snap;
+  run::LiveSnapshot m_snap;
   Series m_series, m_recordSeries;
   RunningSpectra m_spectra;
   Clock::time_point m_lastSpectrum = Clock::now();
@@ -985,10 +985,10 @@ scene::Scene sceneOf(const std::string& source, const std::vector<std::string>& 
 int defaultThreads() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency() - 1)); }
 
 // Waits for the bed, printing the preparation's progress.
-void waitUntilReady(const Simulation& sim) {
+void waitUntilReady(const run::LiveRun& sim) {
   std::string last;
   for (;;) {
-    const SimStatus st = sim.status();
+    const run::LiveStatus st = sim.status();
     if (st.failure) std::rethrow_exception(st.failure);  // the preparation's own error (and exit code)
     if (!st.error.empty()) throw ExploreError("preparing the bed failed: " + st.error);
     if (st.ready) break;
@@ -1011,7 +1011,7 @@ int runScript(const ExploreOptions& o) {
   if (fs::exists(out) && !o.force) throw ExploreError(out.string() + " exists: pass --force to replace it, or set demo.output");
   // Lockstep: the simulation and the drawing take turns, so the simulation may have every core.
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  Simulation sim(s, o.output / "prepared" / s.name, threads);
+  run::LiveRun sim(s, o.output / "prepared" / s.name, threads);
   sim.setLimit(-std::numeric_limits<double>::infinity());  // held at the prepared state until the first frame
   waitUntilReady(sim);
   ExploreOptions options = o;
@@ -1075,7 +1075,7 @@ int runScript(const ExploreOptions& o) {
 
 // After a stop signal in the explorer's loop: the records closed, the bed saved where a scene can start from
 // it, and the command that does.
-[[noreturn]] void stopExplorer(int signal, Simulation& sim, const Explorer& ex, const ExploreOptions& o,
+[[noreturn]] void stopExplorer(int signal, run::LiveRun& sim, const Explorer& ex, const ExploreOptions& o,
                                const scene::Scene& s) {
   sim.stop();  // its chunk of steps finished
   const fs::path file = o.output / "stopped" / (s.name + ".h5");
@@ -1119,7 +1119,7 @@ int exploreCommand(const ExploreOptions& o) {
     std::fflush(stdout);
   }
   const int threads = o.threads > 0 ? o.threads : defaultThreads();
-  Simulation sim(s, o.output / "prepared" / s.name, threads);
+  run::LiveRun sim(s, o.output / "prepared" / s.name, threads);
   waitUntilReady(sim);
   Explorer ex(sim, o, width, height, remote);
   if (win) win->open();

@@ -4,7 +4,7 @@
 // ways: an SDL2 window (mouse and keyboard through ImGui's SDL backend), a browser (`--serve PORT`: the
 // frames as JPEG, input posted back by a small page; localhost by default), or nothing at all (a scripted
 // demo, `--script FILE`: timed actions, through the same input and control paths, into a video with sound).
-// The simulation runs on its own thread (app/explore_sim.hpp), so the interface stays responsive.
+// The simulation runs on its own thread (run/live_run.hpp), so the interface stays responsive.
 #include <filesystem>
 #include <stdexcept>
 #include <string>

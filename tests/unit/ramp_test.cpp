@@ -1,4 +1,4 @@
-// The protocol's stiffness ramp (run/ramp.hpp), as the runner's ramp stage uses it.
+// The protocol's stiffness ramp (run/ramp.hpp), as the runner's ramp stage and the explorer's steering use it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -35,6 +35,16 @@ TEST(Ramp, DownwardsAndStandingStill) {
   const RampPlan still = planRamp(2e4, 2e4, 0.0, 0.25);  // nothing to do: one sub-stage at the same kn
   EXPECT_EQ(still.parts, 1);
   EXPECT_DOUBLE_EQ(still.knOf(0), 2e4);
+}
+
+// The explorer's rate, a factor 1.25 per 0.25 sqrt(d/g), as a ramp of sub-stages of one sampling interval
+// (run/live_run.cpp): each sub-stage changes kn by no more than 1.25^(interval / 0.25).
+TEST(Ramp, TheExplorersRateInSubStagesOfOneSamplingInterval) {
+  const double interval = 0.0025, from = 2e4, to = 2e6;
+  const double time = 0.25 * std::log(to / from) / std::log(1.25);
+  const RampPlan plan = planRamp(from, to, time, interval);
+  EXPECT_NEAR(plan.time / static_cast<double>(plan.parts), interval, 1e-3 * interval);
+  EXPECT_LE(plan.knOf(0) / from, std::pow(1.25, interval / 0.25) * (1.0 + 1e-12));
 }
 
 }  // namespace

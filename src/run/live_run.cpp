@@ -1,4 +1,4 @@
-#include "app/explore_sim.hpp"
+#include "run/live_run.hpp"
 
 #include <fmt/format.h>
 
@@ -11,21 +11,25 @@
 #include "run/runner.hpp"
 #include "run/stop_request.hpp"
 
-namespace booming::app {
+namespace booming::run {
 
 namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kRampFactor = 1.25;  // at most per kRampEvery, as the protocol's ramp
-constexpr double kRampEvery = 0.25;   // sqrt(d/g)
+using Clock = std::chrono::steady_clock;
+
+// kn follows a command at most this fast: a factor kSteerFactor per kSteerEvery sqrt(d/g), in the protocol's
+// ramp of sub-stages of one sampling interval.
+constexpr double kSteerFactor = 1.25;
+constexpr double kSteerEvery = 0.25;  // sqrt(d/g)
 constexpr double kModeBand = 0.3;     // the mode filter's bandwidth, relative to its centre
 constexpr double kPublishSeconds = 1.0 / 60.0;
 
 // The preparation's progress, shown by the UI while the bed is made.
 class StatusSink : public run::ProgressSink {
  public:
-  StatusSink(std::mutex& mutex, SimStatus& status) : m_mutex(mutex), m_status(status) {}
+  StatusSink(std::mutex& mutex, LiveStatus& status) : m_mutex(mutex), m_status(status) {}
   void setNote(const std::string& note) { m_note = note; }
   void beginStage(const std::string& stage, std::int64_t totalSteps, std::int64_t) override {
     const std::lock_guard lock(m_mutex);
@@ -41,21 +45,21 @@ class StatusSink : public run::ProgressSink {
 
  private:
   std::mutex& m_mutex;
-  SimStatus& m_status;
+  LiveStatus& m_status;
   std::string m_note;
   std::int64_t m_total = 1;
 };
 
 }  // namespace
 
-Simulation::Simulation(scene::Scene scene, fs::path prepared, int threads)
+LiveRun::LiveRun(scene::Scene scene, fs::path prepared, int threads)
     : m_scene(std::move(scene)), m_prepared(std::move(prepared)), m_threads(threads) {
   m_thread = std::thread([this] { main(); });
 }
 
-Simulation::~Simulation() { stop(); }
+LiveRun::~LiveRun() { stop(); }
 
-void Simulation::stop() {
+void LiveRun::stop() {
   {
     const std::lock_guard lock(m_mutex);
     m_quit = true;
@@ -64,9 +68,9 @@ void Simulation::stop() {
   if (m_thread.joinable()) m_thread.join();
 }
 
-void Simulation::save(const fs::path& file) const {
-  if (m_thread.joinable()) throw std::logic_error("Simulation::save needs the thread stopped (stop())");
-  if (!m_engine) throw std::logic_error("Simulation::save: the bed was never prepared");
+void LiveRun::save(const fs::path& file) const {
+  if (m_thread.joinable()) throw std::logic_error("LiveRun::save needs the thread stopped (stop())");
+  if (!m_engine) throw std::logic_error("LiveRun::save: the bed was never prepared");
   io::SavedState s;
   s.particles = m_engine->particles();
   s.box = m_engine->box();
@@ -81,10 +85,10 @@ void Simulation::save(const fs::path& file) const {
   io::writeState(file, s);
 }
 
-double Simulation::liveTheta() const { return m_theta; }
-double Simulation::liveKn() const { return m_kn; }
+double LiveRun::liveTheta() const { return m_theta; }
+double LiveRun::liveKn() const { return m_kn; }
 
-void Simulation::send(const SimCommand& command) {
+void LiveRun::send(const LiveCommand& command) {
   {
     const std::lock_guard lock(m_mutex);
     m_commands.push_back(command);
@@ -92,7 +96,7 @@ void Simulation::send(const SimCommand& command) {
   m_wake.notify_all();
 }
 
-bool Simulation::take(SimSnapshot& into) {
+bool LiveRun::take(LiveSnapshot& into) {
   const std::lock_guard lock(m_mutex);
   if (m_latest.sequence == into.sequence) return false;
   // The rows published since the last take go with it (once); the grains are copied.
@@ -107,12 +111,12 @@ bool Simulation::take(SimSnapshot& into) {
   return true;
 }
 
-SimStatus Simulation::status() const {
+LiveStatus LiveRun::status() const {
   const std::lock_guard lock(m_mutex);
   return m_status;
 }
 
-void Simulation::setLimit(double time) {
+void LiveRun::setLimit(double time) {
   {
     const std::lock_guard lock(m_mutex);
     m_limit = time;
@@ -120,17 +124,17 @@ void Simulation::setLimit(double time) {
   m_wake.notify_all();
 }
 
-core::Box Simulation::box() const { return m_box; }
-std::vector<double> Simulation::radius() const { return m_radius; }
+core::Box LiveRun::box() const { return m_box; }
+std::vector<double> LiveRun::radius() const { return m_radius; }
 
-std::size_t Simulation::rankOf(std::int64_t id) const {
+std::size_t LiveRun::rankOf(std::int64_t id) const {
   return static_cast<std::size_t>(std::lower_bound(m_ids.begin(), m_ids.end(), id) - m_ids.begin());
 }
-double Simulation::chainFrequency() const { return m_chain; }
-double Simulation::sampleInterval() const { return m_sample; }
-double Simulation::layers() const { return m_layers; }
+double LiveRun::chainFrequency() const { return m_chain; }
+double LiveRun::sampleInterval() const { return m_sample; }
+double LiveRun::layers() const { return m_layers; }
 
-void Simulation::prepare() {
+void LiveRun::prepare() {
   scene::Scene prep = m_scene;
   prep.runSteps = 1;
   prep.frameInterval = 0.0;
@@ -204,16 +208,15 @@ void Simulation::prepare() {
   m_engine = std::move(engine);
 }
 
-void Simulation::setStiffness(double kn) {
+void LiveRun::setStiffness(double kn) {
   m_kn = kn;
-  m_engine->setContact(m_scene.contactAt(kn));
-  m_engine->setTimeStep(m_scene.timeStepAt(kn, m_lightest).dt);
+  applyStiffness(*m_engine, m_scene, kn, m_lightest);
 }
 
-void Simulation::publish() {
+void LiveRun::publish() {
   const core::Particles& p = m_engine->particles();
   const std::lock_guard lock(m_mutex);
-  SimSnapshot& s = m_latest;
+  LiveSnapshot& s = m_latest;
   ++s.sequence;
   s.time = m_engine->time();
   s.theta = m_theta;
@@ -252,7 +255,7 @@ void Simulation::publish() {
   m_status.fraction = 1.0;
 }
 
-void Simulation::main() {
+void LiveRun::main() {
   try {
     prepare();
   } catch (const std::exception& e) {
@@ -271,89 +274,100 @@ void Simulation::main() {
   }
 }
 
-void Simulation::loop() {
+void LiveRun::loop() {
   publish();
-  using Clock = std::chrono::steady_clock;
-  auto lastPublish = Clock::now();
-  auto paceFrom = Clock::now();
-  double paceTime = m_engine->time();
+  m_lastPublish = m_paceFrom = Clock::now();
+  m_paceTime = m_engine->time();
   std::vector<float> vz(m_vzMode.size());
   for (;;) {
-    {
-      std::unique_lock lock(m_mutex);
-      for (const SimCommand& c : m_commands) {
-        switch (c.kind) {
-          case SimCommand::Kind::Play: m_playing = true; break;
-          case SimCommand::Kind::Pause: m_playing = false; break;
-          case SimCommand::Kind::Step: m_stepBudget += std::max<std::int64_t>(1, std::llround(c.value)); break;
-          case SimCommand::Kind::Speed: m_speed = std::max(0.0, c.value); break;
-          case SimCommand::Kind::Theta:
-            m_theta = c.value;
-            m_engine->setGravity(core::chuteGravity(m_theta));
-            break;
-          case SimCommand::Kind::Stiffness: m_targetKn = c.value; break;
-          case SimCommand::Kind::ModeCentre:
-            if (c.value > 0.0 && c.value < 0.45 / m_sample && std::abs(c.value - m_centre) > 0.02 * m_centre) {
-              m_centre = c.value;
-              m_bank.setDesign(analysis::designBandPass(m_centre, kModeBand * m_centre, 1.0 / m_sample));
-            }
-            break;
-        }
-        paceFrom = Clock::now();
-        paceTime = m_engine->time();
-      }
-      const bool hadCommands = !m_commands.empty();
-      m_commands.clear();
-      if (m_quit) return;
-      const bool atLimit = m_engine->time() >= m_limit;
-      if ((!m_playing && m_stepBudget == 0) || (m_playing && atLimit)) {
-        if (hadCommands) {
-          lock.unlock();
-          publish();
-          continue;
-        }
-        m_wake.wait_for(lock, std::chrono::milliseconds(20));
-        paceFrom = Clock::now();
-        paceTime = m_engine->time();
-        continue;
-      }
-    }
-    // One sampling interval: the ramp's next factor, the steps, the series row, the mode filter.
-    if (m_kn != m_targetKn) {
-      const double factor = std::pow(kRampFactor, m_sample / kRampEvery);
-      setStiffness(m_targetKn > m_kn ? std::min(m_targetKn, m_kn * factor) : std::max(m_targetKn, m_kn / factor));
-    }
-    const double dt = m_engine->config().dt;
-    const auto steps = std::max<std::int64_t>(1, std::llround(m_sample / dt));
-    const auto wallFrom = Clock::now();
-    m_engine->run(steps, [&](const core::Engine& e) { m_observer->accumulate(e); });
-    const core::BedSample row = m_observer->take();
-    m_rowTime.push_back(m_engine->time());
-    m_rowVz.push_back(row.vzBed);
-    m_rowKe.push_back(row.keTranslational);
-    const core::Particles& p = m_engine->particles();
-    for (std::size_t i = 0; i < p.size(); ++i) vz[rankOf(p.id[i])] = static_cast<float>(p.vz[i]);
-    m_bank.step(vz.data());
-    m_vzMode = vz;
-    core::fixFallenGrains(*m_engine, m_scene.fixGap);
-    if (m_stepBudget > 0) --m_stepBudget;
-    const double wall = std::chrono::duration<double>(Clock::now() - wallFrom).count();
-    if (wall > 0.0) m_rate = m_rate > 0.0 ? 0.9 * m_rate + 0.1 * (m_sample / wall) : m_sample / wall;
-    // Pacing: no faster than the chosen speed (simulated time per wall second).
-    if (m_speed > 0.0) {
-      const double ahead = (m_engine->time() - paceTime) / m_speed -
-                           std::chrono::duration<double>(Clock::now() - paceFrom).count();
-      if (ahead > 0.0) {
-        std::unique_lock lock(m_mutex);
-        m_wake.wait_for(lock, std::chrono::duration<double>(ahead), [&] { return m_quit || !m_commands.empty(); });
-      }
-    }
+    bool idle = false;
+    if (!applyCommands(idle)) return;
+    if (idle) continue;
+    advance(vz);
     const bool limitReached = m_engine->time() >= m_limit;
-    if (limitReached || m_stepBudget == 0 || Clock::now() - lastPublish > std::chrono::duration<double>(kPublishSeconds)) {
+    if (limitReached || m_stepBudget == 0 || Clock::now() - m_lastPublish > std::chrono::duration<double>(kPublishSeconds)) {
       publish();
-      lastPublish = Clock::now();
+      m_lastPublish = Clock::now();
     }
   }
 }
 
-}  // namespace booming::app
+bool LiveRun::applyCommands(bool& idle) {
+  std::unique_lock lock(m_mutex);
+  for (const LiveCommand& c : m_commands) {
+    switch (c.kind) {
+      case LiveCommand::Kind::Play: m_playing = true; break;
+      case LiveCommand::Kind::Pause: m_playing = false; break;
+      case LiveCommand::Kind::Step: m_stepBudget += std::max<std::int64_t>(1, std::llround(c.value)); break;
+      case LiveCommand::Kind::Speed: m_speed = std::max(0.0, c.value); break;
+      case LiveCommand::Kind::Theta:
+        m_theta = c.value;
+        m_engine->setGravity(core::chuteGravity(m_theta));
+        break;
+      case LiveCommand::Kind::Stiffness:
+        m_targetKn = c.value;
+        m_ramp = planRamp(m_kn, m_targetKn, kSteerEvery * std::abs(std::log(m_targetKn / m_kn)) / std::log(kSteerFactor),
+                          m_sample);
+        m_rampPart = 0;
+        break;
+      case LiveCommand::Kind::ModeCentre:
+        if (c.value > 0.0 && c.value < 0.45 / m_sample && std::abs(c.value - m_centre) > 0.02 * m_centre) {
+          m_centre = c.value;
+          m_bank.setDesign(analysis::designBandPass(m_centre, kModeBand * m_centre, 1.0 / m_sample));
+        }
+        break;
+    }
+    m_paceFrom = Clock::now();
+    m_paceTime = m_engine->time();
+  }
+  const bool hadCommands = !m_commands.empty();
+  m_commands.clear();
+  if (m_quit) return false;
+  const bool atLimit = m_engine->time() >= m_limit;
+  idle = (!m_playing && m_stepBudget == 0) || (m_playing && atLimit);
+  if (!idle) return true;
+  if (hadCommands) {
+    lock.unlock();
+    publish();
+    return true;
+  }
+  m_wake.wait_for(lock, std::chrono::milliseconds(20));
+  m_paceFrom = Clock::now();
+  m_paceTime = m_engine->time();
+  return true;
+}
+
+// One sampling interval: the ramp's next sub-stage, the steps, the series row, the mode filter, the pace.
+void LiveRun::advance(std::vector<float>& vz) {
+  if (m_kn != m_targetKn) {
+    setStiffness(m_rampPart + 1 >= m_ramp.parts ? m_targetKn : m_ramp.knOf(m_rampPart));
+    ++m_rampPart;
+  }
+  const double dt = m_engine->config().dt;
+  const auto steps = std::max<std::int64_t>(1, std::llround(m_sample / dt));
+  const auto wallFrom = Clock::now();
+  m_engine->run(steps, [&](const core::Engine& e) { m_observer->accumulate(e); });
+  const core::BedSample row = m_observer->take();
+  m_rowTime.push_back(m_engine->time());
+  m_rowVz.push_back(row.vzBed);
+  m_rowKe.push_back(row.keTranslational);
+  const core::Particles& p = m_engine->particles();
+  for (std::size_t i = 0; i < p.size(); ++i) vz[rankOf(p.id[i])] = static_cast<float>(p.vz[i]);
+  m_bank.step(vz.data());
+  m_vzMode = vz;
+  core::fixFallenGrains(*m_engine, m_scene.fixGap);
+  if (m_stepBudget > 0) --m_stepBudget;
+  const double wall = std::chrono::duration<double>(Clock::now() - wallFrom).count();
+  if (wall > 0.0) m_rate = m_rate > 0.0 ? 0.9 * m_rate + 0.1 * (m_sample / wall) : m_sample / wall;
+  // Pacing: no faster than the chosen speed (simulated time per wall second).
+  if (m_speed > 0.0) {
+    const double ahead = (m_engine->time() - m_paceTime) / m_speed -
+                         std::chrono::duration<double>(Clock::now() - m_paceFrom).count();
+    if (ahead > 0.0) {
+      std::unique_lock lock(m_mutex);
+      m_wake.wait_for(lock, std::chrono::duration<double>(ahead), [&] { return m_quit || !m_commands.empty(); });
+    }
+  }
+}
+
+}  // namespace booming::run
