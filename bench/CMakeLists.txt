@@ -18,16 +18,9 @@ if(BOOMING_BUILD_FUZZ)
     set_target_properties(${harness} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
   endforeach()
   if(BOOMING_BUILD_RENDER)
-    # The explorer's HTTP server, fed raw requests over loopback (its sources compiled in).
-    find_package(PkgConfig REQUIRED)
-    find_package(nlohmann_json REQUIRED)
-    pkg_check_modules(FUZZ_SDL2 REQUIRED IMPORTED_TARGET sdl2)
-    pkg_check_modules(FUZZ_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-    add_executable(fuzz_explore_server fuzz/fuzz_explore_server.cpp ${PROJECT_SOURCE_DIR}/src/app/explore_server.cpp
-                   ${PROJECT_SOURCE_DIR}/src/app/explore_requests.cpp ${PROJECT_SOURCE_DIR}/src/app/explore_input.cpp)
-    target_include_directories(fuzz_explore_server PRIVATE ${PROJECT_SOURCE_DIR}/src)
-    target_link_libraries(fuzz_explore_server PRIVATE booming_ui PkgConfig::FUZZ_SDL2 PkgConfig::FUZZ_HTTPLIB
-                          nlohmann_json::nlohmann_json fmt::fmt booming_options)
+    # The explorer's HTTP server (ui/explore/frame_server.hpp), fed raw requests over loopback.
+    add_executable(fuzz_explore_server fuzz/fuzz_explore_server.cpp)
+    target_link_libraries(fuzz_explore_server PRIVATE booming_explore booming_options)
     target_link_options(fuzz_explore_server PRIVATE -fsanitize=fuzzer)
     set_target_properties(fuzz_explore_server PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
   endif()

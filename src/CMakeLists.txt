@@ -111,16 +111,8 @@ if(BOOMING_BUILD_APP)
     target_compile_definitions(booming PRIVATE BOOMING_WITH_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
   endif()
   if(BOOMING_BUILD_RENDER)
-    # The explorer: SDL2 presents the frames in a window (ImGui's SDL backend, compiled from the source Debian
-    # ships among its examples), cpp-httplib serves them to a browser.
-    pkg_check_modules(SDL2 REQUIRED IMPORTED_TARGET sdl2)
-    pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-    find_file(IMGUI_SDL_BACKEND imgui_impl_sdl.cpp PATHS /usr/share/doc/libimgui-dev/examples/backends NO_DEFAULT_PATH REQUIRED)
-    set_source_files_properties(${IMGUI_SDL_BACKEND} PROPERTIES COMPILE_OPTIONS "-w")
-    target_sources(booming PRIVATE app/render_command.cpp app/explore_input.cpp
-                   app/explore_server.cpp app/explore_requests.cpp app/explorer.cpp ${IMGUI_SDL_BACKEND})
-    target_include_directories(booming PRIVATE /usr/include/imgui /usr/include/imgui/backends)
-    target_link_libraries(booming PRIVATE booming_render booming_ui booming_sound booming_study_figures PkgConfig::SDL2 PkgConfig::HTTPLIB)
+    target_sources(booming PRIVATE app/render_command.cpp)
+    target_link_libraries(booming PRIVATE booming_explore booming_render booming_ui booming_sound booming_study_figures)
     target_compile_definitions(booming PRIVATE BOOMING_WITH_RENDER=1)
   endif()
   target_link_libraries(booming PRIVATE nlohmann_json::nlohmann_json booming_study booming_sound booming_analysis booming_run booming_core booming_io CLI11::CLI11 fmt::fmt booming_options)

@@ -47,14 +47,10 @@ if(BOOMING_BUILD_RENDER)
                                                      GTest::gtest_main booming_options)
   target_compile_definitions(booming_render_tests PRIVATE BOOMING_TEST_DATA="${BOOMING_TEST_DATA}")
   gtest_discover_tests(booming_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
-  # The explorer server's request checks (app sources compiled in: the explorer is not a library yet).
-  find_package(PkgConfig REQUIRED)
+  # The explorer (ui/explore/): the server's request checks.
   find_package(nlohmann_json REQUIRED)
-  pkg_check_modules(TEST_SDL2 REQUIRED IMPORTED_TARGET sdl2)
-  add_executable(booming_explore_tests unit/explore_requests_test.cpp ${PROJECT_SOURCE_DIR}/src/app/explore_requests.cpp
-                                       ${PROJECT_SOURCE_DIR}/src/app/explore_input.cpp)
-  target_include_directories(booming_explore_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(booming_explore_tests PRIVATE booming_ui PkgConfig::TEST_SDL2 nlohmann_json::nlohmann_json fmt::fmt
+  add_executable(booming_explore_tests unit/explore_requests_test.cpp)
+  target_link_libraries(booming_explore_tests PRIVATE booming_explore nlohmann_json::nlohmann_json fmt::fmt
                                                       GTest::gtest_main booming_options)
   gtest_discover_tests(booming_explore_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endif()

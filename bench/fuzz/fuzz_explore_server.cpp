@@ -15,18 +15,18 @@
 #include <string>
 #include <thread>
 
-#include "app/explore_input.hpp"
-#include "app/explore_server.hpp"
+#include "ui/explore/remote_input.hpp"
+#include "ui/explore/frame_server.hpp"
 
 namespace {
 
 // Made once and never destroyed: its publisher thread runs until the process ends.
-booming::app::RemoteInput* g_input = nullptr;
-booming::app::FrameServer* g_server = nullptr;
+booming::ui::explore::RemoteInput* g_input = nullptr;
+booming::ui::explore::FrameServer* g_server = nullptr;
 
 void start() {
-  g_input = new booming::app::RemoteInput;
-  g_server = new booming::app::FrameServer("127.0.0.1", 0, 64, 36, *g_input);
+  g_input = new booming::ui::explore::RemoteInput;
+  g_server = new booming::ui::explore::FrameServer("127.0.0.1", 0, 64, 36, *g_input);
   g_server->publishState("{\"frames\": 1}");
   g_server->publishSound(std::vector<std::uint8_t>(64, 1));
   std::thread([] {

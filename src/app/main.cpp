@@ -28,7 +28,7 @@
 #include "analysis/spectrum.hpp"
 #include "run/progress.hpp"
 #ifdef BOOMING_WITH_RENDER
-#include "app/explorer.hpp"
+#include "app/explore_command.hpp"
 #include "app/render_command.hpp"
 #include "render/gl_context.hpp"
 #include "render/video_encoder.hpp"

@@ -7,9 +7,9 @@
 
 #include <string>
 
-#include "app/explore_requests.hpp"
+#include "ui/explore/requests.hpp"
 
-namespace booming::app {
+namespace booming::ui::explore {
 namespace {
 
 TEST(ExploreRequests, AGoodBatchIsReadWhole) {
@@ -60,4 +60,4 @@ TEST(ExploreRequests, TheFrameSequenceIsDigitsOnly) {
 }
 
 }  // namespace
-}  // namespace booming::app
+}  // namespace booming::ui::explore

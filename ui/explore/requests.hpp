@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "app/explore_input.hpp"
+#include "ui/explore/remote_input.hpp"
 
-namespace booming::app {
+namespace booming::ui::explore {
 
 inline constexpr std::size_t kMaxInputBody = 64 * 1024;  // bytes of one POST /input
 inline constexpr std::size_t kMaxInputEvents = 1024;     // events of one POST /input
@@ -28,4 +28,4 @@ InputParse parseInputEvents(const std::string& body);
 // The decimal sequence number of ?after= (at most 19 digits), or nullopt.
 std::optional<std::uint64_t> parseSequence(const std::string& text);
 
-}  // namespace booming::app
+}  // namespace booming::ui::explore

@@ -1,11 +1,11 @@
-#include "app/explore_requests.hpp"
+#include "ui/explore/requests.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-namespace booming::app {
+namespace booming::ui::explore {
 
 using nlohmann::json;
 
@@ -102,4 +102,4 @@ std::optional<std::uint64_t> parseSequence(const std::string& text) {
   return v;
 }
 
-}  // namespace booming::app
+}  // namespace booming::ui::explore

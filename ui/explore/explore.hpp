@@ -5,14 +5,20 @@
 // frames as JPEG, input posted back by a small page; localhost by default), or nothing at all (a scripted
 // demo, `--script FILE`: timed actions, through the same input and control paths, into a video with sound).
 // The simulation runs on its own thread (run/live_run.hpp), so the interface stays responsive.
+//
+// The parts: the explorer's state and controls (explorer.hpp, controls.cpp), driven through a small
+// window/input interface (backend.hpp) by the frame loop (frame_loop.hpp); the SDL window (sdl_window.hpp),
+// the browser server (browser.hpp, frame_server.hpp; its page assets/explore/page.html) and the script
+// player (script.hpp) are backends of that interface; remote_input.hpp queues the input that does not come
+// from a window.
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-namespace booming::app {
+namespace booming::ui::explore {
 
-struct ExploreOptions {
+struct Options {
   std::string source = "teaching-demo";  // scene name or TOML file
   std::vector<std::string> overrides;    // --set key=value
   std::string size = "960x540";
@@ -34,6 +40,7 @@ struct ExploreError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-int exploreCommand(const ExploreOptions& options);
+// Runs the explorer as the options say; the exit code.
+int explore(const Options& options);
 
-}  // namespace booming::app
+}  // namespace booming::ui::explore

@@ -1,15 +1,18 @@
-#include "app/explore_server.hpp"
+#include "ui/explore/frame_server.hpp"
 
-#include "app/explore_requests.hpp"
-#include "app/explorer.hpp"
+#include "ui/explore/requests.hpp"
+#include "ui/explore/explore.hpp"
 
 #include <fmt/format.h>
 #include <httplib.h>
 
 #include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 
-namespace booming::app {
+namespace booming::ui::explore {
 
 namespace {
 
@@ -17,71 +20,31 @@ double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// The page: the frame as an image the size of the frame, its pointer, wheel and key events posted back in
-// batches, and the next frame long-polled as soon as one arrives.
-constexpr const char* kPage = R"(<!doctype html>
-<html><head><meta charset="utf-8"><title>booming explore</title>
-<style>body{{background:#16181c;color:#ccc;font:13px sans-serif;margin:8px}}
-img{{display:block;cursor:crosshair;outline:none;user-select:none}}a{{color:#9cf}}</style></head>
-<body>
-<img id="view" width="{0}" height="{1}" tabindex="0" draggable="false" alt="booming explore">
-<div>frames received: <span id="frames">0</span> &middot; drag to orbit, right-drag to pan, wheel to zoom,
-space to pause &middot; <a href="/sound.wav" target="_blank">the last sound asked for</a> &middot;
-<a href="/state" target="_blank">state</a></div>
-<script>
-const W = {0}, H = {1};
-const img = document.getElementById('view');
-let seq = 0, frames = 0, queue = [], sending = false;
-async function pull() {{
-  for (;;) {{
-    try {{
-      const r = await fetch('/frame.jpg?after=' + seq, {{cache: 'no-store'}});
-      if (r.status === 200) {{
-        seq = Number(r.headers.get('X-Frame'));
-        const url = URL.createObjectURL(await r.blob());
-        img.onload = () => URL.revokeObjectURL(url);
-        img.src = url;
-        document.getElementById('frames').textContent = ++frames;
-      }} else if (r.status !== 204) {{
-        await new Promise(done => setTimeout(done, 100));
-      }}
-    }} catch (e) {{ await new Promise(done => setTimeout(done, 250)); }}
-  }}
-}}
-function send(e) {{ queue.push(e); if (!sending) flush(); }}
-async function flush() {{
-  sending = true;
-  while (queue.length) {{
-    const batch = queue.splice(0);
-    try {{ await fetch('/input', {{method: 'POST', body: JSON.stringify(batch)}}); }} catch (e) {{}}
-  }}
-  sending = false;
-}}
-function at(ev) {{
-  const r = img.getBoundingClientRect();
-  return {{type: 'move', x: (ev.clientX - r.left) * W / r.width, y: (ev.clientY - r.top) * H / r.height}};
-}}
-const button = b => b === 2 ? 1 : b === 1 ? 2 : 0;
-img.addEventListener('pointermove', ev => send(at(ev)));
-img.addEventListener('pointerdown', ev => {{
-  img.setPointerCapture(ev.pointerId); img.focus(); send(at(ev)); send({{type: 'down', button: button(ev.button)}});
-  ev.preventDefault();
-}});
-img.addEventListener('pointerup', ev => {{ send(at(ev)); send({{type: 'up', button: button(ev.button)}}); }});
-img.addEventListener('wheel', ev => {{ send({{type: 'wheel', dy: ev.deltaY < 0 ? 1 : -1}}); ev.preventDefault(); }},
-                     {{passive: false}});
-img.addEventListener('contextmenu', ev => ev.preventDefault());
-document.addEventListener('keydown', ev => {{ send({{type: 'key', code: ev.code}}); }});
-pull();
-</script></body></html>
-)";
+// The page (assets/explore/page.html, found as the shipped scenes are): the frame as an image the size of the
+// frame, its pointer, wheel and key events posted back in batches, and the next frame long-polled as soon as
+// one arrives. Read once, when the server starts, and served from memory.
+std::string loadPage(int width, int height) {
+  const std::filesystem::path path = std::filesystem::path(BOOMING_SOURCE_DIR) / "assets" / "explore" / "page.html";
+  std::ifstream in(path, std::ios::binary);
+  std::string page((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof()) page.clear();
+  if (page.empty()) throw ExploreError("the explorer's page " + path.string() + " could not be read (is the source tree there?)");
+  const auto fill = [&page](const std::string& key, int value) {
+    for (std::size_t at = page.find(key); at != std::string::npos; at = page.find(key, at)) {
+      page.replace(at, key.size(), std::to_string(value));
+    }
+  };
+  fill("@WIDTH@", width);
+  fill("@HEIGHT@", height);
+  return page;
+}
 
 }  // namespace
 
 FrameServer::FrameServer(const std::string& bind, int port, int width, int height, RemoteInput& input)
     : m_server(std::make_unique<httplib::Server>()), m_width(width), m_height(height), m_input(input) {
   httplib::Server& s = *m_server;
-  const std::string page = fmt::format(fmt::runtime(kPage), width, height);
+  const std::string page = loadPage(width, height);
   s.Get("/", [page](const httplib::Request&, httplib::Response& res) { res.set_content(page, "text/html"); });
   s.Get("/frame.jpg", [this](const httplib::Request& req, httplib::Response& res) {
     std::uint64_t after = 0;
@@ -215,4 +178,4 @@ std::uint64_t FrameServer::framesServed() const {
   return m_served;
 }
 
-}  // namespace booming::app
+}  // namespace booming::ui::explore

@@ -12,13 +12,13 @@
 #include <thread>
 #include <vector>
 
-#include "app/explore_input.hpp"
+#include "ui/explore/remote_input.hpp"
 
 namespace httplib {
 class Server;
 }
 
-namespace booming::app {
+namespace booming::ui::explore {
 
 class FrameServer {
  public:
@@ -53,4 +53,4 @@ class FrameServer {
   bool m_stopping = false;
 };
 
-}  // namespace booming::app
+}  // namespace booming::ui::explore

@@ -1,4 +1,4 @@
-#include "app/explore_input.hpp"
+#include "ui/explore/remote_input.hpp"
 
 #include <SDL_scancode.h>
 #include <imgui.h>
@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cctype>
 
-namespace booming::app {
+namespace booming::ui::explore {
 
 int scancodeOf(const std::string& name) {
   std::string n = name;
@@ -111,4 +111,4 @@ void RemoteInput::feed(ImGuiIO& io) {
   }
 }
 
-}  // namespace booming::app
+}  // namespace booming::ui::explore

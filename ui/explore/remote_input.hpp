@@ -9,7 +9,7 @@
 
 struct ImGuiIO;
 
-namespace booming::app {
+namespace booming::ui::explore {
 
 struct RemoteEvent {
   enum class Kind { Move, Down, Up, Wheel, Key } kind = Kind::Move;
@@ -45,4 +45,4 @@ class RemoteInput {
 // Sets ImGui's key map to SDL scancodes, as its SDL backend does (for a frame fed by RemoteInput alone).
 void mapKeysToScancodes(ImGuiIO& io);
 
-}  // namespace booming::app
+}  // namespace booming::ui::explore
