@@ -47,9 +47,10 @@ if(BOOMING_BUILD_RENDER)
                                                      GTest::gtest_main booming_options)
   target_compile_definitions(booming_render_tests PRIVATE BOOMING_TEST_DATA="${BOOMING_TEST_DATA}")
   gtest_discover_tests(booming_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
-  # The explorer (ui/explore/): the server's request checks.
+  # The explorer (ui/explore/): the server's request checks, and its state and controls driven through a mock
+  # backend and a stand-in bed (no SDL window, no browser, no engine).
   find_package(nlohmann_json REQUIRED)
-  add_executable(booming_explore_tests unit/explore_requests_test.cpp)
+  add_executable(booming_explore_tests unit/explore_requests_test.cpp unit/explorer_test.cpp)
   target_link_libraries(booming_explore_tests PRIVATE booming_explore nlohmann_json::nlohmann_json fmt::fmt
                                                       GTest::gtest_main booming_options)
   gtest_discover_tests(booming_explore_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
