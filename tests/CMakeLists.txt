@@ -18,6 +18,7 @@ add_executable(booming_unit_tests
   unit/hertz_test.cpp
   unit/band_pass_test.cpp
   unit/ramp_test.cpp
+  unit/live_run_test.cpp
   unit/fit_test.cpp
   unit/study_test.cpp
 )
