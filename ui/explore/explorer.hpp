@@ -74,14 +74,13 @@ class Explorer {
   FrameComposer& composer() { return *m_composer; }
   bool quit() const { return m_quit; }
   const std::vector<std::string>& records() const { return m_records; }
-  void requestQuit() { m_quit = true; }
   std::int64_t frames() const { return m_frames; }
   double simTime() const { return m_snap.time; }
   bool playing() const { return m_playing; }
-  const std::string& lastScreenshot() const { return m_lastScreenshot; }
   RemoteInput& input() { return m_remote; }
 
-  // Where sounds go: a window plays them; a server offers them; both keep a file.
+  // Where sounds go besides their file (the frame loop sets them from its backends): a window plays them, a
+  // server offers them.
   std::function<bool(const std::vector<float>&, std::string&)> play;
   std::function<void(const std::vector<std::uint8_t>&)> offerSound;
 

@@ -46,41 +46,7 @@ FrameServer::FrameServer(const std::string& bind, int port, int width, int heigh
   httplib::Server& s = *m_server;
   const std::string page = loadPage(width, height);
   s.Get("/", [page](const httplib::Request&, httplib::Response& res) { res.set_content(page, "text/html"); });
-  s.Get("/frame.jpg", [this](const httplib::Request& req, httplib::Response& res) {
-    std::uint64_t after = 0;
-    if (req.has_param("after")) {
-      const auto parsed = parseSequence(req.get_param_value("after"));
-      if (!parsed) {
-        res.status = 400;
-        res.set_content("after= must be the decimal number of the last frame received (or absent)\n", "text/plain");
-        return;
-      }
-      after = *parsed;
-    }
-    std::unique_lock lock(m_mutex);
-    // Long polls are bounded: past kMaxWaiting at once, the next is told to come back shortly (the page waits
-    // 100 ms), so that the workers stay free for the other requests.
-    if (m_waiting >= kMaxWaiting) {
-      res.status = 503;
-      res.set_header("Retry-After", "1");
-      res.set_content("too many frame requests waiting: retry shortly\n", "text/plain");
-      return;
-    }
-    ++m_waiting;
-    m_lastAsked = now();
-    if (after > m_sequence) after = 0;  // a page left open across a restart of the explorer
-    m_newFrame.wait_for(lock, std::chrono::seconds(1),
-                        [&] { return m_stopping || (m_sequence > after && !m_jpeg.empty()); });
-    --m_waiting;
-    if (m_jpeg.empty() || m_sequence <= after) {
-      res.status = 204;
-      return;
-    }
-    ++m_served;
-    res.set_header("X-Frame", std::to_string(m_sequence));
-    res.set_header("Cache-Control", "no-store");
-    res.set_content(reinterpret_cast<const char*>(m_jpeg.data()), m_jpeg.size(), "image/jpeg");
-  });
+  s.Get("/frame.jpg", [this](const httplib::Request& req, httplib::Response& res) { answerFrame(req, res); });
   s.Get("/state", [this](const httplib::Request&, httplib::Response& res) {
     const std::lock_guard lock(m_mutex);
     res.set_header("Cache-Control", "no-store");
@@ -137,6 +103,43 @@ FrameServer::FrameServer(const std::string& bind, int port, int width, int heigh
   m_thread = std::thread([this] { m_server->listen_after_bind(); });
   // stop() does nothing before the server runs: wait until it does, so that the destructor can stop it.
   while (!m_server->is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+}
+
+// GET /frame.jpg?after=N: the newest frame once it is newer than N (waiting up to a second), else 204.
+void FrameServer::answerFrame(const httplib::Request& req, httplib::Response& res) {
+  std::uint64_t after = 0;
+  if (req.has_param("after")) {
+    const auto parsed = parseSequence(req.get_param_value("after"));
+    if (!parsed) {
+      res.status = 400;
+      res.set_content("after= must be the decimal number of the last frame received (or absent)\n", "text/plain");
+      return;
+    }
+    after = *parsed;
+  }
+  std::unique_lock lock(m_mutex);
+  // Long polls are bounded: past kMaxWaiting at once, the next is told to come back shortly (the page waits
+  // 100 ms), so that the workers stay free for the other requests.
+  if (m_waiting >= kMaxWaiting) {
+    res.status = 503;
+    res.set_header("Retry-After", "1");
+    res.set_content("too many frame requests waiting: retry shortly\n", "text/plain");
+    return;
+  }
+  ++m_waiting;
+  m_lastAsked = now();
+  if (after > m_sequence) after = 0;  // a page left open across a restart of the explorer
+  m_newFrame.wait_for(lock, std::chrono::seconds(1),
+                      [&] { return m_stopping || (m_sequence > after && !m_jpeg.empty()); });
+  --m_waiting;
+  if (m_jpeg.empty() || m_sequence <= after) {
+    res.status = 204;
+    return;
+  }
+  ++m_served;
+  res.set_header("X-Frame", std::to_string(m_sequence));
+  res.set_header("Cache-Control", "no-store");
+  res.set_content(reinterpret_cast<const char*>(m_jpeg.data()), m_jpeg.size(), "image/jpeg");
 }
 
 FrameServer::~FrameServer() {

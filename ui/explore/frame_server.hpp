@@ -16,6 +16,8 @@
 
 namespace httplib {
 class Server;
+struct Request;
+struct Response;
 }
 
 namespace booming::ui::explore {
@@ -36,6 +38,8 @@ class FrameServer {
   std::uint64_t framesServed() const;
 
  private:
+  void answerFrame(const httplib::Request& req, httplib::Response& res);
+
   std::unique_ptr<httplib::Server> m_server;
   std::thread m_thread;
   int m_port = 0;
