@@ -4,7 +4,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <string>
 #include <vector>
@@ -14,6 +18,7 @@
 #include "ui/explore/explorer.hpp"
 #include "ui/explore/frame_loop.hpp"
 #include "ui/explore/remote_input.hpp"
+#include "ui/explore/script.hpp"
 
 namespace booming::ui::explore {
 namespace {
@@ -61,7 +66,14 @@ class FakeBed : public run::LiveBed {
     s.phase = "running";
     return s;
   }
-  void setLimit(double) override {}
+  // Lockstep: the stand-in reaches the limit at once, as the real bed does in its own time.
+  void setLimit(double time) override {
+    limits.push_back(time);
+    if (std::isfinite(time) && time > m_snap.time) {
+      m_snap.time = time;
+      ++m_snap.sequence;
+    }
+  }
   const scene::Scene& scene() const override { return m_scene; }
   core::Box box() const override { return core::Box{4.0, 4.0, 0.0}; }
   std::vector<double> radius() const override { return m_radius; }
@@ -77,6 +89,7 @@ class FakeBed : public run::LiveBed {
     return nullptr;
   }
   std::vector<run::LiveCommand> commands;
+  std::vector<double> limits;
 
  private:
   scene::Scene m_scene;
@@ -230,6 +243,59 @@ TEST_F(ExplorerLoop, QuitKeyEndsTheLoop) {
   run(backend);
   EXPECT_TRUE(explorer.quit());
   EXPECT_LT(explorer.frames(), 10);
+}
+
+// A demo script in a file of its own.
+std::filesystem::path scriptFile(const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / ("booming-explorer-test-" + std::to_string(::getpid()) + ".toml");
+  std::ofstream(path) << text;
+  return path;
+}
+
+using ExplorerScriptPlayer = Fixture;
+
+TEST_F(ExplorerScriptPlayer, PlaysTheActionsAtTheirFramesWithTheBedInLockstepAndEndsAfterTheLast) {
+  const auto path = scriptFile(R"([demo]
+fps = 10
+seconds = 1.0
+sim_per_second = 0.5
+
+[[action]]
+at = 0.3
+theta = 30
+
+[[action]]
+at = 0.5
+key = "space"
+)");
+  const Script script = loadScript(path);
+  std::filesystem::remove(path);
+  ScriptPlayer player(script, bed, path, "demo.mp4", kWidth, kHeight);
+  explorer.setLockstep(script.fps);
+  LoopOptions loop;
+  loop.frameSeconds = 1.0 / script.fps;
+  loop.endOnQuit = false;
+  runLoop(explorer, {&player}, loop);
+  EXPECT_EQ(explorer.frames(), 10);  // seconds * fps, then the player closes
+  ASSERT_NE(bed.last(run::LiveCommand::Kind::Theta), nullptr);
+  EXPECT_DOUBLE_EQ(bed.last(run::LiveCommand::Kind::Theta)->value, 30.0);
+  ASSERT_NE(bed.last(run::LiveCommand::Kind::Pause), nullptr);
+  // 0.05 sqrt(d/g) per frame while playing: frames 0 to 5, the space taken in frame 5.
+  ASSERT_EQ(bed.limits.size(), 6u);
+  EXPECT_NEAR(bed.limits.back(), 0.30, 1e-12);
+  EXPECT_NEAR(explorer.simTime(), 0.30, 1e-12);
+  EXPECT_FALSE(state()["playing"]);
+}
+
+TEST(ExplorerScript, UnknownActionsAreRefusedByName) {
+  const auto path = scriptFile("[demo]\nseconds = 1\n\n[[action]]\nat = 0.5\njump = 3\n");
+  try {
+    loadScript(path);
+    ADD_FAILURE() << "a script with an unknown action was read";
+  } catch (const ExploreError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown action 'jump' at 0.5 s"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
 }
 
 }  // namespace
