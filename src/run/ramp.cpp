@@ -25,4 +25,17 @@ void applyStiffness(core::Engine& engine, const scene::Scene& scene, double kn, 
   engine.setTimeStep(scene.timeStepAt(kn, lightest).dt);
 }
 
+core::EngineConfig engineConfigAt(const scene::Scene& scene, double kn, double lightest) {
+  core::EngineConfig c;
+  c.contact = scene.contactAt(kn);
+  c.dt = scene.timeStepAt(kn, lightest).dt;
+  c.skin = scene.skin;
+  c.threads = static_cast<int>(scene.threads);
+  return c;
+}
+
+double sampleIntervalOf(const scene::Scene& scene, double chainFrequency) {
+  return scene.sampleInterval > 0.0 ? scene.sampleInterval : 1.0 / (40.0 * chainFrequency);
+}
+
 }  // namespace booming::run

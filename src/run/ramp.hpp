@@ -1,5 +1,6 @@
 #pragma once
-// The protocol's stiffness ramp, one definition for the runner's ramp stage and the explorer's steering: kn
+// The protocol's stiffness ramp, one definition for the runner's ramp stage and the explorer's steering (and
+// the rules both start an engine and sample a bed by): kn
 // moves geometrically in sub-stages, each at most kRampFactor stiffer (or softer) than the one before and at
 // most a given time long; at every kn the contact's gamma_n and the time step follow from the scene
 // (scene::Scene::contactAt, timeStepAt), so the bed never sees a sudden jump.
@@ -27,5 +28,14 @@ RampPlan planRamp(double from, double to, double time, double longest);
 // Sets the engine's kn (mg/d): its contact parameters and time step as the scene gives them at that kn, for
 // grains whose lightest has mass `lightest` (m).
 void applyStiffness(core::Engine& engine, const scene::Scene& scene, double kn, double lightest);
+
+// An engine's configuration at kn (mg/d), as every stage and a live run start one: the contact parameters and
+// time step as the scene gives them at that kn (lightest grain `lightest`, m), the scene's skin and threads.
+// The runner adds its floor and energy audit, a live run its threads and gravity.
+core::EngineConfig engineConfigAt(const scene::Scene& scene, double kn, double lightest);
+
+// The series' sampling interval, sqrt(d/g): the scene's, or 40 rows per period of the bed's chain model
+// (`chainFrequency`, sqrt(g/d)).
+double sampleIntervalOf(const scene::Scene& scene, double chainFrequency);
 
 }  // namespace booming::run

@@ -123,11 +123,7 @@ struct Runner::Impl {
   }
 
   core::EngineConfig configFor(double stiffness, bool floor) const {
-    core::EngineConfig c;
-    c.contact = scene.contactAt(stiffness);
-    c.dt = dtFor(stiffness);
-    c.skin = scene.skin;
-    c.threads = static_cast<int>(scene.threads);
+    core::EngineConfig c = engineConfigAt(scene, stiffness, lightest);
     c.energyAudit = scene.energyAudit == "on";
     if (floor) c.floorZ = 0.0;
     return c;
@@ -477,9 +473,8 @@ struct Runner::Impl {
   }
 
   double sampleIntervalFor() const {
-    if (scene.sampleInterval > 0.0) return scene.sampleInterval;
     const double layers = std::max(1.0, core::layerCount(engine->particles(), engine->box()));
-    return 1.0 / (40.0 * core::chainModeFrequency(scene.contact(), layers));
+    return sampleIntervalOf(scene, core::chainModeFrequency(scene.contact(), layers));
   }
 
   void measure() {
