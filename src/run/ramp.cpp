@@ -14,8 +14,9 @@ RampPlan planRamp(double from, double to, double time, double longest) {
   plan.from = from;
   plan.to = to;
   plan.time = time;
+  const double byFactor = std::ceil(std::abs(std::log(to / from)) / std::log(kRampFactor));
   plan.parts = std::max<std::int64_t>(static_cast<std::int64_t>(std::ceil(time / longest)),
-                                      static_cast<std::int64_t>(std::ceil(std::abs(std::log(to / from)) / std::log(kRampFactor))));
+                                      static_cast<std::int64_t>(byFactor));
   plan.parts = std::max<std::int64_t>(1, plan.parts);
   return plan;
 }

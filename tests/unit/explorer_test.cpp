@@ -247,7 +247,8 @@ TEST_F(ExplorerLoop, QuitKeyEndsTheLoop) {
 
 // A demo script in a file of its own.
 std::filesystem::path scriptFile(const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / ("booming-explorer-test-" + std::to_string(::getpid()) + ".toml");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("booming-explorer-test-" + std::to_string(::getpid()) + ".toml");
   std::ofstream(path) << text;
   return path;
 }

@@ -59,8 +59,8 @@ TEST_F(LiveRunTest, SteersKnThroughTheProtocolsRampThetaAtOnceAndPausesAndSteps)
     rows += s.rowTime.size();
     if (s.kn != kn) {
       // Never faster than the explorer's rate, 1.25 per 0.25 sqrt(d/g), in sub-stages of one series row.
-      EXPECT_LE(std::log(s.kn / kn), static_cast<double>(rows) * std::log(1.25) * bed.sampleInterval() / 0.25 * (1.0 + 1e-9))
-          << "at t = " << s.time;
+      const double allowed = static_cast<double>(rows) * std::log(1.25) * bed.sampleInterval() / 0.25;
+      EXPECT_LE(std::log(s.kn / kn), allowed * (1.0 + 1e-9)) << "at t = " << s.time;
       EXPECT_GT(s.kn, kn);
       kn = s.kn;
       rows = 0;

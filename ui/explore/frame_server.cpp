@@ -28,7 +28,9 @@ std::string loadPage(int width, int height) {
   std::ifstream in(path, std::ios::binary);
   std::string page((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (!in.good() && !in.eof()) page.clear();
-  if (page.empty()) throw ExploreError("the explorer's page " + path.string() + " could not be read (is the source tree there?)");
+  if (page.empty()) {
+    throw ExploreError("the explorer's page " + path.string() + " could not be read (is the source tree there?)");
+  }
   const auto fill = [&page](const std::string& key, int value) {
     for (std::size_t at = page.find(key); at != std::string::npos; at = page.find(key, at)) {
       page.replace(at, key.size(), std::to_string(value));

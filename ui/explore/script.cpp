@@ -162,7 +162,9 @@ bool ScriptPlayer::pump(Explorer& ex) {
   while (m_next < m_script.actions.size() && m_script.actions[m_next].at <= now + 1e-9) {
     const ScriptAction& a = m_script.actions[m_next++];
     if (auto pace = a.table["pace"].value<double>()) {  // simulated sqrt(d/g) per video second from here on
-      if (!(*pace > 0.0)) throw ExploreError(fmt::format("pace must be > 0 (sqrt(d/g) per video second), at {} s", a.at));
+      if (!(*pace > 0.0)) {
+        throw ExploreError(fmt::format("pace must be > 0 (sqrt(d/g) per video second), at {} s", a.at));
+      }
       m_simPerFrame = *pace / m_script.fps;
     }
     applyAction(ex, ex.input(), a, m_script.fps, m_width, m_height);
