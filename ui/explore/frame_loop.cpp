@@ -9,6 +9,13 @@
 namespace booming::ui::explore {
 
 void runLoop(Explorer& ex, const std::vector<Backend*>& backends, const LoopOptions& o) {
+  struct Unhook {  // the sounds' hooks point at the backends only while the loop runs (or until it throws)
+    Explorer& ex;
+    ~Unhook() {
+      ex.play = {};
+      ex.offerSound = {};
+    }
+  } unhook{ex};
   ex.play = [&](const std::vector<float>& samples, std::string& why) {
     for (Backend* b : backends) {
       if (b->play(samples, why)) return true;
@@ -43,8 +50,6 @@ void runLoop(Explorer& ex, const std::vector<Backend*>& backends, const LoopOpti
       std::this_thread::sleep_for(std::chrono::duration<double>(1.0 / LoopOptions::kMaxFps - spent));
     }
   }
-  ex.play = {};
-  ex.offerSound = {};
 }
 
 }  // namespace booming::ui::explore
