@@ -12,13 +12,15 @@
 #include <thread>
 #include <vector>
 
-#include "app/explore_input.hpp"
+#include "ui/explore/remote_input.hpp"
 
 namespace httplib {
 class Server;
+struct Request;
+struct Response;
 }
 
-namespace booming::app {
+namespace booming::ui::explore {
 
 class FrameServer {
  public:
@@ -36,6 +38,8 @@ class FrameServer {
   std::uint64_t framesServed() const;
 
  private:
+  void answerFrame(const httplib::Request& req, httplib::Response& res);
+
   std::unique_ptr<httplib::Server> m_server;
   std::thread m_thread;
   int m_port = 0;
@@ -53,4 +57,4 @@ class FrameServer {
   bool m_stopping = false;
 };
 
-}  // namespace booming::app
+}  // namespace booming::ui::explore
