@@ -92,14 +92,22 @@ target_link_libraries(booming_sound PRIVATE PkgConfig::SOUND_LIBAV booming_optio
 
 if(BOOMING_BUILD_APP)
   find_package(CLI11 REQUIRED)
+  # main.cpp dispatches to the subcommands, one file each under app/commands/.
   add_executable(booming
     app/main.cpp
-    app/hertz_command.cpp
+    app/commands/run.cpp
+    app/commands/scene.cpp
+    app/commands/analyse.cpp
+    app/commands/sweep.cpp
+    app/commands/reproduce.cpp
+    app/commands/hertz.cpp
+    app/commands/sonify.cpp
+    app/commands/export.cpp
+    app/commands/run_data.cpp
     app/analysis_outputs.cpp
     app/sweep_command.cpp
     app/study.cpp
     app/reproduce_command.cpp
-    app/sonify_command.cpp
   )
   # Sweeps spread their points over MPI ranks when launched by mpirun (Open MPI from Debian).
   find_package(MPI COMPONENTS C)
@@ -114,7 +122,8 @@ if(BOOMING_BUILD_APP)
     pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
     find_file(IMGUI_SDL_BACKEND imgui_impl_sdl.cpp PATHS /usr/share/doc/libimgui-dev/examples/backends NO_DEFAULT_PATH REQUIRED)
     set_source_files_properties(${IMGUI_SDL_BACKEND} PROPERTIES COMPILE_OPTIONS "-w")
-    target_sources(booming PRIVATE app/render_command.cpp app/live_view.cpp app/explore_sim.cpp app/explore_input.cpp
+    target_sources(booming PRIVATE app/commands/render.cpp app/commands/explore.cpp)
+    target_sources(booming PRIVATE app/live_view.cpp app/explore_sim.cpp app/explore_input.cpp
                    app/explore_server.cpp app/explore_requests.cpp app/explorer.cpp ${IMGUI_SDL_BACKEND})
     target_include_directories(booming PRIVATE /usr/include/imgui /usr/include/imgui/backends)
     target_link_libraries(booming PRIVATE booming_render booming_ui booming_sound booming_study_figures PkgConfig::SDL2 PkgConfig::HTTPLIB)

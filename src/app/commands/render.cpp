@@ -1,18 +1,27 @@
-#include "app/render_command.hpp"
+// booming render: an MP4 video of the bed (OSMesa + libav), either of a finished run's trajectory.h5 or of a
+// scene simulated for the purpose, in a pipeline: the engine runs on the main thread while a render thread
+// draws each frame as it comes and the encoder's thread compresses it, so a video costs little more than
+// its simulation.
 
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <tuple>
 #include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <exception>
+#include <filesystem>
+#include <memory>
 #include <mutex>
+#include <optional>
+#include <string>
 #include <thread>
+#include <tuple>
+#include <vector>
 
 #include "analysis/band_pass.hpp"
 #include "analysis/spectrum.hpp"
+#include "app/commands/commands.hpp"
 #include "app/live_view.hpp"
 #include "run/progress.hpp"
 #include "core/protocol.hpp"
@@ -30,11 +39,31 @@
 #include "ui/imgui_gl.hpp"
 #include "ui/spectrum_panel.hpp"
 
-namespace booming::app {
+namespace booming::app::commands {
 
 namespace fs = std::filesystem;
 
 namespace {
+
+struct RenderOptions {
+  std::string source;                // a run folder with trajectory.h5, or a scene (name or TOML file)
+  std::vector<std::string> overrides;  // --set for a scene
+  std::filesystem::path runDir;      // where a scene's run goes (default recordings/<scene.name>/)
+  std::filesystem::path output;      // default <run folder>/video.mp4
+  std::string camera = "side";
+  std::string colour = "vz";
+  std::string size = "1280x720";
+  int fps = 30;
+  std::optional<double> range;       // colour range (sqrt(gd) or d); default an envelope of the 80th percentile
+  double modeBand = 0.3;             // mode filter: bandwidth relative to the mode frequency
+  float orbit = 0.0f;                // degrees
+  float zoom = 1.0f;
+  bool force = false;
+  bool panel = true;                 // the spectrum panel beside the bed (needs series.h5)
+  double diameter = 200e-6;          // m, for the Hz and N/m of the panel and the soundtrack's pitch
+  bool audio = false;                // a soundtrack: the bed's vz at the physical scale, in sync (AAC)
+  int threads = 0;                   // engine threads for a scene (0: the scene's)
+};
 
 // The composer's setup from the command's options and what the source knows.
 FrameComposer::Setup composerSetup(const RenderOptions& o, int width, int height, bool panel, const core::Box& box,
@@ -574,8 +603,7 @@ int renderScene(const RenderOptions& o) {
   return 0;
 }
 
-}  // namespace
-
+// Renders options.source: a folder or a scene (see above).
 int renderCommand(const RenderOptions& o) {
   const fs::path source(o.source);
   if (fs::is_directory(source)) {
@@ -589,4 +617,42 @@ int renderCommand(const RenderOptions& o) {
   return renderScene(o);
 }
 
-}  // namespace booming::app
+}  // namespace
+
+Command addRender(CLI::App& cli) {
+  auto o = std::make_shared<RenderOptions>();
+  auto* cmd = cli.add_subcommand("render", "An MP4 video of the bed (colour by vz): of a finished run's "
+                                           "trajectory.h5, or of a scene simulated and rendered at once");
+  cmd->add_option("source", o->source,
+                  "A run folder with trajectory.h5, or a scene (shipped name or TOML file) to simulate")
+      ->required();
+  cmd->add_option("--set", o->overrides, "A scene: override a key (repeatable)");
+  cmd->add_option("--run-dir", o->runDir, "A scene: its run's folder (default recordings/<scene>/)");
+  cmd->add_option("-o,--output", o->output, "Video file (default <run folder>/video.mp4)");
+  cmd->add_option("--camera", o->camera, "side | oblique | top")->capture_default_str();
+  cmd->add_option("--color", o->colour,
+                  "vz | speed | vx | height | mobile | mode (vz band-passed around the mode frequency)")
+      ->capture_default_str();
+  cmd->add_option("--mode-band", o->modeBand, "The mode filter's bandwidth as a fraction of the mode frequency")
+      ->capture_default_str()
+      ->check(CLI::Range(0.02, 1.5));
+  cmd->add_option("--size", o->size, "WIDTHxHEIGHT (even)")->capture_default_str();
+  cmd->add_option("--fps", o->fps, "Video frames per second (one trajectory frame each)")->capture_default_str();
+  cmd->add_option("--range", o->range, "Colour range (default: an envelope of the 80th percentile of |value|)");
+  cmd->add_option("--orbit", o->orbit, "Turn the camera about the vertical, degrees");
+  cmd->add_option("--zoom", o->zoom, "Zoom factor (> 1 closer)");
+  cmd->add_flag("--force", o->force, "Replace an existing video");
+  cmd->add_flag("!--no-panel", o->panel, "Leave out the spectrum panel");
+  cmd->add_flag("--audio", o->audio,
+                "Add a soundtrack: the bed's vz at the physical scale of --diameter, in sync with the picture");
+  cmd->add_option("--diameter", o->diameter, "Grain diameter d for the panel's Hz and N/m, m")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-7, 1.0));
+  return {cmd, [o](const Globals& g) {
+            g.applyAccuracy(o->overrides);
+            if (g.threadsGiven) o->threads = g.threads;
+            return renderCommand(*o);
+          }};
+}
+
+}  // namespace booming::app::commands

@@ -1,20 +1,39 @@
-#include "app/hertz_command.hpp"
+// booming hertz: the paper's Hertz estimate (its Eq. 1 and the numbers that follow) for a grain diameter and
+// a depth: K, kn d/mg, kn in N/m, the overlap, sqrt(g/d) in Hz, the chain model's frequency there and the
+// softening that would bring it to the ~90 Hz of singing dunes; both Hertz prefactors side by side; as
+// text or JSON, and the paper's Fig. 4 (kn d/mg against d for several depths) as a PNG.
 
-#include <numbers>
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
+#include <memory>
+#include <numbers>
 #include <stdexcept>
+#include <string>
 #include <vector>
+
+#include "analysis/hertz.hpp"
+#include "app/commands/commands.hpp"
 
 #ifdef BOOMING_WITH_RENDER
 #include "ui/figure.hpp"
 #include "ui/plot.hpp"
 #endif
 
-namespace booming::app {
+namespace booming::app::commands {
 
 namespace {
+
+struct HertzOptions {
+  double diameter = 200e-6;  // m
+  double layers = 500.0;     // nL = H/d
+  analysis::Material material;
+  std::string contact = "paper";  // paper | sphere-sphere: the one the summary line uses
+  double dunes = 90.0;       // Hz, the singing dunes' frequency to compare with
+  bool json = false;
+  std::filesystem::path plot;  // the paper's Fig. 4 as PNG (empty: none)
+};
 
 constexpr double kPi = std::numbers::pi;
 
@@ -76,8 +95,6 @@ void plotFigure(const HertzOptions& o) {
 }
 #endif
 
-}  // namespace
-
 int hertzCommand(const HertzOptions& o) {
   if (!(o.diameter > 0.0) || !(o.layers > 0.0) || !(o.material.young > 0.0) || !(o.material.density > 0.0) ||
       !(o.material.gravity > 0.0) || !(o.material.poisson > -1.0 && o.material.poisson < 0.5)) {
@@ -130,4 +147,25 @@ int hertzCommand(const HertzOptions& o) {
   return 0;
 }
 
-}  // namespace booming::app
+}  // namespace
+
+Command addHertz(CLI::App& cli) {
+  auto o = std::make_shared<HertzOptions>();
+  auto* cmd = cli.add_subcommand("hertz", "The paper's Hertz estimate for real grains: K, kn d/mg, kn in N/m, the "
+                                          "overlap, the chain model's Hz and the softening for the dunes' Hz");
+  cmd->add_option("--diameter", o->diameter, "Grain diameter d, m")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--layers", o->layers, "Depth of the bed nL = H/d")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--young", o->material.young, "Young's modulus E, Pa (glass)")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--poisson", o->material.poisson, "Poisson ratio nu")->capture_default_str()->check(CLI::Range(-0.99, 0.49));
+  cmd->add_option("--density", o->material.density, "Grain density rho, kg/m^3")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--gravity", o->material.gravity, "g, m/s^2 (the paper's 10)")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--contact", o->contact, "paper (Eq. 1, sphere on flat) | sphere-sphere")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"paper", "sphere-sphere"}));
+  cmd->add_option("--dunes", o->dunes, "The singing dunes' frequency to compare with, Hz")->capture_default_str();
+  cmd->add_flag("--json", o->json, "Print JSON");
+  cmd->add_option("--plot", o->plot, "Write the paper's Fig. 4 (kn d/mg against d) as PNG");
+  return {cmd, [o](const Globals&) { return hertzCommand(*o); }};
+}
+
+}  // namespace booming::app::commands

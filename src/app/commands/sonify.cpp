@@ -1,18 +1,31 @@
-#include "app/sonify_command.hpp"
+// booming sonify: a run's bed heard at the physical scale of a grain diameter, as a WAV or FLAC clip with a
+// JSON sidecar and, with the renderer built, the clip's spectrogram as a PNG beside it:
+//   audify       the record itself where the bed rings (the window rule of `booming analyse`, or --from,
+//                --after-stop, --length), high-passed, stretched without a loop, faded (sound/sonify.hpp)
+//   synth        a tone from the record's spectral peaks
+//   extrapolate  the measured tone carried by the paper's scaling laws to a real bed's depth and stiffness
+// Every clip is normalised to the same loudness (BS.1770 integrated, EBU R128's -23 LUFS by default), and its
+// sidecar states the share of its power near its tone (within a factor 1.4) and below 100 Hz.
 
 #include <fmt/core.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "analysis/hertz.hpp"
 #include "analysis/spectrum.hpp"
 #include "app/analysis_outputs.hpp"
+#include "app/commands/commands.hpp"
 #include "core/protocol.hpp"
 #include "io/h5md.hpp"
 #include "io/text_file.hpp"
 #include "scene/scene.hpp"
+#include "sound/dsp.hpp"
 #include "sound/sonify.hpp"
 
 #ifdef BOOMING_WITH_RENDER
@@ -21,11 +34,38 @@
 #include "ui/plot.hpp"
 #endif
 
-namespace booming::app {
+namespace booming::app::commands {
 
 namespace fs = std::filesystem;
 
 namespace {
+
+struct SonifyOptions {
+  std::filesystem::path dir;
+  std::string mode = "audify";      // audify | synth | extrapolate
+  std::string observable = "vz_bed";  // audify: vz_bed, vz_top or ke_translational
+  double diameter = 200e-6;         // m
+  double gravity = 9.81;            // m/s^2
+  double duration = 3.0;            // s
+  analysis::AnalysisWindow window;  // audify: the part of the record to play (none given: where it rings)
+  double loudness = sound::kTargetLoudness;  // LUFS
+  std::filesystem::path output;     // default DIR/sound-<mode>.wav
+  bool force = false;
+  // extrapolate
+  double layers = 500.0;            // target depth nL (the paper: H/d ~ 500)
+  std::string stiffness = "hertz";  // hertz | simulated | a number (kn d/mg)
+  double softer = 1.0;              // the target stiffness divided by this
+  std::string contact = "paper";    // paper | sphere-sphere
+};
+
+// What share of a clip's power lies near its tone and below 100 Hz (Welch at 48 kHz, Hann segments of up to
+// 16384 samples, nothing detrended: a drift or an offset is power that is not the tone).
+struct ToneShares {
+  double tone = 0.0;       // Hz
+  double nearTone = 0.0;   // within tone / 1.4 <= f < 1.4 tone
+  double below100 = 0.0;   // f < 100 Hz
+};
+ToneShares toneShares(const std::vector<float>& samples, double tone);
 
 constexpr double kNear = 1.4;  // "near the tone": within this factor of it
 
@@ -244,8 +284,6 @@ void writeClipSpectrogram(const fs::path& path, const std::vector<float>& sample
 }
 #endif
 
-}  // namespace
-
 ToneShares toneShares(const std::vector<float>& samples, double tone) {
   ToneShares s;
   s.tone = tone;
@@ -307,4 +345,42 @@ int sonifyCommand(const SonifyOptions& o) {
   return 0;
 }
 
-}  // namespace booming::app
+}  // namespace
+
+Command addSonify(CLI::App& cli) {
+  auto o = std::make_shared<SonifyOptions>();
+  auto* cmd = cli.add_subcommand("sonify", "Hear the bed at the physical scale of a grain diameter: WAV or FLAC");
+  cmd->add_option("dir", o->dir, "A run folder (series.h5)")->required();
+  cmd->add_option("--mode", o->mode,
+                  "audify (the signal itself) | synth (a tone at the measured peak) | extrapolate (the tone "
+                  "of a real bed by the paper's scaling laws)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"audify", "synth", "extrapolate"}));
+  cmd->add_option("--layers", o->layers, "extrapolate: the target depth nL")->capture_default_str();
+  cmd->add_option("--stiffness", o->stiffness,
+                  "extrapolate: hertz (glass at --diameter and --layers) | simulated | a kn d/mg value")
+      ->capture_default_str();
+  cmd->add_option("--softer", o->softer, "extrapolate: divide the target stiffness by this")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--contact", o->contact, "extrapolate: Hertz prefactor, paper | sphere-sphere")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"paper", "sphere-sphere"}));
+  cmd->add_option("--observable", o->observable, "The series to audify (vz_bed, vz_top, ke_translational)")
+      ->capture_default_str();
+  cmd->add_option("--diameter", o->diameter, "Grain diameter d, m")->capture_default_str()->check(CLI::Range(1e-7, 1.0));
+  cmd->add_option("--gravity", o->gravity, "g, m/s^2")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--duration", o->duration, "Seconds of sound")->capture_default_str()->check(CLI::Range(0.01, 600.0));
+  cmd->add_option("--from", o->window.from,
+                  "audify: play from this time on, sqrt(d/g) (default: where the bed rings, as analyse chooses)");
+  cmd->add_option("--after-stop", o->window.afterStop, "audify: play from this long after the flow stopped");
+  cmd->add_option("--length", o->window.length, "audify: the length of the record played, sqrt(d/g)");
+  cmd->add_option("--loudness", o->loudness, "Integrated loudness of the clip (ITU-R BS.1770), LUFS")
+      ->capture_default_str()
+      ->check(CLI::Range(-60.0, -1.0));
+  cmd->add_option("-o,--output", o->output, "Audio file, .wav (float) or .flac (24-bit)");
+  cmd->add_flag("--force", o->force, "Replace an existing file");
+  return {cmd, [o](const Globals&) { return sonifyCommand(*o); }};
+}
+
+}  // namespace booming::app::commands
