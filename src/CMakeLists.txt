@@ -50,6 +50,7 @@ add_library(booming_analysis
   analysis/hertz.cpp
   analysis/band_pass.cpp
   analysis/fit.cpp
+  analysis/spectrum_file.cpp
 )
 target_include_directories(booming_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(booming_analysis PUBLIC booming_io booming_scene PRIVATE PkgConfig::FFTW3 fmt::fmt booming_options)
@@ -76,6 +77,9 @@ if(MPI_C_FOUND)
 endif()
 
 if(BOOMING_BUILD_RENDER)
+  # The analysis' figures (plots drawn offscreen by the ui module).
+  add_library(booming_analysis_figures analysis/figures.cpp)
+  target_link_libraries(booming_analysis_figures PUBLIC booming_analysis PRIVATE booming_ui fmt::fmt booming_options)
   # The study's figures (plots drawn offscreen by the ui module).
   add_library(booming_study_figures study/figures.cpp)
   target_link_libraries(booming_study_figures PUBLIC booming_study PRIVATE booming_ui fmt::fmt booming_options)
@@ -126,7 +130,7 @@ if(BOOMING_BUILD_APP)
     target_sources(booming PRIVATE app/live_view.cpp app/explore_sim.cpp app/explore_input.cpp
                    app/explore_server.cpp app/explore_requests.cpp app/explorer.cpp ${IMGUI_SDL_BACKEND})
     target_include_directories(booming PRIVATE /usr/include/imgui /usr/include/imgui/backends)
-    target_link_libraries(booming PRIVATE booming_render booming_ui booming_sound booming_study_figures PkgConfig::SDL2 PkgConfig::HTTPLIB)
+    target_link_libraries(booming PRIVATE booming_render booming_ui booming_sound booming_analysis_figures booming_study_figures PkgConfig::SDL2 PkgConfig::HTTPLIB)
     target_compile_definitions(booming PRIVATE BOOMING_WITH_RENDER=1)
   endif()
   target_link_libraries(booming PRIVATE nlohmann_json::nlohmann_json booming_study booming_sound booming_analysis booming_run booming_core booming_io CLI11::CLI11 fmt::fmt booming_options)

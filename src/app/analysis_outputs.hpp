@@ -1,13 +1,16 @@
 #pragma once
 // How `booming analyse` (and `booming sonify`) choose the window where the bed rings, and what analyse writes
-// beside analysis.json: spectrum.h5 (the spectra, the coherence, the mode shape and the analysed window) and,
-// with the renderer built, PNG plots: the kinetic energy against time with a zoomed inset, the spectra with the
-// peak and the chain model marked, and the mode shape against the quarter wave.
+// beside analysis.json: spectrum.h5 (analysis/spectrum_file.hpp) and, with the renderer built, the PNG plots
+// (analysis/figures.hpp).
 
 #include <filesystem>
 #include <vector>
 
 #include "analysis/bed_modes.hpp"
+#include "analysis/spectrum_file.hpp"
+#ifdef BOOMING_WITH_RENDER
+#include "analysis/figures.hpp"
+#endif
 
 namespace booming::app {
 
@@ -16,8 +19,18 @@ namespace booming::app {
 // (90 periods), else the whole record; windowRule says which, and the study's detection gate judges the peak.
 analysis::BedModeReport analyseWhereItRings(const std::filesystem::path& dir, const analysis::AnalysisWindow& window);
 
-void writeSpectrumFile(const std::filesystem::path& path, const analysis::BedModeReport& report);
+using analysis::writeSpectrumFile;
+
 // The PNG files written into `dir` (none without the renderer).
-std::vector<std::filesystem::path> writeAnalysisPlots(const std::filesystem::path& dir, const analysis::BedModeReport& report);
+inline std::vector<std::filesystem::path> writeAnalysisPlots(const std::filesystem::path& dir,
+                                                             const analysis::BedModeReport& report) {
+#ifdef BOOMING_WITH_RENDER
+  return analysis::writeReportPlots(dir, report);
+#else
+  (void)dir;
+  (void)report;
+  return {};
+#endif
+}
 
 }  // namespace booming::app
