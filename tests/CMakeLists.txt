@@ -10,6 +10,7 @@ add_executable(booming_unit_tests
   unit/lammps_io_test.cpp
   unit/scene_test.cpp
   unit/spectrum_test.cpp
+  unit/bed_modes_test.cpp
   unit/h5md_test.cpp
   unit/damaged_file_test.cpp
   unit/sonify_test.cpp

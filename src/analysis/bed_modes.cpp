@@ -70,48 +70,8 @@ std::string BedModeReport::json() const {
 
 namespace {
 
-// The stress profiles (averaged over samples [first, end)), each bin's overburden from the solid fraction
-// above it, and the bulk's steady-flow balance. Series written before the stress existed leave them NaN.
-void addStressProfiles(const fs::path& dir, const io::SavedState& state, double theta, std::size_t first, std::size_t end,
-                       double width, BedModeReport& r) {
-  if (r.profiles.empty()) return;
-  std::vector<io::SeriesColumn> stress;
-  try {
-    for (const char* name : {"stress_xx_layers", "stress_yy_layers", "stress_zz_layers", "stress_xz_layers"}) {
-      stress.push_back(io::readSeries(dir / "series.h5", name));
-    }
-  } catch (const std::exception&) {
-    return;  // an older series.h5
-  }
-  const std::size_t bins = stress[0].columns;
-  for (std::size_t b = 0; b < r.profiles.size() && b < bins; ++b) {
-    double* out[] = {&r.profiles[b].stressXx, &r.profiles[b].stressYy, &r.profiles[b].stressZz, &r.profiles[b].stressXz};
-    for (std::size_t c = 0; c < 4; ++c) {
-      double sum = 0.0, count = 0.0;
-      for (std::size_t k = first; k < end && k * bins + b < stress[c].value.size(); ++k) {
-        const double v = stress[c].value[k * bins + b];
-        if (!std::isfinite(v)) continue;  // a resumed older series' padding
-        sum += v;
-        count += 1.0;
-      }
-      *out[c] = count > 0.0 ? sum / count : NAN;
-    }
-  }
-  // The grains' density (mass over volume, all grains) turns the solid fraction into mass per volume.
-  double mass = 0.0, volume = 0.0;
-  for (std::size_t i = 0; i < state.particles.size(); ++i) {
-    mass += state.particles.mass[i];
-    volume += 4.0 / 3.0 * std::numbers::pi * std::pow(state.particles.radius[i], 3.0);
-  }
-  const double density = volume > 0.0 ? mass / volume : 0.0;
-  const double cosTheta = std::cos(theta * std::numbers::pi / 180.0);
-  // The profiles stop 1 d above the surface: what lies above them is negligible.
-  double above = 0.0;
-  for (std::size_t b = r.profiles.size(); b-- > 0;) {
-    const double layer = density * r.profiles[b].phi * width * cosTheta;
-    r.profiles[b].overburden = above + 0.5 * layer;
-    above += layer;
-  }
+// The bulk's steady-flow balance from the stress profiles (bins from 2 d above the base to 3 d below the surface).
+void addStressBalance(double theta, BedModeReport& r) {
   BedModeReport::StressBalance& s = r.stressBalance;
   s.theta = theta;
   s.from = r.baseHeight + 2.0;
@@ -145,34 +105,68 @@ void addStressProfiles(const fs::path& dir, const io::SavedState& state, double 
   s.measured = true;
 }
 
-}  // namespace
-
-BedModeReport analyseBed(const fs::path& dir, const AnalysisWindow& window) {
-  if (!fs::exists(dir / "series.h5")) {
-    throw std::runtime_error(dir.string() + " holds no series.h5: run a scene there first (booming run)");
-  }
-  const io::SavedState state = io::readState(dir / "state.h5");
-  const scene::Scene scene = scene::parseScene(state.scene, (dir / "state.h5").string());
-  BedModeReport r;
-  r.kn = scene.kn;
-  r.layers = core::layerCount(state.particles, state.box);
-  r.chainFrequency = core::chainModeFrequency(scene.contact(), std::max(1.0, r.layers));
-
-  const io::SeriesColumn vz = io::readSeries(dir / "series.h5", "vz_bed");
-  const io::SeriesColumn vx = io::readSeries(dir / "series.h5", "vx_bed");
-  const io::SeriesColumn layers = io::readSeries(dir / "series.h5", "vz_layers");
-  for (std::size_t k = vx.value.size(); k-- > 0;) {
-    if (std::abs(vx.value[k]) >= 1e-2) {
-      if (k + 1 < vx.value.size()) r.stopTime = vx.time[k + 1];
-      break;
+// The stress profiles (averaged over samples [first, end)), each bin's overburden from the solid fraction
+// above it, and the bulk's steady-flow balance. Series written before the stress existed leave them NaN.
+void addStressProfiles(const io::RunRecord& run, double theta, std::size_t first, std::size_t end, double width,
+                       BedModeReport& r) {
+  if (r.profiles.empty()) return;
+  std::vector<io::SeriesColumn> stress;
+  try {
+    for (const char* name : {"stress_xx_layers", "stress_yy_layers", "stress_zz_layers", "stress_xz_layers"}) {
+      stress.push_back(run.column(name));
     }
-    if (k == 0) r.stopTime = vx.time[0];
+  } catch (const std::exception&) {
+    return;  // an older series.h5
   }
+  const std::size_t bins = stress[0].columns;
+  for (std::size_t b = 0; b < r.profiles.size() && b < bins; ++b) {
+    double* out[] = {&r.profiles[b].stressXx, &r.profiles[b].stressYy, &r.profiles[b].stressZz, &r.profiles[b].stressXz};
+    for (std::size_t c = 0; c < 4; ++c) {
+      double sum = 0.0, count = 0.0;
+      for (std::size_t k = first; k < end && k * bins + b < stress[c].value.size(); ++k) {
+        const double v = stress[c].value[k * bins + b];
+        if (!std::isfinite(v)) continue;  // a resumed older series' padding
+        sum += v;
+        count += 1.0;
+      }
+      *out[c] = count > 0.0 ? sum / count : NAN;
+    }
+  }
+  // The grains' density (mass over volume, all grains) turns the solid fraction into mass per volume.
+  const core::Particles& grains = run.state.particles;
+  double mass = 0.0, volume = 0.0;
+  for (std::size_t i = 0; i < grains.size(); ++i) {
+    mass += grains.mass[i];
+    volume += 4.0 / 3.0 * std::numbers::pi * std::pow(grains.radius[i], 3.0);
+  }
+  const double density = volume > 0.0 ? mass / volume : 0.0;
+  const double cosTheta = std::cos(theta * std::numbers::pi / 180.0);
+  // The profiles stop 1 d above the surface: what lies above them is negligible.
+  double above = 0.0;
+  for (std::size_t b = r.profiles.size(); b-- > 0;) {
+    const double layer = density * r.profiles[b].phi * width * cosTheta;
+    r.profiles[b].overburden = above + 0.5 * layer;
+    above += layer;
+  }
+  addStressBalance(theta, r);
+}
+
+// When |vx_bed| fell below 1e-2 sqrt(gd) for good (-1: it never did).
+double stopTimeOf(const io::SeriesColumn& vx) {
+  for (std::size_t k = vx.value.size(); k-- > 0;) {
+    if (std::abs(vx.value[k]) >= 1e-2) return k + 1 < vx.value.size() ? vx.time[k + 1] : -1.0;
+    if (k == 0) return vx.time[0];
+  }
+  return -1.0;
+}
+
+// The analysed samples [first, end) of `window`; sets the report's window (from, samples, sampleInterval).
+std::pair<std::size_t, std::size_t> selectWindow(const io::SeriesColumn& vz, const AnalysisWindow& window,
+                                                 const std::string& series, BedModeReport& r) {
   double from = window.from;
   if (window.afterStop) {
     if (r.stopTime < 0.0) {
-      throw std::runtime_error((dir / "series.h5").string() +
-                               ": the flow never stopped (|vx_bed| >= 1e-2 at the end): analyse with --from instead");
+      throw std::runtime_error(series + ": the flow never stopped (|vx_bed| >= 1e-2 at the end): analyse with --from instead");
     }
     from = r.stopTime + *window.afterStop;
   }
@@ -186,23 +180,51 @@ BedModeReport analyseBed(const fs::path& dir, const AnalysisWindow& window) {
   r.from = first < vz.time.size() ? vz.time[first] : from;
   r.samples = end - first;
   if (r.samples < 64) {
-    throw std::runtime_error(fmt::format("{}: {} samples after t = {}: too few for a spectrum (64 at least)",
-                                         (dir / "series.h5").string(), r.samples, from));
+    throw std::runtime_error(
+        fmt::format("{}: {} samples after t = {}: too few for a spectrum (64 at least)", series, r.samples, from));
   }
   r.sampleInterval = (vz.time[end - 1] - vz.time[first]) / static_cast<double>(r.samples - 1);
-  const std::vector<double> x(vz.value.begin() + static_cast<std::ptrdiff_t>(first),
-                              vz.value.begin() + static_cast<std::ptrdiff_t>(end));
+  return {first, end};
+}
+
+// The peak of vz_bed (the window's samples x) between 0.1 and 3 times the chain model: its Welch bin and the
+// refined frequency.
+Peak vzPeak(const std::vector<double>& x, BedModeReport& r) {
   r.segment = segmentLengthFor(r.samples);
-  const Spectrum s = welch(x, r.sampleInterval, r.segment);
+  r.vzSpectrum = welch(x, r.sampleInterval, r.segment);
+  const Spectrum& s = r.vzSpectrum;
   r.resolution = s.resolution;
   const Peak peak = findPeak(s, 0.1 * r.chainFrequency, 3.0 * r.chainFrequency);
   r.peakFrequency = peak.frequency;
   r.peakRatio = peak.ratio;
   r.refinedFrequency = refinedPeakFrequency(x, r.sampleInterval, std::max(0.1 * r.chainFrequency, peak.frequency - s.resolution),
                                             std::min(3.0 * r.chainFrequency, peak.frequency + s.resolution));
+  r.vz = x;
+  return peak;
+}
 
-  // Bottom and top layers: inside the lowest and highest bins that hold mobile grains in every analysed
-  // sample (those two are the sparse base holes and the surface, averaged over few grains).
+// The peak's uncertainty and the oscillation's size; the spectrogram for the plots.
+void oscillationSize(BedModeReport& r) {
+  const std::vector<double>& x = r.vz;
+  const double fmin = std::max(0.1 * r.chainFrequency, r.peakFrequency - r.resolution);
+  const double fmax = std::min(3.0 * r.chainFrequency, r.peakFrequency + r.resolution);
+  r.frequencyUncertainty = estimatePeak(x, r.sampleInterval, fmin, fmax).uncertainty;
+  r.amplitude = fitSinusoid(x, r.sampleInterval, r.refinedFrequency).amplitude;
+  r.bandRms = analysis::bandRms(r.vzSpectrum, 0.8 * r.refinedFrequency, 1.2 * r.refinedFrequency);
+  r.vzSpectrogram = spectrogram(x, r.sampleInterval, r.segment, std::max<std::size_t>(1, r.segment / 4));
+}
+
+// One layer's vz over the window.
+std::vector<double> layerSeries(const io::SeriesColumn& layers, std::size_t first, std::size_t samples, std::size_t b) {
+  std::vector<double> v(samples);
+  for (std::size_t t = 0; t < samples; ++t) v[t] = layers.value[(first + t) * layers.columns + b];
+  return v;
+}
+
+// Bottom and top layers: inside the lowest and highest bins that hold mobile grains in every analysed
+// sample (those two are the sparse base holes and the surface, averaged over few grains); their coherence.
+void bottomTopCoherence(const io::SeriesColumn& layers, std::size_t first, std::size_t end, const Peak& peak,
+                        BedModeReport& r) {
   const std::size_t bins = layers.columns;
   std::vector<std::size_t> filled(bins, 0);
   for (std::size_t t = first; t < end; ++t) {
@@ -215,35 +237,21 @@ BedModeReport analyseBed(const fs::path& dir, const AnalysisWindow& window) {
   if (full.size() < 4) throw std::runtime_error("the bed has fewer than four layers that stay filled");
   r.bottomLayer = full.front() + 1;
   r.topLayer = full.back() - 1;
-  std::vector<double> bottom(r.samples), top(r.samples);
-  for (std::size_t t = 0; t < r.samples; ++t) {
-    bottom[t] = layers.value[(first + t) * bins + r.bottomLayer];
-    top[t] = layers.value[(first + t) * bins + r.topLayer];
-  }
-  r.coherenceSpectrum = coherence(bottom, top, r.sampleInterval, r.segment);
+  r.coherenceSpectrum = coherence(layerSeries(layers, first, r.samples, r.bottomLayer),
+                                  layerSeries(layers, first, r.samples, r.topLayer), r.sampleInterval, r.segment);
   r.coherence = r.coherenceSpectrum[peak.index];
+}
 
-  // The peak's uncertainty and the oscillation's size.
-  const double fmin = std::max(0.1 * r.chainFrequency, r.peakFrequency - s.resolution);
-  const double fmax = std::min(3.0 * r.chainFrequency, r.peakFrequency + s.resolution);
-  r.frequencyUncertainty = estimatePeak(x, r.sampleInterval, fmin, fmax).uncertainty;
-  r.amplitude = fitSinusoid(x, r.sampleInterval, r.refinedFrequency).amplitude;
-  r.bandRms = analysis::bandRms(s, 0.8 * r.refinedFrequency, 1.2 * r.refinedFrequency);
-  r.vzSpectrum = s;
-  r.vzSpectrogram = spectrogram(x, r.sampleInterval, r.segment, std::max<std::size_t>(1, r.segment / 4));
-  r.time.assign(vz.time.begin() + static_cast<std::ptrdiff_t>(first), vz.time.begin() + static_cast<std::ptrdiff_t>(end));
-  r.vz = x;
-
-  // The kinetic energy.
-  const io::SeriesColumn ke = io::readSeries(dir / "series.h5", "ke_translational");
+// The kinetic energy oscillates at 2 f_v about rest (KE ~ v^2) and at f_v when a mean motion V beats with
+// the vibration (KE ~ V v): its peak is sought near both, and the more prominent one (over its
+// background) is taken; both prominences are reported.
+void kineticEnergyPeak(const io::SeriesColumn& ke, std::size_t first, std::size_t end, BedModeReport& r) {
   r.ke.assign(ke.value.begin() + static_cast<std::ptrdiff_t>(first), ke.value.begin() + static_cast<std::ptrdiff_t>(end));
   r.keSpectrum = welch(r.ke, r.sampleInterval, r.segment);
-  // The kinetic energy oscillates at 2 f_v about rest (KE ~ v^2) and at f_v when a mean motion V beats with
-  // the vibration (KE ~ V v): its peak is sought near both, and the more prominent one (over its
-  // background) is taken; both prominences are reported.
   // (Each window at least a bin either side, for short records.)
+  const double resolution = r.resolution;
   const auto near = [&](double centre, double half) {
-    return findPeak(r.keSpectrum, std::min(centre - half, centre - s.resolution), std::max(centre + half, centre + s.resolution));
+    return findPeak(r.keSpectrum, std::min(centre - half, centre - resolution), std::max(centre + half, centre + resolution));
   };
   const Peak keNearFv = near(r.refinedFrequency, 0.2 * r.refinedFrequency);
   const Peak keNear2Fv = near(2.0 * r.refinedFrequency, 0.3 * r.refinedFrequency);
@@ -251,31 +259,36 @@ BedModeReport analyseBed(const fs::path& dir, const AnalysisWindow& window) {
   r.keProminenceAt2Fv = keNear2Fv.ratio;
   const Peak kePeak = keNear2Fv.ratio > keNearFv.ratio ? keNear2Fv : keNearFv;
   const PeakEstimate keEstimate =
-      estimatePeak(r.ke, r.sampleInterval, kePeak.frequency - s.resolution, kePeak.frequency + s.resolution);
+      estimatePeak(r.ke, r.sampleInterval, kePeak.frequency - resolution, kePeak.frequency + resolution);
   r.keFrequency = keEstimate.frequency;
   r.keFrequencyUncertainty = keEstimate.uncertainty;
   r.keAmplitude = fitSinusoid(r.ke, r.sampleInterval, r.keFrequency).amplitude;
   r.keOverVz = r.keFrequency / r.refinedFrequency;
+}
 
-  // The mode shape against the top layer, and the quarter wave between the base and the surface.
-  for (std::size_t i = 0; i < state.particles.size(); ++i) {
-    if (state.particles.fixed[i]) r.baseHeight = std::max(r.baseHeight, state.particles.z[i] + state.particles.radius[i]);
+// The top of the fixed base (the highest fixed grain's top) and the surface (99th percentile of the mobile
+// grains' tops).
+void bedHeights(const core::Particles& p, BedModeReport& r) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.fixed[i]) r.baseHeight = std::max(r.baseHeight, p.z[i] + p.radius[i]);
   }
   std::vector<double> tops;
-  for (std::size_t i = 0; i < state.particles.size(); ++i) {
-    if (!state.particles.fixed[i]) tops.push_back(state.particles.z[i] + state.particles.radius[i]);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!p.fixed[i]) tops.push_back(p.z[i] + p.radius[i]);
   }
   if (!tops.empty()) {
     const auto k99 = static_cast<std::ptrdiff_t>(0.99 * static_cast<double>(tops.size() - 1));
     std::nth_element(tops.begin(), tops.begin() + k99, tops.end());
     r.surfaceHeight = tops[static_cast<std::size_t>(k99)];
   }
-  const double width = scene.layerWidth;
+}
+
+// The mode shape against the top layer, and the quarter wave between the base and the surface.
+void modeShape(const io::SeriesColumn& layers, std::size_t first, const Peak& peak, double width, BedModeReport& r) {
+  const std::vector<double> top = layerSeries(layers, first, r.samples, r.topLayer);
   double deviation = 0.0;
   for (std::size_t b = r.bottomLayer; b <= r.topLayer; ++b) {
-    std::vector<double> layer(r.samples);
-    for (std::size_t t = 0; t < r.samples; ++t) layer[t] = layers.value[(first + t) * bins + b];
-    const CrossSpectrum c = crossSpectrum(layer, top, r.sampleInterval, r.segment);
+    const CrossSpectrum c = crossSpectrum(layerSeries(layers, first, r.samples, b), top, r.sampleInterval, r.segment);
     const std::complex<double> h = c.xy[peak.index] / c.yy[peak.index];
     BedModeReport::Layer l;
     l.z = (static_cast<double>(b) + 0.5) * width;
@@ -290,12 +303,14 @@ BedModeReport analyseBed(const fs::path& dir, const AnalysisWindow& window) {
     r.modeShape.push_back(l);
   }
   r.modeShapeDeviation = r.modeShape.empty() ? 0.0 : std::sqrt(deviation / static_cast<double>(r.modeShape.size()));
+}
 
-  // Depth profiles, averaged over the window (series written before they existed have none).
+// Depth profiles, averaged over the window (series written before they existed have none).
+void depthProfiles(const io::RunRecord& run, std::size_t first, std::size_t end, double width, BedModeReport& r) {
   try {
-    const io::SeriesColumn vxl = io::readSeries(dir / "series.h5", "vx_layers");
-    const io::SeriesColumn phi = io::readSeries(dir / "series.h5", "phi_layers");
-    const io::SeriesColumn temperature = io::readSeries(dir / "series.h5", "temperature_layers");
+    const io::SeriesColumn& vxl = run.column("vx_layers");
+    const io::SeriesColumn& phi = run.column("phi_layers");
+    const io::SeriesColumn& temperature = run.column("temperature_layers");
     const std::size_t profileBins = phi.columns;
     for (std::size_t b = 0; b < profileBins && (static_cast<double>(b) + 0.5) * width <= r.surfaceHeight + 1.0; ++b) {
       BedModeReport::Profile l;
@@ -316,8 +331,37 @@ BedModeReport analyseBed(const fs::path& dir, const AnalysisWindow& window) {
   } catch (const std::exception&) {
     r.profiles.clear();  // an older series.h5
   }
-  addStressProfiles(dir, state, scene.finalTheta(), first, end, width, r);
+}
+
+}  // namespace
+
+BedModeReport analyseBed(const io::RunRecord& run, const AnalysisWindow& window) {
+  const io::SavedState& state = run.state;
+  const scene::Scene scene = scene::parseScene(state.scene, (run.dir / "state.h5").string());
+  BedModeReport r;
+  r.kn = scene.kn;
+  r.layers = core::layerCount(state.particles, state.box);
+  r.chainFrequency = core::chainModeFrequency(scene.contact(), std::max(1.0, r.layers));
+
+  const io::SeriesColumn& vz = run.column("vz_bed");
+  const io::SeriesColumn& vx = run.column("vx_bed");
+  const io::SeriesColumn& layers = run.column("vz_layers");
+  r.stopTime = stopTimeOf(vx);
+  const auto [first, end] = selectWindow(vz, window, (run.dir / "series.h5").string(), r);
+  r.time.assign(vz.time.begin() + static_cast<std::ptrdiff_t>(first), vz.time.begin() + static_cast<std::ptrdiff_t>(end));
+  const Peak peak = vzPeak(std::vector<double>(vz.value.begin() + static_cast<std::ptrdiff_t>(first),
+                                               vz.value.begin() + static_cast<std::ptrdiff_t>(end)),
+                           r);
+  bottomTopCoherence(layers, first, end, peak, r);
+  oscillationSize(r);
+  kineticEnergyPeak(run.column("ke_translational"), first, end, r);
+  bedHeights(state.particles, r);
+  modeShape(layers, first, peak, scene.layerWidth, r);
+  depthProfiles(run, first, end, scene.layerWidth, r);
+  addStressProfiles(run, scene.finalTheta(), first, end, scene.layerWidth, r);
   return r;
 }
+
+BedModeReport analyseBed(const fs::path& dir, const AnalysisWindow& window) { return analyseBed(io::loadRun(dir), window); }
 
 }  // namespace booming::analysis

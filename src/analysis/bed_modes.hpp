@@ -1,5 +1,5 @@
 #pragma once
-// The lowest vertical mode of a run's bed, from its series.h5: the spectral peak of the mean vertical
+// The lowest vertical mode of a run's bed, from its series and its state: the spectral peak of the mean vertical
 // velocity against its background, and the coherence of the bottom and top layers' vertical velocities at
 // that frequency (the lowest mode moves the whole depth in phase), compared with the chain model
 // f = sqrt(kn) / (4 nL).
@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "analysis/spectrum.hpp"
+#include "io/h5md.hpp"
 
 namespace booming::analysis {
 
@@ -106,8 +107,11 @@ struct AnalysisWindow {
   std::optional<double> length;        // window length, sqrt(d/g) (default: to the end)
 };
 
-// Analyses `dir`/series.h5 over `window`, with kn and nL from `dir`/state.h5. Throws std::runtime_error
-// naming what is missing (no series, too few samples, a flow that never stopped).
+// Analyses a run's series over `window`, with kn, nL and the bed's heights from its state (io::loadRun reads
+// a run's folder). Throws std::runtime_error naming what is missing (too few samples, a flow that never stopped,
+// too few filled layers) and io::FormatError for an observable the series lacks.
+BedModeReport analyseBed(const io::RunRecord& run, const AnalysisWindow& window = {});
+// The same of the run in `dir` (read by io::loadRun: no series.h5 is a std::runtime_error).
 BedModeReport analyseBed(const std::filesystem::path& dir, const AnalysisWindow& window = {});
 
 }  // namespace booming::analysis

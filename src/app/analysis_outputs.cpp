@@ -16,7 +16,8 @@ namespace fs = std::filesystem;
 // by the study's detection gate, and a peak that fails it is not called the mode.
 analysis::BedModeReport analyseWhereItRings(const fs::path& dir, const analysis::AnalysisWindow& window) {
   const bool given = window.from > 0.0 || window.afterStop || window.length;
-  analysis::BedModeReport r = analysis::analyseBed(dir, window);
+  const io::RunRecord run = io::loadRun(dir);
+  analysis::BedModeReport r = analysis::analyseBed(run, window);
   r.windowRule = given ? "as given" : "the whole record";
   if (!given && r.stopTime >= 0.0) {
     const double end = r.from + r.sampleInterval * static_cast<double>(r.samples);
@@ -24,7 +25,7 @@ analysis::BedModeReport analyseWhereItRings(const fs::path& dir, const analysis:
     if (end - (r.stopTime + 2.0) >= needed) {
       analysis::AnalysisWindow ringing;
       ringing.afterStop = 2.0;
-      r = analysis::analyseBed(dir, ringing);
+      r = analysis::analyseBed(run, ringing);
       r.windowRule = fmt::format("from 2 sqrt(d/g) after the bed came to rest at t = {:.2f} (where it rings by itself)", r.stopTime);
     } else {
       r.windowRule = fmt::format("the whole record: the bed came to rest at t = {:.2f}, and the {:.1f} sqrt(d/g) after it are too "

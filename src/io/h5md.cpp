@@ -534,23 +534,47 @@ void SeriesWriter::flush() {
   }
 }
 
+namespace {
+
+// One observable of an open series.h5 (whole rows only); throws h5::H5Error on damage.
+SeriesColumn readColumn(hid_t file, const std::string& name) {
+  const std::string group = "observables/" + name;
+  h5::Handle g(H5Gopen2(file, group.c_str(), H5P_DEFAULT), H5Gclose, "opening " + group);
+  SeriesColumn c;
+  const std::vector<std::size_t> shape = h5::shapeOf(g.id(), "value");
+  if (shape.empty() || shape.size() > 2) damaged("its dataset /" + group + "/value is not one row per sample");
+  c.value = h5::readDoubles(g.id(), "value");
+  c.time = h5::readDoubles(g.id(), "time", {0});
+  c.columns = shape.size() == 2 ? shape[1] : 1;
+  // A run killed mid-write may hold a row more in one dataset than in the other: keep the whole rows.
+  const std::size_t rows = std::min(c.time.size(), c.value.size() / std::max<std::size_t>(c.columns, 1));
+  c.time.resize(rows);
+  c.value.resize(rows * c.columns);
+  return c;
+}
+
+}  // namespace
+
 SeriesColumn readSeries(const fs::path& path, const std::string& name) {
   try {
     h5::File file(path, h5::Mode::ReadOnly);
-    const std::string group = "observables/" + name;
-    if (!h5::exists(file.id(), group)) throw FormatError(path.string() + ": no observable " + name);
-    h5::Handle g(H5Gopen2(file.id(), group.c_str(), H5P_DEFAULT), H5Gclose, "opening " + group);
-    SeriesColumn c;
-    const std::vector<std::size_t> shape = h5::shapeOf(g.id(), "value");
-    if (shape.empty() || shape.size() > 2) damaged("its dataset /" + group + "/value is not one row per sample");
-    c.value = h5::readDoubles(g.id(), "value");
-    c.time = h5::readDoubles(g.id(), "time", {0});
-    c.columns = shape.size() == 2 ? shape[1] : 1;
-    // A run killed mid-write may hold a row more in one dataset than in the other: keep the whole rows.
-    const std::size_t rows = std::min(c.time.size(), c.value.size() / std::max<std::size_t>(c.columns, 1));
-    c.time.resize(rows);
-    c.value.resize(rows * c.columns);
-    return c;
+    if (!h5::exists(file.id(), "observables/" + name)) throw FormatError(path.string() + ": no observable " + name);
+    return readColumn(file.id(), name);
+  } catch (const h5::H5Error& e) {
+    throw DamagedFileError(path, e.problem, damageAdvice(path));
+  }
+}
+
+std::map<std::string, SeriesColumn> readSeriesFile(const fs::path& path) {
+  try {
+    h5::File file(path, h5::Mode::ReadOnly);
+    std::map<std::string, SeriesColumn> columns;
+    const auto read = [&](const std::string& name) {
+      if (h5::exists(file.id(), "observables/" + name)) columns[name] = readColumn(file.id(), name);
+    };
+    for (const auto& s : kScalars) read(s.name);
+    for (const auto& l : kLayered) read(l.name);
+    return columns;
   } catch (const h5::H5Error& e) {
     throw DamagedFileError(path, e.problem, damageAdvice(path));
   }
@@ -781,6 +805,23 @@ void TrajectoryReader::frame(std::size_t k, std::vector<float>& position, std::v
   } catch (const h5::H5Error& e) {
     throw DamagedFileError(m_path, e.problem, damageAdvice(m_path));
   }
+}
+
+const SeriesColumn& RunRecord::column(const std::string& name) const {
+  const auto found = series.find(name);
+  if (found == series.end()) throw FormatError((dir / "series.h5").string() + ": no observable " + name);
+  return found->second;
+}
+
+RunRecord loadRun(const fs::path& dir) {
+  if (!fs::exists(dir / "series.h5")) {
+    throw std::runtime_error(dir.string() + " holds no series.h5: run a scene there first (booming run)");
+  }
+  RunRecord run;
+  run.dir = dir;
+  run.state = readState(dir / "state.h5");
+  run.series = readSeriesFile(dir / "series.h5");
+  return run;
 }
 
 }  // namespace booming::io

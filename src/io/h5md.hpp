@@ -137,5 +137,19 @@ struct SeriesColumn {
   std::size_t columns = 1;
 };
 SeriesColumn readSeries(const std::filesystem::path& path, const std::string& name);
+// Every observable booming writes that `path` holds, read with the file opened once, by name.
+std::map<std::string, SeriesColumn> readSeriesFile(const std::filesystem::path& path);
+
+// A run's folder read once: its state and its series, for the analysis (which takes this data, not the folder).
+struct RunRecord {
+  std::filesystem::path dir;  // where it was read from, for messages
+  SavedState state;           // state.h5
+  std::map<std::string, SeriesColumn> series;  // series.h5, by observable name
+  bool has(const std::string& name) const { return series.count(name) > 0; }
+  // The observable `name`; throws FormatError naming series.h5 when the run's series lacks it.
+  const SeriesColumn& column(const std::string& name) const;
+};
+// Reads `dir`/series.h5 and `dir`/state.h5; throws std::runtime_error when the folder holds no series.h5.
+RunRecord loadRun(const std::filesystem::path& dir);
 
 }  // namespace booming::io

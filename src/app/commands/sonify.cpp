@@ -144,8 +144,9 @@ Clip audifyClip(const SonifyOptions& o, const sound::PhysicalScale& scale) {
 // power) and half-power width.
 Clip synthClip(const SonifyOptions& o, const sound::PhysicalScale& scale) {
   Clip clip;
-  const analysis::BedModeReport mode = analysis::analyseBed(o.dir, {});
-  const io::SeriesColumn vz = io::readSeries(o.dir / "series.h5", "vz_bed");
+  const io::RunRecord run = io::loadRun(o.dir);
+  const analysis::BedModeReport mode = analysis::analyseBed(run, {});
+  const io::SeriesColumn& vz = run.column("vz_bed");
   const double dt = (vz.time.back() - vz.time.front()) / static_cast<double>(vz.time.size() - 1);
   const analysis::Spectrum s = analysis::welch(vz.value, dt, analysis::segmentLengthFor(vz.value.size()));
   std::vector<std::size_t> maxima;
@@ -184,8 +185,9 @@ Clip synthClip(const SonifyOptions& o, const sound::PhysicalScale& scale) {
 // Hertz and soft-layer laws glass itself at this diameter), softened by a factor.
 Clip extrapolateClip(const SonifyOptions& o, const sound::PhysicalScale& scale) {
   Clip clip;
-  const analysis::BedModeReport mode = analysis::analyseBed(o.dir, {});
-  const scene::Scene simulated = scene::parseScene(io::readState(o.dir / "state.h5").scene, (o.dir / "state.h5").string());
+  const io::RunRecord run = io::loadRun(o.dir);
+  const analysis::BedModeReport mode = analysis::analyseBed(run, {});
+  const scene::Scene simulated = scene::parseScene(run.state.scene, (o.dir / "state.h5").string());
   const bool linear = simulated.law == "hooke";
   analysis::Material glass;
   const double k = analysis::hertzK(glass, o.contact == "sphere-sphere" ? analysis::HertzContact::SphereSphere
