@@ -117,18 +117,14 @@ bool isSectionName(const std::string& s) {
 
 }  // namespace
 
-LammpsData readLammpsData(const std::filesystem::path& path, const std::vector<int>& fixedTypes) {
-  LineReader reader(path);
-  LammpsData data;
-  data.fixedTypes = fixedTypes;
-  std::string line;
-  if (!reader.next(line)) reader.fail("empty file: expected a LAMMPS data file");  // title line
+namespace {
 
-  std::int64_t atomCount = -1;
+// The header: the atom count and the box bounds (into `data`); returns the first section's name.
+std::string readHeader(LineReader& reader, LammpsData& data, std::int64_t& atomCount) {
+  atomCount = -1;
   bool haveX = false, haveY = false, haveZ = false;
   double xhi = 0.0, yhi = 0.0;
-  std::string section;
-  // Header
+  std::string section, line;
   while (reader.next(line)) {
     const std::string s = stripComment(line);
     if (s.empty()) continue;
@@ -168,15 +164,103 @@ LammpsData readLammpsData(const std::filesystem::path& path, const std::vector<i
   data.box.lx = xhi - data.xlo;
   data.box.ly = yhi - data.ylo;
   if (!(data.box.lx > 0.0) || !(data.box.ly > 0.0)) reader.fail("box bounds must have xhi > xlo and yhi > ylo");
+  return section;
+}
 
-  // id -> index, as one sorted array (built when the Atoms section ends): no per-node heap allocations.
-  std::vector<std::pair<std::int64_t, std::size_t>> indexOfId;
-  auto findId = [&](std::int64_t id) -> std::int64_t {
-    const auto it = std::lower_bound(indexOfId.begin(), indexOfId.end(), std::make_pair(id, std::size_t{0}));
-    return it != indexOfId.end() && it->first == id ? static_cast<std::int64_t>(it->second) : -1;
-  };
+// id -> index, as one sorted array (sorted when the Atoms section ends): no per-node heap allocations.
+using IdIndex = std::vector<std::pair<std::int64_t, std::size_t>>;
+
+std::int64_t findId(const IdIndex& index, std::int64_t id) {
+  const auto it = std::lower_bound(index.begin(), index.end(), std::make_pair(id, std::size_t{0}));
+  return it != index.end() && it->first == id ? static_cast<std::int64_t>(it->second) : -1;
+}
+
+// One line of the Atoms section (atom_style sphere), appended to data.particles.
+void readAtom(const LineReader& reader, const std::vector<std::string>& t, LammpsData& data, IdIndex& index) {
+  if (t.size() != 7 && t.size() != 10) {
+    reader.fail("an Atoms line of atom_style sphere has 7 or 10 columns (id type diameter density x y z "
+                "[ix iy iz]), this one has " + std::to_string(t.size()));
+  }
+  const std::int64_t id = toInteger(reader, t[0], "the atom id");
+  const std::int64_t type = toInteger(reader, t[1], "the atom type");
+  const double diameter = toDouble(reader, t[2], "the diameter");
+  const double density = toDouble(reader, t[3], "the density");
+  if (!(diameter > 0.0)) reader.fail("the diameter must be positive (point particles are not supported)");
+  if (!(density > 0.0)) reader.fail("the density must be positive");
+  if (type < 1 || type > 255) reader.fail("atom types must be in 1..255");
+  const double x = toDouble(reader, t[4], "x") - data.xlo;
+  const double y = toDouble(reader, t[5], "y") - data.ylo;
+  const double z = toDouble(reader, t[6], "z") - data.zlo;
+  const bool fixed = std::find(data.fixedTypes.begin(), data.fixedTypes.end(), static_cast<int>(type)) !=
+                     data.fixedTypes.end();
   core::Particles& p = data.particles;
-  p.reserve(static_cast<std::size_t>(atomCount));
+  index.emplace_back(id, p.size());
+  p.add(id, x, y, z, diameter / 2.0, core::sphereMass(diameter, density), fixed, static_cast<std::uint8_t>(type));
+}
+
+// One line of the Velocities section, for an atom of the Atoms section.
+void readVelocity(const LineReader& reader, const std::vector<std::string>& t, const IdIndex& index, core::Particles& p) {
+  if (t.size() != 7) {
+    reader.fail("a Velocities line of atom_style sphere has 7 columns (id vx vy vz wx wy wz), this one has " +
+                std::to_string(t.size()));
+  }
+  const std::int64_t id = toInteger(reader, t[0], "the atom id");
+  const std::int64_t found = findId(index, id);
+  if (found < 0) reader.fail("velocity for atom id " + std::to_string(id) + " that has no Atoms line");
+  const auto i = static_cast<std::size_t>(found);
+  p.vx[i] = toDouble(reader, t[1], "vx");
+  p.vy[i] = toDouble(reader, t[2], "vy");
+  p.vz[i] = toDouble(reader, t[3], "vz");
+  p.wx[i] = toDouble(reader, t[4], "wx");
+  p.wy[i] = toDouble(reader, t[5], "wy");
+  p.wz[i] = toDouble(reader, t[6], "wz");
+}
+
+// A whole section's checks once it ends: every atom once, as many rows as the header announced.
+void checkSection(const LineReader& reader, const std::string& section, int sectionLine, std::int64_t rows,
+                  std::int64_t atomCount, IdIndex& index) {
+  if (section == "Atoms") {
+    std::sort(index.begin(), index.end());
+    for (std::size_t k = 1; k < index.size(); ++k) {
+      if (index[k].first == index[k - 1].first) {
+        throw FormatError(reader.path() + ": atom id " + std::to_string(index[k].first) +
+                          " appears twice in the Atoms section");
+      }
+    }
+    if (rows != atomCount) {
+      throw FormatError(reader.path() + ":" + std::to_string(sectionLine) + ": the Atoms section has " +
+                        std::to_string(rows) + " lines but the header announces " + std::to_string(atomCount) +
+                        " atoms (truncated file?)");
+    }
+  } else if (section == "Velocities" && rows != atomCount) {
+    throw FormatError(reader.path() + ":" + std::to_string(sectionLine) + ": the Velocities section has " +
+                      std::to_string(rows) + " lines for " + std::to_string(atomCount) +
+                      " atoms (truncated file?)");
+  }
+}
+
+// Wraps positions into the periodic box.
+void wrapIntoBox(core::Particles& p, const core::Box& box) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.x[i] -= std::floor(p.x[i] / box.lx) * box.lx;
+    p.y[i] -= std::floor(p.y[i] / box.ly) * box.ly;
+    if (p.x[i] >= box.lx) p.x[i] -= box.lx;
+    if (p.y[i] >= box.ly) p.y[i] -= box.ly;
+  }
+}
+
+}  // namespace
+
+LammpsData readLammpsData(const std::filesystem::path& path, const std::vector<int>& fixedTypes) {
+  LineReader reader(path);
+  LammpsData data;
+  data.fixedTypes = fixedTypes;
+  std::string line;
+  if (!reader.next(line)) reader.fail("empty file: expected a LAMMPS data file");  // title line
+  std::int64_t atomCount = -1;
+  std::string section = readHeader(reader, data, atomCount);
+  IdIndex index;
+  data.particles.reserve(static_cast<std::size_t>(atomCount));
   bool haveAtoms = false;
   while (!section.empty()) {
     std::string nextSection;
@@ -192,74 +276,20 @@ LammpsData readLammpsData(const std::filesystem::path& path, const std::vector<i
       }
       const auto t = split(s);
       if (current == "Atoms") {
-        if (t.size() != 7 && t.size() != 10) {
-          reader.fail("an Atoms line of atom_style sphere has 7 or 10 columns (id type diameter density x y z "
-                      "[ix iy iz]), this one has " + std::to_string(t.size()));
-        }
-        const std::int64_t id = toInteger(reader, t[0], "the atom id");
-        const std::int64_t type = toInteger(reader, t[1], "the atom type");
-        const double diameter = toDouble(reader, t[2], "the diameter");
-        const double density = toDouble(reader, t[3], "the density");
-        if (!(diameter > 0.0)) reader.fail("the diameter must be positive (point particles are not supported)");
-        if (!(density > 0.0)) reader.fail("the density must be positive");
-        if (type < 1 || type > 255) reader.fail("atom types must be in 1..255");
-        const double x = toDouble(reader, t[4], "x") - data.xlo;
-        const double y = toDouble(reader, t[5], "y") - data.ylo;
-        const double z = toDouble(reader, t[6], "z") - data.zlo;
-        const bool fixed = std::find(fixedTypes.begin(), fixedTypes.end(), static_cast<int>(type)) !=
-                           fixedTypes.end();
-        indexOfId.emplace_back(id, p.size());
-        p.add(id, x, y, z, diameter / 2.0, core::sphereMass(diameter, density), fixed,
-              static_cast<std::uint8_t>(type));
+        readAtom(reader, t, data, index);
         ++rows;
       } else if (current == "Velocities") {
-        if (t.size() != 7) {
-          reader.fail("a Velocities line of atom_style sphere has 7 columns (id vx vy vz wx wy wz), this one has " +
-                      std::to_string(t.size()));
-        }
-        const std::int64_t id = toInteger(reader, t[0], "the atom id");
-        const std::int64_t found = findId(id);
-        if (found < 0) reader.fail("velocity for atom id " + std::to_string(id) + " that has no Atoms line");
-        const auto i = static_cast<std::size_t>(found);
-        p.vx[i] = toDouble(reader, t[1], "vx");
-        p.vy[i] = toDouble(reader, t[2], "vy");
-        p.vz[i] = toDouble(reader, t[3], "vz");
-        p.wx[i] = toDouble(reader, t[4], "wx");
-        p.wy[i] = toDouble(reader, t[5], "wy");
-        p.wz[i] = toDouble(reader, t[6], "wz");
+        readVelocity(reader, t, index, data.particles);
         ++rows;
       }
       // Other sections are skipped.
     }
-    if (current == "Atoms") {
-      haveAtoms = true;
-      std::sort(indexOfId.begin(), indexOfId.end());
-      for (std::size_t k = 1; k < indexOfId.size(); ++k) {
-        if (indexOfId[k].first == indexOfId[k - 1].first) {
-          throw FormatError(reader.path() + ": atom id " + std::to_string(indexOfId[k].first) +
-                            " appears twice in the Atoms section");
-        }
-      }
-      if (rows != atomCount) {
-        throw FormatError(reader.path() + ":" + std::to_string(sectionLine) + ": the Atoms section has " +
-                          std::to_string(rows) + " lines but the header announces " + std::to_string(atomCount) +
-                          " atoms (truncated file?)");
-      }
-    } else if (current == "Velocities" && rows != atomCount) {
-      throw FormatError(reader.path() + ":" + std::to_string(sectionLine) + ": the Velocities section has " +
-                        std::to_string(rows) + " lines for " + std::to_string(atomCount) +
-                        " atoms (truncated file?)");
-    }
+    checkSection(reader, current, sectionLine, rows, atomCount, index);
+    if (current == "Atoms") haveAtoms = true;
     section = nextSection;
   }
   if (!haveAtoms) reader.fail("no Atoms section");
-  // Wrap positions into the periodic box.
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p.x[i] -= std::floor(p.x[i] / data.box.lx) * data.box.lx;
-    p.y[i] -= std::floor(p.y[i] / data.box.ly) * data.box.ly;
-    if (p.x[i] >= data.box.lx) p.x[i] -= data.box.lx;
-    if (p.y[i] >= data.box.ly) p.y[i] -= data.box.ly;
-  }
+  wrapIntoBox(data.particles, data.box);
   return data;
 }
 
