@@ -156,6 +156,169 @@ void parseSize(const RenderOptions& o, int& width, int& height) {
 
 // --- a finished run ----------------------------------------------------------------------------------------
 
+// What a finished run's folder tells its video beside the frames: the series (for the panel, the mode's
+// frequency and the sound), the run's facts and the mode frequency (analysis.json, else the running
+// spectrum's peak of the whole series, else the chain model of summary.json).
+struct FolderFacts {
+  bool haveSeries = false;
+  Series series;
+  RunFacts facts;
+  double kn = 0.0;
+  std::optional<double> modeFrequency;
+};
+
+FolderFacts readFolderFacts(const fs::path& dir) {
+  FolderFacts f;
+  f.haveSeries = fs::exists(dir / "series.h5");
+  if (f.haveSeries) {
+    const io::SeriesColumn vz = io::readSeries(dir / "series.h5", "vz_bed");
+    f.series.time = vz.time;
+    f.series.vz = vz.value;
+    f.series.ke = io::readSeries(dir / "series.h5", "ke_translational").value;
+  }
+  if (fs::exists(dir / "state.h5")) {
+    const io::SavedState state = io::readState(dir / "state.h5");
+    const scene::Scene s = scene::parseScene(state.scene, (dir / "state.h5").string());
+    f.facts = factsOf(s, state.particles, state.box);
+    f.kn = s.kn;
+  }
+  f.modeFrequency = io::readJsonNumber(dir / "analysis.json", "refined_frequency");
+  if (!f.modeFrequency && f.series.time.size() >= 256 && f.facts.chain > 0.0) {
+    const double peak = runningSpectra(f.series, f.series.time.size(), f.facts.chain).peakVz;
+    if (peak > 0.0) f.modeFrequency = peak;
+  }
+  if (!f.modeFrequency) f.modeFrequency = io::readJsonNumber(dir / "summary.json", "chain_mode_frequency");
+  return f;
+}
+
+// The grains' colour values frame by frame, and the colour range of each frame.
+class FolderColouring {
+ public:
+  FolderColouring(const io::TrajectoryReader& trajectory, const RenderOptions& o, const FolderFacts& folder, double frameDt)
+      : m_trajectory(trajectory), m_options(o), m_mode(render::parseColourMode(o.colour)), m_n(trajectory.grains()),
+        m_fixed(trajectory.fixed().begin(), trajectory.fixed().end()), m_values(m_n) {
+    m_trajectory.frame(0, m_x, m_v);
+    for (std::size_t i = 0; i < m_n; ++i) m_top = std::max(m_top, static_cast<double>(m_x[3 * i + 2]) + trajectory.radius()[i]);
+    if (m_mode == render::ColourMode::ModeFilter) filterMode(folder, frameDt);
+    envelope(folder.modeFrequency, frameDt);
+  }
+  // Loads frame k: positions(), velocities() and values() hold it.
+  void load(std::size_t k) {
+    m_trajectory.frame(k, m_x, m_v);
+    if (m_mode == render::ColourMode::ModeFilter) {
+      std::copy(m_filtered.begin() + static_cast<std::ptrdiff_t>(k * m_n),
+                m_filtered.begin() + static_cast<std::ptrdiff_t>((k + 1) * m_n), m_values.begin());
+    } else {
+      for (std::size_t i = 0; i < m_n; ++i) m_values[i] = valueOf(m_mode, i, m_x, m_v);
+    }
+  }
+  // The colour range of frame k (see envelope()).
+  double range(std::size_t k) const {
+    if (m_options.range) return *m_options.range;
+    if (m_mode == render::ColourMode::Height) return m_top;
+    const auto from = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, static_cast<std::ptrdiff_t>(k) - m_window));
+    const auto to = std::min(m_percentile.size(), k + static_cast<std::size_t>(m_window) + 1);
+    return *std::max_element(m_percentile.begin() + static_cast<std::ptrdiff_t>(from),
+                             m_percentile.begin() + static_cast<std::ptrdiff_t>(to));
+  }
+  const std::vector<float>& positions() const { return m_x; }
+  const std::vector<float>& values() const { return m_values; }
+  const std::vector<std::uint8_t>& fixed() const { return m_fixed; }
+  double top() const { return m_top; }  // the bed's highest grain top in the first frame, d
+  const std::vector<double>& centres() const { return m_centres; }  // the mode filter's, per frame
+  std::string rangeRule() const {
+    std::string rule = m_options.range ? "fixed (--range)"
+                                       : fmt::format("envelope: {:.0f}th percentile of |value| per frame, maximised over +-{} frames",
+                                                     100 * m_rangePercentile, m_window);
+    if (m_mode == render::ColourMode::ModeFilter) {
+      const auto [lo, hi] = std::minmax_element(m_centres.begin(), m_centres.end());
+      rule += fmt::format("; values: vz band-passed (2nd order, forward-backward, zero phase) around the "
+                          "mode tracked over +-4 periods ({:.4g} to {:.4g} sqrt(g/d)), bandwidth {:.2g} of it",
+                          *lo, *hi, m_options.modeBand);
+    }
+    return rule;
+  }
+
+ private:
+  // The mode filter's zero-phase band-pass needs every frame of every grain first (frames x grains floats). Its
+  // centre follows the mode as it drifts (a bed that stops rings lower while it compacts): the peak of vz_bed
+  // over +-4 periods of the run's mode around each frame, searched within a factor 1.6 of it, smoothed by a
+  // running median over 5 frames.
+  void filterMode(const FolderFacts& folder, double frameDt) {
+    const double f = *folder.modeFrequency;
+    const Series& series = folder.series;
+    const auto& times = m_trajectory.times();
+    const std::size_t frames = m_trajectory.frames();
+    m_centres = series.time.empty() ? std::vector<double>(frames, f)
+                                    : analysis::peakTrack(series.vz, series.time, times, 4.0 / f, 4.0 / f, f / 1.6, 1.6 * f, f);
+    std::vector<double> smooth(m_centres);
+    for (std::size_t k = 0; k < frames; ++k) {
+      std::vector<double> near(m_centres.begin() + static_cast<std::ptrdiff_t>(k >= 2 ? k - 2 : 0),
+                               m_centres.begin() + static_cast<std::ptrdiff_t>(std::min(frames, k + 3)));
+      std::nth_element(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(near.size() / 2), near.end());
+      smooth[k] = near[near.size() / 2];
+    }
+    m_centres = smooth;
+    m_filtered.resize(frames * m_n);
+    for (std::size_t k = 0; k < frames; ++k) {
+      m_trajectory.frame(k, m_x, m_v);
+      for (std::size_t i = 0; i < m_n; ++i) m_filtered[k * m_n + i] = m_v[3 * i + 2];
+    }
+    std::vector<analysis::BandPassDesign> designs;
+    try {
+      for (double c : m_centres) designs.push_back(analysis::designBandPass(c, m_options.modeBand * c, 1.0 / frameDt));
+    } catch (const std::invalid_argument& e) {
+      throw render::RenderError(
+          fmt::format("the mode filter at {:.3f} sqrt(g/d): {} (lower output.frame_interval)", f, e.what()));
+    }
+    analysis::filterForwardBackward(designs, m_filtered, m_n);
+  }
+
+  // Colour range: a fixed --range, or an envelope that follows the bed's agitation: the 80th percentile of
+  // |value| per frame, maximised over a window of +-2 mode periods (so the in-phase flashing of the mode
+  // keeps its contrast while it decays, and a single frame near the turning point is not rescaled).
+  void envelope(const std::optional<double>& modeFrequency, double frameDt) {
+    const std::size_t frames = m_trajectory.frames();
+    const double framesPerPeriod =
+        modeFrequency && *modeFrequency > 0.0 && frameDt > 0.0 ? 1.0 / (*modeFrequency * frameDt) : 0.0;
+    m_window = static_cast<std::ptrdiff_t>(std::ceil(2.0 * std::max(framesPerPeriod, 4.0)));
+    m_percentile.assign(frames, 1.0);
+    m_rangePercentile = m_mode == render::ColourMode::ModeFilter ? kModePercentile : kPercentile;
+    if (m_options.range || m_mode == render::ColourMode::Height) return;
+    std::vector<double> scratch;
+    for (std::size_t k = 0; k < frames; ++k) {
+      load(k);
+      m_percentile[k] = percentileOf(m_values, m_fixed, scratch, m_rangePercentile);
+    }
+  }
+
+  const io::TrajectoryReader& m_trajectory;
+  const RenderOptions& m_options;
+  render::ColourMode m_mode;
+  std::size_t m_n;
+  std::vector<std::uint8_t> m_fixed;
+  std::vector<float> m_x, m_v, m_values, m_filtered;
+  std::vector<double> m_centres, m_percentile;
+  double m_top = 1.0;
+  std::ptrdiff_t m_window = 0;
+  double m_rangePercentile = kPercentile;
+};
+
+// The window the analysis took mode_frequency from, and the mode tracked over +-4 periods around each frame.
+void describeMode(const fs::path& dir, const Series& series, double f, const std::vector<double>& times, VideoFacts& v) {
+  const auto from = io::readJsonNumber(dir / "analysis.json", "from");
+  const auto samples = io::readJsonNumber(dir / "analysis.json", "samples");
+  const auto interval = io::readJsonNumber(dir / "analysis.json", "sample_interval");
+  v.modeWindow = from && samples && interval
+                     ? fmt::format("analysis.json: the peak of vz_bed over t = {:.4g} .. {:.4g}", *from, *from + *samples * *interval)
+                     : "no analysis.json: the peak of the running spectrum of the whole series (or the chain model)";
+  if (f > 0.0 && series.time.size() >= 64) {
+    v.trackTimes = times;
+    v.trackFrequencies = analysis::peakTrack(series.vz, series.time, times, 4.0 / f, 4.0 / f, f / 1.6, 1.6 * f, f);
+    v.trackRule = fmt::format("the peak of vz_bed over +-4 periods around each frame, within a factor 1.6 of {:.4g}", f);
+  }
+}
+
 int renderFolder(const RenderOptions& o, const fs::path& dir) {
   int width = 0, height = 0;
   parseSize(o, width, height);
@@ -167,114 +330,19 @@ int renderFolder(const RenderOptions& o, const fs::path& dir) {
   if (fs::exists(out) && !o.force) {
     throw render::RenderError(out.string() + " exists: choose another -o or pass --force to replace it");
   }
-  const std::size_t n = trajectory.grains();
-  const std::vector<std::uint8_t> fixed(trajectory.fixed().begin(), trajectory.fixed().end());
   const auto& times = trajectory.times();
   const std::size_t frames = trajectory.frames();
   const double frameDt = frames > 1 ? (times.back() - times.front()) / static_cast<double>(frames - 1) : 0.0;
-  std::vector<float> x, v;
-
-  // The run's facts and series (for the panel, the mode's frequency and the sound).
-  const bool haveSeries = fs::exists(dir / "series.h5");
-  Series series;
-  if (haveSeries) {
-    const io::SeriesColumn vz = io::readSeries(dir / "series.h5", "vz_bed");
-    series.time = vz.time;
-    series.vz = vz.value;
-    series.ke = io::readSeries(dir / "series.h5", "ke_translational").value;
-  }
-  const bool panel = o.panel && haveSeries && fs::exists(dir / "state.h5");
-  RunFacts facts;
-  double kn = 0.0;
-  if (fs::exists(dir / "state.h5")) {
-    const io::SavedState state = io::readState(dir / "state.h5");
-    const scene::Scene s = scene::parseScene(state.scene, (dir / "state.h5").string());
-    facts = factsOf(s, state.particles, state.box);
-    kn = s.kn;
-  }
-  std::optional<double> modeFrequency = io::readJsonNumber(dir / "analysis.json", "refined_frequency");
-  if (!modeFrequency && series.time.size() >= 256 && facts.chain > 0.0) {
-    const double f = runningSpectra(series, series.time.size(), facts.chain).peakVz;
-    if (f > 0.0) modeFrequency = f;
-  }
-  if (!modeFrequency) modeFrequency = io::readJsonNumber(dir / "summary.json", "chain_mode_frequency");
+  const FolderFacts folder = readFolderFacts(dir);
+  const std::optional<double>& modeFrequency = folder.modeFrequency;
+  const bool panel = o.panel && folder.haveSeries && fs::exists(dir / "state.h5");
   warnIfAliased(modeFrequency.value_or(0.0), frameDt);
   if (mode == render::ColourMode::ModeFilter && !(modeFrequency && *modeFrequency > 0.0)) {
     throw render::RenderError(dir.string() + " has no mode frequency for the mode filter (no analysis.json, "
                                              "series.h5 or summary.json): run booming analyse first");
   }
-
-  double top = 1.0;
-  trajectory.frame(0, x, v);
-  for (std::size_t i = 0; i < n; ++i) top = std::max(top, static_cast<double>(x[3 * i + 2]) + trajectory.radius()[i]);
-
-  // Colour values: read as drawn, except for the mode filter, whose zero-phase band-pass needs every frame
-  // of every grain first (frames x grains floats).
-  // The mode filter's centre follows the mode as it drifts (a bed that stops rings lower while it compacts):
-  // the peak of vz_bed over +-4 periods of the run's mode around each frame, searched within a factor 1.6 of
-  // it, smoothed by a running median over 5 frames.
-  std::vector<float> filtered;
-  std::vector<double> centres;
-  if (mode == render::ColourMode::ModeFilter) {
-    const double f = *modeFrequency;
-    centres = series.time.empty() ? std::vector<double>(frames, f)
-                                  : analysis::peakTrack(series.vz, series.time, times, 4.0 / f, 4.0 / f, f / 1.6, 1.6 * f, f);
-    std::vector<double> smooth(centres);
-    for (std::size_t k = 0; k < frames; ++k) {
-      std::vector<double> near(centres.begin() + static_cast<std::ptrdiff_t>(k >= 2 ? k - 2 : 0),
-                               centres.begin() + static_cast<std::ptrdiff_t>(std::min(frames, k + 3)));
-      std::nth_element(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(near.size() / 2), near.end());
-      smooth[k] = near[near.size() / 2];
-    }
-    centres = smooth;
-    filtered.resize(frames * n);
-    for (std::size_t k = 0; k < frames; ++k) {
-      trajectory.frame(k, x, v);
-      for (std::size_t i = 0; i < n; ++i) filtered[k * n + i] = v[3 * i + 2];
-    }
-    std::vector<analysis::BandPassDesign> designs;
-    try {
-      for (double c : centres) designs.push_back(analysis::designBandPass(c, o.modeBand * c, 1.0 / frameDt));
-    } catch (const std::invalid_argument& e) {
-      throw render::RenderError(fmt::format("the mode filter at {:.3f} sqrt(g/d): {} (lower output.frame_interval)",
-                                            *modeFrequency, e.what()));
-    }
-    analysis::filterForwardBackward(designs, filtered, n);
-  }
-  std::vector<float> values(n);
-  const auto valuesAt = [&](std::size_t k) {
-    trajectory.frame(k, x, v);
-    if (mode == render::ColourMode::ModeFilter) {
-      std::copy(filtered.begin() + static_cast<std::ptrdiff_t>(k * n),
-                filtered.begin() + static_cast<std::ptrdiff_t>((k + 1) * n), values.begin());
-    } else {
-      for (std::size_t i = 0; i < n; ++i) values[i] = valueOf(mode, i, x, v);
-    }
-  };
-
-  // Colour range: a fixed --range, or an envelope that follows the bed's agitation: the 80th percentile of
-  // |value| per frame, maximised over a window of +-2 mode periods (so the in-phase flashing of the mode
-  // keeps its contrast while it decays, and a single frame near the turning point is not rescaled).
-  const double framesPerPeriod = modeFrequency && *modeFrequency > 0.0 && frameDt > 0.0 ? 1.0 / (*modeFrequency * frameDt) : 0.0;
-  const auto window = static_cast<std::ptrdiff_t>(std::ceil(2.0 * std::max(framesPerPeriod, 4.0)));
-  std::vector<double> percentile(frames, 1.0), scratch;
-  const double rangePercentile = mode == render::ColourMode::ModeFilter ? kModePercentile : kPercentile;
-  if (!o.range && mode != render::ColourMode::Height) {
-    for (std::size_t k = 0; k < frames; ++k) {
-      valuesAt(k);
-      percentile[k] = percentileOf(values, fixed, scratch, rangePercentile);
-    }
-  }
-  auto rangeAt = [&](std::size_t k) {
-    if (o.range) return *o.range;
-    if (mode == render::ColourMode::Height) return top;
-    const auto from = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, static_cast<std::ptrdiff_t>(k) - window));
-    const auto to = std::min(percentile.size(), k + static_cast<std::size_t>(window) + 1);
-    return *std::max_element(percentile.begin() + static_cast<std::ptrdiff_t>(from),
-                             percentile.begin() + static_cast<std::ptrdiff_t>(to));
-  };
-
-  FrameComposer composer(composerSetup(o, width, height, panel, trajectory.box(), top, kn, facts));
+  FolderColouring colouring(trajectory, o, folder, frameDt);
+  FrameComposer composer(composerSetup(o, width, height, panel, trajectory.box(), colouring.top(), folder.kn, folder.facts));
 
   render::VideoSettings settings;
   settings.width = width;
@@ -283,68 +351,47 @@ int renderFolder(const RenderOptions& o, const fs::path& dir) {
   std::vector<float> soundtrack;
   double grainUnits = 0.0;
   if (o.audio) {
-    if (!haveSeries) throw render::RenderError((dir / "series.h5").string() + " is missing: --audio plays the run's series");
+    if (!folder.haveSeries) throw render::RenderError((dir / "series.h5").string() + " is missing: --audio plays the run's series");
     // Grains of 4 periods of the mode (or 1 sqrt(d/g) when no frequency is known).
     grainUnits = modeFrequency && *modeFrequency > 0.0 ? 4.0 / *modeFrequency : 1.0;
-    soundtrack = sound::granularTrack(series.vz, series.time, times, o.fps, sound::PhysicalScale{o.diameter, kGravity},
-                                      grainUnits, modeFrequency.value_or(0.0));
+    soundtrack = sound::granularTrack(folder.series.vz, folder.series.time, times, o.fps,
+                                      sound::PhysicalScale{o.diameter, kGravity}, grainUnits, modeFrequency.value_or(0.0));
     settings.audio = &soundtrack;
   }
   render::VideoEncoder encoder(out, settings);
   std::string label = colourLabel(mode, modeFrequency.value_or(0.0), o.modeBand);
-  VideoFacts facts2;
-  facts2.rangeMin = 1e300;
+  VideoFacts video;
+  video.rangeMin = 1e300;
   run::ProgressBar progress("render", static_cast<std::int64_t>(frames), run::ProgressUnit::Frames);
   std::size_t m = 0;
   for (std::size_t k = 0; k < frames; ++k) {
-    valuesAt(k);
-    const double range = rangeAt(k);
-    facts2.rangeMin = std::min(facts2.rangeMin, range);
-    facts2.rangeMax = std::max(facts2.rangeMax, range);
-    while (m < series.time.size() && series.time[m] <= times[k] + 1e-9) ++m;
-    const RunningSpectra spectra = panel ? runningSpectra(series, m, facts.chain) : RunningSpectra{};
-    if (!centres.empty()) label = colourLabel(mode, centres[k], o.modeBand);
-    encoder.addFrame(composer.draw(times[k], x, values, trajectory.radius(), fixed, range, spectra, label).data());
+    colouring.load(k);
+    const double range = colouring.range(k);
+    video.rangeMin = std::min(video.rangeMin, range);
+    video.rangeMax = std::max(video.rangeMax, range);
+    while (m < folder.series.time.size() && folder.series.time[m] <= times[k] + 1e-9) ++m;
+    const RunningSpectra spectra = panel ? runningSpectra(folder.series, m, folder.facts.chain) : RunningSpectra{};
+    if (!colouring.centres().empty()) label = colourLabel(mode, colouring.centres()[k], o.modeBand);
+    encoder.addFrame(composer.draw(times[k], colouring.positions(), colouring.values(), trajectory.radius(),
+                                   colouring.fixed(), range, spectra, label).data());
     progress.update(static_cast<std::int64_t>(k + 1), times[k]);
   }
   encoder.finish();
   progress.finish(times.back());
 
-  facts2.out = out;
-  facts2.source = dir.string();
-  facts2.frames = static_cast<std::int64_t>(frames);
-  facts2.t0 = times.front();
-  facts2.t1 = times.back();
-  facts2.frameDt = frameDt;
-  facts2.modeFrequency = modeFrequency.value_or(0.0);
-  {
-    // The window the analysis took mode_frequency from, and the mode tracked over +-4 periods around each frame.
-    const auto from = io::readJsonNumber(dir / "analysis.json", "from");
-    const auto samples = io::readJsonNumber(dir / "analysis.json", "samples");
-    const auto interval = io::readJsonNumber(dir / "analysis.json", "sample_interval");
-    facts2.modeWindow = from && samples && interval
-                            ? fmt::format("analysis.json: the peak of vz_bed over t = {:.4g} .. {:.4g}", *from, *from + *samples * *interval)
-                            : "no analysis.json: the peak of the running spectrum of the whole series (or the chain model)";
-    const double f = modeFrequency.value_or(0.0);
-    if (f > 0.0 && series.time.size() >= 64) {
-      facts2.trackTimes = times;
-      facts2.trackFrequencies = analysis::peakTrack(series.vz, series.time, times, 4.0 / f, 4.0 / f, f / 1.6, 1.6 * f, f);
-      facts2.trackRule = fmt::format("the peak of vz_bed over +-4 periods around each frame, within a factor 1.6 of {:.4g}", f);
-    }
-  }
-  facts2.rangeRule = o.range ? "fixed (--range)"
-                             : fmt::format("envelope: {:.0f}th percentile of |value| per frame, maximised over +-{} frames",
-                                           100 * rangePercentile, window);
-  if (mode == render::ColourMode::ModeFilter) {
-    const auto [lo, hi] = std::minmax_element(centres.begin(), centres.end());
-    facts2.rangeRule += fmt::format("; values: vz band-passed (2nd order, forward-backward, zero phase) around the "
-                                    "mode tracked over +-4 periods ({:.4g} to {:.4g} sqrt(g/d)), bandwidth {:.2g} of it",
-                                    *lo, *hi, o.modeBand);
-  }
-  facts2.renderer = composer.description();
-  facts2.audio = audioNote(o, grainUnits);
-  facts2.panelWidth = composer.panelWidth();
-  writeSidecar(o, width, height, facts2);
+  video.out = out;
+  video.source = dir.string();
+  video.frames = static_cast<std::int64_t>(frames);
+  video.t0 = times.front();
+  video.t1 = times.back();
+  video.frameDt = frameDt;
+  video.modeFrequency = modeFrequency.value_or(0.0);
+  describeMode(dir, folder.series, video.modeFrequency, times, video);
+  video.rangeRule = colouring.rangeRule();
+  video.renderer = composer.description();
+  video.audio = audioNote(o, grainUnits);
+  video.panelWidth = composer.panelWidth();
+  writeSidecar(o, width, height, video);
   return 0;
 }
 
@@ -432,12 +479,17 @@ class PipelineObserver : public run::RunObserver {
   bool m_first = true;
 };
 
-int renderScene(const RenderOptions& o) {
-  int width = 0, height = 0;
-  parseSize(o, width, height);
-  render::parseCameraPreset(o.camera);  // a bad --camera fails before any work
-  const render::ColourMode mode = render::parseColourMode(o.colour);
-  scene::Scene s = scene::loadScene(scene::resolveScenePath(o.source));
+// The scene to simulate and render, checked before anything is written: one run (not a sweep) that writes
+// frames, into a folder (and a video) that hold no result unless --force.
+struct SceneVideo {
+  scene::Scene scene;
+  fs::path dir, out;
+};
+
+SceneVideo sceneVideo(const RenderOptions& o) {
+  SceneVideo v;
+  scene::Scene& s = v.scene;
+  s = scene::loadScene(scene::resolveScenePath(o.source));
   for (const auto& a : o.overrides) scene::applyOverride(s, a);
   scene::validate(s, "the scene after --set");
   if (o.threads > 0) s.threads = o.threads;
@@ -445,26 +497,131 @@ int renderScene(const RenderOptions& o) {
     throw render::RenderError("the scene '" + s.name + "' is a sweep: run it with booming run, then render each "
                               "point's folder");
   }
-  const fs::path dir = o.runDir.empty() ? fs::path("recordings") / s.name : o.runDir;
-  const fs::path out = o.output.empty() ? dir / "video.mp4" : o.output;
+  v.dir = o.runDir.empty() ? fs::path("recordings") / s.name : o.runDir;
+  v.out = o.output.empty() ? v.dir / "video.mp4" : o.output;
   std::vector<fs::path> existing;
   for (const auto& f : run::outputFiles()) {
-    if (fs::exists(dir / f)) existing.push_back(dir / f);
+    if (fs::exists(v.dir / f)) existing.push_back(v.dir / f);
   }
-  if (fs::exists(out)) existing.push_back(out);
+  if (fs::exists(v.out)) existing.push_back(v.out);
   if (!existing.empty() && !o.force) {
     throw render::RenderError(existing.front().string() + " exists: choose another folder with --run-dir (and -o), "
-                              "render the finished run with booming render " + dir.string() + ", or pass --force");
+                              "render the finished run with booming render " + v.dir.string() + ", or pass --force");
   }
   if (!(s.frameInterval > 0.0)) {
     throw render::RenderError("the scene '" + s.name + "' writes no frames: set output.frame_interval (e.g. --set "
                               "output.frame_interval=0.025, 8 or more frames per period of the mode)");
   }
+  return v;
+}
+
+// What the sidecar says of a video drawn beside its simulation.
+void describeLiveVideo(const RenderOptions& o, const SceneVideo& v, const std::vector<double>& frameTimes, double peak,
+                       VideoFacts& facts) {
+  const render::ColourMode mode = render::parseColourMode(o.colour);
+  facts.out = v.out;
+  facts.source = "scene " + v.scene.name + " (simulated and rendered in one pipeline)";
+  facts.frames = static_cast<std::int64_t>(frameTimes.size());
+  facts.t0 = frameTimes.front();
+  facts.t1 = frameTimes.back();
+  facts.frameDt = frameTimes.size() > 1 ? (facts.t1 - facts.t0) / static_cast<double>(frameTimes.size() - 1) : 0.0;
+  facts.modeFrequency = peak;
+  facts.modeWindow = "the panel's running spectrum of vz_bed over the whole record, at its last frame";
+  facts.trackTimes = frameTimes;
+  facts.trackRule = "the panel's running spectrum's peak at each frame (the series so far)";
+  facts.rangeRule = o.range ? "fixed (--range)"
+                            : fmt::format("live envelope: {:.0f}th percentile of |value| per frame, maximised over the "
+                                          "last 4 mode periods",
+                                          mode == render::ColourMode::ModeFilter ? 100 * kModePercentile : 100 * kPercentile);
+  if (mode == render::ColourMode::ModeFilter) {
+    facts.rangeRule += fmt::format("; values: vz band-passed (2nd order, causal) at the peak of the last 8 periods, "
+                                   "bandwidth {:.2g} of it", o.modeBand);
+  }
+}
+
+// The render thread's work: its own OSMesa context, composer and encoder; the first frame fixes the framing.
+// Draws every frame the queue hands it until the last, then finishes the video and fills `facts`; adds the
+// seconds it was busy to `busy`.
+void drawLive(FrameQueue& queue, const RenderOptions& o, const SceneVideo& v, int width, int height, VideoFacts& facts,
+              double& busy) {
+  const scene::Scene& s = v.scene;
+  const render::ColourMode mode = render::parseColourMode(o.colour);
+  LiveFrame first = queue.pop();
+  if (first.last) return;
+  const RunFacts runFacts = first.facts;
+  const std::vector<double> radius = first.radius;
+  const std::size_t n = radius.size();
+  double top = 1.0;
+  for (std::size_t i = 0; i < n; ++i) top = std::max(top, static_cast<double>(first.x[3 * i + 2]) + radius[i]);
+  FrameComposer composer(composerSetup(o, width, height, o.panel, first.box, top, s.kn, runFacts));
+  render::VideoSettings settings;
+  settings.width = width;
+  settings.height = height;
+  settings.fps = o.fps;
+  settings.lateAudio = o.audio;
+  render::VideoEncoder encoder(v.out, settings);
+
+  // Live versions of the offline rules (app/live_view.hpp).
+  const double frameDt = s.frameInterval;
+  Series series;
+  std::vector<double> frameTimes;
+  std::vector<float> values(n);
+  LiveColouring colouring(n, mode, o.modeBand, runFacts.chain, frameDt);
+  facts.rangeMin = 1e300;
+  double peak = 0.0;
+  for (LiveFrame f = std::move(first); !f.last; f = queue.pop()) {
+    const auto busyFrom = std::chrono::steady_clock::now();
+    series.time.insert(series.time.end(), f.rows.time.begin(), f.rows.time.end());
+    series.vz.insert(series.vz.end(), f.rows.vz.begin(), f.rows.vz.end());
+    series.ke.insert(series.ke.end(), f.rows.ke.begin(), f.rows.ke.end());
+    const bool needSpectra = o.panel || mode == render::ColourMode::ModeFilter;
+    const RunningSpectra spectra = needSpectra ? runningSpectra(series, series.time.size(), runFacts.chain) : RunningSpectra{};
+    if (spectra.peakVz > 0.0) peak = spectra.peakVz;
+    const double range = colouring.colour(f.time, f.x, f.v, f.fixed, series, peak, top, o.range.value_or(0.0), values);
+    const std::string& label = colouring.label();
+    facts.rangeMin = std::min(facts.rangeMin, range);
+    facts.rangeMax = std::max(facts.rangeMax, range);
+    encoder.addFrame(composer.draw(f.time, f.x, values, radius, f.fixed, range,
+                                   o.panel ? spectra : RunningSpectra{}, label).data());
+    frameTimes.push_back(f.time);
+    facts.trackFrequencies.push_back(peak);
+    busy += std::chrono::duration<double>(std::chrono::steady_clock::now() - busyFrom).count();
+  }
+  std::vector<float> soundtrack;
+  double grainUnits = 0.0;
+  if (o.audio) {
+    grainUnits = peak > 0.0 ? 4.0 / peak : 1.0;
+    soundtrack = sound::granularTrack(series.vz, series.time, frameTimes, o.fps,
+                                      sound::PhysicalScale{o.diameter, kGravity}, grainUnits, peak);
+  }
+  encoder.finish(o.audio ? &soundtrack : nullptr);
+  describeLiveVideo(o, v, frameTimes, peak, facts);
+  facts.renderer = composer.description();
+  facts.audio = audioNote(o, grainUnits);
+  facts.panelWidth = composer.panelWidth();
+}
+
+// Tells the render thread that no frame follows and waits for it.
+void endDrawing(FrameQueue& queue, std::thread& renderThread) {
+  LiveFrame end;
+  end.last = true;
+  queue.push(std::move(end));
+  renderThread.join();
+  if (auto e = queue.error()) std::rethrow_exception(e);
+}
+
+int renderScene(const RenderOptions& o) {
+  int width = 0, height = 0;
+  parseSize(o, width, height);
+  render::parseCameraPreset(o.camera);  // a bad --camera or --color fails before any work
+  render::parseColourMode(o.colour);
+  const SceneVideo v = sceneVideo(o);
+  const scene::Scene& s = v.scene;
   run::catchStopSignals();  // TERM, INT, HUP: the run checkpoints at its next chunk, the video is closed
   run::StageProgress progress;
-  run::Runner runner(s, dir, &progress);  // every parameter is checked before anything is written
-  fs::create_directories(dir);
-  for (const auto& f : run::outputFiles()) fs::remove(dir / f);
+  run::Runner runner(s, v.dir, &progress);  // every parameter is checked before anything is written
+  fs::create_directories(v.dir);
+  for (const auto& f : run::outputFiles()) fs::remove(v.dir / f);
 
   FrameQueue queue;
   PipelineObserver observer(queue, s);
@@ -475,80 +632,9 @@ int renderScene(const RenderOptions& o) {
   runner.setObserver(&observer, o.threads > 0 ? o.threads : std::min(static_cast<int>(s.threads), cores - 1));
   VideoFacts facts;
   double renderBusy = 0.0;
-
-  // The render thread: its own OSMesa context, composer and encoder. The first frame fixes the framing.
   std::thread renderThread([&] {
     try {
-      LiveFrame first = queue.pop();
-      if (first.last) return;
-      const RunFacts runFacts = first.facts;
-      const std::vector<double> radius = first.radius;
-      const std::size_t n = radius.size();
-      double top = 1.0;
-      for (std::size_t i = 0; i < n; ++i) top = std::max(top, static_cast<double>(first.x[3 * i + 2]) + radius[i]);
-      FrameComposer composer(composerSetup(o, width, height, o.panel, first.box, top, s.kn, runFacts));
-      render::VideoSettings settings;
-      settings.width = width;
-      settings.height = height;
-      settings.fps = o.fps;
-      settings.lateAudio = o.audio;
-      render::VideoEncoder encoder(out, settings);
-
-      // Live versions of the offline rules (app/live_view.hpp).
-      const double frameDt = s.frameInterval;
-      Series series;
-      std::vector<double> frameTimes;
-      std::vector<float> values(n);
-      LiveColouring colouring(n, mode, o.modeBand, runFacts.chain, frameDt);
-      facts.rangeMin = 1e300;
-      double peak = 0.0;
-      for (LiveFrame f = std::move(first); !f.last; f = queue.pop()) {
-        const auto busyFrom = std::chrono::steady_clock::now();
-        series.time.insert(series.time.end(), f.rows.time.begin(), f.rows.time.end());
-        series.vz.insert(series.vz.end(), f.rows.vz.begin(), f.rows.vz.end());
-        series.ke.insert(series.ke.end(), f.rows.ke.begin(), f.rows.ke.end());
-        const bool needSpectra = o.panel || mode == render::ColourMode::ModeFilter;
-        const RunningSpectra spectra = needSpectra ? runningSpectra(series, series.time.size(), runFacts.chain) : RunningSpectra{};
-        if (spectra.peakVz > 0.0) peak = spectra.peakVz;
-        const double range = colouring.colour(f.time, f.x, f.v, f.fixed, series, peak, top, o.range.value_or(0.0), values);
-        const std::string& label = colouring.label();
-        facts.rangeMin = std::min(facts.rangeMin, range);
-        facts.rangeMax = std::max(facts.rangeMax, range);
-        encoder.addFrame(composer.draw(f.time, f.x, values, radius, f.fixed, range,
-                                       o.panel ? spectra : RunningSpectra{}, label).data());
-        frameTimes.push_back(f.time);
-        facts.trackFrequencies.push_back(peak);
-        renderBusy += std::chrono::duration<double>(std::chrono::steady_clock::now() - busyFrom).count();
-      }
-      std::vector<float> soundtrack;
-      double grainUnits = 0.0;
-      if (o.audio) {
-        grainUnits = peak > 0.0 ? 4.0 / peak : 1.0;
-        soundtrack = sound::granularTrack(series.vz, series.time, frameTimes, o.fps,
-                                          sound::PhysicalScale{o.diameter, kGravity}, grainUnits, peak);
-      }
-      encoder.finish(o.audio ? &soundtrack : nullptr);
-      facts.out = out;
-      facts.source = "scene " + s.name + " (simulated and rendered in one pipeline)";
-      facts.frames = static_cast<std::int64_t>(frameTimes.size());
-      facts.t0 = frameTimes.front();
-      facts.t1 = frameTimes.back();
-      facts.frameDt = frameTimes.size() > 1 ? (facts.t1 - facts.t0) / static_cast<double>(frameTimes.size() - 1) : 0.0;
-      facts.modeFrequency = peak;
-      facts.modeWindow = "the panel's running spectrum of vz_bed over the whole record, at its last frame";
-      facts.trackTimes = frameTimes;
-      facts.trackRule = "the panel's running spectrum's peak at each frame (the series so far)";
-      facts.rangeRule = o.range ? "fixed (--range)"
-                                : fmt::format("live envelope: {:.0f}th percentile of |value| per frame, maximised over the "
-                                              "last 4 mode periods",
-                                              mode == render::ColourMode::ModeFilter ? 100 * kModePercentile : 100 * kPercentile);
-      if (mode == render::ColourMode::ModeFilter) {
-        facts.rangeRule += fmt::format("; values: vz band-passed (2nd order, causal) at the peak of the last 8 periods, "
-                                       "bandwidth {:.2g} of it", o.modeBand);
-      }
-      facts.renderer = composer.description();
-      facts.audio = audioNote(o, grainUnits);
-      facts.panelWidth = composer.panelWidth();
+      drawLive(queue, o, v, width, height, facts, renderBusy);
     } catch (...) {
       queue.fail(std::current_exception());
     }
@@ -557,11 +643,7 @@ int renderScene(const RenderOptions& o) {
   const auto started = std::chrono::steady_clock::now();
   try {
     const run::RunResult result = runner.run();
-    LiveFrame end;
-    end.last = true;
-    queue.push(std::move(end));
-    renderThread.join();
-    if (auto e = queue.error()) std::rethrow_exception(e);
+    endDrawing(queue, renderThread);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     double runStage = 0.0;
     for (const auto& st : result.stages) {
@@ -572,20 +654,16 @@ int renderScene(const RenderOptions& o) {
                facts.frames, renderBusy, runStage, wall);
   } catch (const run::Stopped& stop) {
     // The run saved its checkpoint: the frames drawn so far become a whole video (encoder finished, sidecar).
-    LiveFrame end;
-    end.last = true;
-    queue.push(std::move(end));
-    renderThread.join();
-    if (auto e = queue.error()) std::rethrow_exception(e);
+    endDrawing(queue, renderThread);
     std::string video = "; no frame was drawn yet, so no video was written";
     if (facts.frames > 0) {
       writeSidecar(o, width, height, facts);
       video = fmt::format("; the video of the {} frames drawn so far (t = {:.4g} to {:.4g}) is closed in {} with its .json",
-                          facts.frames, facts.t0, facts.t1, out.string());
+                          facts.frames, facts.t0, facts.t1, v.out.string());
     }
     throw run::Stopped(stop.signal, stop.saved + video,
-                       stop.resume + ", then the whole video: booming render " + dir.string() +
-                           (o.output.empty() ? std::string() : " -o " + out.string()) + " --force");
+                       stop.resume + ", then the whole video: booming render " + v.dir.string() +
+                           (o.output.empty() ? std::string() : " -o " + v.out.string()) + " --force");
   } catch (...) {
     if (renderThread.joinable()) {
       LiveFrame end;
