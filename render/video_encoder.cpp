@@ -1,6 +1,7 @@
 #include "video_encoder.hpp"
 
 #include "av_check.hpp"
+#include "av_error.hpp"
 
 #include <cerrno>
 #include <condition_variable>
@@ -19,19 +20,8 @@ extern "C" {
 
 namespace booming::render {
 
-std::string avError(int code) {
-  char text[AV_ERROR_MAX_STRING_SIZE] = {0};
-  av_strerror(code, text, sizeof text);
-  return text;
-}
-
 void checkAv(int code, const std::string& what) {
-  if (code >= 0) return;
-  int system = 0;
-  for (const int e : {ENOSPC, EDQUOT, EACCES, EPERM, EROFS, ENOENT, EIO}) {
-    if (code == AVERROR(e)) system = e;
-  }
-  throw EncodeError("libav: " + what + " failed: " + avError(code), system);
+  if (code < 0) throw EncodeError(av::failure(code, what), av::systemError(code));
 }
 
 struct VideoEncoder::State {

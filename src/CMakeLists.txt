@@ -85,6 +85,10 @@ if(BOOMING_BUILD_RENDER)
   target_link_libraries(booming_study_figures PUBLIC booming_study PRIVATE booming_ui fmt::fmt booming_options)
 endif()
 
+# libav's error codes in words (header only), for the two libraries that call libav: sound and render.
+add_library(booming_av INTERFACE)
+target_include_directories(booming_av INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/av)
+
 # Sonification: the bed's tone at the physical scale of a grain diameter (libswresample, libavformat).
 pkg_check_modules(SOUND_LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswresample)
 add_library(booming_sound
@@ -92,7 +96,7 @@ add_library(booming_sound
   sound/dsp.cpp
 )
 target_include_directories(booming_sound PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(booming_sound PRIVATE PkgConfig::SOUND_LIBAV booming_options)
+target_link_libraries(booming_sound PRIVATE PkgConfig::SOUND_LIBAV booming_av booming_options)
 
 if(BOOMING_BUILD_APP)
   find_package(CLI11 REQUIRED)

@@ -11,6 +11,8 @@ extern "C" {
 #include <algorithm>
 #include <cmath>
 
+#include "av_error.hpp"
+
 namespace booming::sound {
 
 namespace {
@@ -18,11 +20,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 void check(int code, const std::string& what) {
-  if (code < 0) {
-    char text[AV_ERROR_MAX_STRING_SIZE] = {0};
-    av_strerror(code, text, sizeof text);
-    throw SoundError("libav: " + what + " failed: " + text);
-  }
+  if (code < 0) throw SoundError(av::failure(code, what));
 }
 
 void normalise(std::vector<float>& s, float peak = 0.9f) {
