@@ -28,6 +28,16 @@ class OcclusionCuller {
     float nearDepth;  // eye depth of the sphere's nearest point, d
     std::uint32_t index;
   };
+  struct CellRange {
+    int i0, i1, j0, j1;  // the cells under a sphere, inclusive
+  };
+  // m_order: the spheres in front of the eye, nearest first; m_centres in view space; m_cell from a typical
+  // sphere's radius in pixels (py: proj(1, 1), h: the image's height).
+  void sortFrontToBack(const SphereBatch& spheres, const Eigen::Matrix4f& view, float py, float h);
+  // Whether every cell of `cells` holds a surface nearer than `limit` (cw: cells per row).
+  bool covered(const CellRange& cells, int cw, float limit) const;
+  // Draws the sphere (view-space centre c, radius r) into the cells' depths as an occluder.
+  void occlude(const Eigen::Vector3f& c, float r, const CellRange& cells, int cw, float px, float py, float w, float h);
   std::vector<Projected> m_order;
   std::vector<float> m_depth;    // coarse depth buffer: eye depth, d (+inf where nothing is drawn yet)
   std::vector<float> m_corners;  // a sphere's surface depth at the corners of its cells (scratch)
