@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <utility>
 
+#include "analysis/hertz.hpp"
 #include "render/colormap.hpp"
 #include "ui/figure.hpp"
 #include "ui/plot.hpp"
@@ -264,6 +267,39 @@ std::vector<fs::path> writeReportPlots(const fs::path& dir, const BedModeReport&
   modeShapeFigure(shape, r);
   written.push_back(shape);
   return written;
+}
+
+// The paper's Fig. 4: kn d/mg from the Hertz law against d, log-log, for nL = 10, 100, 500, 1000 (paper's
+// prefactor solid, sphere-sphere dashed by a thinner line), with the simulated range 2e4 - 2e6 shaded.
+void writeHertzFigure(const fs::path& path, const Material& material, double diameter) {
+  const std::vector<double> depths = {10.0, 100.0, 500.0, 1000.0};
+  const ImU32 colours[] = {IM_COL32(120, 190, 255, 255), IM_COL32(140, 230, 140, 255), IM_COL32(255, 190, 90, 255),
+                           IM_COL32(255, 110, 110, 255)};
+  std::vector<double> d;
+  for (double x = 1e-5; x <= 2e-3 * 1.0001; x *= std::pow(10.0, 0.02)) d.push_back(x);
+  ui::writeFigure(path, 960, 640, [&](ImVec2 size) {
+    ImDrawList* list = ImGui::GetForegroundDrawList();
+    ui::Plot plot(list, ImVec2(10, 10), ImVec2(size.x - 20, size.y - 20), ui::Axis{1e-5, 2e-3, true, "grain diameter d, m"},
+                  ui::Axis{1e3, 1e10, true, ""},
+                  "kn d / mg from the Hertz law (glass; paper's prefactor thick, sphere-sphere thin) against d");
+    // The paper's simulations: kn d/mg from 2e4 to 2e6.
+    const ImVec2 a = plot.toScreen(1e-5, 2e6), b = plot.toScreen(2e-3, 2e4);
+    list->AddRectFilled(a, b, IM_COL32(255, 255, 255, 28));
+    list->AddText(ImVec2(a.x + 6, b.y - ImGui::GetFontSize() - 4), IM_COL32(220, 220, 220, 255),
+                  "simulated in the paper: 2e4 to 2e6");
+    std::vector<std::pair<std::string, ImU32>> legend;
+    for (std::size_t k = 0; k < depths.size(); ++k) {
+      for (auto contact : {HertzContact::Paper, HertzContact::SphereSphere}) {
+        const double kk = hertzK(material, contact);
+        std::vector<double> kn;
+        for (double x : d) kn.push_back(hertzStiffness(kk, depths[k], x));
+        plot.line(d, kn, colours[k], contact == HertzContact::Paper ? 3.0f : 1.2f);
+      }
+      legend.push_back({fmt::format("nL = {:g}", depths[k]), colours[k]});
+    }
+    plot.marker(diameter, IM_COL32(230, 230, 230, 255), fmt::format("d = {:g} um", diameter * 1e6), true, 0.0f);
+    plot.legend(legend);
+  });
 }
 
 }  // namespace booming::analysis

@@ -29,4 +29,17 @@ double extrapolateFrequency(double frequency, double kn, double layers, double k
   return frequency * std::sqrt(knTarget / kn) * layers / layersTarget;
 }
 
+HertzEstimate hertzEstimate(const Material& material, HertzContact contact, double layers, double diameter, double dunes) {
+  HertzEstimate e;
+  e.k = hertzK(material, contact);
+  e.knStar = hertzStiffness(e.k, layers, diameter);
+  const double mass = material.density * kPi * std::pow(diameter, 3) / 6.0;
+  e.knNewtons = e.knStar * mass * material.gravity / diameter;
+  e.overlap = hertzOverlap(e.k, layers, diameter);
+  e.chainStar = std::sqrt(e.knStar) / (4.0 * layers);
+  e.chainHz = e.chainStar * std::sqrt(material.gravity / diameter);
+  e.softening = std::pow(e.chainHz / dunes, 2);
+  return e;
+}
+
 }  // namespace booming::analysis

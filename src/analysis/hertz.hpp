@@ -24,6 +24,19 @@ double hertzStiffness(double k, double layers, double diameter);
 // The overlap of a contact that carries nL grains, m.
 double hertzOverlap(double k, double layers, double diameter);
 
+// The numbers of the estimate for grains of diameter `diameter` (m) under nL layers, and the softening that would
+// bring the chain model to the singing dunes' `dunes` Hz.
+struct HertzEstimate {
+  double k = 0.0;          // K, m^(2/3)
+  double knStar = 0.0;     // kn d / mg
+  double knNewtons = 0.0;  // kn, N/m
+  double overlap = 0.0;    // m
+  double chainStar = 0.0;  // the chain model sqrt(kn*) / (4 nL), sqrt(g/d)
+  double chainHz = 0.0;    // the same, Hz
+  double softening = 0.0;  // kn / kn' that brings the chain frequency to `dunes`
+};
+HertzEstimate hertzEstimate(const Material& material, HertzContact contact, double layers, double diameter, double dunes);
+
 // f proportional to sqrt(kn) and to 1/nL (the chain model and the paper's measurements): a frequency
 // measured at (kn, nL) carried to (knTarget, layersTarget), in the same units.
 double extrapolateFrequency(double frequency, double kn, double layers, double knTarget, double layersTarget);

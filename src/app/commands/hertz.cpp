@@ -8,7 +8,6 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
-#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -17,8 +16,7 @@
 #include "app/commands/commands.hpp"
 
 #ifdef BOOMING_WITH_RENDER
-#include "ui/figure.hpp"
-#include "ui/plot.hpp"
+#include "analysis/figures.hpp"
 #endif
 
 namespace booming::app::commands {
@@ -35,65 +33,9 @@ struct HertzOptions {
   std::filesystem::path plot;  // the paper's Fig. 4 as PNG (empty: none)
 };
 
-constexpr double kPi = std::numbers::pi;
-
-struct Estimate {
-  double k = 0.0;           // m^(2/3)
-  double knStar = 0.0;      // kn d / mg
-  double knNewtons = 0.0;   // N/m
-  double overlap = 0.0;     // m
-  double chainStar = 0.0;   // sqrt(kn*) / (4 nL), sqrt(g/d)
-  double chainHz = 0.0;
-  double softening = 0.0;   // kn / kn' that brings the chain frequency to the dunes' frequency
-};
-
-Estimate estimate(const HertzOptions& o, analysis::HertzContact contact) {
-  Estimate e;
-  e.k = analysis::hertzK(o.material, contact);
-  e.knStar = analysis::hertzStiffness(e.k, o.layers, o.diameter);
-  const double mass = o.material.density * kPi * std::pow(o.diameter, 3) / 6.0;
-  e.knNewtons = e.knStar * mass * o.material.gravity / o.diameter;
-  e.overlap = analysis::hertzOverlap(e.k, o.layers, o.diameter);
-  e.chainStar = std::sqrt(e.knStar) / (4.0 * o.layers);
-  e.chainHz = e.chainStar * std::sqrt(o.material.gravity / o.diameter);
-  e.softening = std::pow(e.chainHz / o.dunes, 2);
-  return e;
+analysis::HertzEstimate estimate(const HertzOptions& o, analysis::HertzContact contact) {
+  return analysis::hertzEstimate(o.material, contact, o.layers, o.diameter, o.dunes);
 }
-
-#ifdef BOOMING_WITH_RENDER
-// The paper's Fig. 4: kn d/mg from the Hertz law against d, log-log, for nL = 10, 100, 500, 1000 (paper's
-// prefactor solid, sphere-sphere dashed by a thinner line), with the simulated range 2e4 - 2e6 shaded.
-void plotFigure(const HertzOptions& o) {
-  const std::vector<double> depths = {10.0, 100.0, 500.0, 1000.0};
-  const ImU32 colours[] = {IM_COL32(120, 190, 255, 255), IM_COL32(140, 230, 140, 255), IM_COL32(255, 190, 90, 255),
-                           IM_COL32(255, 110, 110, 255)};
-  std::vector<double> d;
-  for (double x = 1e-5; x <= 2e-3 * 1.0001; x *= std::pow(10.0, 0.02)) d.push_back(x);
-  ui::writeFigure(o.plot, 960, 640, [&](ImVec2 size) {
-    ImDrawList* list = ImGui::GetForegroundDrawList();
-    ui::Plot plot(list, ImVec2(10, 10), ImVec2(size.x - 20, size.y - 20), ui::Axis{1e-5, 2e-3, true, "grain diameter d, m"},
-                  ui::Axis{1e3, 1e10, true, ""},
-                  "kn d / mg from the Hertz law (glass; paper's prefactor thick, sphere-sphere thin) against d");
-    // The paper's simulations: kn d/mg from 2e4 to 2e6.
-    const ImVec2 a = plot.toScreen(1e-5, 2e6), b = plot.toScreen(2e-3, 2e4);
-    list->AddRectFilled(a, b, IM_COL32(255, 255, 255, 28));
-    list->AddText(ImVec2(a.x + 6, b.y - ImGui::GetFontSize() - 4), IM_COL32(220, 220, 220, 255),
-                  "simulated in the paper: 2e4 to 2e6");
-    std::vector<std::pair<std::string, ImU32>> legend;
-    for (std::size_t k = 0; k < depths.size(); ++k) {
-      for (auto contact : {analysis::HertzContact::Paper, analysis::HertzContact::SphereSphere}) {
-        const double kk = analysis::hertzK(o.material, contact);
-        std::vector<double> kn;
-        for (double x : d) kn.push_back(analysis::hertzStiffness(kk, depths[k], x));
-        plot.line(d, kn, colours[k], contact == analysis::HertzContact::Paper ? 3.0f : 1.2f);
-      }
-      legend.push_back({fmt::format("nL = {:g}", depths[k]), colours[k]});
-    }
-    plot.marker(o.diameter, IM_COL32(230, 230, 230, 255), fmt::format("d = {:g} um", o.diameter * 1e6), true, 0.0f);
-    plot.legend(legend);
-  });
-}
-#endif
 
 int hertzCommand(const HertzOptions& o) {
   if (!(o.diameter > 0.0) || !(o.layers > 0.0) || !(o.material.young > 0.0) || !(o.material.density > 0.0) ||
@@ -101,12 +43,12 @@ int hertzCommand(const HertzOptions& o) {
     throw std::invalid_argument("hertz: --diameter, --layers, --young, --density and --gravity must be positive and "
                                 "--poisson within (-1, 0.5)");
   }
-  const Estimate paper = estimate(o, analysis::HertzContact::Paper);
-  const Estimate spheres = estimate(o, analysis::HertzContact::SphereSphere);
-  const Estimate& chosen = o.contact == "sphere-sphere" ? spheres : paper;
+  const analysis::HertzEstimate paper = estimate(o, analysis::HertzContact::Paper);
+  const analysis::HertzEstimate spheres = estimate(o, analysis::HertzContact::SphereSphere);
+  const analysis::HertzEstimate& chosen = o.contact == "sphere-sphere" ? spheres : paper;
   const double unitHz = std::sqrt(o.material.gravity / o.diameter);
   if (o.json) {
-    const auto block = [](const Estimate& e) {
+    const auto block = [](const analysis::HertzEstimate& e) {
       return fmt::format("{{\"K\": {:.6g}, \"kn_star\": {:.6g}, \"kn_newtons_per_metre\": {:.6g}, \"overlap_m\": {:.6g}, "
                          "\"chain_frequency\": {:.6g}, \"chain_hz\": {:.6g}, \"softening_for_dunes\": {:.6g}}}",
                          e.k, e.knStar, e.knNewtons, e.overlap, e.chainStar, e.chainHz, e.softening);
@@ -138,7 +80,7 @@ int hertzCommand(const HertzOptions& o) {
   }
   if (!o.plot.empty()) {
 #ifdef BOOMING_WITH_RENDER
-    plotFigure(o);
+    analysis::writeHertzFigure(o.plot, o.material, o.diameter);
     if (!o.json) fmt::print("wrote {} (the paper's Fig. 4)\n", o.plot.string());
 #else
     throw std::invalid_argument("hertz --plot needs the renderer: build with BOOMING_BUILD_RENDER=ON");
