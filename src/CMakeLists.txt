@@ -53,6 +53,7 @@ add_library(booming_analysis
   analysis/hertz.cpp
   analysis/band_pass.cpp
   analysis/fit.cpp
+  analysis/spectrum_file.cpp
 )
 target_include_directories(booming_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(booming_analysis PUBLIC booming_io booming_scene PRIVATE PkgConfig::FFTW3 fmt::fmt booming_options)
@@ -79,10 +80,17 @@ if(MPI_C_FOUND)
 endif()
 
 if(BOOMING_BUILD_RENDER)
+  # The analysis' figures (plots drawn offscreen by the ui module).
+  add_library(booming_analysis_figures analysis/figures.cpp)
+  target_link_libraries(booming_analysis_figures PUBLIC booming_analysis PRIVATE booming_ui fmt::fmt booming_options)
   # The study's figures (plots drawn offscreen by the ui module).
   add_library(booming_study_figures study/figures.cpp)
   target_link_libraries(booming_study_figures PUBLIC booming_study PRIVATE booming_ui fmt::fmt booming_options)
 endif()
+
+# libav's error codes in words (header only), for the two libraries that call libav: sound and render.
+add_library(booming_av INTERFACE)
+target_include_directories(booming_av INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/av)
 
 # Sonification: the bed's tone at the physical scale of a grain diameter (libswresample, libavformat).
 pkg_check_modules(SOUND_LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswresample)
@@ -91,18 +99,26 @@ add_library(booming_sound
   sound/dsp.cpp
 )
 target_include_directories(booming_sound PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(booming_sound PRIVATE PkgConfig::SOUND_LIBAV booming_options)
+target_link_libraries(booming_sound PRIVATE PkgConfig::SOUND_LIBAV booming_av booming_options)
 
 if(BOOMING_BUILD_APP)
   find_package(CLI11 REQUIRED)
+  # main.cpp dispatches to the subcommands, one file each under app/commands/.
   add_executable(booming
     app/main.cpp
-    app/hertz_command.cpp
+    app/commands/run.cpp
+    app/commands/scene.cpp
+    app/commands/analyse.cpp
+    app/commands/sweep.cpp
+    app/commands/reproduce.cpp
+    app/commands/hertz.cpp
+    app/commands/sonify.cpp
+    app/commands/export.cpp
+    app/commands/run_data.cpp
     app/analysis_outputs.cpp
     app/sweep_command.cpp
     app/study.cpp
     app/reproduce_command.cpp
-    app/sonify_command.cpp
   )
   # Sweeps spread their points over MPI ranks when launched by mpirun (Open MPI from Debian).
   find_package(MPI COMPONENTS C)
@@ -111,8 +127,8 @@ if(BOOMING_BUILD_APP)
     target_compile_definitions(booming PRIVATE BOOMING_WITH_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
   endif()
   if(BOOMING_BUILD_RENDER)
-    target_sources(booming PRIVATE app/render_command.cpp)
-    target_link_libraries(booming PRIVATE booming_explore booming_render booming_ui booming_sound booming_study_figures)
+    target_sources(booming PRIVATE app/commands/render.cpp app/commands/explore.cpp)
+    target_link_libraries(booming PRIVATE booming_explore booming_render booming_ui booming_sound booming_analysis_figures booming_study_figures)
     target_compile_definitions(booming PRIVATE BOOMING_WITH_RENDER=1)
   endif()
   target_link_libraries(booming PRIVATE nlohmann_json::nlohmann_json booming_study booming_sound booming_analysis booming_run booming_core booming_io CLI11::CLI11 fmt::fmt booming_options)

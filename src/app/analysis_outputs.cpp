@@ -1,20 +1,10 @@
 #include "app/analysis_outputs.hpp"
 
-#include <numbers>
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cmath>
 
-#include "io/h5.hpp"
-#include "io/text_file.hpp"
 #include "study/detection.hpp"
-
-#ifdef BOOMING_WITH_RENDER
-#include "render/colormap.hpp"
-#include "ui/figure.hpp"
-#include "ui/plot.hpp"
-#endif
 
 namespace booming::app {
 
@@ -26,7 +16,8 @@ namespace fs = std::filesystem;
 // by the study's detection gate, and a peak that fails it is not called the mode.
 analysis::BedModeReport analyseWhereItRings(const fs::path& dir, const analysis::AnalysisWindow& window) {
   const bool given = window.from > 0.0 || window.afterStop || window.length;
-  analysis::BedModeReport r = analysis::analyseBed(dir, window);
+  const io::RunRecord run = io::loadRun(dir);
+  analysis::BedModeReport r = analysis::analyseBed(run, window);
   r.windowRule = given ? "as given" : "the whole record";
   if (!given && r.stopTime >= 0.0) {
     const double end = r.from + r.sampleInterval * static_cast<double>(r.samples);
@@ -34,7 +25,7 @@ analysis::BedModeReport analyseWhereItRings(const fs::path& dir, const analysis:
     if (end - (r.stopTime + 2.0) >= needed) {
       analysis::AnalysisWindow ringing;
       ringing.afterStop = 2.0;
-      r = analysis::analyseBed(dir, ringing);
+      r = analysis::analyseBed(run, ringing);
       r.windowRule = fmt::format("from 2 sqrt(d/g) after the bed came to rest at t = {:.2f} (where it rings by itself)", r.stopTime);
     } else {
       r.windowRule = fmt::format("the whole record: the bed came to rest at t = {:.2f}, and the {:.1f} sqrt(d/g) after it are too "
@@ -47,299 +38,5 @@ analysis::BedModeReport analyseWhereItRings(const fs::path& dir, const analysis:
   r.detection = d.why();
   return r;
 }
-
-void writeSpectrumFile(const fs::path& path, const analysis::BedModeReport& r) {
-  const fs::path temporary = path.string() + ".tmp";
-  try {
-    io::h5::File file(temporary, io::h5::Mode::Create);
-    io::h5::Handle spectra = io::h5::requireGroup(file.id(), "spectra");
-    io::h5::writeDataset(spectra.id(), "frequency", r.vzSpectrum.frequency);
-    io::h5::writeDataset(spectra.id(), "psd_vz_bed", r.vzSpectrum.power);
-    io::h5::writeDataset(spectra.id(), "psd_ke_translational", r.keSpectrum.power);
-    io::h5::writeDataset(spectra.id(), "coherence_bottom_top", r.coherenceSpectrum);
-    io::h5::writeAttribute(spectra.id(), "units", std::string("frequency sqrt(g/d); PSD (unit)^2 per sqrt(g/d); Welch, Hann, "
-                                                              "half overlap, linear detrend"));
-    io::h5::writeAttribute(spectra.id(), "segment", static_cast<std::int64_t>(r.segment));
-    io::h5::Handle gram = io::h5::requireGroup(file.id(), "spectrogram");
-    std::vector<double> times;
-    for (double t : r.vzSpectrogram.time) times.push_back(r.time.front() + t);
-    io::h5::writeDataset(gram.id(), "time", times);
-    io::h5::writeDataset(gram.id(), "frequency", r.vzSpectrogram.frequency);
-    io::h5::writeDataset(gram.id(), "psd_vz_bed", r.vzSpectrogram.power, r.vzSpectrogram.frequency.size());
-    io::h5::writeAttribute(gram.id(), "units", std::string("time sqrt(d/g) (segment centres); frequency sqrt(g/d); PSD "
-                                                           "(sqrt(gd))^2 per sqrt(g/d), one Hann segment each, rows = times"));
-    io::h5::writeAttribute(gram.id(), "segment", static_cast<std::int64_t>(r.segment));
-    io::h5::Handle window = io::h5::requireGroup(file.id(), "window");
-    io::h5::writeDataset(window.id(), "time", r.time);
-    io::h5::writeDataset(window.id(), "vz_bed", r.vz);
-    io::h5::writeDataset(window.id(), "ke_translational", r.ke);
-    io::h5::Handle shape = io::h5::requireGroup(file.id(), "mode_shape");
-    std::vector<double> z, amplitude, phase, coherence, quarter;
-    for (const auto& l : r.modeShape) {
-      z.push_back(l.z);
-      amplitude.push_back(l.amplitude);
-      phase.push_back(l.phase);
-      coherence.push_back(l.coherence);
-      quarter.push_back(l.quarterWave);
-    }
-    io::h5::writeDataset(shape.id(), "z", z);
-    io::h5::writeDataset(shape.id(), "amplitude", amplitude);
-    io::h5::writeDataset(shape.id(), "phase_deg", phase);
-    io::h5::writeDataset(shape.id(), "coherence", coherence);
-    io::h5::writeDataset(shape.id(), "quarter_wave", quarter);
-    io::h5::writeAttribute(shape.id(), "frequency", r.refinedFrequency);
-    io::h5::writeAttribute(shape.id(), "meaning", std::string("each layer's vz against the top layer's at the peak: "
-                                                               "|S_kt|/S_tt and arg S_kt (degrees)"));
-    file.close();  // a write the system refuses fails here, before the rename
-  } catch (...) {
-    std::error_code ignored;
-    fs::remove(temporary, ignored);
-    throw;
-  }
-  io::renameFile(temporary, path);
-}
-
-#ifdef BOOMING_WITH_RENDER
-namespace {
-
-constexpr ImU32 kVz = IM_COL32(120, 190, 255, 255);
-constexpr ImU32 kKe = IM_COL32(255, 190, 90, 255);
-constexpr ImU32 kPeak = IM_COL32(255, 90, 90, 255);
-constexpr ImU32 kChain = IM_COL32(160, 230, 140, 255);
-constexpr ImU32 kText = IM_COL32(235, 235, 235, 255);
-constexpr ImU32 kGrey = IM_COL32(170, 170, 170, 255);
-
-ui::Axis fitted(const std::vector<double>& v, std::size_t from, std::size_t to, const std::string& label) {
-  double lo = 1e300, hi = -1e300;
-  for (std::size_t i = from; i < to && i < v.size(); ++i) {
-    lo = std::min(lo, v[i]);
-    hi = std::max(hi, v[i]);
-  }
-  if (!(hi > lo)) hi = lo + 1.0;
-  const double pad = 0.05 * (hi - lo);
-  return ui::Axis{lo - pad, hi + pad, false, label};
-}
-
-ui::Axis powerAxis(const std::vector<double>& f, const std::vector<double>& p, double fmax, const std::string& label) {
-  double hi = 0.0;
-  for (std::size_t k = 1; k < f.size(); ++k) {
-    if (f[k] <= fmax) hi = std::max(hi, p[k]);
-  }
-  if (!(hi > 0.0)) hi = 1.0;
-  const double top = std::pow(10.0, std::ceil(std::log10(hi)));
-  return ui::Axis{top * 1e-7, top, true, label};
-}
-
-}  // namespace
-
-std::vector<fs::path> writeAnalysisPlots(const fs::path& dir, const analysis::BedModeReport& r) {
-  std::vector<fs::path> written;
-  // Kinetic energy against time, with an inset of 4 periods at the peak's largest swing.
-  const fs::path ke = dir / "ke_time.png";
-  ui::writeFigure(ke, 960, 540, [&](ImVec2 size) {
-    ImDrawList* list = ImGui::GetForegroundDrawList();
-    ui::Plot plot(list, ImVec2(10, 10), ImVec2(size.x - 20, size.y - 20),
-                  ui::Axis{r.time.front(), r.time.back(), false, "time, sqrt(d/g)"},
-                  fitted(r.ke, 0, r.ke.size(), ""), "kinetic energy per mobile grain (translational), m g d");
-    plot.line(r.time, r.ke, kKe, 1.5f);
-    // The inset: the 4 periods after the sample where |vz_bed| peaks.
-    const auto peak = static_cast<std::size_t>(
-        std::max_element(r.vz.begin(), r.vz.end(), [](double a, double b) { return std::abs(a) < std::abs(b); }) - r.vz.begin());
-    const double span = 4.0 / std::max(r.refinedFrequency, 1e-6);
-    std::size_t to = peak;
-    while (to < r.time.size() && r.time[to] < r.time[peak] + span) ++to;
-    const std::size_t from = peak;
-    if (to > from + 8) {
-      const ImVec2 at(size.x * 0.45f, size.y * 0.12f), inset(size.x * 0.5f, size.y * 0.45f);
-      list->AddRectFilled(at, ImVec2(at.x + inset.x, at.y + inset.y), IM_COL32(16, 17, 20, 255));
-      const std::vector<double> t(r.time.begin() + static_cast<std::ptrdiff_t>(from), r.time.begin() + static_cast<std::ptrdiff_t>(to));
-      const std::vector<double> e(r.ke.begin() + static_cast<std::ptrdiff_t>(from), r.ke.begin() + static_cast<std::ptrdiff_t>(to));
-      ui::Plot zoom(list, at, inset, ui::Axis{t.front(), t.back(), false, ""}, fitted(e, 0, e.size(), ""),
-                    fmt::format("zoom: 4 periods of f_v = {:.3f} from t = {:.2f}", r.refinedFrequency, t.front()));
-      zoom.line(t, e, kKe, 2.0f);
-    }
-  });
-  written.push_back(ke);
-
-  // Spectra of vz_bed and of the kinetic energy, peak and chain model marked.
-  const fs::path spectra = dir / "spectra.png";
-  const double fmax = std::max(2.5 * r.chainFrequency, 3.0 * r.refinedFrequency);
-  ui::writeFigure(spectra, 960, 720, [&](ImVec2 size) {
-    ImDrawList* list = ImGui::GetForegroundDrawList();
-    const float h = 0.5f * (size.y - 30);
-    ui::Plot a(list, ImVec2(10, 10), ImVec2(size.x - 20, h), ui::Axis{0.0, fmax, false, "frequency, sqrt(g/d)"},
-               powerAxis(r.vzSpectrum.frequency, r.vzSpectrum.power, fmax, ""),
-               fmt::format("PSD of the bed's mean vz: peak {:.3f} +- {:.3f}, {:.0f} x background, amplitude {:.3g} sqrt(gd)",
-                           r.refinedFrequency, r.frequencyUncertainty, r.peakRatio, r.amplitude));
-    a.line(r.vzSpectrum.frequency, r.vzSpectrum.power, kVz);
-    a.marker(r.refinedFrequency, kPeak, fmt::format("f_v {:.3f}", r.refinedFrequency), false, 0.0f);
-    a.marker(r.chainFrequency, kChain, fmt::format("chain sqrt(kn)/(4 nL) = {:.3f}", r.chainFrequency), true, 1.1f);
-    ui::Plot b(list, ImVec2(10, 20 + h), ImVec2(size.x - 20, h), ui::Axis{0.0, fmax, false, "frequency, sqrt(g/d)"},
-               powerAxis(r.keSpectrum.frequency, r.keSpectrum.power, fmax, ""),
-               fmt::format("PSD of the kinetic energy: peak {:.3f} +- {:.3f} = {:.2f} f_v (2 for a harmonic vibration about rest)",
-                           r.keFrequency, r.keFrequencyUncertainty, r.keOverVz));
-    b.line(r.keSpectrum.frequency, r.keSpectrum.power, kKe);
-    b.marker(r.keFrequency, kPeak, fmt::format("f_KE {:.3f}", r.keFrequency), false, 0.0f);
-    b.marker(2.0 * r.refinedFrequency, kText, "2 f_v", true, 1.1f);
-    b.marker(r.chainFrequency, kChain, "chain", true, 2.2f);
-  });
-  written.push_back(spectra);
-
-  // The spectrogram of vz_bed (log power, 4 decades), its ridge and the chain model: a drifting peak shows.
-  const analysis::Spectrogram& g = r.vzSpectrogram;
-  if (g.columns() >= 2) {
-    const fs::path gram = dir / "spectrogram.png";
-    ui::writeFigure(gram, 960, 540, [&](ImVec2 size) {
-      ImDrawList* list = ImGui::GetForegroundDrawList();
-      const double t0 = r.time.front() + g.time.front(), t1 = r.time.front() + g.time.back();
-      const double dtColumn = g.columns() > 1 ? (g.time[1] - g.time[0]) : 1.0;
-      std::size_t bins = 0;
-      while (bins < g.frequency.size() && g.frequency[bins] <= fmax) ++bins;
-      double top = 0.0;
-      for (std::size_t j = 0; j < g.columns(); ++j) {
-        for (std::size_t k = 1; k < bins; ++k) top = std::max(top, g.at(j, k));
-      }
-      // The colour bar at the right: each cell's power over the record's highest, over 4 decades.
-      ui::colourBar(list, ImVec2(size.x - 96, 70), ImVec2(22, size.y - 150), 1e-4, 1.0, true, "power / max", [](double f) {
-        const render::Rgba c = render::sequential(f, 1.0);
-        return IM_COL32(c[0], c[1], c[2], 255);
-      });
-      ui::Plot plot(list, ImVec2(10, 10), ImVec2(size.x - 126, size.y - 20),
-                    ui::Axis{t0 - 0.5 * dtColumn, t1 + 0.5 * dtColumn, false, "time, sqrt(d/g)"},
-                    ui::Axis{0.0, fmax, false, "frequency, sqrt(g/d)"},
-                    fmt::format("spectrogram of the bed's mean vz: {} segments of {} samples, every {} (log power, 4 decades)",
-                                g.columns(), r.segment, std::max<std::size_t>(1, r.segment / 4)));
-      std::vector<double> ridgeT, ridgeF;
-      for (std::size_t j = 0; j < g.columns(); ++j) {
-        const double t = r.time.front() + g.time[j];
-        std::size_t best = 1;
-        for (std::size_t k = 1; k < bins; ++k) {
-          const double f = g.frequency[k];
-          const double p = g.at(j, k);
-          const double shade = top > 0.0 && p > 0.0 ? std::clamp(1.0 + 0.25 * std::log10(p / top), 0.0, 1.0) : 0.0;
-          const render::Rgba c = render::sequential(shade, 1.0);
-          list->AddRectFilled(plot.toScreen(t - 0.5 * dtColumn, f + 0.5 * g.resolution),
-                              plot.toScreen(t + 0.5 * dtColumn, f - 0.5 * g.resolution), IM_COL32(c[0], c[1], c[2], 255));
-          if (f >= 0.1 * r.chainFrequency && (g.at(j, best) < p || g.frequency[best] < 0.1 * r.chainFrequency)) best = k;
-        }
-        ridgeT.push_back(t);
-        ridgeF.push_back(g.frequency[best]);
-      }
-      plot.line(ridgeT, ridgeF, kPeak, 2.0f);
-      plot.line({t0, t1}, {r.chainFrequency, r.chainFrequency}, kChain, 1.5f);
-      plot.legend({{"ridge", kPeak}, {fmt::format("chain {:.3f}", r.chainFrequency), kChain}});
-    });
-    written.push_back(gram);
-  }
-
-  // Depth profiles (time-averaged over the window): downslope velocity, solid fraction, granular temperature,
-  // and where the series has it the stress against the overburden and the bulk friction against tan theta.
-  if (r.profiles.size() >= 2) {
-    const fs::path prof = dir / "profiles.png";
-    const bool stress = r.stressBalance.measured;
-    ui::writeFigure(prof, stress ? 1400 : 960, 540, [&](ImVec2 size) {
-      ImDrawList* list = ImGui::GetForegroundDrawList();
-      std::vector<double> z, vx, phi, temperature, zz, xz, weight, shearWeight, friction, zFriction;
-      const double tanTheta = r.stressBalance.tanTheta();
-      for (const auto& l : r.profiles) {
-        z.push_back(l.z);
-        vx.push_back(l.vx);
-        phi.push_back(l.phi);
-        temperature.push_back(l.temperature);
-        zz.push_back(l.stressZz);
-        xz.push_back(-l.stressXz);
-        weight.push_back(l.overburden);
-        shearWeight.push_back(l.overburden * tanTheta);
-        if (l.z > r.baseHeight + 1.0 && l.z < r.surfaceHeight - 1.0 && l.stressZz > 0.0) {
-          friction.push_back(-l.stressXz / l.stressZz);
-          zFriction.push_back(l.z);
-        }
-      }
-      const int count = stress ? 5 : 3;
-      const float w = (size.x - 10.0f * static_cast<float>(count + 1)) / static_cast<float>(count);
-      const ui::Axis height{0.0, z.back() + 0.5, false, ""};
-      const struct {
-        const std::vector<double>* values;
-        const char* label;
-        const char* title;
-        ImU32 colour;
-      } panels[] = {{&vx, "vx, sqrt(gd)", "vx", kVz},
-                    {&phi, "solid fraction", "solid fraction", kChain},
-                    {&temperature, "T, g d", "temperature", kKe}};
-      for (int k = 0; k < 3; ++k) {
-        ui::Axis x = fitted(*panels[k].values, 0, z.size(), panels[k].label);
-        x.min = std::min(x.min, 0.0);
-        ui::Plot plot(list, ImVec2(10 + static_cast<float>(k) * (w + 10), 10), ImVec2(w, size.y - 20), x, height,
-                      fmt::format("{} against z (d)", panels[k].title));
-        plot.line(*panels[k].values, z, panels[k].colour, 2.0f);
-        for (std::size_t i = 0; i < z.size(); ++i) list->AddCircleFilled(plot.toScreen((*panels[k].values)[i], z[i]), 3.0f, panels[k].colour);
-      }
-      if (!stress) return;
-      // The stress beside the weight above (cos theta, and sin theta for the shear).
-      ui::Axis sx = fitted(weight, 0, z.size(), "m g / d^2");
-      sx.min = 0.0;
-      ui::Plot sp(list, ImVec2(10 + 3.0f * (w + 10), 10), ImVec2(w, size.y - 20), sx, height, "stress against z (d)");
-      sp.line(weight, z, kGrey, 1.5f);
-      sp.line(shearWeight, z, kGrey, 1.5f);
-      sp.line(zz, z, kChain, 2.0f);
-      sp.line(xz, z, kPeak, 2.0f);
-      sp.legend({{"s_zz", kChain}, {"-s_xz", kPeak}, {"weight", kGrey}});
-      const auto& b = r.stressBalance;
-      ui::Axis fx{std::max(0.0, tanTheta - 0.2), tanTheta + 0.2, false, "-s_xz/s_zz, grey tan"};
-      ui::Plot fp(list, ImVec2(10 + 4.0f * (w + 10), 10), ImVec2(w, size.y - 20), fx, height,
-                  fmt::format("bulk {:.3f}, tan theta {:.3f}", b.friction, tanTheta));
-      fp.line({tanTheta, tanTheta}, {0.0, z.back() + 0.5}, kGrey, 1.5f);
-      fp.line(friction, zFriction, kPeak, 2.0f);
-      for (std::size_t i = 0; i < zFriction.size(); ++i) list->AddCircleFilled(fp.toScreen(friction[i], zFriction[i]), 3.0f, kPeak);
-      fp.line({fx.min, fx.max}, {b.from, b.from}, kGrey, 1.0f);  // the bulk's ends
-      fp.line({fx.min, fx.max}, {b.to, b.to}, kGrey, 1.0f);
-    });
-    written.push_back(prof);
-  }
-
-  // Mode shape: amplitude and phase against height, the quarter wave beside; only for a detected mode (a
-  // peak that failed the detection gate has no shape to show).
-  const fs::path shape = dir / "mode_shape.png";
-  if (!r.detection.empty() && !r.detected) {
-    fs::remove(shape);
-    return written;
-  }
-  ui::writeFigure(shape, 960, 540, [&](ImVec2 size) {
-    ImDrawList* list = ImGui::GetForegroundDrawList();
-    std::vector<double> z, amplitude, phase, quarter, zFine, quarterFine;
-    for (const auto& l : r.modeShape) {
-      z.push_back(l.z);
-      amplitude.push_back(l.amplitude);
-      phase.push_back(l.phase);
-    }
-    const double zTop = r.modeShape.empty() ? 1.0 : r.modeShape.back().z;
-    const double height = r.surfaceHeight - r.baseHeight;
-    const double norm = std::sin(0.5 * std::numbers::pi * std::clamp((zTop - r.baseHeight) / height, 1e-6, 1.0));
-    for (double zz = r.baseHeight; zz <= r.surfaceHeight + 1e-9; zz += 0.05) {
-      zFine.push_back(zz);
-      quarterFine.push_back(std::sin(0.5 * std::numbers::pi * (zz - r.baseHeight) / height) / norm);
-    }
-    const float w = 0.5f * (size.x - 30);
-    // Height on the vertical axis, as in a bed.
-    ui::Plot a(list, ImVec2(10, 10), ImVec2(w, size.y - 20), ui::Axis{0.0, 1.15, false, "amplitude relative to the top layer"},
-               ui::Axis{0.0, r.surfaceHeight + 0.5, false, ""},
-               fmt::format("height z (d) against amplitude at f = {:.3f}", r.refinedFrequency));
-    a.line(quarterFine, zFine, kChain, 2.0f);
-    for (std::size_t k = 0; k < z.size(); ++k) {
-      const ImVec2 p = a.toScreen(amplitude[k], z[k]);
-      list->AddCircleFilled(p, 5.0f, kVz);
-    }
-    a.legend({{"measured (layers)", kVz}, {"sin(pi (z - base) / 2H)", kChain}});
-    ui::Plot b(list, ImVec2(20 + w, 10), ImVec2(w, size.y - 20), ui::Axis{-90.0, 90.0, false, "phase against the top layer, degrees"},
-               ui::Axis{0.0, r.surfaceHeight + 0.5, false, ""}, fmt::format("phase (0: in phase); amplitude {:.3f} r.m.s. off the quarter wave", r.modeShapeDeviation));
-    for (std::size_t k = 0; k < z.size(); ++k) list->AddCircleFilled(b.toScreen(phase[k], z[k]), 5.0f, kVz);
-    b.line({0.0, 0.0}, {0.0, r.surfaceHeight + 0.5}, kChain, 1.0f);
-  });
-  written.push_back(shape);
-  return written;
-}
-#else
-std::vector<fs::path> writeAnalysisPlots(const fs::path&, const analysis::BedModeReport&) { return {}; }
-#endif
 
 }  // namespace booming::app
