@@ -19,6 +19,8 @@ option(BOOMING_BUILD_BENCH "Build the benchmark drivers in bench/" ON)
 # x86-64-v4 adds AVX-512; "native" tunes for the build machine. See docs/build.md for the measurements.
 set(BOOMING_ARCH "x86-64-v3" CACHE STRING "Value of -march for all targets (x86-64, x86-64-v3, x86-64-v4, native)")
 set(BOOMING_SANITIZE "" CACHE STRING "Sanitizers for a checking build, e.g. address,undefined")
+# CI builds with warnings as errors (scripts/test), so a new warning fails there rather than piling up.
+option(BOOMING_WERROR "Treat compiler warnings as errors" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
@@ -34,6 +36,9 @@ add_library(booming_options INTERFACE)
 # results stay bit-reproducible and comparable with LAMMPS to round-off.
 target_compile_options(booming_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion-null
                                                  -march=${BOOMING_ARCH} -fno-math-errno -fno-trapping-math)
+if(BOOMING_WERROR)
+  target_compile_options(booming_options INTERFACE -Werror)
+endif()
 if(BOOMING_SANITIZE)
   target_compile_options(booming_options INTERFACE -fsanitize=${BOOMING_SANITIZE} -fno-omit-frame-pointer
                                                    -fno-sanitize-recover=all)

@@ -15,8 +15,7 @@ namespace booming::render {
 
 struct EncodeError : std::runtime_error {
   // `systemError`: the errno when the operating system refused (no space, no permission, ...), else 0.
-  explicit EncodeError(const std::string& message, int systemError = 0)
-      : std::runtime_error(message), systemError(systemError) {}
+  explicit EncodeError(const std::string& message, int error = 0) : std::runtime_error(message), systemError(error) {}
   int systemError = 0;
 };
 

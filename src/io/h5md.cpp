@@ -298,10 +298,6 @@ SavedState readStateFile(const fs::path& path) {
   h5::Handle boxGroup(H5Gopen2(file.id(), "particles/all/box", H5P_DEFAULT), H5Gclose, "opening the box");
   s.box = readBox(boxGroup.id(), path.string());
   requireFinite(std::vector<double>{s.box.lx, s.box.ly, s.box.lz}, "/particles/all/box/edges");
-  // A moving quantity: the one sample of its element, or (states written before 0.4) a plain dataset.
-  auto sample = [&](const std::string& name) {
-    return h5::readDoubles(all.id(), h5::exists(all.id(), name + "/value") ? name + "/value" : name);
-  };
   core::Particles& p = s.particles;
   p.id = h5::readIntegers(all.id(), "id", {0});
   const std::size_t n = p.id.size();

@@ -23,11 +23,11 @@ int stopExitCode(int signal);
 // A run stopped by a signal after its checkpoint was written: what was saved and the command that goes on
 // from it (the message joins them); the CLI prints it and exits with stopExitCode(signal).
 struct Stopped : std::runtime_error {
-  Stopped(int signal, const std::string& saved, const std::string& resume)
-      : std::runtime_error(resume.empty() ? saved : saved + ". Continue with: " + resume),
-        signal(signal),
-        saved(saved),
-        resume(resume) {}
+  Stopped(int signalNumber, const std::string& savedWhat, const std::string& resumeWith)
+      : std::runtime_error(resumeWith.empty() ? savedWhat : savedWhat + ". Continue with: " + resumeWith),
+        signal(signalNumber),
+        saved(savedWhat),
+        resume(resumeWith) {}
   int signal;
   std::string saved;
   std::string resume;

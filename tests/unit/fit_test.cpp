@@ -74,7 +74,9 @@ TEST(Tone, FrequencyWithinATenthOfABinAndAmplitudeWithinOnePercent) {
     EXPECT_NEAR(fit.amplitude, a, 0.01 * a) << variant;
     EXPECT_NEAR(fit.phase, 0.4, 0.05) << variant;
     // Band r.m.s. of a pure tone: a / sqrt(2).
-    if (variant == 0) EXPECT_NEAR(bandRms(s, 0.8 * f, 1.2 * f), a / std::sqrt(2.0), 0.02 * a);
+    if (variant == 0) {
+      EXPECT_NEAR(bandRms(s, 0.8 * f, 1.2 * f), a / std::sqrt(2.0), 0.02 * a);
+    }
   }
 }
 
