@@ -20,9 +20,11 @@ add_library(booming_io
   io/h5.cpp
   io/h5md.cpp
   io/text_file.cpp
+  io/json.cpp
 )
 target_include_directories(booming_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(booming_io PUBLIC booming_core HDF5::HDF5 PRIVATE ZLIB::ZLIB fmt::fmt booming_options)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(booming_io PUBLIC booming_core HDF5::HDF5 nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB fmt::fmt booming_options)
 
 # Scenes: TOML files with every key typed and documented.
 add_library(booming_scene

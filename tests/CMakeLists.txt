@@ -19,6 +19,7 @@ add_executable(booming_unit_tests
   unit/band_pass_test.cpp
   unit/fit_test.cpp
   unit/study_test.cpp
+  unit/json_test.cpp
 )
 target_link_libraries(booming_unit_tests PRIVATE booming_core booming_io booming_scene booming_analysis booming_sound booming_study
                                                  GTest::gtest_main

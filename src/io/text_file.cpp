@@ -4,11 +4,9 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <fstream>
-#include <regex>
-#include <sstream>
 
 #include "io/errors.hpp"
+#include "io/json.hpp"
 
 namespace booming::io {
 
@@ -61,14 +59,11 @@ void renameFile(const fs::path& from, const fs::path& to) {
 }
 
 std::optional<double> readJsonNumber(const std::filesystem::path& path, const std::string& key) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
-  std::smatch match;
-  if (std::regex_search(text, match, std::regex("\"" + key + "\": *([-0-9.eE+]+)"))) return std::stod(match[1]);
-  return std::nullopt;
+  const std::optional<Json> j = readJsonFile(path);
+  if (!j || !j->is_object()) return std::nullopt;
+  const auto it = j->find(key);
+  if (it == j->end() || !it->is_number()) return std::nullopt;
+  return it->get<double>();
 }
 
 }  // namespace booming::io

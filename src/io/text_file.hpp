@@ -1,6 +1,6 @@
 #pragma once
 // Small text outputs (summary.json, analysis.json, sidecars, XDMF): written under a temporary name and
-// renamed, so a failure never leaves a half file; and one number read back from our own JSON files. Also the
+// renamed, so a failure never leaves a half file; and one number read back from a JSON file (io/json.hpp). Also the
 // steps of an atomic replacement that other writers share (sync, rename), failing with io::SystemError.
 
 #include <filesystem>
@@ -21,8 +21,8 @@ void syncFolder(const std::filesystem::path& folder);
 // std::filesystem::rename, throwing io::SystemError.
 void renameFile(const std::filesystem::path& from, const std::filesystem::path& to);
 
-// The number after "key": in a JSON file written by booming (flat keys, one per line); nullopt when the
-// file or the key is missing.
+// The number of the top-level member `key` of a JSON file; nullopt when the file or the member is missing or
+// not a number (null: a NaN written). Throws io::FormatError when the file is not JSON.
 std::optional<double> readJsonNumber(const std::filesystem::path& path, const std::string& key);
 
 }  // namespace booming::io
