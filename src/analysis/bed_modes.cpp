@@ -12,6 +12,7 @@
 #include "analysis/spectrum.hpp"
 #include "core/protocol.hpp"
 #include "io/h5md.hpp"
+#include "io/json.hpp"
 #include "scene/scene.hpp"
 
 namespace booming::analysis {
@@ -19,53 +20,82 @@ namespace booming::analysis {
 namespace fs = std::filesystem;
 
 std::string BedModeReport::json() const {
-  std::string shape;
+  using io::fixed, io::significant;
+  io::Json j;
+  j["from"] = io::number(from);
+  j["samples"] = samples;
+  j["sample_interval"] = significant(sampleInterval, 6);
+  j["segment"] = segment;
+  j["resolution"] = significant(resolution, 6);
+  j["layers"] = fixed(layers, 4);
+  j["kn"] = io::number(kn);
+  j["chain_frequency"] = significant(chainFrequency, 6);
+  j["stop_time"] = io::number(stopTime);
+  j["peak_frequency"] = significant(peakFrequency, 6);
+  j["refined_frequency"] = significant(refinedFrequency, 6);
+  j["peak_over_chain"] = fixed(chainFrequency > 0 ? refinedFrequency / chainFrequency : 0.0, 4);
+  j["peak_ratio"] = significant(peakRatio, 4);
+  j["coherence_bottom_top"] = fixed(coherence, 4);
+  j["bottom_layer"] = bottomLayer;
+  j["top_layer"] = topLayer;
+  if (!detection.empty()) {
+    j["window_rule"] = windowRule;
+    j["mode_detected"] = detected;
+    j["detection"] = detection;
+  }
+  j["frequency_uncertainty"] = significant(frequencyUncertainty, 3);
+  j["amplitude"] = significant(amplitude, 6);
+  j["band_rms"] = significant(bandRms, 6);
+  j["amplitude_used"] = "amplitude (least-squares sinusoid of vz_bed at refined_frequency), sqrt(g d)";
+  j["ke_frequency"] = significant(keFrequency, 6);
+  j["ke_frequency_uncertainty"] = significant(keFrequencyUncertainty, 3);
+  j["ke_amplitude"] = significant(keAmplitude, 6);
+  j["ke_over_vz_frequency"] = fixed(keOverVz, 4);
+  j["ke_prominence_at_f_v"] = significant(keProminenceAtFv, 4);
+  j["ke_prominence_at_2f_v"] = significant(keProminenceAt2Fv, 4);
+  j["base_height"] = significant(baseHeight, 4);
+  j["surface_height"] = significant(surfaceHeight, 4);
+  j["mode_shape_deviation"] = significant(modeShapeDeviation, 4);
+  io::Json shape = io::Json::array();
   for (const Layer& l : modeShape) {
-    shape += fmt::format("{}\n    {{\"z\": {:.4g}, \"amplitude\": {:.4g}, \"phase_deg\": {:.4g}, \"coherence\": {:.4g}, "
-                         "\"quarter_wave\": {:.4g}}}",
-                         shape.empty() ? "" : ",", l.z, l.amplitude, l.phase, l.coherence, l.quarterWave);
+    shape.push_back({{"z", significant(l.z, 4)},
+                     {"amplitude", significant(l.amplitude, 4)},
+                     {"phase_deg", significant(l.phase, 4)},
+                     {"coherence", significant(l.coherence, 4)},
+                     {"quarter_wave", significant(l.quarterWave, 4)}});
   }
-  std::string profile;
-  for (const Profile& l : profiles) {
-    const auto number = [](double v) { return std::isfinite(v) ? fmt::format("{:.5g}", v) : std::string("null"); };
-    profile += fmt::format("{}\n    {{\"z\": {:.4g}, \"vx\": {:.5g}, \"phi\": {:.4g}, \"temperature\": {:.5g}, "
-                           "\"stress_xx\": {}, \"stress_yy\": {}, \"stress_zz\": {}, \"stress_xz\": {}, \"overburden\": {}}}",
-                           profile.empty() ? "" : ",", l.z, l.vx, l.phi, l.temperature, number(l.stressXx), number(l.stressYy),
-                           number(l.stressZz), number(l.stressXz), number(l.overburden));
-  }
+  j["mode_shape"] = std::move(shape);
   const StressBalance& b = stressBalance;
-  const auto value = [](double v) { return std::isfinite(v) ? fmt::format("{:.5f}", v) : std::string("null"); };
-  const std::string balance =
-      b.measured ? fmt::format("{{\"theta_deg\": {:.6g}, \"tan_theta\": {:.5f}, \"bulk_from\": {:.3g}, \"bulk_to\": {:.3g}, "
-                               "\"bins\": {}, \"friction\": {}, \"friction_spread\": {}, \"friction_slope\": {}, "
-                               "\"stress_zz_over_overburden\": {}, \"weight_spread\": {}, \"meaning\": \"friction = "
-                               "-stress_xz / stress_zz over the bulk's bins (tan theta in a steady uniform flow); stresses in "
-                               "m g / d^2, compressive positive\"}}",
-                               b.theta, b.tanTheta(), b.from, b.to, b.bins, value(b.friction),
-                               value(b.frictionSpread), value(b.frictionSlope), value(b.weightRatio), value(b.weightSpread))
-                 : std::string("null");
-  // The mode shape's list is closed here; the profiles' list by the format below.
-  shape += "\n  ],\n  \"stress_balance\": " + balance + ",\n  \"profiles\": [" + profile;
-  const std::string more = fmt::format(
-      "  \"frequency_uncertainty\": {:.3g},\n  \"amplitude\": {:.6g},\n  \"band_rms\": {:.6g},\n"
-      "  \"amplitude_used\": \"amplitude (least-squares sinusoid of vz_bed at refined_frequency), sqrt(g d)\",\n"
-      "  \"ke_frequency\": {:.6g},\n  \"ke_frequency_uncertainty\": {:.3g},\n  \"ke_amplitude\": {:.6g},\n"
-      "  \"ke_over_vz_frequency\": {:.4f},\n  \"ke_prominence_at_f_v\": {:.4g},\n  \"ke_prominence_at_2f_v\": {:.4g},\n  \"base_height\": {:.4g},\n  \"surface_height\": {:.4g},\n"
-      "  \"mode_shape_deviation\": {:.4g},\n  \"mode_shape\": [{}\n  ],\n",
-      frequencyUncertainty, amplitude, bandRms, keFrequency, keFrequencyUncertainty, keAmplitude, keOverVz,
-      keProminenceAtFv, keProminenceAt2Fv, baseHeight,
-      surfaceHeight, modeShapeDeviation, shape);
-  return fmt::format(
-      "{{\n  \"from\": {},\n  \"samples\": {},\n  \"sample_interval\": {:.6g},\n  \"segment\": {},\n"
-      "  \"resolution\": {:.6g},\n  \"layers\": {:.4f},\n  \"kn\": {},\n  \"chain_frequency\": {:.6g},\n"
-      "  \"stop_time\": {},\n  \"peak_frequency\": {:.6g},\n  \"refined_frequency\": {:.6g},\n"
-      "  \"peak_over_chain\": {:.4f},\n  \"peak_ratio\": {:.4g},\n"
-      "  \"coherence_bottom_top\": {:.4f},\n  \"bottom_layer\": {},\n  \"top_layer\": {},\n{}{}"
-      "  \"units\": \"frequencies in cycles per sqrt(d/g), velocities sqrt(g d), energies m g d per grain, heights d\"\n}}\n",
-      from, samples, sampleInterval, segment, resolution, layers, kn, chainFrequency, stopTime, peakFrequency,
-      refinedFrequency, chainFrequency > 0 ? refinedFrequency / chainFrequency : 0.0, peakRatio, coherence, bottomLayer,
-      topLayer, detection.empty() ? std::string() : fmt::format("  \"window_rule\": \"{}\",\n  \"mode_detected\": {},\n  \"detection\": \"{}\",\n", windowRule, detected, detection),
-      more);
+  j["stress_balance"] = nullptr;
+  if (b.measured) {
+    j["stress_balance"] = {{"theta_deg", significant(b.theta, 6)},
+                           {"tan_theta", fixed(b.tanTheta(), 5)},
+                           {"bulk_from", significant(b.from, 3)},
+                           {"bulk_to", significant(b.to, 3)},
+                           {"bins", b.bins},
+                           {"friction", fixed(b.friction, 5)},
+                           {"friction_spread", fixed(b.frictionSpread, 5)},
+                           {"friction_slope", fixed(b.frictionSlope, 5)},
+                           {"stress_zz_over_overburden", fixed(b.weightRatio, 5)},
+                           {"weight_spread", fixed(b.weightSpread, 5)},
+                           {"meaning", "friction = -stress_xz / stress_zz over the bulk's bins (tan theta in a steady "
+                                       "uniform flow); stresses in m g / d^2, compressive positive"}};
+  }
+  io::Json profile = io::Json::array();
+  for (const Profile& l : profiles) {
+    profile.push_back({{"z", significant(l.z, 4)},
+                       {"vx", significant(l.vx, 5)},
+                       {"phi", significant(l.phi, 4)},
+                       {"temperature", significant(l.temperature, 5)},
+                       {"stress_xx", significant(l.stressXx, 5)},
+                       {"stress_yy", significant(l.stressYy, 5)},
+                       {"stress_zz", significant(l.stressZz, 5)},
+                       {"stress_xz", significant(l.stressXz, 5)},
+                       {"overburden", significant(l.overburden, 5)}});
+  }
+  j["profiles"] = std::move(profile);
+  j["units"] = "frequencies in cycles per sqrt(d/g), velocities sqrt(g d), energies m g d per grain, heights d";
+  return io::jsonText(j);
 }
 
 namespace {

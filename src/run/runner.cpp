@@ -19,6 +19,7 @@
 #include "core/protocol.hpp"
 #include "io/errors.hpp"
 #include "io/h5md.hpp"
+#include "io/json.hpp"
 #include "io/lammps_data.hpp"
 #include "io/text_file.hpp"
 #include "run/stop_request.hpp"
@@ -37,25 +38,6 @@ constexpr double kFlushSeconds = 2.0;   // wall time between series.h5 flushes
 std::string nextStage(const std::string& stage) {
   const auto it = std::find(kStages.begin(), kStages.end(), stage);
   return it == kStages.end() || it + 1 == kStages.end() ? "done" : *(it + 1);
-}
-
-std::string jsonEscape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          out += fmt::format("\\u{:04x}", static_cast<int>(c));
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out;
 }
 
 // start.jitter: every mobile grain moved by a uniform random displacement in [-j, j]^3 (scene.seed), so that
@@ -592,38 +574,49 @@ struct Runner::Impl {
   }
 
   void writeSummary(const RunResult& r) const {
-    std::string stages;
+    io::Json stages = io::Json::array();
     double grainSteps = 0.0;
     for (const auto& s : r.stages) {
       const double gs = static_cast<double>(s.steps) * static_cast<double>(s.grains);
       grainSteps += gs;
-      stages += fmt::format(
-          "{}    {{\"name\": \"{}\", \"steps\": {}, \"simulated_time\": {}, \"wall_seconds\": {:.3f}, "
-          "\"grain_steps_per_second\": {:.4e}, \"kn\": {}, \"dt\": {}, \"energy_residual\": {}, \"energy_throughput\": {}}}",
-          stages.empty() ? "" : ",\n", s.name, s.steps, s.simulatedTime, s.wallSeconds,
-          s.wallSeconds > 0 ? gs / s.wallSeconds : 0.0, s.kn, s.dt,
-          std::isfinite(s.energyResidual) ? fmt::format("{:.3e}", s.energyResidual) : "null",
-          std::isfinite(s.energyThroughput) ? fmt::format("{:.6g}", s.energyThroughput) : "null");
+      stages.push_back({{"name", s.name},
+                        {"steps", s.steps},
+                        {"simulated_time", io::number(s.simulatedTime)},
+                        {"wall_seconds", io::fixed(s.wallSeconds, 3)},
+                        {"grain_steps_per_second", io::significant(s.wallSeconds > 0 ? gs / s.wallSeconds : 0.0, 5)},
+                        {"kn", io::number(s.kn)},
+                        {"dt", io::number(s.dt)},
+                        {"energy_residual", io::significant(s.energyResidual, 4)},
+                        {"energy_throughput", io::significant(s.energyThroughput, 6)}});
     }
-    std::string outputs;
+    io::Json outputs = io::Json::array();
     for (const auto& f : outputFiles()) {
-      if (f == "summary.json" || fs::exists(out / f)) outputs += fmt::format("{}\"{}\"", outputs.empty() ? "" : ", ", f);
+      if (f == "summary.json" || fs::exists(out / f)) outputs.push_back(f);
     }
-    const std::string text = fmt::format(
-        "{{\n  \"scene_name\": \"{}\",\n  \"grains\": {},\n  \"mobile\": {},\n  \"layers\": {:.4f},\n"
-        "  \"final_theta_deg\": {},\n  \"kn\": {},\n  \"chain_mode_frequency\": {:.6f},\n"
-        "  \"bed_surface\": {:.4f},\n  \"bed_surface_over_layers\": {:.4f},\n"
-        "  \"sample_interval\": {:.6g},\n  \"samples\": {},\n  \"frames\": {},\n  \"steps\": {},\n"
-        "  \"time\": {},\n  \"threads\": {},\n  \"rebuilds\": {},\n  \"wall_seconds\": {:.3f},\n"
-        "  \"grain_steps_per_second\": {:.4e},\n  \"stages\": [\n{}\n  ],\n  \"outputs\": [{}],\n"
-        "  \"units\": {{\"length\": \"d\", \"time\": \"sqrt(d/g)\", \"mass\": \"m\", \"stiffness\": \"mg/d\"}},\n"
-        "  \"scene\": \"{}\"\n}}\n",
-        jsonEscape(scene.name), r.grains, r.mobile, r.layers, scene.finalTheta(), scene.kn, r.chainFrequency,
-        observerSurface, r.layers > 0 ? observerSurface / r.layers : 0.0,
-        r.sampleInterval, r.samples, r.frames, engine->stepCount(), engine->time(), scene.threads, r.rebuilds,
-        r.wallSeconds, r.wallSeconds > 0 ? grainSteps / r.wallSeconds : 0.0, stages, outputs,
-        jsonEscape(scene::toToml(scene)));
-    io::writeTextAtomically(out / "summary.json", text);
+    io::Json j;
+    j["scene_name"] = scene.name;
+    j["grains"] = r.grains;
+    j["mobile"] = r.mobile;
+    j["layers"] = io::fixed(r.layers, 4);
+    j["final_theta_deg"] = io::number(scene.finalTheta());
+    j["kn"] = io::number(scene.kn);
+    j["chain_mode_frequency"] = io::fixed(r.chainFrequency, 6);
+    j["bed_surface"] = io::fixed(observerSurface, 4);
+    j["bed_surface_over_layers"] = io::fixed(r.layers > 0 ? observerSurface / r.layers : 0.0, 4);
+    j["sample_interval"] = io::significant(r.sampleInterval, 6);
+    j["samples"] = r.samples;
+    j["frames"] = r.frames;
+    j["steps"] = engine->stepCount();
+    j["time"] = io::number(engine->time());
+    j["threads"] = scene.threads;
+    j["rebuilds"] = r.rebuilds;
+    j["wall_seconds"] = io::fixed(r.wallSeconds, 3);
+    j["grain_steps_per_second"] = io::significant(r.wallSeconds > 0 ? grainSteps / r.wallSeconds : 0.0, 5);
+    j["stages"] = std::move(stages);
+    j["outputs"] = std::move(outputs);
+    j["units"] = {{"length", "d"}, {"time", "sqrt(d/g)"}, {"mass", "m"}, {"stiffness", "mg/d"}};
+    j["scene"] = scene::toToml(scene);
+    io::writeJsonAtomically(out / "summary.json", j);
   }
 };
 

@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 
+#include "analysis/bed_modes.hpp"
 #include "io/errors.hpp"
 #include "io/json.hpp"
 #include "io/text_file.hpp"
@@ -87,4 +88,19 @@ TEST(Json, AFileThatIsNotJsonIsAFormatErrorNamingIt) {
   } catch (const io::FormatError& e) {
     EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
   }
+}
+
+TEST(Json, AnAnalysisWithNaNsIsValidJsonWithNulls) {
+  analysis::BedModeReport r;
+  r.stopTime = std::nan("");
+  r.peakRatio = std::numeric_limits<double>::infinity();
+  r.windowRule = "after \"stop\" \\ rule";
+  r.detection = "not detected";
+  const io::Json j = io::Json::parse(r.json());
+  EXPECT_TRUE(j["stop_time"].is_null());
+  EXPECT_TRUE(j["peak_ratio"].is_null());
+  EXPECT_EQ(j["window_rule"], r.windowRule);
+  EXPECT_EQ(j["mode_detected"], false);
+  EXPECT_TRUE(j["stress_balance"].is_null());
+  EXPECT_EQ(j.begin().key(), "from");
 }
