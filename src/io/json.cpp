@@ -11,18 +11,36 @@
 
 namespace booming::io {
 
-Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+namespace {
 
-// Through the decimal text and back: the double nearest to what printf prints, which nlohmann then writes
-// with the fewest digits that read back as it (the printed ones, less trailing zeros).
+// A number as fmt printed it: an integer when the text is one (as "{}" and "{:g}" print whole numbers), else
+// the double nearest to the text, which nlohmann writes with the fewest digits that read back as it (the
+// printed ones, less trailing zeros). So a reader sees the value and the type it saw before.
+Json fromText(const std::string& text) {
+  if (text.find_first_of(".eEn") == std::string::npos) return std::strtoll(text.c_str(), nullptr, 10);
+  return std::strtod(text.c_str(), nullptr);
+}
+
+}  // namespace
+
+Json number(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  return fromText(fmt::format("{}", v));
+}
+
 Json significant(double v, int digits) {
   if (!std::isfinite(v)) return nullptr;
-  return std::strtod(fmt::format("{:.{}g}", v, digits).c_str(), nullptr);
+  return fromText(fmt::format("{:.{}g}", v, digits));
 }
 
 Json fixed(double v, int decimals) {
   if (!std::isfinite(v)) return nullptr;
-  return std::strtod(fmt::format("{:.{}f}", v, decimals).c_str(), nullptr);
+  return fromText(fmt::format("{:.{}f}", v, decimals));
+}
+
+Json scientific(double v, int decimals) {
+  if (!std::isfinite(v)) return nullptr;
+  return std::strtod(fmt::format("{:.{}e}", v, decimals).c_str(), nullptr);
 }
 
 std::string jsonText(const Json& j) { return j.dump(2) + "\n"; }

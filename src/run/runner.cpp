@@ -583,10 +583,10 @@ struct Runner::Impl {
                         {"steps", s.steps},
                         {"simulated_time", io::number(s.simulatedTime)},
                         {"wall_seconds", io::fixed(s.wallSeconds, 3)},
-                        {"grain_steps_per_second", io::significant(s.wallSeconds > 0 ? gs / s.wallSeconds : 0.0, 5)},
+                        {"grain_steps_per_second", io::scientific(s.wallSeconds > 0 ? gs / s.wallSeconds : 0.0, 4)},
                         {"kn", io::number(s.kn)},
                         {"dt", io::number(s.dt)},
-                        {"energy_residual", io::significant(s.energyResidual, 4)},
+                        {"energy_residual", io::scientific(s.energyResidual, 3)},
                         {"energy_throughput", io::significant(s.energyThroughput, 6)}});
     }
     io::Json outputs = io::Json::array();
@@ -611,7 +611,7 @@ struct Runner::Impl {
     j["threads"] = scene.threads;
     j["rebuilds"] = r.rebuilds;
     j["wall_seconds"] = io::fixed(r.wallSeconds, 3);
-    j["grain_steps_per_second"] = io::significant(r.wallSeconds > 0 ? grainSteps / r.wallSeconds : 0.0, 5);
+    j["grain_steps_per_second"] = io::scientific(r.wallSeconds > 0 ? grainSteps / r.wallSeconds : 0.0, 4);
     j["stages"] = std::move(stages);
     j["outputs"] = std::move(outputs);
     j["units"] = {{"length", "d"}, {"time", "sqrt(d/g)"}, {"mass", "m"}, {"stiffness", "mg/d"}};

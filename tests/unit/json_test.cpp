@@ -61,6 +61,13 @@ TEST(Json, NumbersKeepTheStatedPrecision) {
   EXPECT_EQ(io::significant(0.000123456789, 6).dump(), "0.000123457");
   EXPECT_EQ(io::significant(1234567.0, 5).get<double>(), 1234600.0);
   EXPECT_EQ(io::number(0.1).dump(), "0.1");
+  // Whole numbers stay integers where fmt printed them so ("{}", "{:g}"), reals where it did not.
+  EXPECT_EQ(io::number(200000.0).dump(), "200000");
+  EXPECT_EQ(io::significant(20000.0, 6).dump(), "20000");
+  EXPECT_EQ(io::fixed(10.0, 4).dump(), "10.0");
+  EXPECT_EQ(io::scientific(306500.0, 4).dump(), "306500.0");
+  EXPECT_EQ(io::scientific(4.6314e-05, 3).dump(), "4.631e-05");
+  EXPECT_EQ(io::number(1e20).dump(), "1e+20");
 }
 
 TEST(Json, MembersKeepTheOrderTheyAreWrittenInOnePerLine) {
