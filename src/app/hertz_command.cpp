@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "io/json.hpp"
+
 #ifdef BOOMING_WITH_RENDER
 #include "ui/figure.hpp"
 #include "ui/plot.hpp"
@@ -90,16 +92,29 @@ int hertzCommand(const HertzOptions& o) {
   const double unitHz = std::sqrt(o.material.gravity / o.diameter);
   if (o.json) {
     const auto block = [](const Estimate& e) {
-      return fmt::format("{{\"K\": {:.6g}, \"kn_star\": {:.6g}, \"kn_newtons_per_metre\": {:.6g}, \"overlap_m\": {:.6g}, "
-                         "\"chain_frequency\": {:.6g}, \"chain_hz\": {:.6g}, \"softening_for_dunes\": {:.6g}}}",
-                         e.k, e.knStar, e.knNewtons, e.overlap, e.chainStar, e.chainHz, e.softening);
+      using io::significant;
+      return io::Json{{"K", significant(e.k, 6)},
+                      {"kn_star", significant(e.knStar, 6)},
+                      {"kn_newtons_per_metre", significant(e.knNewtons, 6)},
+                      {"overlap_m", significant(e.overlap, 6)},
+                      {"chain_frequency", significant(e.chainStar, 6)},
+                      {"chain_hz", significant(e.chainHz, 6)},
+                      {"softening_for_dunes", significant(e.softening, 6)}};
     };
-    fmt::print("{{\n  \"diameter_m\": {:g},\n  \"layers\": {:g},\n  \"young_pa\": {:g},\n  \"poisson\": {:g},\n"
-               "  \"density\": {:g},\n  \"gravity\": {:g},\n  \"sqrt_g_over_d_hz\": {:.6g},\n  \"dunes_hz\": {:g},\n"
-               "  \"contact\": \"{}\",\n  \"paper\": {},\n  \"sphere_sphere\": {},\n"
-               "  \"units\": \"K m^(2/3); kn_star = kn d/(m g); chain frequency sqrt(kn*)/(4 nL) in sqrt(g/d)\"\n}}\n",
-               o.diameter, o.layers, o.material.young, o.material.poisson, o.material.density, o.material.gravity,
-               unitHz, o.dunes, o.contact, block(paper), block(spheres));
+    io::Json j;
+    j["diameter_m"] = io::significant(o.diameter, 6);
+    j["layers"] = io::significant(o.layers, 6);
+    j["young_pa"] = io::significant(o.material.young, 6);
+    j["poisson"] = io::significant(o.material.poisson, 6);
+    j["density"] = io::significant(o.material.density, 6);
+    j["gravity"] = io::significant(o.material.gravity, 6);
+    j["sqrt_g_over_d_hz"] = io::significant(unitHz, 6);
+    j["dunes_hz"] = io::significant(o.dunes, 6);
+    j["contact"] = o.contact;
+    j["paper"] = block(paper);
+    j["sphere_sphere"] = block(spheres);
+    j["units"] = "K m^(2/3); kn_star = kn d/(m g); chain frequency sqrt(kn*)/(4 nL) in sqrt(g/d)";
+    fmt::print("{}", io::jsonText(j));
   } else {
     fmt::print("Hertz estimate for glass-like grains: E = {:g} Pa, nu = {:g}, rho = {:g} kg/m^3, g = {:g} m/s^2\n",
                o.material.young, o.material.poisson, o.material.density, o.material.gravity);

@@ -17,6 +17,7 @@
 #include "run/progress.hpp"
 #include "core/protocol.hpp"
 #include "io/h5md.hpp"
+#include "io/json.hpp"
 #include "io/text_file.hpp"
 #include "render/camera.hpp"
 #include "render/colormap.hpp"
@@ -69,10 +70,10 @@ struct VideoFacts {
 };
 
 // At most ~120 evenly spread entries of a track, as a JSON array.
-std::string jsonArray(const std::vector<double>& v, std::size_t stride) {
-  std::string out = "[";
-  for (std::size_t k = 0; k < v.size(); k += stride) out += fmt::format("{}{:.5g}", k ? ", " : "", v[k]);
-  return out + "]";
+io::Json jsonArray(const std::vector<double>& v, std::size_t stride) {
+  io::Json out = io::Json::array();
+  for (std::size_t k = 0; k < v.size(); k += stride) out.push_back(io::significant(v[k], 5));
+  return out;
 }
 
 void writeSidecar(const RenderOptions& o, int width, int height, const VideoFacts& v) {
@@ -80,23 +81,32 @@ void writeSidecar(const RenderOptions& o, int width, int height, const VideoFact
   const render::ColourMode mode = render::parseColourMode(o.colour);
   const fs::path sidecar = fs::path(v.out).replace_extension(".json");
   const std::size_t stride = std::max<std::size_t>(1, (v.trackTimes.size() + 119) / 120);
-  io::writeTextAtomically(sidecar, fmt::format(
-        "{{\n  \"video\": \"{}\",\n  \"source\": \"{}\",\n  \"frames\": {},\n  \"fps\": {},\n  \"size\": [{}, {}],\n"
-        "  \"view_columns\": [{}, {}],\n"
-        "  \"simulated_time\": [{}, {}],\n  \"simulated_time_per_frame\": {:.6g},\n"
-        "  \"simulated_time_per_video_second\": {:.6g},\n  \"mode_frequency\": {},\n  \"mode_frequency_window\": \"{}\",\n"
-        "  \"tracked_mode\": {{\"rule\": \"{}\", \"time\": {}, \"frequency\": {}}},\n"
-        "  \"frames_per_mode_period\": {:.3f},\n  \"camera\": \"{}\",\n  \"colour\": \"{}\",\n"
-        "  \"colour_range\": [{:.6g}, {:.6g}],\n  \"colour_scale\": \"{}\",\n  \"colour_map\": \"{}\",\n"
-        "  \"renderer\": \"{}\",\n"
-        "  \"audio\": \"{}\",\n"
-        "  \"units\": \"time sqrt(d/g), velocity sqrt(g d), frequency sqrt(g/d)\"\n}}\n",
-        v.out.filename().string(), v.source, v.frames, o.fps, width, height, v.panelWidth, width, v.t0, v.t1, v.frameDt,
-        v.frameDt * o.fps, v.modeFrequency, v.modeWindow, v.trackRule, jsonArray(v.trackTimes, stride),
-        jsonArray(v.trackFrequencies, stride), framesPerPeriod, o.camera, o.colour, v.rangeMin, v.rangeMax, v.rangeRule,
-        render::isSigned(mode) ? "diverging: blue -range, white 0, red +range; fixed grains gray"
-                               : "sequential: dark blue 0 to yellow range; fixed grains gray",
-        v.renderer, v.audio));
+  io::Json j;
+  j["video"] = v.out.filename().string();
+  j["source"] = v.source;
+  j["frames"] = v.frames;
+  j["fps"] = o.fps;
+  j["size"] = {width, height};
+  j["view_columns"] = {v.panelWidth, width};
+  j["simulated_time"] = {io::number(v.t0), io::number(v.t1)};
+  j["simulated_time_per_frame"] = io::significant(v.frameDt, 6);
+  j["simulated_time_per_video_second"] = io::significant(v.frameDt * o.fps, 6);
+  j["mode_frequency"] = io::number(v.modeFrequency);
+  j["mode_frequency_window"] = v.modeWindow;
+  j["tracked_mode"] = {{"rule", v.trackRule},
+                       {"time", jsonArray(v.trackTimes, stride)},
+                       {"frequency", jsonArray(v.trackFrequencies, stride)}};
+  j["frames_per_mode_period"] = io::fixed(framesPerPeriod, 3);
+  j["camera"] = o.camera;
+  j["colour"] = o.colour;
+  j["colour_range"] = {io::significant(v.rangeMin, 6), io::significant(v.rangeMax, 6)};
+  j["colour_scale"] = v.rangeRule;
+  j["colour_map"] = render::isSigned(mode) ? "diverging: blue -range, white 0, red +range; fixed grains gray"
+                                           : "sequential: dark blue 0 to yellow range; fixed grains gray";
+  j["renderer"] = v.renderer;
+  j["audio"] = v.audio;
+  j["units"] = "time sqrt(d/g), velocity sqrt(g d), frequency sqrt(g/d)";
+  io::writeJsonAtomically(sidecar, j);
   fmt::print("wrote {} ({} frames at {} fps, {:.4g} sqrt(d/g) per video second) and {}\n", v.out.string(), v.frames,
              o.fps, v.frameDt * o.fps, sidecar.filename().string());
 }

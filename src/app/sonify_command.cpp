@@ -11,6 +11,7 @@
 #include "app/analysis_outputs.hpp"
 #include "core/protocol.hpp"
 #include "io/h5md.hpp"
+#include "io/json.hpp"
 #include "io/text_file.hpp"
 #include "scene/scene.hpp"
 #include "sound/sonify.hpp"
@@ -30,24 +31,16 @@ namespace {
 constexpr double kNear = 1.4;  // "near the tone": within this factor of it
 
 // A clip before it is written: its samples, the frequency it is meant to sound at, and what the sidecar says
-// of how it was made (JSON members, each line "  \"key\": value,\n").
+// of how it was made (JSON members, in order).
 struct Clip {
   std::vector<float> samples;
   double tone = 0.0;  // Hz
-  std::string details;
+  io::Json details;
   std::optional<sound::LoudnessNormalisation> loudness;  // audify normalises its own
 };
 
-std::string jsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
-std::string jsonNumber(std::optional<double> v) { return v ? fmt::format("{:.4f}", *v) : "null"; }
+// A loudness in LUFS to 4 decimals, or null (none measured: a silent clip).
+io::Json lufs(std::optional<double> v) { return v ? io::fixed(*v, 4) : io::Json(nullptr); }
 
 // The record where the bed rings (or as told), played at the physical scale.
 Clip audifyClip(const SonifyOptions& o, const sound::PhysicalScale& scale) {
@@ -79,23 +72,30 @@ Clip audifyClip(const SonifyOptions& o, const sound::PhysicalScale& scale) {
                         "0.6 periods that best continues the last one; no loop, so no seam repeats",
                         a.stretch, 1e3 * a.grainSeconds)
           : "none: the record is at least as long as the clip, which plays its start";
-  clip.details = fmt::format(
-      "  \"hypothesis\": \"none: the simulated bed itself, heard at the physical scale of d\",\n"
-      "  \"observable\": \"{}\",\n"
-      "  \"window\": {{\"from\": {:.6g}, \"to\": {:.6g}, \"samples\": {}, \"rule\": {}}},\n"
-      "  \"tone_from\": \"the window's {} at {:.6g} sqrt(g/d){}\",\n"
-      "  \"mode_detected\": {},\n  \"detection\": {},\n"
-      "  \"record_seconds\": {:.6g},\n  \"source_rate_hz\": {},\n"
-      "  \"high_pass\": {{\"cutoff_hz\": {:.6g}, \"of_tone\": {:.4g}, \"filter\": \"fourth-order Butterworth run forward and "
-      "backward (zero phase): gain 1 / (1 + (fc / f)^8), -6 dB at the cutoff, -80 dB a decade below it\"}},\n"
-      "  \"detrend\": \"linear, over the window (a stopping flow is not a sound)\",\n"
-      "  \"extension\": \"{}\",\n  \"stretch\": {:.6g},\n  \"grain_seconds\": {:.6g},\n"
-      "  \"fade_seconds\": [{:g}, {:g}],\n",
-      o.observable, r.time.front(), r.time.back(), values.size(), jsonString(r.windowRule),
-      energy ? "kinetic energy's peak" : "mean vertical velocity's peak", simulatedTone,
-      energy ? " (twice the mode for a vibration about rest)" : "", r.detected ? "true" : "false",
-      jsonString(r.detection), a.recordSeconds, a.sourceRate, a.highPassHz, options.highPass, extension, a.stretch,
-      a.grainSeconds, options.fadeIn, options.fadeOut);
+  using io::significant;
+  io::Json& d = clip.details;
+  d["hypothesis"] = "none: the simulated bed itself, heard at the physical scale of d";
+  d["observable"] = o.observable;
+  d["window"] = {{"from", significant(r.time.front(), 6)},
+                 {"to", significant(r.time.back(), 6)},
+                 {"samples", values.size()},
+                 {"rule", r.windowRule}};
+  d["tone_from"] = fmt::format("the window's {} at {:.6g} sqrt(g/d){}",
+                               energy ? "kinetic energy's peak" : "mean vertical velocity's peak", simulatedTone,
+                               energy ? " (twice the mode for a vibration about rest)" : "");
+  d["mode_detected"] = r.detected;
+  d["detection"] = r.detection;
+  d["record_seconds"] = significant(a.recordSeconds, 6);
+  d["source_rate_hz"] = a.sourceRate;
+  d["high_pass"] = {{"cutoff_hz", significant(a.highPassHz, 6)},
+                    {"of_tone", significant(options.highPass, 4)},
+                    {"filter", "fourth-order Butterworth run forward and backward (zero phase): gain 1 / (1 + (fc / "
+                               "f)^8), -6 dB at the cutoff, -80 dB a decade below it"}};
+  d["detrend"] = "linear, over the window (a stopping flow is not a sound)";
+  d["extension"] = extension;
+  d["stretch"] = significant(a.stretch, 6);
+  d["grain_seconds"] = significant(a.grainSeconds, 6);
+  d["fade_seconds"] = {significant(options.fadeIn, 6), significant(options.fadeOut, 6)};
   return clip;
 }
 
@@ -116,7 +116,7 @@ Clip synthClip(const SonifyOptions& o, const sound::PhysicalScale& scale) {
   }
   std::sort(maxima.begin(), maxima.end(), [&](std::size_t a, std::size_t b) { return s.power[a] > s.power[b]; });
   std::vector<sound::Partial> partials;
-  std::string list;
+  io::Json list = io::Json::array();
   for (std::size_t m = 0; m < maxima.size() && partials.size() < 3; ++m) {
     const std::size_t k = maxima[m];
     if (s.power[k] < 0.1 * s.power[maxima[0]]) break;
@@ -126,15 +126,17 @@ Clip synthClip(const SonifyOptions& o, const sound::PhysicalScale& scale) {
     const double width = 0.5 * (s.frequency[hi] - s.frequency[lo]);
     const double f = m == 0 ? mode.refinedFrequency : s.frequency[k];
     partials.push_back({scale.hertz(f), std::sqrt(s.power[k] / s.power[maxima[0]]), scale.hertz(width)});
-    list += fmt::format("{}{{\"hz\": {:.6g}, \"amplitude\": {:.4g}, \"width_hz\": {:.4g}}}", list.empty() ? "" : ", ",
-                        partials.back().frequency, partials.back().amplitude, partials.back().width);
+    list.push_back({{"hz", io::significant(partials.back().frequency, 6)},
+                    {"amplitude", io::significant(partials.back().amplitude, 4)},
+                    {"width_hz", io::significant(partials.back().width, 4)}});
   }
   if (partials.empty()) partials.push_back({scale.hertz(mode.refinedFrequency), 1.0, 0.0});
   clip.samples = sound::synthesise(partials, o.duration);
   clip.tone = partials.front().frequency;
-  clip.details = fmt::format("  \"hypothesis\": \"none: the simulated bed's spectral peaks, resynthesised at the physical "
-                        "scale of d\",\n  \"partials\": [{}],\n  \"partials_hz\": [{:.6g}],\n  \"from_frequency\": {:.6g},\n", list,
-                        partials.front().frequency, mode.refinedFrequency);
+  clip.details["hypothesis"] = "none: the simulated bed's spectral peaks, resynthesised at the physical scale of d";
+  clip.details["partials"] = std::move(list);
+  clip.details["partials_hz"] = {io::significant(partials.front().frequency, 6)};
+  clip.details["from_frequency"] = io::significant(mode.refinedFrequency, 6);
   return clip;
 }
 
@@ -182,14 +184,20 @@ Clip extrapolateClip(const SonifyOptions& o, const sound::PhysicalScale& scale) 
   }
   clip.samples = sound::synthesise({{scale.hertz(target), 1.0}}, o.duration);
   clip.tone = scale.hertz(target);
-  clip.details = fmt::format(
-      "  \"hypothesis\": \"{} at nL = {:g} layers, d = {:g} m\",\n  \"measured_frequency\": {:.6g},\n"
-      "  \"measured_law\": \"{}\",\n  \"measured_kn\": {:g},\n  \"measured_layers\": {:.4g},\n  \"target_kn\": {:.6g},\n"
-      "  \"target_layers\": {:g},\n  \"hertz_K\": {:.6g},\n  \"hertz_overlap_m\": {:.4g},\n"
-      "  \"target_frequency\": {:.6g},\n  \"partials_hz\": [{:.6g}],\n"
-      "  \"law\": \"{}\",\n",
-      hypothesis, o.layers, o.diameter, mode.refinedFrequency, simulated.law, mode.kn, mode.layers, knTarget, o.layers, k,
-      analysis::hertzOverlap(k, o.layers, o.diameter), target, scale.hertz(target), law);
+  using io::significant;
+  io::Json& d = clip.details;
+  d["hypothesis"] = fmt::format("{} at nL = {:g} layers, d = {:g} m", hypothesis, o.layers, o.diameter);
+  d["measured_frequency"] = significant(mode.refinedFrequency, 6);
+  d["measured_law"] = simulated.law;
+  d["measured_kn"] = significant(mode.kn, 6);
+  d["measured_layers"] = significant(mode.layers, 4);
+  d["target_kn"] = significant(knTarget, 6);
+  d["target_layers"] = significant(o.layers, 6);
+  d["hertz_K"] = significant(k, 6);
+  d["hertz_overlap_m"] = significant(analysis::hertzOverlap(k, o.layers, o.diameter), 4);
+  d["target_frequency"] = significant(target, 6);
+  d["partials_hz"] = {significant(scale.hertz(target), 6)};
+  d["law"] = law;
   fmt::print("extrapolated: {} at nL = {:g}: {:.3f} sqrt(g/d) = {:.1f} Hz (measured {:.3f} at kn = {:g}, nL = {:.2f})\n",
              hypothesis, o.layers, target, scale.hertz(target), mode.refinedFrequency, mode.kn, mode.layers);
   return clip;
@@ -277,32 +285,40 @@ int sonifyCommand(const SonifyOptions& o) {
 #endif
   const std::optional<double> modeFrequency = io::readJsonNumber(o.dir / "analysis.json", "refined_frequency");
   const double seconds = static_cast<double>(clip.samples.size()) / sound::kSampleRate;
-  io::writeTextAtomically(
-      sidecar,
-      fmt::format(
-          "{{\n  \"audio\": \"{}\",\n  \"mode\": \"{}\",\n  \"diameter_m\": {},\n  \"gravity\": {},\n"
-          "  \"tau_seconds\": {:.6g},\n  \"hz_per_sqrt_g_over_d\": {:.6g},\n{}"
-          "  \"mode_frequency_hz\": {:.6g},\n  \"tone_hz\": {:.6g},\n"
-          "  \"power_share_near_tone\": {:.4f},\n  \"power_share_near_tone_band_hz\": [{:.6g}, {:.6g}],\n"
-          "  \"power_share_below_100hz\": {:.4f},\n"
-          "  \"power_shares\": \"of the clip's power (Welch, Hann segments of up to 16384 samples, not detrended): within a "
-          "factor {:g} of the tone, and below 100 Hz\",\n"
-          "  \"loudness\": {{\"target_lufs\": {:g}, \"measured_lufs\": {}, \"at_peak_ceiling_lufs\": {}, "
-          "\"sample_peak\": {:.4f}, \"peak_limited\": {}, \"method\": \"ITU-R BS.1770-4 integrated loudness (K-weighting, "
-          "400 ms blocks, 75% overlap, gates at -70 LUFS and -10 LU), our own code; the gain kept the sample peak at or "
-          "below {:g} (-1 dBFS)\"}},\n"
-          "  \"spectrogram\": {},\n"
-          "  \"sample_rate\": {},\n  \"seconds\": {:.6f},\n"
-          "  \"mapping\": \"a simulated frequency f* sounds at f* sqrt(g/d) Hz\"\n}}\n",
-          out.filename().string(), o.mode, o.diameter, o.gravity, scale.tau(), 1.0 / scale.tau(), clip.details,
-          modeFrequency ? scale.hertz(*modeFrequency) : 0.0, clip.tone, shares.nearTone, clip.tone / kNear,
-          clip.tone * kNear, shares.below100, kNear, l.target, jsonNumber(l.after), jsonNumber(l.atCeiling), l.peak,
-          l.peakLimited ? "true" : "false", sound::kPeakCeiling, picture.empty() ? "null" : jsonString(picture),
-          sound::kSampleRate, seconds));
+  io::Json j;
+  j["audio"] = out.filename().string();
+  j["mode"] = o.mode;
+  j["diameter_m"] = io::number(o.diameter);
+  j["gravity"] = io::number(o.gravity);
+  j["tau_seconds"] = io::significant(scale.tau(), 6);
+  j["hz_per_sqrt_g_over_d"] = io::significant(1.0 / scale.tau(), 6);
+  for (const auto& [key, value] : clip.details.items()) j[key] = value;
+  j["mode_frequency_hz"] = io::significant(modeFrequency ? scale.hertz(*modeFrequency) : 0.0, 6);
+  j["tone_hz"] = io::significant(clip.tone, 6);
+  j["power_share_near_tone"] = io::fixed(shares.nearTone, 4);
+  j["power_share_near_tone_band_hz"] = {io::significant(clip.tone / kNear, 6), io::significant(clip.tone * kNear, 6)};
+  j["power_share_below_100hz"] = io::fixed(shares.below100, 4);
+  j["power_shares"] = fmt::format("of the clip's power (Welch, Hann segments of up to 16384 samples, not detrended): "
+                                  "within a factor {:g} of the tone, and below 100 Hz",
+                                  kNear);
+  j["loudness"] = {{"target_lufs", io::significant(l.target, 6)},
+                   {"measured_lufs", lufs(l.after)},
+                   {"at_peak_ceiling_lufs", lufs(l.atCeiling)},
+                   {"sample_peak", io::fixed(l.peak, 4)},
+                   {"peak_limited", l.peakLimited},
+                   {"method", fmt::format("ITU-R BS.1770-4 integrated loudness (K-weighting, 400 ms blocks, 75% overlap, "
+                                          "gates at -70 LUFS and -10 LU), our own code; the gain kept the sample peak at "
+                                          "or below {:g} (-1 dBFS)",
+                                          sound::kPeakCeiling)}};
+  j["spectrogram"] = picture.empty() ? io::Json(nullptr) : io::Json(picture);
+  j["sample_rate"] = sound::kSampleRate;
+  j["seconds"] = io::fixed(seconds, 6);
+  j["mapping"] = "a simulated frequency f* sounds at f* sqrt(g/d) Hz";
+  io::writeJsonAtomically(sidecar, j);
   fmt::print("wrote {} ({:.2f} s, {} at d = {:g} m: 1 sqrt(g/d) = {:.1f} Hz; the tone at {:.0f} Hz holds {:.0f}% of the "
              "power within x{:g}, {:.1f}% lies below 100 Hz; {} LUFS) and {}{}\n",
              out.string(), seconds, o.mode, o.diameter, 1.0 / scale.tau(), clip.tone, 100.0 * shares.nearTone, kNear,
-             100.0 * shares.below100, jsonNumber(l.after), sidecar.filename().string(),
+             100.0 * shares.below100, l.after ? fmt::format("{:.4f}", *l.after) : "null", sidecar.filename().string(),
              picture.empty() ? "" : ", " + picture);
   return 0;
 }
