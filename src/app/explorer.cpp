@@ -27,6 +27,7 @@
 #include "run/progress.hpp"
 #include "run/stop_request.hpp"
 #include "backends/imgui_impl_sdl.h"
+#include "io/json.hpp"
 #include "io/text_file.hpp"
 #include "render/jpeg.hpp"
 #include "render/png.hpp"
@@ -55,21 +56,6 @@ constexpr render::ColourMode kColourModes[] = {render::ColourMode::VerticalVeloc
 constexpr const char* kPresetNames[] = {"side", "oblique", "top"};
 
 double seconds(Clock::time_point from) { return std::chrono::duration<double>(Clock::now() - from).count(); }
-
-std::string jsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      out += fmt::format("\\u{:04x}", static_cast<unsigned>(static_cast<unsigned char>(c)));
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
 
 // The camera: a preset's framing, orbited about the vertical, raised about the view's horizontal axis,
 // zoomed and panned (in fractions of the distance to the target).
@@ -374,33 +360,53 @@ class Explorer {
     return total > 0.0 ? static_cast<double>(m_frameSeconds.size()) / total : 0.0;
   }
 
-  std::string stateJson() const {
-    std::string widgets;
+  io::Json state() const {
+    using io::fixed, io::significant;
+    io::Json widgets = io::Json::object();
     for (const auto& [name, w] : m_widgets) {
-      widgets += fmt::format("{}\"{}\": {{\"rect\": [{:.1f}, {:.1f}, {:.1f}, {:.1f}], \"range\": [{:g}, {:g}], \"log\": {}}}",
-                             widgets.empty() ? "" : ", ", name, w.x0, w.y0, w.x1, w.y1, w.min, w.max, w.logarithmic);
+      widgets[name] = {{"rect", {fixed(w.x0, 1), fixed(w.y0, 1), fixed(w.x1, 1), fixed(w.y1, 1)}},
+                       {"range", {significant(w.min, 6), significant(w.max, 6)}},
+                       {"log", w.logarithmic}};
     }
-    auto list = [](const std::vector<std::string>& v) {
-      std::string s;
-      for (const auto& x : v) s += (s.empty() ? "" : ", ") + jsonString(x);
-      return "[" + s + "]";
-    };
-    return fmt::format(
-        "{{\n  \"scene\": {},\n  \"size\": [{}, {}],\n  \"time\": {:.6f},\n  \"theta\": {:.4f},\n  \"theta_applied\": {:.4f},\n"
-        "  \"kn\": {:.6g},\n  \"kn_target\": {:.6g},\n  \"dt\": {:.6g},\n  \"playing\": {},\n  \"speed\": {:g},\n"
-        "  \"simulated_per_second\": {:.4g},\n  \"diameter\": {:g},\n  \"colour\": \"{}\",\n"
-        "  \"camera\": {{\"preset\": \"{}\", \"orbit\": {:.3f}, \"elevation\": {:.3f}, \"zoom\": {:.4f}, \"pan\": [{:.4f}, {:.4f}]}},\n"
-        "  \"panel\": {},\n  \"controls\": {},\n  \"recording\": {},\n  \"frames\": {},\n  \"fps\": {:.2f},\n"
-        "  \"fps_p5_60s\": {:.2f},\n  \"peak_vz\": {:.5f},\n  \"chain\": {:.5f},\n  \"mode_centre\": {:.5f},\n"
-        "  \"input_events\": {},\n  \"last_key\": {},\n  \"caption\": {},\n  \"widgets\": {{{}}},\n  \"screenshots\": {},\n"
-        "  \"records\": {},\n  \"sounds\": {},\n  \"message\": {}\n}}\n",
-        jsonString(m_sim.scene().name), m_width, m_height, m_snap.time, m_theta, m_snap.theta, m_kn, m_snap.targetKn,
-        m_snap.dt, m_playing, m_speed, m_snap.rate, m_diameter, kColourNames[m_colour], kPresetNames[m_camera.preset],
-        m_camera.orbit, m_camera.elevation, m_camera.zoom, m_camera.panX, m_camera.panY, m_panel, m_showControls,
-        m_encoder != nullptr, m_frames, fpsMean(), fpsPercentile5(), m_spectra.peakVz, m_chain, m_snap.modeCentre,
-        m_remote.handled(), jsonString(m_lastKey), jsonString(m_caption), widgets, list(m_screenshots), list(m_records),
-        list(m_sounds), jsonString(m_message));
+    io::Json j;
+    j["scene"] = m_sim.scene().name;
+    j["size"] = {m_width, m_height};
+    j["time"] = fixed(m_snap.time, 6);
+    j["theta"] = fixed(m_theta, 4);
+    j["theta_applied"] = fixed(m_snap.theta, 4);
+    j["kn"] = significant(m_kn, 6);
+    j["kn_target"] = significant(m_snap.targetKn, 6);
+    j["dt"] = significant(m_snap.dt, 6);
+    j["playing"] = m_playing;
+    j["speed"] = significant(m_speed, 6);
+    j["simulated_per_second"] = significant(m_snap.rate, 4);
+    j["diameter"] = significant(m_diameter, 6);
+    j["colour"] = kColourNames[m_colour];
+    j["camera"] = {{"preset", kPresetNames[m_camera.preset]},
+                   {"orbit", fixed(m_camera.orbit, 3)},
+                   {"elevation", fixed(m_camera.elevation, 3)},
+                   {"zoom", fixed(m_camera.zoom, 4)},
+                   {"pan", {fixed(m_camera.panX, 4), fixed(m_camera.panY, 4)}}};
+    j["panel"] = m_panel;
+    j["controls"] = m_showControls;
+    j["recording"] = m_encoder != nullptr;
+    j["frames"] = m_frames;
+    j["fps"] = fixed(fpsMean(), 2);
+    j["fps_p5_60s"] = fixed(fpsPercentile5(), 2);
+    j["peak_vz"] = fixed(m_spectra.peakVz, 5);
+    j["chain"] = fixed(m_chain, 5);
+    j["mode_centre"] = fixed(m_snap.modeCentre, 5);
+    j["input_events"] = m_remote.handled();
+    j["last_key"] = m_lastKey;
+    j["caption"] = m_caption;
+    j["widgets"] = std::move(widgets);
+    j["screenshots"] = m_screenshots;
+    j["records"] = m_records;
+    j["sounds"] = m_sounds;
+    j["message"] = m_message;
+    return j;
   }
+  std::string stateJson() const { return io::jsonText(state()); }
 
  private:
   RunFacts factsNow() const {
@@ -1056,13 +1062,16 @@ int runScript(const ExploreOptions& o) {
   }
   ex.stopRecording();
   progress.finish(ex.simTime());
-  io::writeTextAtomically(fs::path(out).replace_extension(".json"),
-                          fmt::format("{{\n  \"video\": {},\n  \"script\": {},\n  \"command\": {},\n  \"frames\": {},\n"
-                                      "  \"fps\": {},\n  \"simulated_per_video_second\": {:g},\n  \"wall_seconds\": {:.1f},\n"
-                                      "  \"state\": {}}}\n",
-                                      jsonString(out.filename().string()), jsonString(o.script.string()),
-                                      jsonString("booming explore --script " + o.script.string()), total, script.fps,
-                                      script.simPerSecond, seconds(started), ex.stateJson()));
+  io::Json sidecar;
+  sidecar["video"] = out.filename().string();
+  sidecar["script"] = o.script.string();
+  sidecar["command"] = "booming explore --script " + o.script.string();
+  sidecar["frames"] = total;
+  sidecar["fps"] = script.fps;
+  sidecar["simulated_per_video_second"] = io::significant(script.simPerSecond, 6);
+  sidecar["wall_seconds"] = io::fixed(seconds(started), 1);
+  sidecar["state"] = ex.state();
+  io::writeJsonAtomically(fs::path(out).replace_extension(".json"), sidecar);
   if (!o.stateFile.empty()) io::writeTextAtomically(o.stateFile, ex.stateJson());
   fmt::print("wrote {} ({} frames, {:g} s at {} fps, {:g} sqrt(d/g) per second) and its .json\n", out.string(), total,
              script.seconds, script.fps, script.simPerSecond);
