@@ -10,6 +10,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(GNUInstallDirs)
 
 option(BOOMING_BUILD_APP "Build the booming command-line program" ON)
 option(BOOMING_BUILD_RENDER "Build the OSMesa renderer and the video encoder" ON)
@@ -53,6 +54,13 @@ add_subdirectory(src)
 if(BOOMING_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+# cmake --install build --prefix P: P/bin/booming and the assets it reads (scenes, prepared states, demo
+# scripts) in P/share/booming, where the installed binary looks for them (src/scene/assets.hpp).
+if(BOOMING_BUILD_APP)
+  install(TARGETS booming RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+install(DIRECTORY assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/booming)
+
 if(BOOMING_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

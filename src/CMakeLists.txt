@@ -29,9 +29,13 @@ target_link_libraries(booming_io PUBLIC booming_core HDF5::HDF5 nlohmann_json::n
 # Scenes: TOML files with every key typed and documented.
 add_library(booming_scene
   scene/scene.cpp
+  scene/assets.cpp
 )
 target_include_directories(booming_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(booming_scene PRIVATE BOOMING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Where the binary finds assets/ (scene/assets.hpp): the source tree only from inside this build tree.
+target_compile_definitions(booming_scene PRIVATE BOOMING_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           BOOMING_BINARY_DIR="${PROJECT_BINARY_DIR}"
+                           BOOMING_INSTALL_DATA_DIR="${CMAKE_INSTALL_DATADIR}/booming")
 target_link_libraries(booming_scene PUBLIC booming_core PRIVATE tomlplusplus::tomlplusplus fmt::fmt booming_options)
 
 # The protocol runner: scene -> engine -> observers -> files.

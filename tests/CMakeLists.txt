@@ -20,6 +20,7 @@ add_executable(booming_unit_tests
   unit/fit_test.cpp
   unit/study_test.cpp
   unit/json_test.cpp
+  unit/assets_test.cpp
 )
 target_link_libraries(booming_unit_tests PRIVATE booming_core booming_io booming_scene booming_analysis booming_sound booming_study
                                                  GTest::gtest_main
@@ -88,6 +89,9 @@ if(BOOMING_BUILD_APP)
     set_tests_properties(cli.sonify_is_the_tone PROPERTIES LABELS physics)
     add_test(NAME cli.render_video COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_video_test.sh $<TARGET_FILE:booming>)
     set_tests_properties(cli.render_video PROPERTIES LABELS render PROCESSORS 2)
+    # cmake --install into a temporary prefix; the installed booming's main job from another folder.
+    add_test(NAME cli.installed COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_test.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR})
+    set_tests_properties(cli.installed PROPERTIES LABELS render PROCESSORS 2)
     add_test(NAME cli.stop_render_and_explore COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/signal_render_explore_test.sh
                                                       $<TARGET_FILE:booming>)
     set_tests_properties(cli.stop_render_and_explore PROPERTIES LABELS render)

@@ -1,5 +1,7 @@
 #include "scene/scene.hpp"
 
+#include "scene/assets.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -11,10 +13,6 @@
 
 #define TOML_EXCEPTIONS 1
 #include <toml++/toml.h>
-
-#ifndef BOOMING_SOURCE_DIR
-#define BOOMING_SOURCE_DIR "."
-#endif
 
 namespace booming::scene {
 
@@ -635,7 +633,7 @@ std::vector<std::string> allKeys() {
 
 std::filesystem::path sceneDirectory() {
   if (const char* env = std::getenv("BOOMING_SCENES")) return env;
-  return std::filesystem::path(BOOMING_SOURCE_DIR) / "assets" / "scenes";
+  return assetDirectory() / "scenes";
 }
 
 std::vector<std::string> shippedScenes() {

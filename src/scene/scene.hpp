@@ -126,7 +126,7 @@ std::string toToml(const Scene& scene);
 // Every key, dotted (for help texts and tests).
 std::vector<std::string> allKeys();
 
-// The folder of the shipped scenes (assets/scenes/ of the source tree).
+// The folder of the shipped scenes: $BOOMING_SCENES, else scenes/ of assetDirectory() (scene/assets.hpp).
 std::filesystem::path sceneDirectory();
 // A path to a file, or the name of a shipped scene. Throws SceneError listing the shipped scenes.
 std::filesystem::path resolveScenePath(const std::string& nameOrPath);
