@@ -134,7 +134,7 @@ void Simulation::prepare() {
   scene::Scene prep = m_scene;
   prep.runSteps = 1;
   prep.frameInterval = 0.0;
-  prep.energyAudit = "off";
+  prep.energyAudit = scene::EnergyAudit::Off;
   if (m_threads > 0) prep.threads = m_threads;
   const fs::path state = m_prepared / "state.h5";
   bool cached = false;

@@ -104,12 +104,12 @@ void printCost(const scene::Scene& s) {
   constexpr double kRate = 2e7;
   std::string tc = final.collisionTime > 0.0
                        ? fmt::format(", t_c = {:.3g} ({}t_c/dt = {:.0f})", final.collisionTime,
-                                     s.law == "hooke" ? "" : fmt::format("impacts at {:g} sqrt(gd), ", s.impactSpeed),
+                                     s.law == core::NormalLaw::Hooke ? "" : fmt::format("impacts at {:g} sqrt(gd), ", s.impactSpeed),
                                      final.stepsPerCollision)
                        : "";
   fmt::print("cost: {} contacts, kn = {:.4g} mg/d{}; dt = {:.3g} sqrt(d/g){}: {:.3g} steps, {:.3g} grain-steps, "
              "about {} at {:.0e} grain-steps/s (the stated time may end early)\n",
-             s.law, s.kn, s.material() ? fmt::format(" ({} at d = {:g} m)", s.materialName, s.diameter) : "", final.dt,
+             scene::toString(s.law), s.kn, s.material() ? fmt::format(" ({} at d = {:g} m)", s.materialName, s.diameter) : "", final.dt,
              tc, steps, grainSteps, run::formatDuration(grainSteps / kRate), kRate);
   if (final.warning) fmt::print("warning: {}\n", *final.warning);
   std::fflush(stdout);
@@ -129,7 +129,7 @@ int runScene(const SceneRunOptions& o, int threads, bool threadsGiven) {
     const run::ResumePoint& from = runner->resumedFrom();
     if (!from.note.empty()) fmt::print("warning: {}\n", from.note);
     fmt::print("resuming from {}{}: the {} stage at t = {:.4g} sqrt(d/g)\n", from.file.string(),
-               from.note.empty() ? "" : " (the checkpoint before it)", from.stage, from.time);
+               from.note.empty() ? "" : " (the checkpoint before it)", scene::toString(from.stage), from.time);
     std::fflush(stdout);
     printResult(runner->run(), o.resume);
     return 0;

@@ -148,7 +148,7 @@ Clip extrapolateClip(const SonifyOptions& o, const sound::PhysicalScale& scale) 
   Clip clip;
   const analysis::BedModeReport mode = analysis::analyseBed(o.dir, {});
   const scene::Scene simulated = scene::parseScene(io::readState(o.dir / "state.h5").scene, (o.dir / "state.h5").string());
-  const bool linear = simulated.law == "hooke";
+  const bool linear = simulated.law == core::NormalLaw::Hooke;
   analysis::Material glass;
   const double k = analysis::hertzK(glass, o.contact == "sphere-sphere" ? analysis::HertzContact::SphereSphere
                                                                       : analysis::HertzContact::Paper);
@@ -159,7 +159,7 @@ Clip extrapolateClip(const SonifyOptions& o, const sound::PhysicalScale& scale) 
                        : core::hertzStiffnessOf(core::materialPreset("glass"), o.diameter, o.gravity)) /
                o.softer;
     const std::string what = linear ? fmt::format("Hertz contacts of glass linearised at this depth ({} prefactor): kn d/mg = {:.3g}", o.contact, knTarget)
-                                    : fmt::format("{} contacts of glass (E = 50 GPa, nu = 0.2, rho = 2400): Hertz kn = {:.3g}", simulated.law, knTarget);
+                                    : fmt::format("{} contacts of glass (E = 50 GPa, nu = 0.2, rho = 2400): Hertz kn = {:.3g}", scene::toString(simulated.law), knTarget);
     hypothesis = o.softer == 1.0 ? what : fmt::format("{:g} times softer than {}", o.softer, what);
   } else if (o.stiffness == "simulated") {
     knTarget = mode.kn / o.softer;
@@ -180,7 +180,7 @@ Clip extrapolateClip(const SonifyOptions& o, const sound::PhysicalScale& scale) 
              core::chainModeFrequency(from, std::max(1.0, mode.layers));
     law = fmt::format("f_target = f chain(kn_target, nL_target) / chain(kn, nL), the chain model of the {} law "
                       "(contact j carries j mg; {:.4g} / {:.4g})",
-                      simulated.law, core::chainModeFrequency(to, o.layers), core::chainModeFrequency(from, std::max(1.0, mode.layers)));
+                      scene::toString(simulated.law), core::chainModeFrequency(to, o.layers), core::chainModeFrequency(from, std::max(1.0, mode.layers)));
   }
   clip.samples = sound::synthesise({{scale.hertz(target), 1.0}}, o.duration);
   clip.tone = scale.hertz(target);
@@ -188,7 +188,7 @@ Clip extrapolateClip(const SonifyOptions& o, const sound::PhysicalScale& scale) 
   io::Json& d = clip.details;
   d["hypothesis"] = fmt::format("{} at nL = {:g} layers, d = {:g} m", hypothesis, o.layers, o.diameter);
   d["measured_frequency"] = significant(mode.refinedFrequency, 6);
-  d["measured_law"] = simulated.law;
+  d["measured_law"] = scene::toString(simulated.law);
   d["measured_kn"] = significant(mode.kn, 6);
   d["measured_layers"] = significant(mode.layers, 4);
   d["target_kn"] = significant(knTarget, 6);

@@ -30,14 +30,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kStages = {"pour", "tilt", "ramp", "run"};
+using scene::Stage;
+constexpr Stage kStages[] = {Stage::Pour, Stage::Tilt, Stage::Ramp, Stage::Run};
 constexpr double kCheckEvery = 0.25;    // sqrt(d/g): settle and fallen-grain checks during preparation
 constexpr double kRampFactor = 1.05;    // largest kn ratio between two ramp sub-stages
 constexpr double kFlushSeconds = 2.0;   // wall time between series.h5 flushes
 
-std::string nextStage(const std::string& stage) {
-  const auto it = std::find(kStages.begin(), kStages.end(), stage);
-  return it == kStages.end() || it + 1 == kStages.end() ? "done" : *(it + 1);
+Stage nextStage(Stage stage) {
+  return stage == Stage::Run || stage == Stage::Done ? Stage::Done : static_cast<Stage>(static_cast<int>(stage) + 1);
 }
 
 // start.jitter: every mobile grain moved by a uniform random displacement in [-j, j]^3 (scene.seed), so that
@@ -67,7 +67,7 @@ struct Runner::Impl {
   int followerThreads = 0;
   std::unique_ptr<core::Engine> engine;
   std::mt19937_64 rng;
-  std::string stage = "pour";
+  Stage stage = Stage::Pour;
   std::int64_t stageStep = 0;
   double nextCheckpoint = 0.0;
   std::int64_t settled = 0;
@@ -90,7 +90,7 @@ struct Runner::Impl {
   ResumePoint resumedFrom;
   std::int64_t checkpointStep = -1;  // the step of the last periodic checkpoint
   double savedTime = -1.0;           // the time and stage of the last checkpoint written (any kind)
-  std::string savedStage;
+  Stage savedStage = Stage::Pour;
   // The stage segment under way (timed()): what a checkpoint adds to its stage's report, so that a run resumed
   // from it reports the whole stage.
   struct Segment {
@@ -110,7 +110,7 @@ struct Runner::Impl {
     c.dt = dtFor(stiffness);
     c.skin = scene.skin;
     c.threads = static_cast<int>(scene.threads);
-    c.energyAudit = scene.energyAudit == "on";
+    c.energyAudit = scene.energyAudit == scene::EnergyAudit::On;
     if (floor) c.floorZ = 0.0;
     return c;
   }
@@ -121,9 +121,9 @@ struct Runner::Impl {
     engine->setTimeStep(dtFor(stiffness));
   }
 
-  double thetaOf(const std::string& s) const {
-    if (s == "pour") return 0.0;
-    if (s == "tilt") return scene.tiltTheta;
+  double thetaOf(Stage s) const {
+    if (s == Stage::Pour) return 0.0;
+    if (s == Stage::Tilt) return scene.tiltTheta;
     return scene.finalTheta();
   }
 
@@ -177,7 +177,7 @@ struct Runner::Impl {
       left = fmt::format("The files written so far are left as they were, and readable: {}/state.h5 holds the checkpoint "
                          "at t = {:.4g} sqrt(d/g) ({} stage){}. Once that is cured (free space, or move {} to a disk with "
                          "room), continue with: booming run --resume {} (the folder where it is then)",
-                         folderName(), savedTime, savedStage == "done" ? "the end" : "the " + savedStage,
+                         folderName(), savedTime, savedStage == Stage::Done ? "the end" : "the " + scene::toString(savedStage),
                          seriesRows > 0 ? ", and series.h5 the samples up to it" : "", folderName(), folderName());
     } else {
       left = "No checkpoint was written yet: once that is cured, run the scene again";
@@ -193,7 +193,7 @@ struct Runner::Impl {
     s.step = engine->stepCount();
     s.time = engine->time();
     s.scene = scene::toToml(scene);
-    s.strings["stage"] = stage;
+    s.strings["stage"] = scene::toString(stage);
     std::ostringstream rngState;
     rngState << rng;
     s.strings["rng"] = rngState.str();
@@ -219,7 +219,7 @@ struct Runner::Impl {
     }
     std::map<std::string, StageReport> saved = reports;
     if (segment.open) {
-      StageReport& r = saved[stage];
+      StageReport& r = saved[scene::toString(stage)];
       r.steps += engine->stepCount() - segment.step;
       r.simulatedTime += engine->time() - segment.time;
       r.wallSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - segment.start).count();
@@ -258,26 +258,26 @@ struct Runner::Impl {
       cause = fmt::format("the simulation became non-finite (NaN or Inf) at t = {:.4g} sqrt(d/g) in the {} stage: the time "
                           "step dt = {:.3g} (t_c/dt = {:.3g}) is too coarse for kn = {:g}; use integration.tc_over_dt >= 20 "
                           "(the default is 50)",
-                          engine->time(), stage, engine->config().dt, tcOverDtNow(), kn);
+                          engine->time(), scene::toString(stage), engine->config().dt, tcOverDtNow(), kn);
     } else if (ledger) {
       const core::EnergyLedger& l = *ledger;
       const double relative = std::abs(l.residual()) / l.scale();
       if (!std::isfinite(l.residual()) || !std::isfinite(l.maxOverlap)) {
         cause = fmt::format("the energy ledger became non-finite at t = {:.4g} sqrt(d/g) in the {} stage: the time step "
                             "dt = {:.3g} (t_c/dt = {:.3g}) is too coarse for kn = {:g}; use integration.tc_over_dt >= 20",
-                            engine->time(), stage, engine->config().dt, tcOverDtNow(), kn);
+                            engine->time(), scene::toString(stage), engine->config().dt, tcOverDtNow(), kn);
       } else if (l.maxOverlap > scene.maxOverlap) {
         const double layers = std::max(1.0, core::layerCount(engine->particles(), engine->box()));
         cause = fmt::format("an overlap of {:.3g} d at t = {:.4g} sqrt(d/g) in the {} stage exceeds integration.max_overlap = "
                             "{:g} d: kn = {:g} is too soft for this bed (its {:.0f} layers press the deepest contacts by about "
                             "nL / kn = {:.3g} d) or the impacts too fast for it; raise contact.kn (or integration.max_overlap "
                             "if such overlaps are intended)",
-                            l.maxOverlap, engine->time(), stage, scene.maxOverlap, kn, layers, layers / kn);
+                            l.maxOverlap, engine->time(), scene::toString(stage), scene.maxOverlap, kn, layers, layers / kn);
       } else if (l.settled && relative > scene.balanceTolerance) {
         cause = fmt::format("the energy balance no longer closes at t = {:.4g} sqrt(d/g) in the {} stage: its residual is "
                             "{:.3g}% of the energy that flowed and is held (integration.balance_tolerance = {:g}%): the step resolves the "
                             "contacts too coarsely (t_c/dt = {:.3g}); use integration.tc_over_dt >= {:.0f}",
-                            engine->time(), stage, 100.0 * relative, 100.0 * scene.balanceTolerance, tcOverDtNow(),
+                            engine->time(), scene::toString(stage), 100.0 * relative, 100.0 * scene.balanceTolerance, tcOverDtNow(),
                             std::max(50.0, 2.0 * tcOverDtNow()));
       }
       if (l.settled) {
@@ -334,7 +334,7 @@ struct Runner::Impl {
     series.reset();
     trajectory.reset();
     std::string record;
-    if (stage == "run" || seriesRows > 0) {
+    if (stage == Stage::Run || seriesRows > 0) {
       record = fmt::format("; series.h5 holds {} samples{}", seriesRows,
                            scene.frameInterval > 0.0 ? fmt::format(" and trajectory.h5 {} frames", frames) : std::string());
     }
@@ -342,7 +342,8 @@ struct Runner::Impl {
     throw Stopped(signal,
                   fmt::format("{}: stopped at t = {:.4g} sqrt(d/g) in the {} stage and saved in {}: the checkpoint state.h5 "
                               "at this step (and state.prev.h5, the one before it){}",
-                              signalName(signal), engine->time(), stage == "done" ? "last" : stage, folder, record),
+                              signalName(signal), engine->time(), stage == Stage::Done ? "last" : scene::toString(stage), folder,
+                              record),
                   "booming run --resume " + folder);
   }
 
@@ -357,7 +358,8 @@ struct Runner::Impl {
   }
 
   template <typename Body>
-  void timed(const std::string& name, std::int64_t total, Body body) {
+  void timed(Stage which, std::int64_t total, Body body) {
+    const std::string name = scene::toString(which);
     const auto start = std::chrono::steady_clock::now();
     const std::int64_t step0 = engine->stepCount();
     const double time0 = engine->time();
@@ -384,7 +386,7 @@ struct Runner::Impl {
     const double dt = engine->config().dt;
     const auto total = static_cast<std::int64_t>(std::ceil(scene.pourTime / dt));
     const auto chunk = std::max<std::int64_t>(1, std::llround(kCheckEvery / dt));
-    timed("pour", total, [&] {
+    timed(Stage::Pour, total, [&] {
       while (stageStep < total && settled < 2) {
         const std::int64_t n = std::min(chunk, total - stageStep);
         engine->run(n);
@@ -406,7 +408,7 @@ struct Runner::Impl {
     const double dt = engine->config().dt;
     const auto total = static_cast<std::int64_t>(std::llround(scene.tiltTime / dt));
     const auto chunk = std::max<std::int64_t>(1, std::llround(kCheckEvery / dt));
-    timed("tilt", total, [&] {
+    timed(Stage::Tilt, total, [&] {
       while (stageStep < total) {
         const std::int64_t n = std::min(chunk, total - stageStep);
         engine->run(n);
@@ -446,7 +448,7 @@ struct Runner::Impl {
       totalSteps += stepsOf(part);
       if (part < stageStep) doneSteps += stepsOf(part);
     }
-    timed("ramp", totalSteps, [&] {
+    timed(Stage::Ramp, totalSteps, [&] {
       while (stageStep < parts) {
         setStiffness(knOf(stageStep));
         const std::int64_t n = stepsOf(stageStep);
@@ -496,7 +498,7 @@ struct Runner::Impl {
                                                           resumedRunStage, static_cast<std::size_t>(frames));
     }
     if (followerThreads > 0) engine->setThreads(followerThreads);
-    timed("run", total, [&] {
+    timed(Stage::Run, total, [&] {
       while (stageStep < total) {
         const std::int64_t n = std::min(sampleSteps, total - stageStep);
         engine->run(n, [&](const core::Engine& e) { observer->accumulate(e); });
@@ -540,25 +542,25 @@ struct Runner::Impl {
 
   RunResult runAll() {
     probeFolder();
-    while (stage != "done") {
-      if (stage == "pour") pour();
-      if (stage == "tilt") tilt();
-      if (stage == "ramp") ramp();
-      if (stage == "run") measure();
+    while (stage != Stage::Done) {
+      if (stage == Stage::Pour) pour();
+      if (stage == Stage::Tilt) tilt();
+      if (stage == Stage::Ramp) ramp();
+      if (stage == Stage::Run) measure();
       stage = nextStage(stage);
       stageStep = 0;
       settled = 0;
       resumedRunStage = false;
       checkpoint();
-      if (stage != "done" && stopSignal() != 0) stopped(stopSignal());  // this stage-end checkpoint is the one to resume
+      if (stage != Stage::Done && stopSignal() != 0) stopped(stopSignal());  // this stage-end checkpoint is the one to resume
     }
     if (series) series->flush();
     if (trajectory) trajectory->finish();
     series.reset();
     trajectory.reset();
     RunResult result;
-    for (const auto& name : kStages) {
-      if (reports.count(name)) result.stages.push_back(reports.at(name));
+    for (const Stage st : kStages) {
+      if (reports.count(scene::toString(st))) result.stages.push_back(reports.at(scene::toString(st)));
     }
     result.grains = static_cast<std::int64_t>(engine->particles().size());
     result.mobile = static_cast<std::int64_t>(core::mobileCount(engine->particles()));
@@ -643,27 +645,27 @@ Runner::Runner(scene::Scene scene, fs::path outDir, ProgressSink* progress) : m_
       m.lightest = core::lightestMass(particles);
       m.kn = s.preparationKn();
       m.engine = std::make_unique<core::Engine>(std::move(particles), box, m.configFor(m.kn, true));
-      m.stage = "pour";
+      m.stage = Stage::Pour;
       break;
     }
     case scene::StartFrom::LammpsData: {
       io::LammpsData data = io::readLammpsData(s.file, {static_cast<int>(s.fixedType)});
       jitter(data.particles, s.jitter, m.rng);
       m.lightest = core::lightestMass(data.particles);
-      m.stage = s.stage.empty() ? "run" : s.stage;
-      m.kn = m.stage == "run" ? s.kn : s.preparationKn();
-      m.engine = std::make_unique<core::Engine>(std::move(data.particles), data.box, m.configFor(m.kn, m.stage == "pour"));
+      m.stage = s.startStage().value_or(Stage::Run);
+      m.kn = m.stage == Stage::Run ? s.kn : s.preparationKn();
+      m.engine = std::make_unique<core::Engine>(std::move(data.particles), data.box, m.configFor(m.kn, m.stage == Stage::Pour));
       break;
     }
     case scene::StartFrom::State: {
       io::SavedState saved = io::readState(s.file);
       jitter(saved.particles, s.jitter, m.rng);  // an ensemble member from one state (its history kept)
       m.lightest = core::lightestMass(saved.particles);
-      std::string savedStage = saved.strings.count("stage") ? saved.strings.at("stage") : "run";
-      if (savedStage == "done") savedStage = "run";
-      m.stage = s.stage.empty() ? savedStage : s.stage;
-      m.kn = m.stage == "run" ? s.kn : s.preparationKn();
-      m.engine = std::make_unique<core::Engine>(saved.particles, saved.box, m.configFor(m.kn, m.stage == "pour"));
+      Stage savedStage = saved.strings.count("stage") ? scene::parseStage(saved.strings.at("stage")) : Stage::Run;
+      if (savedStage == Stage::Done) savedStage = Stage::Run;
+      m.stage = s.startStage().value_or(savedStage);
+      m.kn = m.stage == Stage::Run ? s.kn : s.preparationKn();
+      m.engine = std::make_unique<core::Engine>(saved.particles, saved.box, m.configFor(m.kn, m.stage == Stage::Pour));
       // A new run from a saved state: the stage starts afresh at the state's clock.
       m.engine->restoreState(std::move(saved.particles), saved.history, saved.step, saved.time);
       m.engine->setContact(s.contactAt(m.kn));
@@ -721,7 +723,7 @@ std::unique_ptr<Runner> Runner::resume(const fs::path& outDir, ProgressSink* pro
   auto impl = std::make_unique<Impl>();
   Impl& m = *impl;
   from.time = saved.time;
-  from.stage = saved.strings.count("stage") ? saved.strings.at("stage") : "run";
+  from.stage = saved.strings.count("stage") ? scene::parseStage(saved.strings.at("stage")) : Stage::Run;
   m.resumedFrom = from;
   m.savedTime = from.time;
   m.savedStage = from.stage;
@@ -731,7 +733,8 @@ std::unique_ptr<Runner> Runner::resume(const fs::path& outDir, ProgressSink* pro
   m.progress = progress;
   std::istringstream rngState(saved.strings["rng"]);
   rngState >> m.rng;
-  m.stage = saved.strings["stage"];
+  // A state without a stage (none that booming writes) has nothing left to run.
+  m.stage = saved.strings.count("stage") ? from.stage : Stage::Done;
   auto number = [&](const std::string& key) { return saved.numbers.count(key) ? saved.numbers.at(key) : 0.0; };
   m.stageStep = static_cast<std::int64_t>(number("stage_step"));
   m.kn = number("kn");
@@ -741,8 +744,9 @@ std::unique_ptr<Runner> Runner::resume(const fs::path& outDir, ProgressSink* pro
   m.frames = static_cast<std::int64_t>(number("frames"));
   m.observerSurface = number("observer_surface");
   m.observerBins = static_cast<std::int64_t>(number("observer_bins"));
-  m.resumedRunStage = m.stage == "run" && m.stageStep > 0;
-  for (const auto& name : kStages) {
+  m.resumedRunStage = m.stage == Stage::Run && m.stageStep > 0;
+  for (const Stage st : kStages) {
+    const std::string name = scene::toString(st);
     if (!saved.numbers.count("report_" + name + "_steps")) continue;
     StageReport& r = m.report(name);
     r.steps = static_cast<std::int64_t>(number("report_" + name + "_steps"));

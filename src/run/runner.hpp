@@ -80,7 +80,7 @@ struct RunResult {
 struct ResumePoint {
   std::filesystem::path file;
   double time = 0.0;   // sqrt(d/g)
-  std::string stage;
+  scene::Stage stage = scene::Stage::Run;
   std::string note;    // empty, or why the earlier checkpoint (state.prev.h5) was taken
 };
 

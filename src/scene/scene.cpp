@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <variant>
@@ -20,11 +21,99 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// The name of each value of a mode, in one table per enum: the registry's choices and toString() read them.
+template <class E>
+using Names = std::vector<std::pair<E, std::string>>;
+
+const Names<core::NormalLaw>& lawNames() {
+  static const Names<core::NormalLaw> names = {
+      {core::NormalLaw::Hooke, "hooke"}, {core::NormalLaw::Hertz, "hertz"}, {core::NormalLaw::SoftHertz, "soft-hertz"}};
+  return names;
+}
+const Names<StartFrom>& startNames() {
+  static const Names<StartFrom> names = {
+      {StartFrom::Pour, "pour"}, {StartFrom::LammpsData, "lammps-data"}, {StartFrom::State, "state"}};
+  return names;
+}
+const Names<EnergyAudit>& auditNames() {
+  static const Names<EnergyAudit> names = {{EnergyAudit::On, "on"}, {EnergyAudit::Off, "off"}};
+  return names;
+}
+const Names<Accuracy>& accuracyNames() {
+  static const Names<Accuracy> names = {
+      {Accuracy::Draft, "draft"}, {Accuracy::Default, "default"}, {Accuracy::Reference, "reference"}};
+  return names;
+}
+const Names<Stage>& stageNames() {
+  static const Names<Stage> names = {
+      {Stage::Pour, "pour"}, {Stage::Tilt, "tilt"}, {Stage::Ramp, "ramp"}, {Stage::Run, "run"}, {Stage::Done, "done"}};
+  return names;
+}
+
+template <class E>
+std::string nameOf(const Names<E>& names, E value) {
+  for (const auto& [v, name] : names) {
+    if (v == value) return name;
+  }
+  return "?";
+}
+
+template <class E>
+std::optional<E> valueOf(const Names<E>& names, const std::string& name) {
+  for (const auto& [v, n] : names) {
+    if (n == name) return v;
+  }
+  return std::nullopt;
+}
+
+// The choices of a key: "" first when the mode may be unset.
+template <class E>
+std::vector<std::string> choicesOf(const Names<E>& names, bool unset = false) {
+  std::vector<std::string> choices;
+  if (unset) choices.push_back("");
+  for (const auto& [v, name] : names) choices.push_back(name);
+  return choices;
+}
+
+// A mode's member, read and written by name (an optional one unset as ""); the name is one of the key's choices.
+struct ModeField {
+  std::function<std::string(const Scene&)> get;
+  std::function<void(Scene&, const std::string&)> set;
+};
+
+template <class E>
+ModeField modeField(E Scene::*member, const Names<E>& names) {
+  return {[member, &names](const Scene& s) { return nameOf(names, s.*member); },
+          [member, &names](Scene& s, const std::string& name) { s.*member = *valueOf(names, name); }};
+}
+
+template <class E>
+ModeField modeField(std::optional<E> Scene::*member, const Names<E>& names) {
+  return {[member, &names](const Scene& s) { return s.*member ? nameOf(names, *(s.*member)) : std::string(); },
+          [member, &names](Scene& s, const std::string& name) {
+            if (name.empty()) {
+              (s.*member).reset();
+            } else {
+              s.*member = *valueOf(names, name);
+            }
+          }};
+}
+
+// The type of the Scene member a key's field points to (void for a mode).
+template <class M>
+struct FieldType {
+  using type = void;
+};
+template <class V>
+struct FieldType<V Scene::*> {
+  using type = V;
+};
+
 // One documented key of the scene: where it lives in Scene, its unit, its meaning and its valid range.
 struct Key {
   std::string name;  // dotted: table.key
   std::variant<double Scene::*, std::optional<double> Scene::*, std::int64_t Scene::*, std::string Scene::*,
-               std::vector<double> Scene::*>
+               std::vector<double> Scene::*, ModeField>
       field;
   std::string unit;
   std::string doc;
@@ -34,6 +123,13 @@ struct Key {
   std::vector<std::string> choices = {};  // strings: the allowed values (empty: any)
 };
 
+// start.stage: "" (where the state was saved) or a stage to run, not Done.
+std::vector<std::string> startStageChoices() {
+  std::vector<std::string> choices = choicesOf(stageNames(), true);
+  choices.pop_back();
+  return choices;
+}
+
 const std::vector<Key>& registry() {
   static const std::vector<Key> keys = {
       {"scene.name", &Scene::name, "", "name of the scene; the default output folder is recordings/<name>/"},
@@ -42,7 +138,7 @@ const std::vector<Key>& registry() {
       {"grains.sigma", &Scene::sigma, "", "polydispersity: diameters uniform in [d(1-sigma), d(1+sigma)]", 0, 0.5},
       {"box.lx", &Scene::lx, "d", "periodic length down the slope (x)", 0, 1e4, true},
       {"box.ly", &Scene::ly, "d", "periodic length across the slope (y)", 0, 1e4, true},
-      {"contact.law", &Scene::law, "", "normal force law: linear, Hertz (LAMMPS gran/hertz/history), or a soft surface layer then Hertz", -kInf, kInf, false, {"hooke", "hertz", "soft-hertz"}},
+      {"contact.law", modeField(&Scene::law, lawNames()), "", "normal force law: linear, Hertz (LAMMPS gran/hertz/history), or a soft surface layer then Hertz", -kInf, kInf, false, choicesOf(lawNames())},
       {"contact.kn", &Scene::kn, "mg/d", "normal stiffness (the paper: 2e4 to 2e6; Hertz: F = kn sqrt(R_eff delta) delta; set by material.name)", 0, 1e15, true},
       {"contact.soft_kn", &Scene::softKn, "mg/d", "soft-hertz: stiffness ks of the soft surface layer, from first touch", 0, 1e15},
       {"contact.soft_overlap", &Scene::softOverlap, "d", "soft-hertz: thickness delta_s of the layer; the Hertz core joins beyond it", 0, 0.5},
@@ -58,19 +154,19 @@ const std::vector<Key>& registry() {
       {"material.poisson", &Scene::poisson, "", "Poisson ratio nu (overrides the preset)", -1, 0.5, true},
       {"material.density", &Scene::density, "kg/m^3", "grain density rho (overrides the preset)", 0, 1e5, true},
       {"material.gravity", &Scene::gravity, "m/s^2", "gravity g of the units mg/d", 0, 1e3, true},
-      {"integration.accuracy", &Scene::accuracy, "", "a measured speed/accuracy preset: draft (t_c/dt 20), default (50), reference (200); sets tc_over_dt", -kInf, kInf, false, {"", "draft", "default", "reference"}},
+      {"integration.accuracy", modeField(&Scene::accuracy, accuracyNames()), "", "a measured speed/accuracy preset: draft (t_c/dt 20), default (50), reference (200); sets tc_over_dt", -kInf, kInf, false, choicesOf(accuracyNames(), true)},
       {"integration.tc_over_dt", &Scene::tcOverDt, "steps", "time steps per collision time t_c (>= 5, >= 20 advised)", 5, 1e6},
       {"integration.dt", &Scene::dt, "sqrt(d/g)", "explicit time step (overrides tc_over_dt)", 0, 1, true},
       {"integration.skin", &Scene::skin, "d", "Verlet list skin", 0, 5},
       {"integration.threads", &Scene::threads, "", "worker threads (results do not depend on it)", 1, 256},
-      {"integration.energy_audit", &Scene::energyAudit, "", "keep the energy ledger (series energy_*, the watchdog's balance check)", -kInf, kInf, false, {"on", "off"}},
+      {"integration.energy_audit", modeField(&Scene::energyAudit, auditNames()), "", "keep the energy ledger (series energy_*, the watchdog's balance check)", -kInf, kInf, false, choicesOf(auditNames())},
       {"integration.max_overlap", &Scene::maxOverlap, "d", "the watchdog stops the run if an overlap exceeds this", 0, 1, true},
       {"integration.balance_tolerance", &Scene::balanceTolerance, "", "the watchdog stops the run if the energy balance is off by more than this fraction of the energy that flowed and is held", 0, 1, true},
-      {"start.from", &Scene::from, "", "initial state: pour (the protocol), lammps-data or state (a state.h5)", -kInf, kInf, false, {"pour", "lammps-data", "state"}},
+      {"start.from", modeField(&Scene::from, startNames()), "", "initial state: pour (the protocol), lammps-data or state (a state.h5)", -kInf, kInf, false, choicesOf(startNames())},
       {"start.file", &Scene::file, "", "the LAMMPS data file or state.h5 (relative to the scene file)"},
       {"start.fixed_type", &Scene::fixedType, "", "LAMMPS atom type of the base grains in a data file", 1, 255},
       {"start.jitter", &Scene::jitter, "d", "lammps-data or state: move each mobile grain by a random [-j, j]^3 (scene.seed): an ensemble from one file", 0, 0.1},
-      {"start.stage", &Scene::stage, "", "first stage to run from a state (empty: where it was saved)", -kInf, kInf, false, {"", "pour", "tilt", "ramp", "run"}},
+      {"start.stage", &Scene::stage, "", "first stage to run from a state (empty: where it was saved)", -kInf, kInf, false, startStageChoices()},
       {"pour.time", &Scene::pourTime, "sqrt(d/g)", "longest pour (theta = 0, onto a flat frictionless floor)", 0, 1e6, true},
       {"pour.settle_energy", &Scene::settleEnergy, "mgd", "the pour ends early once KE per grain stays below this (0: never)", 0, 1e3},
       {"pour.fix_gap", &Scene::fixGap, "d", "grains whose gap to the floor is below this become the fixed base", 0, 1, true},
@@ -177,7 +273,7 @@ void assign(Scene& scene, const Key& k, const toml::node& node, const std::strin
   };
   std::visit(
       [&](auto member) {
-        using T = std::remove_reference_t<decltype(scene.*member)>;
+        using T = typename FieldType<decltype(member)>::type;
         if constexpr (std::is_same_v<T, double>) {
           if (k.name == "run.theta" && node.is_string()) {
             const auto offset = parseReposeOffset(std::string(*node.value<std::string>()));
@@ -232,7 +328,11 @@ void assign(Scene& scene, const Key& k, const toml::node& node, const std::strin
             for (const auto& c : k.choices) list += (list.empty() ? "\"" : ", \"") + c + "\"";
             throw SceneError(fmt::format("{}: {} = \"{}\" is not one of {}", where, k.name, value, list));
           }
-          scene.*member = std::move(value);
+          if constexpr (std::is_same_v<T, std::string>) {
+            scene.*member = std::move(value);
+          } else {
+            member.set(scene, value);
+          }
         }
       },
       k.field);
@@ -279,22 +379,23 @@ void applyTable(Scene& scene, const toml::table& root, const std::string& source
 std::string formatValue(const Scene& scene, const Key& k) {
   return std::visit(
       [&](auto member) -> std::string {
-        using T = std::remove_cvref_t<decltype(scene.*member)>;
-        const auto& v = scene.*member;
-        if constexpr (std::is_same_v<T, double>) {
+        using T = typename FieldType<decltype(member)>::type;
+        if constexpr (std::is_same_v<T, void>) {
+          return fmt::format("\"{}\"", member.get(scene));
+        } else if constexpr (std::is_same_v<T, double>) {
           if (k.name == "run.theta" && scene.thetaAboveRepose) {
             return fmt::format("\"repose {} {}\"", *scene.thetaAboveRepose < 0 ? "-" : "+",
                                std::abs(*scene.thetaAboveRepose));
           }
-          return fmt::format("{}", v);
+          return fmt::format("{}", scene.*member);
         } else if constexpr (std::is_same_v<T, std::optional<double>>) {
-          return v ? fmt::format("{}", *v) : "";
+          return scene.*member ? fmt::format("{}", *(scene.*member)) : "";
         } else if constexpr (std::is_same_v<T, std::int64_t>) {
-          return fmt::format("{}", v);
+          return fmt::format("{}", scene.*member);
         } else if constexpr (std::is_same_v<T, std::vector<double>>) {
-          return fmt::format("[{}]", fmt::join(v, ", "));
+          return fmt::format("[{}]", fmt::join(scene.*member, ", "));
         } else {
-          return fmt::format("\"{}\"", v);
+          return fmt::format("\"{}\"", scene.*member);
         }
       },
       k.field);
@@ -302,10 +403,9 @@ std::string formatValue(const Scene& scene, const Key& k) {
 
 }  // namespace
 
-StartFrom Scene::startFrom() const {
-  if (from == "lammps-data") return StartFrom::LammpsData;
-  if (from == "state") return StartFrom::State;
-  return StartFrom::Pour;
+std::optional<Stage> Scene::startStage() const {
+  if (stage.empty()) return std::nullopt;
+  return parseStage(stage);
 }
 
 double Scene::finalTheta() const {
@@ -313,15 +413,9 @@ double Scene::finalTheta() const {
   return theta;
 }
 
-core::NormalLaw Scene::normalLaw() const {
-  if (law == "hertz") return core::NormalLaw::Hertz;
-  if (law == "soft-hertz") return core::NormalLaw::SoftHertz;
-  return core::NormalLaw::Hooke;
-}
-
 core::ContactParams Scene::contactAt(double stiffness) const {
   core::ContactParams c;
-  c.law = normalLaw();
+  c.law = law;
   c.kn = stiffness;
   c.kt = ktOverKn * stiffness;
   const double scale = std::sqrt(stiffness / kn);
@@ -377,25 +471,38 @@ core::TimeStepChoice Scene::stepFor(const core::ContactParams& contact, double l
   return core::chooseTimeStep(contact, lightestMass, explicitDt, tcOverDt, 0.5 * std::cbrt(lightestMass), impactSpeed);
 }
 
-double accuracyTcOverDt(const std::string& preset) {
-  if (preset == "draft") return 20.0;
-  if (preset == "default") return 50.0;
-  if (preset == "reference") return 200.0;
-  throw SceneError("integration.accuracy must be draft, default or reference, not '" + preset + "'");
+double accuracyTcOverDt(Accuracy preset) {
+  switch (preset) {
+    case Accuracy::Draft: return 20.0;
+    case Accuracy::Default: return 50.0;
+    case Accuracy::Reference: return 200.0;
+  }
+  return 50.0;
+}
+
+std::string toString(core::NormalLaw law) { return nameOf(lawNames(), law); }
+std::string toString(StartFrom from) { return nameOf(startNames(), from); }
+std::string toString(EnergyAudit audit) { return nameOf(auditNames(), audit); }
+std::string toString(Accuracy accuracy) { return nameOf(accuracyNames(), accuracy); }
+std::string toString(Stage stage) { return nameOf(stageNames(), stage); }
+
+Stage parseStage(const std::string& name) {
+  if (const auto stage = valueOf(stageNames(), name)) return *stage;
+  throw SceneError(fmt::format("'{}' is not a stage (the stages: {})", name, fmt::join(choicesOf(stageNames()), ", ")));
 }
 
 namespace {
 
 // integration.accuracy sets integration.tc_over_dt.
 void resolveAccuracy(Scene& s) {
-  if (!s.accuracy.empty()) s.tcOverDt = accuracyTcOverDt(s.accuracy);
+  if (s.accuracy) s.tcOverDt = accuracyTcOverDt(*s.accuracy);
 }
 
 // material.name sets contact.kn (the Hertz kn of two spheres of that material at diameter d).
 void resolveMaterial(Scene& s, const std::string& where) {
   const auto m = s.material();
   if (!m) return;
-  if (s.law == "hooke") {
+  if (s.law == core::NormalLaw::Hooke) {
     throw SceneError(fmt::format("{}: material.name = \"{}\" gives a Hertzian stiffness, but contact.law = \"hooke\": "
                                  "set contact.law = \"hertz\" (or \"soft-hertz\"); for the paper's linear estimate "
                                  "at a depth use `booming hertz --layers N`",
@@ -424,10 +531,10 @@ Scene parseScene(const std::string& text, const std::string& source) {
   resolveMaterial(scene, source);
   const double givenTc = scene.tcOverDt;
   resolveAccuracy(scene);
-  if (root.at_path("integration.tc_over_dt").is_number() && !scene.accuracy.empty() && givenTc != scene.tcOverDt) {
+  if (root.at_path("integration.tc_over_dt").is_number() && scene.accuracy && givenTc != scene.tcOverDt) {
     throw SceneError(fmt::format("{}: integration.tc_over_dt = {} disagrees with integration.accuracy = \"{}\" "
                                  "(t_c/dt = {}): drop one of them",
-                                 source, givenTc, scene.accuracy, scene.tcOverDt));
+                                 source, givenTc, toString(*scene.accuracy), scene.tcOverDt));
   }
   if (knGiven && scene.material() && std::abs(givenKn / scene.kn - 1.0) > 1e-9) {
     throw SceneError(fmt::format("{}: contact.kn = {} disagrees with material.name = \"{}\" at d = {} m (kn = {:.6g}): "
@@ -484,10 +591,10 @@ void applyOverride(Scene& scene, const std::string& assignment) {
                                  "material.name (--set material.name=\"\") to give kn yourself",
                                  where, scene.materialName));
   }
-  if (k->name == "integration.tc_over_dt" && !scene.accuracy.empty()) {
+  if (k->name == "integration.tc_over_dt" && scene.accuracy) {
     throw SceneError(fmt::format("{}: integration.tc_over_dt is set by integration.accuracy = \"{}\": clear it "
                                  "(--set integration.accuracy=\"\") to give t_c/dt yourself",
-                                 where, scene.accuracy));
+                                 where, toString(*scene.accuracy)));
   }
   assign(scene, *k, *parsed.get("v"), where);
   resolveMaterial(scene, where);
@@ -498,7 +605,7 @@ void validate(const Scene& s, const std::string& source) {
   for (const Key& k : registry()) {
     std::visit(
         [&](auto member) {
-          using T = std::remove_cvref_t<decltype(s.*member)>;
+          using T = typename FieldType<decltype(member)>::type;
           if constexpr (std::is_same_v<T, double>) {
             checkRange(k, s.*member, source);
           } else if constexpr (std::is_same_v<T, std::optional<double>>) {
@@ -515,13 +622,13 @@ void validate(const Scene& s, const std::string& source) {
          "measured angle of repose of this bed (degrees)");
   }
   if (s.startFrom() != StartFrom::Pour && s.file.empty()) {
-    fail(fmt::format("start.from = \"{}\" needs start.file (the {} to start from)", s.from,
+    fail(fmt::format("start.from = \"{}\" needs start.file (the {} to start from)", toString(s.from),
                      s.startFrom() == StartFrom::State ? "state.h5" : "LAMMPS data file"));
   }
   if (s.startFrom() == StartFrom::Pour && !s.stage.empty() && s.stage != "pour") {
     fail("start.stage is only for a run that starts from a saved state (start.from = \"state\")");
   }
-  if (s.law == "soft-hertz" && !(s.softKn > 0.0)) {
+  if (s.law == core::NormalLaw::SoftHertz && !(s.softKn > 0.0)) {
     fail("contact.law = \"soft-hertz\" needs the layer's stiffness contact.soft_kn > 0 (mg/d) and its thickness "
          "contact.soft_overlap (d)");
   }

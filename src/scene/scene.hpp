@@ -18,7 +18,13 @@ struct SceneError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class StartFrom { Pour, LammpsData, State };
+// The modes a scene chooses among, each spelled once, in the registry of scene.cpp (toString below).
+enum class StartFrom { Pour, LammpsData, State };  // start.from: pour | lammps-data | state
+enum class EnergyAudit { On, Off };                // integration.energy_audit: on | off
+enum class Accuracy { Draft, Default, Reference }; // integration.accuracy: draft | default | reference
+// The protocol's stages in the order the runner takes them, and Done once the run stage has ended (a saved
+// state's "stage"; start.stage names one of the first four).
+enum class Stage { Pour, Tilt, Ramp, Run, Done };  // pour | tilt | ramp | run | done
 
 struct Scene {
   // [scene]
@@ -31,7 +37,7 @@ struct Scene {
   double lx = 20.0;  // d, down the slope (periodic)
   double ly = 10.0;  // d, across (periodic)
   // [contact]
-  std::string law = "hooke";          // hooke | hertz | soft-hertz
+  core::NormalLaw law = core::NormalLaw::Hooke;  // hooke | hertz | soft-hertz
   double kn = 2e5;                    // mg/d (Hertz: F = kn sqrt(R_eff delta) delta); set by material.name
   double softKn = 0.0;                // soft-hertz: the surface layer's linear stiffness ks, mg/d
   double softOverlap = 0.0;           // soft-hertz: the layer's thickness delta_s, d
@@ -49,20 +55,20 @@ struct Scene {
   std::optional<double> density;      // kg/m^3
   double gravity = 9.81;              // m/s^2
   // [integration]
-  std::string accuracy;               // "" (tc_over_dt as given) | draft | default | reference: a measured preset
+  std::optional<Accuracy> accuracy;   // unset, "" (tc_over_dt as given) | draft | default | reference: a measured preset
   double tcOverDt = 50.0;             // steps per collision time (>= 5; < 20 warns)
   std::optional<double> dt;           // sqrt(d/g), overrides tc_over_dt
   double skin = 0.1;                  // d
   std::int64_t threads = 2;
-  std::string energyAudit = "on";     // on | off: the energy ledger and its series
+  EnergyAudit energyAudit = EnergyAudit::On;  // the energy ledger and its series
   double maxOverlap = 0.1;            // d: the watchdog stops a run whose deepest overlap exceeds this
   double balanceTolerance = 0.01;     // the watchdog stops a run whose energy balance is off by more (relative)
   // [start]
-  std::string from = "pour";          // pour | lammps-data | state
+  StartFrom from = StartFrom::Pour;
   std::string file;                   // the data file or state.h5 (relative to the scene file)
   std::int64_t fixedType = 2;         // LAMMPS atom type of the base grains in a data file
   double jitter = 0.0;                // d: random displacement of the mobile grains of a data file (ensembles)
-  std::string stage;                  // "": continue where the state was saved; or pour|tilt|ramp|run
+  std::string stage;                  // "": continue where the state was saved; or pour|tilt|ramp|run (startStage())
   // [pour]
   double pourTime = 40.0;             // sqrt(d/g), longest pour
   double settleEnergy = 1e-4;         // mgd per grain: the pour ends once the KE stays below this
@@ -90,14 +96,15 @@ struct Scene {
   std::vector<double> sweepValues;
   std::vector<double> sweepSeeds;     // an ensemble: every point once per seed (scene.seed), for error bars
 
-  StartFrom startFrom() const;
+  StartFrom startFrom() const { return from; }
+  // start.stage as a stage; nullopt: where the state was saved.
+  std::optional<Stage> startStage() const;
   // The final inclination in degrees (theta, or repose_angle + theta_above_repose).
   double finalTheta() const;
   // The contact parameters at normal stiffness `kn`; gamma_n from e_n (so it follows sqrt(kn)) unless
   // gamma_n is given, in which case it is scaled by sqrt(kn / contact.kn) to keep e_n.
   core::ContactParams contactAt(double kn) const;
   core::ContactParams contact() const { return contactAt(kn); }
-  core::NormalLaw normalLaw() const;
   // The material named by material.name with its overrides (empty name: none). Throws SceneError.
   std::optional<core::Material> material() const;
   // The time step at normal stiffness `kn` for grains whose lightest has mass `lightestMass` (m of d = 1).
@@ -114,9 +121,16 @@ struct Scene {
 Scene loadScene(const std::filesystem::path& path);
 // Parses TOML text (source is the file name used in messages).
 Scene parseScene(const std::string& text, const std::string& source);
-// The time-step rule of an accuracy preset (docs/accuracy.md: chosen from bench/accuracy_study.sh):
-// draft, default, reference. Throws SceneError naming the presets.
-double accuracyTcOverDt(const std::string& preset);
+// The time-step rule of an accuracy preset (docs/accuracy.md: chosen from bench/accuracy_study.sh).
+double accuracyTcOverDt(Accuracy preset);
+// Each mode's name, as scenes spell it.
+std::string toString(core::NormalLaw law);
+std::string toString(StartFrom from);
+std::string toString(EnergyAudit audit);
+std::string toString(Accuracy accuracy);
+std::string toString(Stage stage);
+// The stage of that name (a saved state's "stage": pour, tilt, ramp, run or done). Throws SceneError naming them.
+Stage parseStage(const std::string& name);
 // Applies "key=value" (a TOML value: contact.kn=2e4, scene.name="x" or scene.name=x). Throws SceneError.
 void applyOverride(Scene& scene, const std::string& assignment);
 // Checks every value's range and their combinations; throws SceneError naming the key and the fix.

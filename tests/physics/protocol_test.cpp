@@ -48,7 +48,7 @@ class Protocol : public ::testing::Test {
 
   static io::SeriesColumn flow(double theta, double time, const std::string& folder) {
     scene::Scene s = smallCell();
-    s.from = "state";
+    s.from = scene::StartFrom::State;
     s.file = (root / "prepared" / "state.h5").string();
     s.stage = "run";
     s.theta = theta;

@@ -155,6 +155,48 @@ TEST(Scene, AccuracyPresetsSetTheTimeStepRule) {
   EXPECT_NE(errorOf("[integration]\naccuracy = \"rough\"\n").find("is not one of"), std::string::npos);
 }
 
+TEST(Scene, ModesAreTypedAndSpelledOnce) {
+  const Scene s = parseScene("[contact]\nlaw = \"soft-hertz\"\nkn = 1e9\nsoft_kn = 2e4\nsoft_overlap = 0.1\n"
+                             "[integration]\naccuracy = \"reference\"\nenergy_audit = \"off\"\n"
+                             "[start]\nfrom = \"state\"\nfile = \"x.h5\"\nstage = \"ramp\"\n",
+                             "t");
+  EXPECT_EQ(s.law, core::NormalLaw::SoftHertz);
+  EXPECT_EQ(s.contact().law, core::NormalLaw::SoftHertz);
+  EXPECT_EQ(s.accuracy, Accuracy::Reference);
+  EXPECT_EQ(s.energyAudit, EnergyAudit::Off);
+  EXPECT_EQ(s.from, StartFrom::State);
+  EXPECT_EQ(s.startStage(), Stage::Ramp);
+  // Printed by the same names, and read back.
+  const std::string text = toToml(s);
+  for (const char* line : {"law = \"soft-hertz\"", "accuracy = \"reference\"", "energy_audit = \"off\"",
+                           "from = \"state\"", "stage = \"ramp\""}) {
+    EXPECT_NE(text.find(std::string("\n") + line + "   #"), std::string::npos) << line;
+  }
+  EXPECT_EQ(toToml(parseScene(text, "printed")), text);
+  // The defaults: Hooke, no preset (printed as ""), the audit on, a pour, the saved stage.
+  const Scene d;
+  EXPECT_EQ(d.law, core::NormalLaw::Hooke);
+  EXPECT_FALSE(d.accuracy);
+  EXPECT_EQ(d.energyAudit, EnergyAudit::On);
+  EXPECT_EQ(d.from, StartFrom::Pour);
+  EXPECT_FALSE(d.startStage());
+  EXPECT_NE(toToml(d).find("\naccuracy = \"\"   #"), std::string::npos);
+  EXPECT_EQ(toString(core::NormalLaw::Hertz), "hertz");
+  EXPECT_EQ(toString(StartFrom::LammpsData), "lammps-data");
+  EXPECT_EQ(toString(Stage::Done), "done");
+  for (const Stage st : {Stage::Pour, Stage::Tilt, Stage::Ramp, Stage::Run, Stage::Done}) {
+    EXPECT_EQ(parseStage(toString(st)), st);
+  }
+  EXPECT_THROW(parseStage("settle"), SceneError);
+  // Unknown names are refused as before, listing the choices.
+  EXPECT_NE(errorOf("[integration]\nenergy_audit = \"yes\"\n").find("integration.energy_audit = \"yes\" is not one of \"on\", \"off\""),
+            std::string::npos);
+  EXPECT_NE(errorOf("[start]\nfrom = \"file\"\n").find("is not one of \"pour\", \"lammps-data\", \"state\""),
+            std::string::npos);
+  EXPECT_NE(errorOf("[start]\nstage = \"done\"\n").find("is not one of \"\", \"pour\", \"tilt\", \"ramp\", \"run\""),
+            std::string::npos);
+}
+
 TEST(SceneErrors, BadOverrideNamesTheAssignment) {
   Scene s;
   try {
