@@ -20,16 +20,22 @@ add_library(booming_io
   io/h5.cpp
   io/h5md.cpp
   io/text_file.cpp
+  io/json.cpp
 )
 target_include_directories(booming_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(booming_io PUBLIC booming_core HDF5::HDF5 PRIVATE ZLIB::ZLIB fmt::fmt booming_options)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(booming_io PUBLIC booming_core HDF5::HDF5 nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB fmt::fmt booming_options)
 
 # Scenes: TOML files with every key typed and documented.
 add_library(booming_scene
   scene/scene.cpp
+  scene/assets.cpp
 )
 target_include_directories(booming_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(booming_scene PRIVATE BOOMING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Where the binary finds assets/ (scene/assets.hpp): the source tree only from inside this build tree.
+target_compile_definitions(booming_scene PRIVATE BOOMING_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           BOOMING_BINARY_DIR="${PROJECT_BINARY_DIR}"
+                           BOOMING_INSTALL_DATA_DIR="${CMAKE_INSTALL_DATADIR}/booming")
 target_link_libraries(booming_scene PUBLIC booming_core PRIVATE tomlplusplus::tomlplusplus fmt::fmt booming_options)
 
 # The protocol runner: scene -> engine -> observers -> files; and a live run (the explorer's engine, steered

@@ -44,7 +44,7 @@ add_library(booming_explore
   ${IMGUI_SDL_BACKEND}
 )
 target_include_directories(booming_explore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. PRIVATE /usr/include/imgui /usr/include/imgui/backends)
-# The browser's page is found as the shipped scenes are: in the source tree's assets/.
-target_compile_definitions(booming_explore PRIVATE BOOMING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The browser's page is found as the shipped scenes are (scene::assetDirectory(): beside the binary, under its
+# prefix, or the source tree's assets/ from the build tree).
 target_link_libraries(booming_explore PUBLIC booming_ui booming_run PkgConfig::SDL2 tomlplusplus::tomlplusplus
                       PRIVATE booming_sound PkgConfig::HTTPLIB nlohmann_json::nlohmann_json fmt::fmt booming_options)

@@ -10,6 +10,7 @@
 #include <thread>
 #include <tuple>
 
+#include "io/json.hpp"
 #include "io/text_file.hpp"
 #include "run/live_run.hpp"
 #include "run/stop_request.hpp"
@@ -88,14 +89,17 @@ void waitUntilReady(const run::LiveRun& sim) {
 
 // The video's .json beside it: the command, the script and the explorer's final state.
 void writeVideoJson(const fs::path& out, const Options& o, const Script& script, std::int64_t frames, double wallSeconds,
-                    const std::string& state) {
-  io::writeTextAtomically(fs::path(out).replace_extension(".json"),
-                          fmt::format("{{\n  \"video\": {},\n  \"script\": {},\n  \"command\": {},\n  \"frames\": {},\n"
-                                      "  \"fps\": {},\n  \"simulated_per_video_second\": {:g},\n  \"wall_seconds\": {:.1f},\n"
-                                      "  \"state\": {}}}\n",
-                                      jsonString(out.filename().string()), jsonString(o.script.string()),
-                                      jsonString("booming explore --script " + o.script.string()), frames, script.fps,
-                                      script.simPerSecond, wallSeconds, state));
+                    const io::Json& state) {
+  io::Json sidecar;
+  sidecar["video"] = out.filename().string();
+  sidecar["script"] = o.script.string();
+  sidecar["command"] = "booming explore --script " + o.script.string();
+  sidecar["frames"] = frames;
+  sidecar["fps"] = script.fps;
+  sidecar["simulated_per_video_second"] = io::significant(script.simPerSecond, 6);
+  sidecar["wall_seconds"] = io::fixed(wallSeconds, 1);
+  sidecar["state"] = state;
+  io::writeJsonAtomically(fs::path(out).replace_extension(".json"), sidecar);
 }
 
 int runScript(const Options& o) {
@@ -124,7 +128,7 @@ int runScript(const Options& o) {
   runLoop(ex, {&player}, loop);
   ex.stopRecording();
   player.finish(ex.simTime());
-  writeVideoJson(out, o, script, player.total(), seconds(started), ex.stateJson());
+  writeVideoJson(out, o, script, player.total(), seconds(started), ex.state());
   if (!o.stateFile.empty()) io::writeTextAtomically(o.stateFile, ex.stateJson());
   fmt::print("wrote {} ({} frames, {:g} s at {} fps, {:g} sqrt(d/g) per second) and its .json\n", out.string(),
              player.total(), script.seconds, script.fps, script.simPerSecond);

@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "io/json.hpp"
+
 #include "render/video_encoder.hpp"
 #include "run/live_run.hpp"
 #include "ui/explore/explore.hpp"
@@ -43,8 +45,6 @@ inline constexpr render::ColourMode kColourModes[] = {
     render::ColourMode::Height, render::ColourMode::MobileFixed, render::ColourMode::ModeFilter};
 inline constexpr const char* kPresetNames[] = {"side", "oblique", "top"};
 
-// A JSON string literal of `s` (quotes, backslashes and control characters escaped).
-std::string jsonString(const std::string& s);
 
 // The camera: a preset's framing, orbited about the vertical, raised about the view's horizontal axis,
 // zoomed and panned (in fractions of the distance to the target).
@@ -121,6 +121,7 @@ class Explorer {
   double fpsPercentile5() const;
   double fpsMean() const;
 
+  io::Json state() const;            // members, order and precision as documented in docs/explorer.md
   std::string stateJson() const;
 
  private:

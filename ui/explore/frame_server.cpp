@@ -1,5 +1,6 @@
 #include "ui/explore/frame_server.hpp"
 
+#include "scene/assets.hpp"
 #include "ui/explore/requests.hpp"
 #include "ui/explore/explore.hpp"
 
@@ -24,12 +25,12 @@ double now() {
 // frame, its pointer, wheel and key events posted back in batches, and the next frame long-polled as soon as
 // one arrives. Read once, when the server starts, and served from memory.
 std::string loadPage(int width, int height) {
-  const std::filesystem::path path = std::filesystem::path(BOOMING_SOURCE_DIR) / "assets" / "explore" / "page.html";
+  const std::filesystem::path path = scene::assetDirectory() / "explore" / "page.html";
   std::ifstream in(path, std::ios::binary);
   std::string page((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (!in.good() && !in.eof()) page.clear();
   if (page.empty()) {
-    throw ExploreError("the explorer's page " + path.string() + " could not be read (is the source tree there?)");
+    throw ExploreError("the explorer's page " + path.string() + " could not be read (are the assets installed beside the binary?)");
   }
   const auto fill = [&page](const std::string& key, int value) {
     for (std::size_t at = page.find(key); at != std::string::npos; at = page.find(key, at)) {
