@@ -192,6 +192,10 @@ void profilesFigure(const fs::path& path, const BedModeReport& r) {
     sp.line(shearWeight, z, kGrey, 1.5f);
     sp.line(zz, z, kChain, 2.0f);
     sp.line(xz, z, kPeak, 2.0f);
+    for (std::size_t i = 0; i < z.size(); ++i) {  // the bins (the overburden grows linearly: a straight s_zz)
+      list->AddCircleFilled(sp.toScreen(zz[i], z[i]), 3.0f, kChain);
+      list->AddCircleFilled(sp.toScreen(xz[i], z[i]), 3.0f, kPeak);
+    }
     sp.legend({{"s_zz", kChain}, {"-s_xz", kPeak}, {"weight", kGrey}});
     const auto& b = r.stressBalance;
     ui::Axis fx{std::max(0.0, tanTheta - 0.2), tanTheta + 0.2, false, "-s_xz/s_zz, grey tan"};

@@ -43,7 +43,7 @@ io::SeriesColumn column(std::size_t columns) {
 SyntheticRun makeRun(bool withProfiles = true) {
   SyntheticRun s;
   scene::Scene scene;
-  scene.law = "hooke";
+  scene.law = core::NormalLaw::Hooke;
   scene.kn = 2e4;
   scene.layerWidth = 1.0;
   s.run.dir = "synthetic";

@@ -42,6 +42,8 @@
 
 namespace booming::app::commands {
 
+using namespace ui;  // the rules a video frame shares with the explorer (ui/live_view.hpp)
+
 namespace fs = std::filesystem;
 
 namespace {
