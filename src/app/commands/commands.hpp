@@ -20,7 +20,9 @@ struct Globals {
   bool threadsGiven = false;  // whether --threads was given (else each command keeps its own default)
   std::string accuracy;       // --accuracy PRESET (empty: none)
   // --accuracy as the first --set of a command that takes a scene: integration.accuracy=PRESET.
-  void applyAccuracy(std::vector<std::string>& overrides) const;
+  void applyAccuracy(std::vector<std::string>& overrides) const {
+    if (!accuracy.empty()) overrides.insert(overrides.begin(), "integration.accuracy=" + accuracy);
+  }
 };
 
 // A subcommand once added: its CLI11 app (parsed() when it was chosen) and its action (the exit code).

@@ -15,10 +15,6 @@ scene::Scene resolveScene(const std::string& nameOrPath, const std::vector<std::
   return s;
 }
 
-void Globals::applyAccuracy(std::vector<std::string>& overrides) const {
-  if (!accuracy.empty()) overrides.insert(overrides.begin(), "integration.accuracy=" + accuracy);
-}
-
 namespace {
 
 struct SceneOptions {
