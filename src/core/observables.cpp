@@ -77,99 +77,72 @@ void BedObserver::addContactStress(const std::vector<ContactForce>& contacts, co
   }
 }
 
-void BedObserver::accumulate(const Particles& p, int threads, const std::vector<ContactForce>* contacts) {
-  // Sums over fixed chunks of grains (in parallel), then over the chunks in order: the same rounding
-  // whatever the thread count.
-  constexpr std::size_t kChunk = 2048;
-  constexpr std::size_t kFields = 10;  // ke, rot, vz, vzTop, top, mz, m, vx, n, (pad)
+// Chunk c's sums (grains [c kChunk, (c + 1) kChunk)): the bed's totals into m_partial, the bins' into
+// m_partialBins (the profiles' fields only when `profiles`).
+void BedObserver::sumChunk(const Particles& p, std::size_t c, bool profiles) {
   const std::size_t n = p.size();
-  const std::size_t chunks = (n + kChunk - 1) / kChunk;
-  m_partial.assign(chunks * kFields, 0.0);
-  // Between profile samples only the first three fields (vz, n, vx) are summed: only they are cleared and reduced.
-  const bool profiles = m_steps % kProfileEvery == 0;
-  const bool stress = m_steps % kStressEvery == 0;
-  const std::size_t fields = profiles ? kBinFields : 3;
-  m_partialBins.resize(chunks * kBinFields * m_bins);
-  for (std::size_t c = 0; c < chunks; ++c) {
-    std::fill_n(m_partialBins.begin() + static_cast<std::ptrdiff_t>(c * kBinFields * m_bins), fields * m_bins, 0.0);
-  }
   const double invWidth = 1.0 / m_width;
   const std::size_t bins = m_bins;
-  // The solid fraction and the temperature change slowly: they are taken every kProfileEvery-th step (from
-  // the first of each sample on), the stress every kStressEvery-th, which keeps the observer's cost per step
-  // near what the velocities need.
-#pragma omp parallel for schedule(static) num_threads(std::max(1, threads)) if (chunks > 1)
-  for (std::size_t c = 0; c < chunks; ++c) {
-    double ke = 0.0, rot = 0.0, vz = 0.0, vzTop = 0.0, top = 0.0, mz = 0.0, m = 0.0, vx = 0.0, count = 0.0;
-    double* bin = m_partialBins.data() + c * kBinFields * bins;  // field f of bin b at bin[f * bins + b]
-    const std::size_t end = std::min(n, (c + 1) * kChunk);
-    for (std::size_t i = c * kChunk; i < end; ++i) {
-      if (profiles && bins > 0) {
-        // The grain's volume in each bin it spans: pi (r^2 u - u^3 / 3) between the bin's faces, u = z' - z.
-        const double r = p.radius[i];
-        const auto lo = static_cast<std::ptrdiff_t>(std::floor((p.z[i] - r) * invWidth));
-        const auto hi = static_cast<std::ptrdiff_t>(std::floor((p.z[i] + r) * invWidth));
-        for (std::ptrdiff_t b = std::max<std::ptrdiff_t>(lo, 0); b <= hi && b < static_cast<std::ptrdiff_t>(bins); ++b) {
-          const double u0 = std::max(static_cast<double>(b) * m_width - p.z[i], -r);
-          const double u1 = std::min(static_cast<double>(b + 1) * m_width - p.z[i], r);
-          if (u1 > u0) bin[7 * bins + static_cast<std::size_t>(b)] += kPi * (r * r * (u1 - u0) - (u1 * u1 * u1 - u0 * u0 * u0) / 3.0);
-        }
-      }
-      if (p.fixed[i]) continue;
-      const double mass = p.mass[i];
-      ke += 0.5 * mass * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
-      rot += 0.5 * kInertiaFactor * mass * p.radius[i] * p.radius[i] *
-             (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]);
-      vz += p.vz[i];
-      vx += p.vx[i];
-      mz += mass * p.z[i];
-      m += mass;
-      count += 1.0;
-      if (p.z[i] >= m_topFrom) {
-        vzTop += p.vz[i];
-        top += 1.0;
-      }
-      if (bins > 0) {
-        const double b = std::floor(p.z[i] * invWidth);
-        const std::size_t k = b < 0.0 ? 0 : std::min(bins - 1, static_cast<std::size_t>(b));
-        bin[0 * bins + k] += p.vz[i];
-        bin[1 * bins + k] += 1.0;
-        bin[2 * bins + k] += p.vx[i];
-        if (profiles) {
-          bin[3 * bins + k] += p.vy[i];
-          bin[4 * bins + k] += p.vx[i] * p.vx[i];
-          bin[5 * bins + k] += p.vy[i] * p.vy[i];
-          bin[6 * bins + k] += p.vz[i] * p.vz[i];
-          bin[8 * bins + k] += mass;
-          bin[9 * bins + k] += mass * p.vx[i];
-          bin[10 * bins + k] += mass * p.vy[i];
-          bin[11 * bins + k] += mass * p.vz[i];
-          bin[12 * bins + k] += mass * p.vx[i] * p.vx[i];
-          bin[13 * bins + k] += mass * p.vy[i] * p.vy[i];
-          bin[14 * bins + k] += mass * p.vz[i] * p.vz[i];
-          bin[15 * bins + k] += mass * p.vx[i] * p.vz[i];
-        }
+  double ke = 0.0, rot = 0.0, vz = 0.0, vzTop = 0.0, top = 0.0, mz = 0.0, m = 0.0, vx = 0.0, count = 0.0;
+  double* bin = m_partialBins.data() + c * kBinFields * bins;  // field f of bin b at bin[f * bins + b]
+  const std::size_t end = std::min(n, (c + 1) * kChunk);
+  for (std::size_t i = c * kChunk; i < end; ++i) {
+    if (profiles && bins > 0) {
+      // The grain's volume in each bin it spans: pi (r^2 u - u^3 / 3) between the bin's faces, u = z' - z.
+      const double r = p.radius[i];
+      const auto lo = static_cast<std::ptrdiff_t>(std::floor((p.z[i] - r) * invWidth));
+      const auto hi = static_cast<std::ptrdiff_t>(std::floor((p.z[i] + r) * invWidth));
+      for (std::ptrdiff_t b = std::max<std::ptrdiff_t>(lo, 0); b <= hi && b < static_cast<std::ptrdiff_t>(bins); ++b) {
+        const double u0 = std::max(static_cast<double>(b) * m_width - p.z[i], -r);
+        const double u1 = std::min(static_cast<double>(b + 1) * m_width - p.z[i], r);
+        if (u1 > u0) bin[7 * bins + static_cast<std::size_t>(b)] += kPi * (r * r * (u1 - u0) - (u1 * u1 * u1 - u0 * u0 * u0) / 3.0);
       }
     }
-    double* out = m_partial.data() + c * kFields;
-    out[0] = ke; out[1] = rot; out[2] = vz; out[3] = vzTop; out[4] = top; out[5] = mz; out[6] = m; out[7] = vx;
-    out[8] = count;
+    if (p.fixed[i]) continue;
+    const double mass = p.mass[i];
+    ke += 0.5 * mass * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
+    rot += 0.5 * kInertiaFactor * mass * p.radius[i] * p.radius[i] *
+           (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]);
+    vz += p.vz[i];
+    vx += p.vx[i];
+    mz += mass * p.z[i];
+    m += mass;
+    count += 1.0;
+    if (p.z[i] >= m_topFrom) {
+      vzTop += p.vz[i];
+      top += 1.0;
+    }
+    if (bins > 0) {
+      const double b = std::floor(p.z[i] * invWidth);
+      const std::size_t k = b < 0.0 ? 0 : std::min(bins - 1, static_cast<std::size_t>(b));
+      bin[0 * bins + k] += p.vz[i];
+      bin[1 * bins + k] += 1.0;
+      bin[2 * bins + k] += p.vx[i];
+      if (profiles) {
+        bin[3 * bins + k] += p.vy[i];
+        bin[4 * bins + k] += p.vx[i] * p.vx[i];
+        bin[5 * bins + k] += p.vy[i] * p.vy[i];
+        bin[6 * bins + k] += p.vz[i] * p.vz[i];
+        bin[8 * bins + k] += mass;
+        bin[9 * bins + k] += mass * p.vx[i];
+        bin[10 * bins + k] += mass * p.vy[i];
+        bin[11 * bins + k] += mass * p.vz[i];
+        bin[12 * bins + k] += mass * p.vx[i] * p.vx[i];
+        bin[13 * bins + k] += mass * p.vy[i] * p.vy[i];
+        bin[14 * bins + k] += mass * p.vz[i] * p.vz[i];
+        bin[15 * bins + k] += mass * p.vx[i] * p.vz[i];
+      }
+    }
   }
-  double total[kFields] = {0.0};
-  std::fill_n(m_bin.begin(), fields * bins, 0.0);
-  for (std::size_t c = 0; c < chunks; ++c) {
-    for (std::size_t f = 0; f < kFields; ++f) total[f] += m_partial[c * kFields + f];
-    for (std::size_t j = 0; j < fields * bins; ++j) m_bin[j] += m_partialBins[c * kBinFields * bins + j];
-  }
-  const double count = total[8];
-  if (count == 0.0) return;
-  if (stress && contacts && bins > 0) addContactStress(*contacts, p);
-  m_sum.keTranslational += total[0] / count;
-  m_sum.keRotational += total[1] / count;
-  m_sum.vzBed += total[2] / count;
-  m_sum.vxBed += total[7] / count;
-  m_sum.zCom += total[5] / total[6];
-  m_sum.vzTop += total[4] > 0.0 ? total[3] / total[4] : 0.0;
+  double* out = m_partial.data() + c * kFields;
+  out[0] = ke; out[1] = rot; out[2] = vz; out[3] = vzTop; out[4] = top; out[5] = mz; out[6] = m; out[7] = vx;
+  out[8] = count;
+}
+
+// The bins' averages of this step added to the sample's sums: mean vz and vx, and on the steps that take them
+// the temperature, the solid fraction and the stress.
+void BedObserver::addLayers(bool profiles, bool stress) {
+  const std::size_t bins = m_bins;
   const double binVolume = m_area * m_width;
   for (std::size_t b = 0; b < bins; ++b) {
     const double nb = m_bin[bins + b];
@@ -203,6 +176,44 @@ void BedObserver::accumulate(const Particles& p, int threads, const std::vector<
       m_sum.stressXzLayers[b] += (m_bin[19 * bins + b] + kxz) * inv;
     }
   }
+}
+
+void BedObserver::accumulate(const Particles& p, int threads, const std::vector<ContactForce>* contacts) {
+  // Sums over fixed chunks of grains (in parallel), then over the chunks in order: the same rounding
+  // whatever the thread count.
+  const std::size_t n = p.size();
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  m_partial.assign(chunks * kFields, 0.0);
+  // Between profile samples only the first three fields (vz, n, vx) are summed: only they are cleared and reduced.
+  const bool profiles = m_steps % kProfileEvery == 0;
+  const bool stress = m_steps % kStressEvery == 0;
+  const std::size_t fields = profiles ? kBinFields : 3;
+  m_partialBins.resize(chunks * kBinFields * m_bins);
+  for (std::size_t c = 0; c < chunks; ++c) {
+    std::fill_n(m_partialBins.begin() + static_cast<std::ptrdiff_t>(c * kBinFields * m_bins), fields * m_bins, 0.0);
+  }
+  const std::size_t bins = m_bins;
+  // The solid fraction and the temperature change slowly: they are taken every kProfileEvery-th step (from
+  // the first of each sample on), the stress every kStressEvery-th, which keeps the observer's cost per step
+  // near what the velocities need.
+#pragma omp parallel for schedule(static) num_threads(std::max(1, threads)) if (chunks > 1)
+  for (std::size_t c = 0; c < chunks; ++c) sumChunk(p, c, profiles);
+  double total[kFields] = {0.0};
+  std::fill_n(m_bin.begin(), fields * bins, 0.0);
+  for (std::size_t c = 0; c < chunks; ++c) {
+    for (std::size_t f = 0; f < kFields; ++f) total[f] += m_partial[c * kFields + f];
+    for (std::size_t j = 0; j < fields * bins; ++j) m_bin[j] += m_partialBins[c * kBinFields * bins + j];
+  }
+  const double count = total[8];
+  if (count == 0.0) return;
+  if (stress && contacts && bins > 0) addContactStress(*contacts, p);
+  m_sum.keTranslational += total[0] / count;
+  m_sum.keRotational += total[1] / count;
+  m_sum.vzBed += total[2] / count;
+  m_sum.vxBed += total[7] / count;
+  m_sum.zCom += total[5] / total[6];
+  m_sum.vzTop += total[4] > 0.0 ? total[3] / total[4] : 0.0;
+  addLayers(profiles, stress);
   if (profiles) ++m_profileSteps;
   if (stress) ++m_stressSteps;
   ++m_steps;

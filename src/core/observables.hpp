@@ -90,6 +90,10 @@ class BedObserver {
   std::vector<double> m_partialBins;
   std::vector<ContactForce> m_contacts;  // scratch for accumulate(const Engine&)
   void addContactStress(const std::vector<ContactForce>& contacts, const Particles& particles);
+  static constexpr std::size_t kChunk = 2048;  // grains per chunk of the sums
+  static constexpr std::size_t kFields = 10;   // ke, rot, vz, vzTop, top, mz, m, vx, n, (pad)
+  void sumChunk(const Particles& particles, std::size_t chunk, bool profiles);
+  void addLayers(bool profiles, bool stress);
 };
 
 }  // namespace booming::core
