@@ -1,8 +1,9 @@
 // The speed/accuracy study's chart: error against cost, one curve per knob, from docs/accuracy/study.csv
 // (bench/accuracy_table.py). Six panels and a seventh: the mode frequency's and the mean kinetic energy's relative error
 // against the run's wall time, for the oscillation bed, the teaching demo and its bed at rest; below them the
-// two-grain restitution's error against the cost of each t_c/dt. Errors below 1e-5 (the
-// reference itself) are drawn at 1e-5.
+// two-grain restitution's error against the cost of each t_c/dt. The reference run of each curve (t_c/dt 200,
+// all grains: error 0 by definition) is a ring on the bottom edge, joined by no line; a frequency whose peak the
+// spectrum does not resolve from its neighbours (f_significant false) is a ring too: its error is noise.
 //   accuracy_chart study.csv study.png
 #include <algorithm>
 #include <cmath>
@@ -18,9 +19,12 @@
 
 namespace {
 
+const ImU32 kLabel = IM_COL32(185, 185, 185, 255);  // a point's knob value, readable on the dark panel
+
 struct Row {
   std::string workload, knob, value;
   double wall = 0, fErr = 0, keErr = 0, restitutionErr = 0;
+  bool fSignificant = true;
 };
 
 std::vector<Row> readCsv(const std::string& path) {
@@ -43,6 +47,7 @@ std::vector<Row> readCsv(const std::string& path) {
     r.fErr = std::stod(cells[column("f_err")]);
     r.keErr = std::stod(cells[column("ke_err")]);
     r.restitutionErr = std::stod(cells[column("restitution_err")]);
+    r.fSignificant = cells[column("f_significant")] == "True";
     rows.push_back(r);
   }
   return rows;
@@ -79,7 +84,7 @@ int main(int argc, char** argv) {
         booming::ui::Axis y{1e-5, 1.0, true, q == 0 ? "relative error of the mode frequency" : "relative error of the mean KE"};
         const ImVec2 at(10.0f + 0.5f * grid.x * static_cast<float>(q), 10.0f + grid.y / 3.0f * static_cast<float>(w));
         booming::ui::Plot plot(list, at, ImVec2(0.5f * grid.x - 20.0f, grid.y / 3.0f - 20.0f), x, y,
-                               std::string(titles[w]) + (q == 0 ? ": frequency" : ": mean kinetic energy"));
+                               std::string(titles[w]) + (q == 0 ? ": frequency (ring: not resolved)" : ": mean kinetic energy"));
         std::vector<std::pair<std::string, ImU32>> legend;
         for (const auto& [knob, colour] : colours) {
           std::vector<Row> pts;
@@ -90,11 +95,17 @@ int main(int argc, char** argv) {
           std::sort(pts.begin(), pts.end(), [](const Row& a, const Row& b) { return a.wall < b.wall; });
           std::vector<double> xs, ys;
           for (const Row& r : pts) {
-            xs.push_back(r.wall);
-            ys.push_back(std::max(1e-5, q == 0 ? r.fErr : r.keErr));
-            const ImVec2 p = plot.toScreen(xs.back(), ys.back());
-            list->AddCircleFilled(p, 5.0f, colour);
-            list->AddText(ImVec2(p.x + 6.0f, p.y - 16.0f), IM_COL32(60, 60, 60, 255), r.value.c_str());
+            const double error = q == 0 ? r.fErr : r.keErr;
+            const bool reference = error <= 0.0;
+            const double shown = std::max(1e-5, error);
+            if (!reference) xs.push_back(r.wall), ys.push_back(shown);
+            plot.dot(r.wall, shown, colour, 5.0f, !reference && (q != 0 || r.fSignificant));
+            const ImVec2 p = plot.toScreen(r.wall, shown);
+            const std::string label = reference ? r.value + " (reference)" : r.value;
+            const float width = ImGui::CalcTextSize(label.c_str()).x;
+            const float right = plot.toScreen(x.max, 1.0).x;  // kept inside the data area
+            list->AddText(ImVec2(p.x + 6.0f + width <= right ? p.x + 6.0f : p.x - 6.0f - width, p.y - 16.0f), kLabel,
+                          label.c_str());
           }
           if (pts.size() > 1) plot.line(xs, ys, colour, 1.5f);
           legend.emplace_back(knob == "tc_over_dt" ? "t_c/dt" : knob, colour);
@@ -115,9 +126,9 @@ int main(int argc, char** argv) {
         if (r.workload != workloads[w] || r.knob != "tc_over_dt") continue;
         xs.push_back(r.wall);
         ys.push_back(std::max(1e-5, r.restitutionErr));
+        plot.dot(xs.back(), ys.back(), workloadColours[w]);
         const ImVec2 p = plot.toScreen(xs.back(), ys.back());
-        list->AddCircleFilled(p, 5.0f, workloadColours[w]);
-        list->AddText(ImVec2(p.x + 6.0f, p.y - 16.0f), IM_COL32(60, 60, 60, 255), r.value.c_str());
+        list->AddText(ImVec2(p.x + 6.0f, p.y - 16.0f), kLabel, r.value.c_str());
       }
       if (xs.empty()) continue;
       std::vector<std::size_t> order(xs.size());

@@ -70,7 +70,7 @@ std::vector<fs::path> writeFigures(const Plan& plan, const Survey& sv, const fs:
       ImDrawList* list = ImGui::GetForegroundDrawList();
       for (int k = 0; k < panels; ++k) {
         const std::string& group = groups[k];
-        const std::string title = fmt::format("repose {}: vx_bed per window; blue stops, red flows, gray undecided, thin: seed 2{}",
+        const std::string title = fmt::format("repose {}: vx_bed per window; blue stops, red flows, gray undecided, yellow running, thin: seed 2{}",
                                               group,
                                               sv.brackets.count(group) ? fmt::format("; bracket {:.2f}-{:.2f}", sv.brackets.at(group).stops,
                                                                                      sv.brackets.at(group).flows)
@@ -86,8 +86,13 @@ std::vector<fs::path> writeFigures(const Plan& plan, const Survey& sv, const fs:
           }
           if (t.empty()) continue;
           plot.line(t, v, colourOf(p), p.spec.seed > 1 ? 1.0f : 2.5f);
+          // The angle at the curve's end, kept inside the data area (to the end's left near the right edge).
           const ImVec2 end = plot.toScreen(t.back(), v.back());
-          list->AddText(ImVec2(end.x + 4, end.y - 8), colourOf(p), fmt::format("{:.2f}", p.spec.theta).c_str());
+          const std::string label = fmt::format("{:.2f}", p.spec.theta);
+          const float width = ImGui::CalcTextSize(label.c_str()).x;
+          const float right = plot.toScreen(plan.steady.cap, 1.0).x;
+          const float x = end.x + 4 + width <= right ? end.x + 4 : end.x - 4 - width;
+          list->AddText(ImVec2(x, end.y - 8), colourOf(p), label.c_str());
         }
         plot.line({0.0, plan.steady.cap}, {plan.steady.stopSpeed, plan.steady.stopSpeed}, kGuide, 1.0f);
       }

@@ -128,7 +128,8 @@ void PointPool::showProgress() const {
   }
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - m_started).count();
   const double done = m_done + running;
-  const double fraction = m_expected > 0.0 ? std::clamp(done / m_expected, 0.0, 1.0) : 0.0;
+  const double whole = m_before + m_expected;
+  const double fraction = whole > 0.0 ? std::clamp((m_before + done) / whole, 0.0, 1.0) : 0.0;
   const int filled = static_cast<int>(std::lround(28.0 * fraction));
   const std::string eta = done > m_expected ? "beyond the estimate"
                           : done > 0.0 && elapsed > 5.0 ? run::formatDuration(elapsed * (m_expected - done) / done)

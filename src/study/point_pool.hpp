@@ -41,6 +41,7 @@ class PointPool : public SegmentRunner {
   Finished waitOne() override;
   // The total cost of the points that the caller will start, for the ETA.
   void expect(double cost) override { m_expected += cost; }
+  void alreadyDone(double cost) override { m_before += cost; }
 
  private:
   struct Running {
@@ -57,6 +58,7 @@ class PointPool : public SegmentRunner {
   bool m_forwarded = false;
   std::vector<Running> m_running;
   double m_expected = 0.0, m_done = 0.0;
+  double m_before = 0.0;  // done by earlier processes: in the fraction, not in the rate or the ETA's rate
   std::chrono::steady_clock::time_point m_started = std::chrono::steady_clock::now();
 };
 

@@ -95,17 +95,18 @@ class MpiPool : public SegmentRunner {
     m_free.push_back(source);
     m_done += m_cost[name];
     fmt::print(stderr, "study: {} done on rank {} ({:.0f}% of the expected work)\n", name, source,
-               m_expected > 0.0 ? 100.0 * m_done / m_expected : 0.0);
+               m_expected + m_before > 0.0 ? 100.0 * (m_before + m_done) / (m_expected + m_before) : 0.0);
     return {name, failure};
   }
   void expect(double cost) override { m_expected += cost; }
+  void alreadyDone(double cost) override { m_before += cost; }
 
  private:
   bool m_force;
   std::vector<int> m_free;
   std::map<int, std::string> m_running;
   std::map<std::string, double> m_cost;
-  double m_expected = 0.0, m_done = 0.0;
+  double m_expected = 0.0, m_done = 0.0, m_before = 0.0;
 };
 #endif
 

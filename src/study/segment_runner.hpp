@@ -28,6 +28,8 @@ class SegmentRunner {
   virtual Finished waitOne() = 0;
   // The total cost of what the caller will start, for the ETA.
   virtual void expect(double cost) = 0;
+  // Work done before this process started (a resumed study): counted in the fraction done, not in the rate.
+  virtual void alreadyDone(double cost) = 0;
   // Thrown by waitOne once a stop signal has ended every running segment.
   struct Stopped : std::runtime_error {
     int signal;

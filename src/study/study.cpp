@@ -590,6 +590,7 @@ Survey runStudy(const Plan& plan, const fs::path& root, const StudyOptions& opti
   }
   const std::unique_ptr<SegmentRunner> runner = makeSegmentRunner(options.jobs, false);
   SegmentRunner& pool = *runner;
+  pool.alreadyDone(done);  // the bar shows the whole study; its rate and ETA only this process's work
   pool.expect(std::max(estimate - done, 0.0));
   std::map<std::string, PointStatus> running;  // by the pool's name: point/segment
   std::vector<std::string> failures;
