@@ -11,7 +11,7 @@ endif()
 # libFuzzer harnesses (clang only; bench/fuzz.sh configures a separate build with them).
 option(BOOMING_BUILD_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
 if(BOOMING_BUILD_FUZZ)
-  foreach(harness fuzz_scene fuzz_lammps_data)
+  foreach(harness fuzz_scene fuzz_lammps_data fuzz_h5md)
     add_executable(${harness} fuzz/${harness}.cpp)
     target_link_libraries(${harness} PRIVATE booming_scene booming_io booming_options)
     target_link_options(${harness} PRIVATE -fsanitize=fuzzer)

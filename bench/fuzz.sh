@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fuzzes the scene parser, the LAMMPS data/dump readers and the explorer's HTTP server with libFuzzer (clang, with AddressSanitizer and
+# Fuzzes the scene parser, the LAMMPS data/dump readers, the H5MD readers (state.h5, series.h5) and the explorer's HTTP server with libFuzzer (clang, with AddressSanitizer and
 # UndefinedBehaviorSanitizer), SECONDS seconds each (default 300), from the shipped scenes and small data
 # files and requests (bench/fuzz/corpus/). CI runs it for 20 s each (scripts/fuzz-short). Prints the executions and whether a crash was found (reproducers in build-fuzz/).
 #   bench/fuzz.sh [SECONDS]
@@ -11,8 +11,10 @@ build="$root/build-fuzz"
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DBOOMING_SANITIZE=address,undefined -DBOOMING_BUILD_FUZZ=ON -DBOOMING_BUILD_TESTS=OFF \
   -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link" > "$build.log"
-cmake --build "$build" --target fuzz_scene fuzz_lammps_data fuzz_explore_server >> "$build.log"
+cmake --build "$build" --target fuzz_scene fuzz_lammps_data fuzz_h5md fuzz_explore_server >> "$build.log"
 status=0
+# HDF5's own leaks on the files it refuses (tests/sanitizers/lsan.supp says which); ours are still reported.
+export LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp:print_suppressions=0"
 run() {  # run NAME CORPUS...
   local name=$1
   shift
@@ -29,5 +31,6 @@ run() {  # run NAME CORPUS...
 }
 run fuzz_scene "$root/assets/scenes"
 run fuzz_lammps_data "$root/bench/fuzz/corpus/data"
+run fuzz_h5md "$root/bench/fuzz/corpus/h5md"
 run fuzz_explore_server "$root/bench/fuzz/corpus/server"
 exit $status

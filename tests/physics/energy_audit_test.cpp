@@ -94,8 +94,8 @@ TEST_P(EnergyAuditOfTwoGrains, ResidualIsTheIntegratorsAndShrinksAsDtSquared) {
 
 INSTANTIATE_TEST_SUITE_P(Backends, EnergyAuditOfTwoGrains,
                          ::testing::Values(core::NeighborMethod::VerletList, core::NeighborMethod::BruteForce),
-                         [](const ::testing::TestParamInfo<core::NeighborMethod>& info) {
-                           return info.param == core::NeighborMethod::VerletList ? "Verlet" : "Reference";
+                         [](const ::testing::TestParamInfo<core::NeighborMethod>& p) {
+                           return p.param == core::NeighborMethod::VerletList ? "Verlet" : "Reference";
                          });
 
 TEST(EnergyAudit, LedgerDoesNotChangeTheTrajectoryOrDependOnThreads) {

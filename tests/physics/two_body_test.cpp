@@ -171,6 +171,6 @@ TEST_P(TwoBody, CoulombLimitHoldsAndStickingContactsStayBelowIt) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, TwoBody, ::testing::Values(NeighborMethod::VerletList, NeighborMethod::BruteForce),
-                         [](const ::testing::TestParamInfo<NeighborMethod>& info) {
-                           return info.param == NeighborMethod::VerletList ? "Verlet" : "Reference";
+                         [](const ::testing::TestParamInfo<NeighborMethod>& p) {
+                           return p.param == NeighborMethod::VerletList ? "Verlet" : "Reference";
                          });
