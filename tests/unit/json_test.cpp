@@ -20,10 +20,16 @@ using namespace booming;
 
 namespace {
 
+// A folder of this process's own, removed when the tests end.
+struct ScratchFolder {
+  fs::path dir = fs::temp_directory_path() / ("booming-json-test-" + std::to_string(::getpid()));
+  ScratchFolder() { fs::create_directories(dir); }
+  ~ScratchFolder() { fs::remove_all(dir); }
+};
+
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("booming-json-test-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
+  static const ScratchFolder folder;
+  return folder.dir / name;
 }
 
 void write(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
