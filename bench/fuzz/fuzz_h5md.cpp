@@ -1,4 +1,4 @@
-// libFuzzer harness: the H5MD readers (a run's state.h5 and series.h5) take arbitrary bytes (through a file, as
+// libFuzzer harness: the H5MD readers (a run's state.h5, series.h5 and trajectory.h5) take arbitrary bytes (through a file, as
 // in use; the corpus holds real files, which the fuzzer mutates) and either return what they read or throw
 // DamagedFileError / FormatError naming the file and the problem: no crash, no hang, no leak of ours.
 
@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "io/errors.hpp"
 #include "io/h5md.hpp"
@@ -29,6 +30,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const booming::io::DamagedFileError&) {
     } catch (const booming::io::FormatError&) {
     }
+  }
+  try {
+    const booming::io::TrajectoryReader trajectory(path);
+    std::vector<float> position, velocity;
+    for (std::size_t k = 0; k < trajectory.frames() && k < 4; ++k) trajectory.frame(k, position, velocity);
+  } catch (const booming::io::DamagedFileError&) {
+  } catch (const booming::io::FormatError&) {
   }
   return 0;
 }
