@@ -22,10 +22,16 @@ run() {  # run NAME CORPUS...
   mkdir -p "$work"
   cd "$build"
   if "$build/bench/$name" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 \
-       "$work" "$@" > "$build/$name.log" 2>&1; then
+       -artifact_prefix="$build/$name-" "$work" "$@" > "$build/$name.log" 2>&1; then
     echo "$name: no crash in $seconds s, $(grep -o 'stat::number_of_executed_units: *[0-9]*' "$build/$name.log" | grep -o '[0-9]*$') inputs run, corpus $(ls "$work" | wc -l) inputs"
   else
-    echo "$name: CRASH, see $build/$name.log and the crash-* file in $build"
+    echo "$name: CRASH, see $build/$name.log and $build/$name-crash-* (or -oom-, -timeout-, -leak-); the report:"
+    # What CI shows of it: the sanitizer's or libFuzzer's report and the reproducer's bytes (base64).
+    grep -n -m1 -A40 -E '^==[0-9]+==|^INFO: libFuzzer: |^ERROR: libFuzzer|^SUMMARY|deadly signal|timeout after' \
+      "$build/$name.log" | head -n 60 | sed 's/^/    /' || tail -n 40 "$build/$name.log" | sed 's/^/    /'
+    for reproducer in $(ls -t "$build/$name"-crash-* "$build/$name"-oom-* "$build/$name"-timeout-* "$build/$name"-leak-* 2>/dev/null | head -n 3); do
+      echo "    $(basename "$reproducer") (base64): $(head -c 2000 "$reproducer" | base64 -w0)"
+    done
     status=1
   fi
 }

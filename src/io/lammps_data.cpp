@@ -167,6 +167,14 @@ std::string readHeader(LineReader& reader, LammpsData& data, std::int64_t& atomC
   return section;
 }
 
+// Room made ahead for a count a header announces: the count itself up to a million rows, so that a damaged
+// header ("900000000 atoms") cannot ask for gigabytes before a line is read; past it the rows read decide, and
+// the section's check names the mismatch.
+std::size_t reservationFor(std::int64_t announced) {
+  constexpr std::int64_t kMostReserved = 1 << 20;
+  return static_cast<std::size_t>(std::clamp<std::int64_t>(announced, 0, kMostReserved));
+}
+
 // id -> index, as one sorted array (sorted when the Atoms section ends): no per-node heap allocations.
 using IdIndex = std::vector<std::pair<std::int64_t, std::size_t>>;
 
@@ -260,7 +268,7 @@ LammpsData readLammpsData(const std::filesystem::path& path, const std::vector<i
   std::int64_t atomCount = -1;
   std::string section = readHeader(reader, data, atomCount);
   IdIndex index;
-  data.particles.reserve(static_cast<std::size_t>(atomCount));
+  data.particles.reserve(reservationFor(atomCount));
   bool haveAtoms = false;
   while (!section.empty()) {
     std::string nextSection;
@@ -346,7 +354,7 @@ DumpFrame readLammpsDump(const std::filesystem::path& path) {
     } else if (line.rfind("ITEM: ATOMS", 0) == 0) {
       if (count < 0) reader.fail("ITEM: ATOMS before ITEM: NUMBER OF ATOMS");
       frame.columns = split(line.substr(std::strlen("ITEM: ATOMS")));
-      frame.values.reserve(static_cast<std::size_t>(count));
+      frame.values.reserve(reservationFor(count));
       for (std::int64_t row = 0; row < count; ++row) {
         if (!reader.next(line)) reader.fail("truncated: expected " + std::to_string(count) + " atom lines");
         const auto t = split(line);

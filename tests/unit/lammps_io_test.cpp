@@ -102,6 +102,25 @@ TEST(LammpsData, MalformedFilesGiveErrorsNamingFileLineAndProblem) {
   }
 }
 
+// A damaged header that announces far more rows than the file holds is refused by the section's count check,
+// having asked for no more memory than the rows read (the fuzzer found "900000000 atoms" asking 90 GB ahead).
+TEST(LammpsData, AHugeAnnouncedCountIsRefusedWithoutReservingIt) {
+  std::string huge = kGood;
+  huge.replace(huge.find("3 atoms"), 7, "900000000000 atoms");
+  const std::string e = errorOf(huge);
+  EXPECT_NE(e.find("3 lines but the header announces 900000000000 atoms"), std::string::npos) << e;
+
+  const fs::path dump = writeFile("huge.dump", "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n900000000000\n"
+                                               "ITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\nITEM: ATOMS id x\n1 0.5\n");
+  try {
+    io::readLammpsDump(dump);
+    FAIL() << "a dump announcing 9e11 atoms with one line was read";
+  } catch (const io::FormatError& error) {
+    EXPECT_NE(std::string(error.what()).find("truncated: expected 900000000000 atom lines"), std::string::npos)
+        << error.what();
+  }
+}
+
 TEST(LammpsData, ReadsTheReferenceChuteState) {
   const io::LammpsData data = io::readLammpsData(fs::path(BOOMING_TEST_DATA) / "lammps-chute/data.chute.gz", {2});
   ASSERT_EQ(data.particles.size(), 32000u);
