@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "imgui_gl.hpp"
+#include "palette.hpp"
 #include "render/gl_context.hpp"
 #include "render/png.hpp"
 
@@ -16,7 +17,7 @@ void writeFigure(const std::filesystem::path& path, int width, int height, const
     ImGuiLayer layer(width, height, fontPixels);
     layer.frame([&] {
       ImGui::GetForegroundDrawList()->AddRectFilled(ImVec2(0, 0), ImVec2(static_cast<float>(width), static_cast<float>(height)),
-                                                    IM_COL32(16, 17, 20, 255));
+                                                    palette::kBackground);
       draw(ImVec2(static_cast<float>(width), static_cast<float>(height)));
     });
     context.readPixels(pixels);

@@ -5,15 +5,12 @@
 #include <cstdio>
 
 #include "plot.hpp"
+#include "ui/palette.hpp"
 
 namespace booming::ui {
 
 namespace {
 
-constexpr ImU32 kVz = IM_COL32(120, 190, 255, 255);
-constexpr ImU32 kKe = IM_COL32(255, 190, 90, 255);
-constexpr ImU32 kPeak = IM_COL32(255, 90, 90, 255);
-constexpr ImU32 kChain = IM_COL32(160, 230, 140, 255);
 
 Axis powerAxis(const std::vector<double>& f, const std::vector<double>& p, double fmax) {
   double hi = 0.0;
@@ -38,10 +35,10 @@ void spectrumPlot(ImDrawList* list, ImVec2 at, ImVec2 size, const SpectrumPanelD
   std::snprintf(unit, sizeof unit, "Hz at d = %.0f um", d.diameter * 1e6);
   const Axis x{0.0, d.maxFrequency, false, "frequency, sqrt(g/d)", d.hertzPerUnit, unit};
   Plot plot(list, at, size, x, powerAxis(d.frequency, power, d.maxFrequency), title);
-  if (d.chain > 0.0) plot.marker(d.chain, kChain, "chain " + hz(d.chain, d.hertzPerUnit), true, 0.0f);
-  if (d.chain > 0.0) plot.marker(2.0 * d.chain, kChain, "2x chain", true, 1.0f);
+  if (d.chain > 0.0) plot.marker(d.chain, palette::kModel, "chain " + hz(d.chain, d.hertzPerUnit), true, 0.0f);
+  if (d.chain > 0.0) plot.marker(2.0 * d.chain, palette::kModel, "2x chain", true, 1.0f);
   plot.line(d.frequency, power, colour);
-  if (peak > 0.0) plot.marker(peak, kPeak, peakName + " " + hz(peak, d.hertzPerUnit), false, 2.2f);
+  if (peak > 0.0) plot.marker(peak, palette::kPeak, peakName + " " + hz(peak, d.hertzPerUnit), false, 2.2f);
 }
 
 }  // namespace
@@ -49,10 +46,10 @@ void spectrumPlot(ImDrawList* list, ImVec2 at, ImVec2 size, const SpectrumPanelD
 void drawSpectrumPanel(ImVec2 topLeft, ImVec2 size, const SpectrumPanelData& d) {
   ImDrawList* list = ImGui::GetForegroundDrawList();
   const float font = ImGui::GetFontSize();
-  list->AddRectFilled(topLeft, ImVec2(topLeft.x + size.x, topLeft.y + size.y), IM_COL32(16, 17, 20, 255));
+  list->AddRectFilled(topLeft, ImVec2(topLeft.x + size.x, topLeft.y + size.y), palette::kBackground);
   float y = topLeft.y + 0.5f * font;
   for (const auto& line : d.overlay) {
-    list->AddText(ImVec2(topLeft.x + 0.6f * font, y), IM_COL32(235, 235, 235, 255), line.c_str());
+    list->AddText(ImVec2(topLeft.x + 0.6f * font, y), palette::kText, line.c_str());
     y += 1.15f * font;
   }
   if (d.colourRange > 0.0) {
@@ -77,9 +74,9 @@ void drawSpectrumPanel(ImVec2 topLeft, ImVec2 size, const SpectrumPanelData& d) 
   const float plotHeight = 0.5f * (topLeft.y + size.y - y) - 0.2f * font;
   char title[128];
   std::snprintf(title, sizeof title, "spectrum of the bed's mean vz");
-  spectrumPlot(list, ImVec2(topLeft.x, y), ImVec2(size.x, plotHeight), d, d.powerVz, d.peakVz, kVz, title, "f_v");
+  spectrumPlot(list, ImVec2(topLeft.x, y), ImVec2(size.x, plotHeight), d, d.powerVz, d.peakVz, palette::kVz, title, "f_v");
   y += plotHeight + 0.4f * font;
-  spectrumPlot(list, ImVec2(topLeft.x, y), ImVec2(size.x, plotHeight), d, d.powerKe, d.peakKe, kKe,
+  spectrumPlot(list, ImVec2(topLeft.x, y), ImVec2(size.x, plotHeight), d, d.powerKe, d.peakKe, palette::kKe,
                "spectrum of the KE (2 f_v if harmonic)", "KE peak");
 }
 

@@ -11,6 +11,7 @@
 #include "analysis/hertz.hpp"
 #include "render/colormap.hpp"
 #include "ui/figure.hpp"
+#include "ui/palette.hpp"
 #include "ui/plot.hpp"
 
 namespace booming::analysis {
@@ -19,12 +20,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr ImU32 kVz = IM_COL32(120, 190, 255, 255);
-constexpr ImU32 kKe = IM_COL32(255, 190, 90, 255);
-constexpr ImU32 kPeak = IM_COL32(255, 90, 90, 255);
-constexpr ImU32 kChain = IM_COL32(160, 230, 140, 255);
-constexpr ImU32 kText = IM_COL32(235, 235, 235, 255);
-constexpr ImU32 kGrey = IM_COL32(170, 170, 170, 255);
 
 ui::Axis fitted(const std::vector<double>& v, std::size_t from, std::size_t to, const std::string& label) {
   double lo = 1e300, hi = -1e300;
@@ -54,7 +49,7 @@ void kineticEnergyFigure(const fs::path& path, const BedModeReport& r) {
     ui::Plot plot(list, ImVec2(10, 10), ImVec2(size.x - 20, size.y - 20),
                   ui::Axis{r.time.front(), r.time.back(), false, "time, sqrt(d/g)"},
                   fitted(r.ke, 0, r.ke.size(), ""), "kinetic energy per mobile grain (translational), m g d");
-    plot.line(r.time, r.ke, kKe, 1.5f);
+    plot.line(r.time, r.ke, ui::palette::kKe, 1.5f);
     // The inset: the 4 periods after the sample where |vz_bed| peaks.
     const auto peak = static_cast<std::size_t>(
         std::max_element(r.vz.begin(), r.vz.end(), [](double a, double b) { return std::abs(a) < std::abs(b); }) - r.vz.begin());
@@ -64,12 +59,12 @@ void kineticEnergyFigure(const fs::path& path, const BedModeReport& r) {
     const std::size_t from = peak;
     if (to > from + 8) {
       const ImVec2 at(size.x * 0.45f, size.y * 0.12f), inset(size.x * 0.5f, size.y * 0.45f);
-      list->AddRectFilled(at, ImVec2(at.x + inset.x, at.y + inset.y), IM_COL32(16, 17, 20, 255));
+      list->AddRectFilled(at, ImVec2(at.x + inset.x, at.y + inset.y), ui::palette::kBackground);
       const std::vector<double> t(r.time.begin() + static_cast<std::ptrdiff_t>(from), r.time.begin() + static_cast<std::ptrdiff_t>(to));
       const std::vector<double> e(r.ke.begin() + static_cast<std::ptrdiff_t>(from), r.ke.begin() + static_cast<std::ptrdiff_t>(to));
       ui::Plot zoom(list, at, inset, ui::Axis{t.front(), t.back(), false, ""}, fitted(e, 0, e.size(), ""),
                     fmt::format("zoom: 4 periods of f_v = {:.3f} from t = {:.2f}", r.refinedFrequency, t.front()));
-      zoom.line(t, e, kKe, 2.0f);
+      zoom.line(t, e, ui::palette::kKe, 2.0f);
     }
   });
 }
@@ -83,17 +78,17 @@ void spectraFigure(const fs::path& path, const BedModeReport& r, double fmax) {
                powerAxis(r.vzSpectrum.frequency, r.vzSpectrum.power, fmax, ""),
                fmt::format("PSD of the bed's mean vz: peak {:.3f} +- {:.3f}, {:.0f} x background, amplitude {:.3g} sqrt(gd)",
                            r.refinedFrequency, r.frequencyUncertainty, r.peakRatio, r.amplitude));
-    a.line(r.vzSpectrum.frequency, r.vzSpectrum.power, kVz);
-    a.marker(r.refinedFrequency, kPeak, fmt::format("f_v {:.3f}", r.refinedFrequency), false, 0.0f);
-    a.marker(r.chainFrequency, kChain, fmt::format("chain sqrt(kn)/(4 nL) = {:.3f}", r.chainFrequency), true, 1.1f);
+    a.line(r.vzSpectrum.frequency, r.vzSpectrum.power, ui::palette::kVz);
+    a.marker(r.refinedFrequency, ui::palette::kPeak, fmt::format("f_v {:.3f}", r.refinedFrequency), false, 0.0f);
+    a.marker(r.chainFrequency, ui::palette::kModel, fmt::format("chain sqrt(kn)/(4 nL) = {:.3f}", r.chainFrequency), true, 1.1f);
     ui::Plot b(list, ImVec2(10, 20 + h), ImVec2(size.x - 20, h), ui::Axis{0.0, fmax, false, "frequency, sqrt(g/d)"},
                powerAxis(r.keSpectrum.frequency, r.keSpectrum.power, fmax, ""),
                fmt::format("PSD of the kinetic energy: peak {:.3f} +- {:.3f} = {:.2f} f_v (2 for a harmonic vibration about rest)",
                            r.keFrequency, r.keFrequencyUncertainty, r.keOverVz));
-    b.line(r.keSpectrum.frequency, r.keSpectrum.power, kKe);
-    b.marker(r.keFrequency, kPeak, fmt::format("f_KE {:.3f}", r.keFrequency), false, 0.0f);
-    b.marker(2.0 * r.refinedFrequency, kText, "2 f_v", true, 1.1f);
-    b.marker(r.chainFrequency, kChain, "chain", true, 2.2f);
+    b.line(r.keSpectrum.frequency, r.keSpectrum.power, ui::palette::kKe);
+    b.marker(r.keFrequency, ui::palette::kPeak, fmt::format("f_KE {:.3f}", r.keFrequency), false, 0.0f);
+    b.marker(2.0 * r.refinedFrequency, ui::palette::kText, "2 f_v", true, 1.1f);
+    b.marker(r.chainFrequency, ui::palette::kModel, "chain", true, 2.2f);
   });
 }
 
@@ -136,9 +131,9 @@ void spectrogramFigure(const fs::path& path, const BedModeReport& r, double fmax
       ridgeT.push_back(t);
       ridgeF.push_back(g.frequency[best]);
     }
-    plot.line(ridgeT, ridgeF, kPeak, 2.0f);
-    plot.line({t0, t1}, {r.chainFrequency, r.chainFrequency}, kChain, 1.5f);
-    plot.legend({{"ridge", kPeak}, {fmt::format("chain {:.3f}", r.chainFrequency), kChain}});
+    plot.line(ridgeT, ridgeF, ui::palette::kPeak, 2.0f);
+    plot.line({t0, t1}, {r.chainFrequency, r.chainFrequency}, ui::palette::kModel, 1.5f);
+    plot.legend({{"ridge", ui::palette::kPeak}, {fmt::format("chain {:.3f}", r.chainFrequency), ui::palette::kModel}});
   });
 }
 
@@ -172,9 +167,9 @@ void profilesFigure(const fs::path& path, const BedModeReport& r) {
       const char* label;
       const char* title;
       ImU32 colour;
-    } panels[] = {{&vx, "vx, sqrt(gd)", "vx", kVz},
-                  {&phi, "solid fraction", "solid fraction", kChain},
-                  {&temperature, "T, g d", "temperature", kKe}};
+    } panels[] = {{&vx, "vx, sqrt(gd)", "vx", ui::palette::kVz},
+                  {&phi, "solid fraction", "solid fraction", ui::palette::kModel},
+                  {&temperature, "T, g d", "temperature", ui::palette::kKe}};
     for (int k = 0; k < 3; ++k) {
       ui::Axis x = fitted(*panels[k].values, 0, z.size(), panels[k].label);
       x.min = std::min(x.min, 0.0);
@@ -188,24 +183,24 @@ void profilesFigure(const fs::path& path, const BedModeReport& r) {
     ui::Axis sx = fitted(weight, 0, z.size(), "m g / d^2");
     sx.min = 0.0;
     ui::Plot sp(list, ImVec2(10 + 3.0f * (w + 10), 10), ImVec2(w, size.y - 20), sx, height, "stress against z (d)");
-    sp.line(weight, z, kGrey, 1.5f);
-    sp.line(shearWeight, z, kGrey, 1.5f);
-    sp.line(zz, z, kChain, 2.0f);
-    sp.line(xz, z, kPeak, 2.0f);
+    sp.line(weight, z, ui::palette::kGrey, 1.5f);
+    sp.line(shearWeight, z, ui::palette::kGrey, 1.5f);
+    sp.line(zz, z, ui::palette::kModel, 2.0f);
+    sp.line(xz, z, ui::palette::kPeak, 2.0f);
     for (std::size_t i = 0; i < z.size(); ++i) {  // the bins (the overburden grows linearly: a straight s_zz)
-      list->AddCircleFilled(sp.toScreen(zz[i], z[i]), 3.0f, kChain);
-      list->AddCircleFilled(sp.toScreen(xz[i], z[i]), 3.0f, kPeak);
+      list->AddCircleFilled(sp.toScreen(zz[i], z[i]), 3.0f, ui::palette::kModel);
+      list->AddCircleFilled(sp.toScreen(xz[i], z[i]), 3.0f, ui::palette::kPeak);
     }
-    sp.legend({{"s_zz", kChain}, {"-s_xz", kPeak}, {"weight", kGrey}});
+    sp.legend({{"s_zz", ui::palette::kModel}, {"-s_xz", ui::palette::kPeak}, {"weight", ui::palette::kGrey}});
     const auto& b = r.stressBalance;
     ui::Axis fx{std::max(0.0, tanTheta - 0.2), tanTheta + 0.2, false, "-s_xz/s_zz, grey tan"};
     ui::Plot fp(list, ImVec2(10 + 4.0f * (w + 10), 10), ImVec2(w, size.y - 20), fx, height,
                 fmt::format("bulk {:.3f}, tan theta {:.3f}", b.friction, tanTheta));
-    fp.line({tanTheta, tanTheta}, {0.0, z.back() + 0.5}, kGrey, 1.5f);
-    fp.line(friction, zFriction, kPeak, 2.0f);
-    for (std::size_t i = 0; i < zFriction.size(); ++i) list->AddCircleFilled(fp.toScreen(friction[i], zFriction[i]), 3.0f, kPeak);
-    fp.line({fx.min, fx.max}, {b.from, b.from}, kGrey, 1.0f);  // the bulk's ends
-    fp.line({fx.min, fx.max}, {b.to, b.to}, kGrey, 1.0f);
+    fp.line({tanTheta, tanTheta}, {0.0, z.back() + 0.5}, ui::palette::kGrey, 1.5f);
+    fp.line(friction, zFriction, ui::palette::kPeak, 2.0f);
+    for (std::size_t i = 0; i < zFriction.size(); ++i) list->AddCircleFilled(fp.toScreen(friction[i], zFriction[i]), 3.0f, ui::palette::kPeak);
+    fp.line({fx.min, fx.max}, {b.from, b.from}, ui::palette::kGrey, 1.0f);  // the bulk's ends
+    fp.line({fx.min, fx.max}, {b.to, b.to}, ui::palette::kGrey, 1.0f);
   });
 }
 
@@ -232,16 +227,16 @@ void modeShapeFigure(const fs::path& path, const BedModeReport& r) {
     ui::Plot a(list, ImVec2(10, 10), ImVec2(w, size.y - 20), ui::Axis{0.0, 1.15, false, "amplitude relative to the top layer"},
                ui::Axis{0.0, r.surfaceHeight + 0.5, false, ""},
                fmt::format("height z (d) against amplitude at f = {:.3f}", r.refinedFrequency));
-    a.line(quarterFine, zFine, kChain, 2.0f);
+    a.line(quarterFine, zFine, ui::palette::kModel, 2.0f);
     for (std::size_t k = 0; k < z.size(); ++k) {
       const ImVec2 p = a.toScreen(amplitude[k], z[k]);
-      list->AddCircleFilled(p, 5.0f, kVz);
+      list->AddCircleFilled(p, 5.0f, ui::palette::kVz);
     }
-    a.legend({{"measured (layers)", kVz}, {"sin(pi (z - base) / 2H)", kChain}});
+    a.legend({{"measured (layers)", ui::palette::kVz}, {"sin(pi (z - base) / 2H)", ui::palette::kModel}});
     ui::Plot b(list, ImVec2(20 + w, 10), ImVec2(w, size.y - 20), ui::Axis{-90.0, 90.0, false, "phase against the top layer, degrees"},
                ui::Axis{0.0, r.surfaceHeight + 0.5, false, ""}, fmt::format("phase (0: in phase); amplitude {:.3f} r.m.s. off the quarter wave", r.modeShapeDeviation));
-    for (std::size_t k = 0; k < z.size(); ++k) list->AddCircleFilled(b.toScreen(phase[k], z[k]), 5.0f, kVz);
-    b.line({0.0, 0.0}, {0.0, r.surfaceHeight + 0.5}, kChain, 1.0f);
+    for (std::size_t k = 0; k < z.size(); ++k) list->AddCircleFilled(b.toScreen(phase[k], z[k]), 5.0f, ui::palette::kVz);
+    b.line({0.0, 0.0}, {0.0, r.surfaceHeight + 0.5}, ui::palette::kModel, 1.0f);
   });
 }
 

@@ -17,12 +17,14 @@
 #include "study/point_pool.hpp"
 #include "study/segment_runner.hpp"
 #include "io/h5.hpp"
+#include "io/json.hpp"
 #include "io/text_file.hpp"
 #include "run/runner.hpp"
 #include "scene/scene.hpp"
 
 #ifdef BOOMING_WITH_RENDER
 #include "ui/figure.hpp"
+#include "ui/palette.hpp"
 #include "ui/plot.hpp"
 #endif
 
@@ -165,12 +167,12 @@ void plotFits(const fs::path& path, const std::vector<Fit>& fits) {
         lx.push_back(x);
         ly.push_back(f.p.prefactor * std::pow(x, f.p.exponent));
       }
-      plot.line(lx, ly, IM_COL32(160, 230, 140, 255), 2.0f);
+      plot.line(lx, ly, ui::palette::kModel, 2.0f);
       for (const auto& p : f.points) {
         const ImVec2 c = plot.toScreen(p.x, p.mean);
-        list->AddCircleFilled(c, 5.0f, IM_COL32(120, 190, 255, 255));
+        list->AddCircleFilled(c, 5.0f, ui::palette::kVz);
         if (p.error > 0.0) {
-          list->AddLine(plot.toScreen(p.x, p.mean - p.error), plot.toScreen(p.x, p.mean + p.error), IM_COL32(120, 190, 255, 255), 2.0f);
+          list->AddLine(plot.toScreen(p.x, p.mean - p.error), plot.toScreen(p.x, p.mean + p.error), ui::palette::kVz, 2.0f);
         }
       }
     }
@@ -287,23 +289,30 @@ int sweepCommand(const SweepOptions& o) {
   }
   fits.push_back(fitOf("f_v against nL", "nL", group(rows, column("value"), column("layers"), column("f_v"),
                                                       static_cast<std::ptrdiff_t>(column("f_v_error")))));
-  std::string json = "{\n  \"fits\": [";
-  for (std::size_t k = 0; k < fits.size(); ++k) {
-    const Fit& f = fits[k];
-    json += fmt::format("{}\n    {{\"name\": \"{}\", \"points\": {}, ", k ? "," : "", f.name, f.points.size());
+  io::Json fitList = io::Json::array();
+  for (const Fit& f : fits) {
+    io::Json j;
+    j["name"] = f.name;
+    j["points"] = f.points.size();
     if (f.ok) {
-      json += fmt::format("\"exponent\": {:.6g}, \"exponent_error\": {:.3g}, \"prefactor\": {:.6g}, \"prefactor_error\": {:.3g}, "
-                          "\"chi2_per_dof\": {:.4g}}}",
-                          f.p.exponent, f.p.exponentError, f.p.prefactor, f.p.prefactorError, f.p.chi2PerDof);
+      j["exponent"] = io::significant(f.p.exponent, 6);
+      j["exponent_error"] = io::significant(f.p.exponentError, 3);
+      j["prefactor"] = io::significant(f.p.prefactor, 6);
+      j["prefactor_error"] = io::significant(f.p.prefactorError, 3);
+      j["chi2_per_dof"] = io::significant(f.p.chi2PerDof, 4);
       fmt::print("fit {}: exponent {:.4f} +- {:.4f} (prefactor {:.4g}, {} points)\n", f.name, f.p.exponent,
                  f.p.exponentError, f.p.prefactor, f.points.size());
     } else {
-      json += fmt::format("\"fitted\": false, \"why\": \"{}\"}}", f.why);
+      j["fitted"] = false;
+      j["why"] = f.why;
     }
+    fitList.push_back(std::move(j));
   }
-  json += "\n  ],\n  \"errors\": \"seed ensembles: standard error over seeds; single runs: the peak's own uncertainty "
-          "(frequencies) or none (amplitudes; the fit's errors then come from its residuals)\"\n}\n";
-  io::writeTextAtomically(root / "fits.json", json);
+  io::Json fitsFile;
+  fitsFile["fits"] = std::move(fitList);
+  fitsFile["errors"] = "seed ensembles: standard error over seeds; single runs: the peak's own uncertainty "
+                       "(frequencies) or none (amplitudes; the fit's errors then come from its residuals)";
+  io::writeJsonAtomically(root / "fits.json", fitsFile);
 #ifdef BOOMING_WITH_RENDER
   plotFits(root / "sweep.png", fits);
 #endif

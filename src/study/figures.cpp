@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "ui/figure.hpp"
+#include "ui/palette.hpp"
 #include "ui/plot.hpp"
 
 namespace booming::study {
@@ -14,22 +15,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const ImU32 kStops = IM_COL32(120, 190, 255, 255);
-const ImU32 kFlows = IM_COL32(255, 110, 110, 255);
-const ImU32 kUndecided = IM_COL32(190, 190, 190, 255);
-const ImU32 kRunning = IM_COL32(255, 220, 120, 255);
-const ImU32 kGuide = IM_COL32(160, 230, 140, 255);
-const ImU32 kSeries[3] = {IM_COL32(255, 190, 90, 255), IM_COL32(200, 140, 255, 255), IM_COL32(120, 220, 220, 255)};
 
 ImU32 colourOf(const PointStatus& p) {
-  if (!p.done()) return kRunning;
+  if (!p.done()) return ui::palette::kRunning;
   switch (p.state) {
-    case FlowState::Stopped: return kStops;
-    case FlowState::Steady: return kFlows;
-    case FlowState::Undecided: return kUndecided;
-    case FlowState::Running: return kRunning;
+    case FlowState::Stopped: return ui::palette::kVz;
+    case FlowState::Steady: return ui::palette::kFlows;
+    case FlowState::Undecided: return ui::palette::kUndecided;
+    case FlowState::Running: return ui::palette::kRunning;
   }
-  return kRunning;
+  return ui::palette::kRunning;
 }
 
 // A decade-aligned log axis around the positive values.
@@ -94,7 +89,7 @@ std::vector<fs::path> writeFigures(const Plan& plan, const Survey& sv, const fs:
           const float x = end.x + 4 + width <= right ? end.x + 4 : end.x - 4 - width;
           list->AddText(ImVec2(x, end.y - 8), colourOf(p), label.c_str());
         }
-        plot.line({0.0, plan.steady.cap}, {plan.steady.stopSpeed, plan.steady.stopSpeed}, kGuide, 1.0f);
+        plot.line({0.0, plan.steady.cap}, {plan.steady.stopSpeed, plan.steady.stopSpeed}, ui::palette::kModel, 1.0f);
       }
     });
     written.push_back(path.filename());
@@ -105,9 +100,9 @@ std::vector<fs::path> writeFigures(const Plan& plan, const Survey& sv, const fs:
   for (const auto& p : sv.points) {
     if (!p.record || p.spec.bed.name != plan.main.name || !(p.spec.kind == PointKind::Flow || p.spec.kind == PointKind::Rest)) continue;
     const bool detected = detect(*p.record, plan.detection).detected;
-    ImU32 colour = kSeries[2];
+    ImU32 colour = ui::palette::kSeries[2];
     for (std::size_t k = 0; k < plan.offsets.size() && k < 2; ++k) {
-      if (p.spec.group.find(fmt::format("repose{:+g}", plan.offsets[k])) != std::string::npos) colour = kSeries[k];
+      if (p.spec.group.find(fmt::format("repose{:+g}", plan.offsets[k])) != std::string::npos) colour = ui::palette::kSeries[k];
     }
     fDots.push_back({p.spec.kn, p.record->fv, colour, detected});
     aDots.push_back({p.spec.kn, p.record->bandRms, colour, detected});
@@ -137,13 +132,13 @@ std::vector<fs::path> writeFigures(const Plan& plan, const Survey& sv, const fs:
             lx.push_back(v);
             guide.push_back(std::exp(sy / n + ref * (std::log(v) - sx / n)));
           }
-          plot.line(lx, guide, kGuide, 1.5f);
+          plot.line(lx, guide, ui::palette::kModel, 1.5f);
         }
         drawDots(list, plot, amplitude ? aDots : fDots);
         std::vector<std::pair<std::string, ImU32>> legend;
-        for (std::size_t k = 0; k < plan.offsets.size() && k < 2; ++k) legend.push_back({fmt::format("flow, repose {:+g}", plan.offsets[k]), kSeries[k]});
-        legend.push_back({"bed at rest", kSeries[2]});
-        legend.push_back({amplitude ? "the paper: 1/kn" : "the paper: sqrt(kn)", kGuide});
+        for (std::size_t k = 0; k < plan.offsets.size() && k < 2; ++k) legend.push_back({fmt::format("flow, repose {:+g}", plan.offsets[k]), ui::palette::kSeries[k]});
+        legend.push_back({"bed at rest", ui::palette::kSeries[2]});
+        legend.push_back({amplitude ? "the paper: 1/kn" : "the paper: sqrt(kn)", ui::palette::kModel});
         plot.legend(legend);
       });
       written.push_back(path.filename());
@@ -157,7 +152,7 @@ std::vector<fs::path> writeFigures(const Plan& plan, const Survey& sv, const fs:
     const bool depth = p.spec.group.rfind("depth", 0) == 0 ||
                        p.spec.group.find(fmt::format("repose{:+g}", plan.offsets.front())) != std::string::npos;
     if (!depth || p.spec.bed.sigma > 0.0) continue;
-    dDots.push_back({p.record->layers, p.record->fv, kSeries[0], detect(*p.record, plan.detection).detected});
+    dDots.push_back({p.record->layers, p.record->fv, ui::palette::kSeries[0], detect(*p.record, plan.detection).detected});
     nls.push_back(p.record->layers);
     dfs.push_back(p.record->fv);
   }
@@ -174,9 +169,9 @@ std::vector<fs::path> writeFigures(const Plan& plan, const Survey& sv, const fs:
         lx.push_back(v);
         guide.push_back(dDots.front().y * dDots.front().x / v);
       }
-      plot.line(lx, guide, kGuide, 1.5f);
+      plot.line(lx, guide, ui::palette::kModel, 1.5f);
       drawDots(list, plot, dDots);
-      plot.legend({{"flows", kSeries[0]}, {"the paper: 1/nL", kGuide}});
+      plot.legend({{"flows", ui::palette::kSeries[0]}, {"the paper: 1/nL", ui::palette::kModel}});
     });
     written.push_back(path.filename());
   }

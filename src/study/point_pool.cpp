@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
@@ -33,10 +34,15 @@ double pointCost(const scene::Scene& s) {
   const double dt = s.timeStepAt(s.kn, 1.0).dt;
   if (!(dt > 0.0)) return 0.0;
   double time = s.runSteps > 0 ? static_cast<double>(s.runSteps) * dt : s.runTime;
-  const bool fromState = s.startFrom() != scene::StartFrom::Pour;
-  if (!fromState || s.stage.empty() || s.stage == "pour") time += s.pourTime + s.tiltTime + s.rampTime;
-  else if (s.stage == "tilt") time += s.tiltTime + s.rampTime;
-  else if (s.stage == "ramp") time += s.rampTime;
+  // The stages before the run that this scene runs (from a state saved mid-protocol, counted as from the pour).
+  const std::optional<scene::Stage> from = s.startFrom() == scene::StartFrom::Pour ? scene::Stage::Pour : s.startStage();
+  switch (from.value_or(scene::Stage::Pour)) {
+    case scene::Stage::Pour: time += s.pourTime + s.tiltTime + s.rampTime; break;
+    case scene::Stage::Tilt: time += s.tiltTime + s.rampTime; break;
+    case scene::Stage::Ramp: time += s.rampTime; break;
+    case scene::Stage::Run:
+    case scene::Stage::Done: break;
+  }
   return static_cast<double>(s.count) * time / dt;
 }
 

@@ -32,6 +32,7 @@
 #ifdef BOOMING_WITH_RENDER
 #include "render/colormap.hpp"
 #include "ui/figure.hpp"
+#include "ui/palette.hpp"
 #include "ui/plot.hpp"
 #endif
 
@@ -281,15 +282,12 @@ void writeClipSpectrogram(const fs::path& path, const std::vector<float>& sample
       }
     }
     const double t0 = g.time.front(), t1 = g.time.back();
-    constexpr ImU32 kTone = IM_COL32(255, 90, 90, 255);
-    constexpr ImU32 kBand = IM_COL32(255, 170, 170, 255);
-    constexpr ImU32 kLow = IM_COL32(160, 230, 140, 255);
-    plot.line({t0, t1}, {tone, tone}, kTone, 1.5f);
-    plot.line({t0, t1}, {tone / kNear, tone / kNear}, kBand, 1.0f);
-    plot.line({t0, t1}, {tone * kNear, tone * kNear}, kBand, 1.0f);
-    plot.line({t0, t1}, {100.0, 100.0}, kLow, 1.0f);
-    plot.legend({{fmt::format("tone {:.0f} Hz", tone), kTone}, {fmt::format("x{:g} and /{:g}", kNear, kNear), kBand},
-                 {"100 Hz", kLow}});
+    plot.line({t0, t1}, {tone, tone}, ui::palette::kPeak, 1.5f);
+    plot.line({t0, t1}, {tone / kNear, tone / kNear}, ui::palette::kBand, 1.0f);
+    plot.line({t0, t1}, {tone * kNear, tone * kNear}, ui::palette::kBand, 1.0f);
+    plot.line({t0, t1}, {100.0, 100.0}, ui::palette::kModel, 1.0f);
+    plot.legend({{fmt::format("tone {:.0f} Hz", tone), ui::palette::kPeak}, {fmt::format("x{:g} and /{:g}", kNear, kNear), ui::palette::kBand},
+                 {"100 Hz", ui::palette::kModel}});
   });
 }
 #endif
