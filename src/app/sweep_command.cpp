@@ -203,7 +203,7 @@ int sweepCommand(const SweepOptions& o) {
     if (!problem.empty()) problems.push_back(runs[i].folder + ": " + problem);
   };
   {
-    const std::unique_ptr<study::SegmentRunner> runner = study::makeSegmentRunner(o.jobs, o.force);
+    const std::unique_ptr<study::SegmentRunner> runner = study::makeSegmentRunner(o.jobs, o.force, "sweep");
     std::vector<std::size_t> waiting;
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const fs::path dir = root / runs[i].folder;

@@ -460,7 +460,6 @@ class VerletBackend final : public ForceBackend {
     m_rowStart.assign(n + 1, 0);
     setImages(box);
     const bool periodicZ = box.periodicZ();
-    const int perLayer = m_cellsX * m_cellsY;
     // Rows are built in parallel, each thread over a contiguous range of grains into its own buffers,
     // then concatenated in row order (the list does not depend on the thread count).
     const int threads = std::max(1, std::min<int>(m_threads, static_cast<int>(n / 1024) + 1));
@@ -485,35 +484,7 @@ class VerletBackend final : public ForceBackend {
         if (cell != stencilCell) {
           // Grains are sorted by cell: the 27 neighbour cells and their image codes change only here.
           stencilCell = cell;
-          stencilSize = 0;
-          const int cz = static_cast<int>(cell) / perLayer;
-          const int cy = (static_cast<int>(cell) % perLayer) / m_cellsX;
-          const int cx = static_cast<int>(cell) % m_cellsX;
-          for (int dz = -1; dz <= 1; ++dz) {
-            int nz = cz + dz;
-            int iz = 0;
-            if (periodicZ) {
-              if (nz < 0) { nz += m_cellsZ; iz = -1; }
-              if (nz >= m_cellsZ) { nz -= m_cellsZ; iz = 1; }
-            } else if (nz < 0 || nz >= m_cellsZ) {
-              continue;
-            }
-            for (int dy = -1; dy <= 1; ++dy) {
-              int ny = cy + dy;
-              int iy = 0;
-              if (ny < 0) { ny += m_cellsY; iy = -1; }
-              if (ny >= m_cellsY) { ny -= m_cellsY; iy = 1; }
-              for (int dx = -1; dx <= 1; ++dx) {
-                int nx = cx + dx;
-                int ix = 0;
-                if (nx < 0) { nx += m_cellsX; ix = -1; }
-                if (nx >= m_cellsX) { nx -= m_cellsX; ix = 1; }
-                stencilOther[stencilSize] = static_cast<std::uint32_t>((nz * m_cellsY + ny) * m_cellsX + nx);
-                stencilCode[stencilSize] = imageCode(ix, iy, iz);
-                ++stencilSize;
-              }
-            }
-          }
+          stencilSize = stencilOf(cell, periodicZ, stencilOther, stencilCode);
         }
         const double xi = p.x[i];
         const double yi = p.y[i];
@@ -551,6 +522,49 @@ class VerletBackend final : public ForceBackend {
       m_threadPairs[t] = std::move(pairJ);
       m_threadImages[t] = std::move(pairImage);
     }
+    concatenateRows(bounds, threads);
+  }
+
+  // The cells around `cell` (27, or fewer at a wall in z) with the periodic image code of each.
+  int stencilOf(std::uint32_t cell, bool periodicZ, std::array<std::uint32_t, 27>& other,
+                std::array<std::uint8_t, 27>& code) const {
+    const int perLayer = m_cellsX * m_cellsY;
+    const int cz = static_cast<int>(cell) / perLayer;
+    const int cy = (static_cast<int>(cell) % perLayer) / m_cellsX;
+    const int cx = static_cast<int>(cell) % m_cellsX;
+    int size = 0;
+    for (int dz = -1; dz <= 1; ++dz) {
+      int nz = cz + dz;
+      int iz = 0;
+      if (periodicZ) {
+        if (nz < 0) { nz += m_cellsZ; iz = -1; }
+        if (nz >= m_cellsZ) { nz -= m_cellsZ; iz = 1; }
+      } else if (nz < 0 || nz >= m_cellsZ) {
+        continue;
+      }
+      for (int dy = -1; dy <= 1; ++dy) {
+        int ny = cy + dy;
+        int iy = 0;
+        if (ny < 0) { ny += m_cellsY; iy = -1; }
+        if (ny >= m_cellsY) { ny -= m_cellsY; iy = 1; }
+        for (int dx = -1; dx <= 1; ++dx) {
+          int nx = cx + dx;
+          int ix = 0;
+          if (nx < 0) { nx += m_cellsX; ix = -1; }
+          if (nx >= m_cellsX) { nx -= m_cellsX; ix = 1; }
+          other[size] = static_cast<std::uint32_t>((nz * m_cellsY + ny) * m_cellsX + nx);
+          code[size] = imageCode(ix, iy, iz);
+          ++size;
+        }
+      }
+    }
+    return size;
+  }
+
+  // The threads' row buffers (m_threadPairs, m_threadImages: rows [bounds[t], bounds[t + 1]) with offsets
+  // local to each thread) joined in row order into the list, and each slot's i.
+  void concatenateRows(const std::vector<std::size_t>& bounds, int threads) {
+    const std::size_t n = m_rowStart.size() - 1;
     std::size_t total = 0;
     std::vector<std::size_t> offsets(threads + 1, 0);
     for (int t = 0; t < threads; ++t) {
@@ -748,6 +762,87 @@ class VerletBackend final : public ForceBackend {
     m_shearZ.swap(m_newShearZ);
   }
 
+  // Contacts per chunk of the force kernel, and one chunk's inputs gathered from the grains into contiguous
+  // arrays (they stay in L1).
+  static constexpr std::size_t kChunk = 64;
+  struct ChunkInputs {
+    alignas(64) double dx[kChunk], dy[kChunk], dz[kChunk], vrx[kChunk], vry[kChunk], vrz[kChunk];
+    alignas(64) double wsx[kChunk], wsy[kChunk], wsz[kChunk], meff[kChunk], radsum[kChunk], reff[kChunk];
+  };
+
+  // The separation (with its periodic image), relative velocity, radius-weighted spins, effective mass and
+  // radii of the m contacts in `slot`.
+  [[gnu::always_inline]] inline void gatherChunk(const Particles& p, const std::uint32_t* __restrict slot,
+                                                 std::size_t m, ChunkInputs& in) const {
+    const std::uint32_t* __restrict pairI = m_pairI.data();
+    const std::uint32_t* __restrict pairJ = m_pairJ.data();
+    const std::uint8_t* __restrict image = m_pairImage.data();
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::uint32_t s = slot[k];
+      const std::uint32_t i = pairI[s];
+      const std::uint32_t j = pairJ[s];
+      in.dx[k] = p.x[i] - p.x[j] - m_imageX[image[s]];
+      in.dy[k] = p.y[i] - p.y[j] - m_imageY[image[s]];
+      in.dz[k] = p.z[i] - p.z[j] - m_imageZ[image[s]];
+      in.vrx[k] = p.vx[i] - p.vx[j];
+      in.vry[k] = p.vy[i] - p.vy[j];
+      in.vrz[k] = p.vz[i] - p.vz[j];
+      const double ri = p.radius[i];
+      const double rj = p.radius[j];
+      in.wsx[k] = ri * p.wx[i] + rj * p.wx[j];
+      in.wsy[k] = ri * p.wy[i] + rj * p.wy[j];
+      in.wsz[k] = ri * p.wz[i] + rj * p.wz[j];
+      const double mi = p.mass[i];
+      const double mj = p.mass[j];
+      // A fixed partner contributes no mass: m_eff is the mobile grain's mass.
+      double meff = mi * mj / (mi + mj);
+      if (p.fixed[i]) meff = mj;
+      if (p.fixed[j]) meff = mi;
+      in.meff[k] = meff;
+      in.radsum[k] = ri + rj;
+      in.reff[k] = ri * rj / (ri + rj);
+    }
+  }
+
+  // The tangential law's constants for one force evaluation: kt, gamma_t (and their ratio), the time step the
+  // history grows by and whether it is projected (0 and 0 when the history is not updated).
+  struct ShearConstants {
+    double kt, gammaT, gammaTOverKt, step, project;
+  };
+
+  // LAMMPS's tangential history term by term: the shear displacement s incremented by the sliding velocity
+  // vtr, projected onto the tangent plane of del, the spring and dashpot force f scaled by the law's factor,
+  // then both limited by Coulomb, |f| <= fnLimit (the history rescaled to the force at the limit).
+  [[gnu::always_inline]] static inline void tangential(double& s1, double& s2, double& s3, double& fs1, double& fs2,
+                                                       double& fs3, double vtr1, double vtr2, double vtr3, double delx,
+                                                       double dely, double delz, double rsqinv, double fnLimit,
+                                                       double meff, double scale, const ShearConstants& c) {
+    s1 += vtr1 * c.step;
+    s2 += vtr2 * c.step;
+    s3 += vtr3 * c.step;
+    const double shrmag = std::sqrt(s1 * s1 + s2 * s2 + s3 * s3);
+    const double rsht = (s1 * delx + s2 * dely + s3 * delz) * rsqinv * c.project;
+    s1 -= rsht * delx;
+    s2 -= rsht * dely;
+    s3 -= rsht * delz;
+    fs1 = -scale * (c.kt * s1 + meff * c.gammaT * vtr1);
+    fs2 = -scale * (c.kt * s2 + meff * c.gammaT * vtr2);
+    fs3 = -scale * (c.kt * s3 + meff * c.gammaT * vtr3);
+    const double fs = std::sqrt(fs1 * fs1 + fs2 * fs2 + fs3 * fs3);
+    const bool slide = fs > fnLimit;
+    const bool rescale = slide && shrmag != 0.0;
+    const double ratio = slide ? (rescale ? fnLimit / fs : 0.0) : 1.0;
+    const double g1 = meff * c.gammaTOverKt * vtr1;
+    const double g2 = meff * c.gammaTOverKt * vtr2;
+    const double g3 = meff * c.gammaTOverKt * vtr3;
+    s1 = rescale ? ratio * (s1 + g1) - g1 : s1;
+    s2 = rescale ? ratio * (s2 + g2) - g2 : s2;
+    s3 = rescale ? ratio * (s3 + g3) - g3 : s3;
+    fs1 *= ratio;
+    fs2 *= ratio;
+    fs3 *= ratio;
+  }
+
   // LAMMPS gran/hooke/history (and gran/hertz/history), term by term. Contacts go in chunks of kChunk: the
   // inputs of a chunk are gathered into small contiguous arrays (they stay in L1), then the kernel runs over
   // them vectorised (no hardware gathers), writing the shear history in place and the force and torque
@@ -765,16 +860,10 @@ class VerletBackend final : public ForceBackend {
     double* __restrict auditFy = m_auditFy.data();
     double* __restrict auditFz = m_auditFz.data();
     const Law evaluate = law;  // a local copy: its constants stay in registers across the SIMD loop
-    const double kt = contact.kt;
-    const double gammaT = contact.gammaT;
     const double mu = contact.mu;
-    const double gammaTOverKt = kt > 0.0 ? gammaT / kt : 0.0;
-    const double step = updateHistory ? dt : 0.0;
-    const double project = updateHistory ? 1.0 : 0.0;
+    const ShearConstants shear{contact.kt, contact.gammaT, contact.kt > 0.0 ? contact.gammaT / contact.kt : 0.0,
+                               updateHistory ? dt : 0.0, updateHistory ? 1.0 : 0.0};
     const std::uint32_t* __restrict slot = m_contactSlot.data();
-    const std::uint32_t* __restrict pairI = m_pairI.data();
-    const std::uint32_t* __restrict pairJ = m_pairJ.data();
-    const std::uint8_t* __restrict image = m_pairImage.data();
     double* __restrict sxa = m_shearX.data();
     double* __restrict sya = m_shearY.data();
     double* __restrict sza = m_shearZ.data();
@@ -789,60 +878,35 @@ class VerletBackend final : public ForceBackend {
     for (std::int64_t chunk = 0; chunk < chunks; ++chunk) {
       const std::size_t c0 = static_cast<std::size_t>(chunk) * kChunk;
       const std::size_t m = std::min(kChunk, nc - c0);
-      alignas(64) double dx[kChunk], dy[kChunk], dz[kChunk], vrx[kChunk], vry[kChunk], vrz[kChunk];
-      alignas(64) double wsx[kChunk], wsy[kChunk], wsz[kChunk], meffs[kChunk], radsums[kChunk], reffs[kChunk];
-      for (std::size_t k = 0; k < m; ++k) {
-        const std::uint32_t s = slot[c0 + k];
-        const std::uint32_t i = pairI[s];
-        const std::uint32_t j = pairJ[s];
-        dx[k] = p.x[i] - p.x[j] - m_imageX[image[s]];
-        dy[k] = p.y[i] - p.y[j] - m_imageY[image[s]];
-        dz[k] = p.z[i] - p.z[j] - m_imageZ[image[s]];
-        vrx[k] = p.vx[i] - p.vx[j];
-        vry[k] = p.vy[i] - p.vy[j];
-        vrz[k] = p.vz[i] - p.vz[j];
-        const double ri = p.radius[i];
-        const double rj = p.radius[j];
-        wsx[k] = ri * p.wx[i] + rj * p.wx[j];
-        wsy[k] = ri * p.wy[i] + rj * p.wy[j];
-        wsz[k] = ri * p.wz[i] + rj * p.wz[j];
-        const double mi = p.mass[i];
-        const double mj = p.mass[j];
-        // A fixed partner contributes no mass: m_eff is the mobile grain's mass.
-        double meff = mi * mj / (mi + mj);
-        if (p.fixed[i]) meff = mj;
-        if (p.fixed[j]) meff = mi;
-        meffs[k] = meff;
-        radsums[k] = ri + rj;
-        reffs[k] = ri * rj / (ri + rj);
-      }
+      ChunkInputs in;
+      gatherChunk(p, slot + c0, m, in);
 #pragma omp simd
       for (std::size_t k = 0; k < m; ++k) {
-        const double delx = dx[k];
-        const double dely = dy[k];
-        const double delz = dz[k];
+        const double delx = in.dx[k];
+        const double dely = in.dy[k];
+        const double delz = in.dz[k];
         const double rsq = delx * delx + dely * dely + delz * delz;
         const double r = std::sqrt(rsq);
         const double rinv = 1.0 / r;
         const double rsqinv = 1.0 / rsq;
-        const double meff = meffs[k];
-        const double radsum = radsums[k];
+        const double meff = in.meff[k];
+        const double radsum = in.radsum[k];
 
         // Relative velocity, its normal and tangential parts.
-        const double vr1 = vrx[k];
-        const double vr2 = vry[k];
-        const double vr3 = vrz[k];
+        const double vr1 = in.vrx[k];
+        const double vr2 = in.vry[k];
+        const double vr3 = in.vrz[k];
         const double vnnr = vr1 * delx + vr2 * dely + vr3 * delz;
         const double vt1 = vr1 - delx * vnnr * rsqinv;
         const double vt2 = vr2 - dely * vnnr * rsqinv;
         const double vt3 = vr3 - delz * vnnr * rsqinv;
-        const double wr1 = wsx[k] * rinv;
-        const double wr2 = wsy[k] * rinv;
-        const double wr3 = wsz[k] * rinv;
+        const double wr1 = in.wsx[k] * rinv;
+        const double wr2 = in.wsy[k] * rinv;
+        const double wr3 = in.wsz[k] * rinv;
 
         // Normal force per unit distance along del (the law's, term by term as LAMMPS): spring plus dashpot,
         // the attractive part kept.
-        const NormalForce normal = evaluate(radsum - r, reffs[k], meff, vnnr, rinv, rsqinv);
+        const NormalForce normal = evaluate(radsum - r, in.reff[k], meff, vnnr, rinv, rsqinv);
         const double ccel = normal.force;
         const double scale = normal.tangentialScale;
         const double dashpot = normal.dashpot;  // force per normal speed
@@ -852,35 +916,11 @@ class VerletBackend final : public ForceBackend {
         const double vtr2 = vt2 - (delx * wr3 - delz * wr1);
         const double vtr3 = vt3 - (dely * wr1 - delx * wr2);
 
-        // Shear history: incremented, then projected onto the tangent plane.
-        double s1 = sxa[c0 + k] + vtr1 * step;
-        double s2 = sya[c0 + k] + vtr2 * step;
-        double s3 = sza[c0 + k] + vtr3 * step;
-        const double shrmag = std::sqrt(s1 * s1 + s2 * s2 + s3 * s3);
-        const double rsht = (s1 * delx + s2 * dely + s3 * delz) * rsqinv * project;
-        s1 -= rsht * delx;
-        s2 -= rsht * dely;
-        s3 -= rsht * delz;
-
-        double fs1 = -scale * (kt * s1 + meff * gammaT * vtr1);
-        double fs2 = -scale * (kt * s2 + meff * gammaT * vtr2);
-        double fs3 = -scale * (kt * s3 + meff * gammaT * vtr3);
-
-        // Coulomb limit on the whole normal force: |f_t| <= mu |f_n|.
-        const double fs = std::sqrt(fs1 * fs1 + fs2 * fs2 + fs3 * fs3);
-        const double fn = mu * std::fabs(ccel * r);
-        const bool slide = fs > fn;
-        const bool rescale = slide && shrmag != 0.0;
-        const double ratio = slide ? (rescale ? fn / fs : 0.0) : 1.0;
-        const double g1 = meff * gammaTOverKt * vtr1;
-        const double g2 = meff * gammaTOverKt * vtr2;
-        const double g3 = meff * gammaTOverKt * vtr3;
-        s1 = rescale ? ratio * (s1 + g1) - g1 : s1;
-        s2 = rescale ? ratio * (s2 + g2) - g2 : s2;
-        s3 = rescale ? ratio * (s3 + g3) - g3 : s3;
-        fs1 *= ratio;
-        fs2 *= ratio;
-        fs3 *= ratio;
+        // Shear history and tangential force, truncated by Coulomb on the whole normal force.
+        double s1 = sxa[c0 + k], s2 = sya[c0 + k], s3 = sza[c0 + k];
+        double fs1, fs2, fs3;
+        tangential(s1, s2, s3, fs1, fs2, fs3, vtr1, vtr2, vtr3, delx, dely, delz, rsqinv, mu * std::fabs(ccel * r),
+                   meff, scale, shear);
 
         if constexpr (Audit) {
           // The dashpot's force against the normal motion and the tangential force, kept for contactWork().
@@ -987,8 +1027,6 @@ class VerletBackend final : public ForceBackend {
       }
     }
   }
-
-  static constexpr std::size_t kChunk = 64;
 
   template <typename T>
   static std::size_t bytesOf(const std::vector<T>& v) {

@@ -18,6 +18,7 @@
 #include <regex>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "run/progress.hpp"
 #include "run/stop_request.hpp"
@@ -46,7 +47,8 @@ double pointCost(const scene::Scene& s) {
   return static_cast<double>(s.count) * time / dt;
 }
 
-PointPool::PointPool(int workers, bool force) : m_workers(std::max(1, workers)), m_force(force) {
+PointPool::PointPool(int workers, bool force, std::string label)
+    : m_workers(std::max(1, workers)), m_force(force), m_label(std::move(label)) {
   // One stop mechanism for the whole program (run/stop_request): the first signal is recorded and forwarded to
   // the running points, which checkpoint and stop; a second one ends this process at once.
   run::catchStopSignals();
@@ -140,7 +142,7 @@ void PointPool::showProgress() const {
   const std::string eta = done > m_expected ? "beyond the estimate"
                           : done > 0.0 && elapsed > 5.0 ? run::formatDuration(elapsed * (m_expected - done) / done)
                                                         : "?";
-  fmt::print(stderr, "study [{}{}] {:5.1f}%  {:.3g} grain-steps/s  ETA {}  running: {}\n", std::string(filled, '#'),
+  fmt::print(stderr, "{} [{}{}] {:5.1f}%  {:.3g} grain-steps/s  ETA {}  running: {}\n", m_label, std::string(filled, '#'),
              std::string(28 - filled, '.'), 100.0 * fraction, elapsed > 0.0 ? done / elapsed : 0.0, eta, names);
 }
 

@@ -24,8 +24,8 @@ namespace booming::study {
 
 class PointPool : public SegmentRunner {
  public:
-  // `workers` processes at once; `force` reruns points already done.
-  PointPool(int workers, bool force);
+  // `workers` processes at once; `force` reruns points already done; `label` starts its progress lines.
+  PointPool(int workers, bool force, std::string label = "study");
   ~PointPool() override;
   PointPool(const PointPool&) = delete;
   PointPool& operator=(const PointPool&) = delete;
@@ -55,6 +55,7 @@ class PointPool : public SegmentRunner {
 
   int m_workers;
   bool m_force;
+  std::string m_label;
   bool m_forwarded = false;
   std::vector<Running> m_running;
   double m_expected = 0.0, m_done = 0.0;

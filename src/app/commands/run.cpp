@@ -87,7 +87,7 @@ int resumeRun(const fs::path& dir, run::StageProgress& progress, int threads) {
 // A [sweep]: its points through the study's segment runner (two processes of one engine thread, or the MPI
 // ranks), each with its log beside its folder; `booming sweep` also analyses them.
 int runSweepPoints(const std::vector<scene::SweepRun>& runs, const fs::path& root) {
-  const std::unique_ptr<study::SegmentRunner> runner = study::makeSegmentRunner(2, true);
+  const std::unique_ptr<study::SegmentRunner> runner = study::makeSegmentRunner(2, true, "sweep");
   for (const auto& r : runs) runner->expect(study::pointCost(r.scene));
   std::size_t next = 0;
   std::vector<std::string> failures;
