@@ -36,6 +36,23 @@ PY
 "$booming" reproduce --smoke -o "$work/r" > "$work/again" 2>&1
 if grep -q "started" "$work/again"; then cat "$work/again"; echo "FAILED: the rerun started segments again"; exit 1; fi
 echo "rerun: no segment started"
+# Carried to another machine (scripts/study save, then its folder brought back): what was kept is all the study
+# needs, so the study there starts no segment and reports the same points.
+mkdir -p "$work/s"
+ln -s "$work/r" "$work/s/reproduce"
+STUDY="$work/s" STUDY_ARCHIVE="$work/archive" "$(dirname "$0")/../../scripts/study" save > "$work/save.log"
+mkdir -p "$work/restored"
+cp -r "$work/archive/." "$work/restored/"
+"$booming" reproduce --smoke -o "$work/restored" > "$work/restored.log" 2>&1
+if grep -q "started" "$work/restored.log"; then cat "$work/restored.log"; echo "FAILED: the study brought back started segments again"; exit 1; fi
+/usr/bin/python3 - "$work/r/report.json" "$work/restored/report.json" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+key = lambda r: (r["point"], r.get("f_v"), r["state"])
+ok = sorted(map(key, a["runs"])) == sorted(map(key, b["runs"]))
+print(f"saved and brought back: {len(b['runs'])} points, " + ("the same study" if ok else "FAILED: another study"))
+sys.exit(0 if ok else 1)
+PY
 # The same study under mpirun (rank 0 schedules, ranks 1 and 2 run the segments): the same points, the same
 # measurements (the engine is bit-identical whatever runs it), the same verdicts.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
