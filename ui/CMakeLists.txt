@@ -11,14 +11,17 @@ add_library(booming_ui
   spectrum_panel.cpp
   figure.cpp
   live_view.cpp
+  video_source.cpp
+  video_pipeline.cpp
   ${IMGUI_OPENGL3_BACKEND}
 )
 set_source_files_properties(${IMGUI_OPENGL3_BACKEND} PROPERTIES
   COMPILE_DEFINITIONS IMGUI_IMPL_OPENGL_LOADER_CUSTOM
   COMPILE_OPTIONS "-include;${CMAKE_CURRENT_SOURCE_DIR}/gl_prototypes.h;-w")
 target_include_directories(booming_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. PRIVATE /usr/include/imgui /usr/include/imgui/backends)
-# live_view.hpp: what a video frame and the explorer's view share (the bed's colours, the running spectra).
-target_link_libraries(booming_ui PUBLIC booming_render booming_analysis booming_scene PkgConfig::IMGUI
+# live_view.hpp: what a video frame and the explorer's view share (the bed's colours, the running spectra);
+# video_source.hpp, video_pipeline.hpp: a video's frames from a run's folder, or from a run as it goes.
+target_link_libraries(booming_ui PUBLIC booming_render booming_analysis booming_scene booming_run PkgConfig::IMGUI
                       PRIVATE PkgConfig::OSMESA fmt::fmt booming_options)
 
 # The explorer (booming explore; ui/explore/explore.hpp names its parts): its state and controls driven

@@ -43,7 +43,8 @@ if tmpfs "$work/full" 3m; then
   if expect4 "$work/full.log" $? "No space left on device" "the disk mounted at $work/full" "$work/full/run" \
        "continue with: booming run --resume $work/full/run"; then
     for f in state.h5 series.h5; do
-      h5dump -H "$work/full/run/$f" > /dev/null || { echo "FAILED: the full disk left $f unreadable"; fail=1; }
+      h5dump -H "$work/full/run/$f" > /dev/null 2> "$work/h5dump.err" ||
+        { echo "FAILED: the full disk left $f unreadable: $(head -c 400 "$work/h5dump.err"); the folder: $(ls -la "$work/full/run" | tr '\n' ';'); the run said: $(tail -c 500 "$work/full.log")"; fail=1; }
     done
     ls "$work/full/run" | grep -q '\.tmp' && { echo "FAILED: a temporary file was left on the full disk: $(ls "$work/full/run")"; fail=1; }
     cp -a "$work/full/run" "$work/moved"
@@ -94,7 +95,8 @@ else
 fi
 
 # The output folder removed while the run writes into it (in its run stage): named within seconds.
-"$booming" --threads 1 run teaching-demo "${small[@]}" -o "$work/gone" > "$work/gone.log" 2>&1 &
+# (run.time 60: the run cannot end before the folder goes, however slow the machine's polling of its series is)
+"$booming" --threads 1 run teaching-demo "${small[@]}" --set run.time=60 -o "$work/gone" > "$work/gone.log" 2>&1 &
 pid=$!
 for _ in $(seq 1 2400); do
   if "$py" - "$work/gone/series.h5" <<'PY' 2>/dev/null; then break; fi

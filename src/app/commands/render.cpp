@@ -1,28 +1,28 @@
 // booming render: an MP4 video of the bed (OSMesa + libav), either of a finished run's trajectory.h5 or of a
 // scene simulated for the purpose, in a pipeline: the engine runs on the main thread while a render thread
 // draws each frame as it comes and the encoder's thread compresses it, so a video costs little more than
-// its simulation.
+// its simulation. The frames' sources are ui's: a folder's trajectory and its colouring (ui/video_source.hpp),
+// or a run as it goes through the render thread's queue (ui/video_pipeline.hpp); here the options, the
+// drawing loops and the sidecar.
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
-#include <condition_variable>
-#include <deque>
 #include <exception>
 #include <filesystem>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
 #include <tuple>
 #include <vector>
 
-#include "analysis/band_pass.hpp"
 #include "analysis/spectrum.hpp"
 #include "app/commands/commands.hpp"
 #include "ui/live_view.hpp"
+#include "ui/video_pipeline.hpp"
+#include "ui/video_source.hpp"
 #include "run/progress.hpp"
 #include "core/protocol.hpp"
 #include "io/h5md.hpp"
@@ -168,154 +168,6 @@ void parseSize(const RenderOptions& o, int& width, int& height) {
 
 // --- a finished run ----------------------------------------------------------------------------------------
 
-// What a finished run's folder tells its video beside the frames: the series (for the panel, the mode's
-// frequency and the sound), the run's facts and the mode frequency (analysis.json, else the running
-// spectrum's peak of the whole series, else the chain model of summary.json).
-struct FolderFacts {
-  bool haveSeries = false;
-  Series series;
-  RunFacts facts;
-  double kn = 0.0;
-  std::optional<double> modeFrequency;
-};
-
-FolderFacts readFolderFacts(const fs::path& dir) {
-  FolderFacts f;
-  f.haveSeries = fs::exists(dir / "series.h5");
-  if (f.haveSeries) {
-    const io::SeriesColumn vz = io::readSeries(dir / "series.h5", "vz_bed");
-    f.series.time = vz.time;
-    f.series.vz = vz.value;
-    f.series.ke = io::readSeries(dir / "series.h5", "ke_translational").value;
-  }
-  if (fs::exists(dir / "state.h5")) {
-    const io::SavedState state = io::readState(dir / "state.h5");
-    const scene::Scene s = scene::parseScene(state.scene, (dir / "state.h5").string());
-    f.facts = factsOf(s, state.particles, state.box);
-    f.kn = s.kn;
-  }
-  f.modeFrequency = io::readJsonNumber(dir / "analysis.json", "refined_frequency");
-  if (!f.modeFrequency && f.series.time.size() >= 256 && f.facts.chain > 0.0) {
-    const double peak = runningSpectra(f.series, f.series.time.size(), f.facts.chain).peakVz;
-    if (peak > 0.0) f.modeFrequency = peak;
-  }
-  if (!f.modeFrequency) f.modeFrequency = io::readJsonNumber(dir / "summary.json", "chain_mode_frequency");
-  return f;
-}
-
-// The grains' colour values frame by frame, and the colour range of each frame.
-class FolderColouring {
- public:
-  FolderColouring(const io::TrajectoryReader& trajectory, const RenderOptions& o, const FolderFacts& folder, double frameDt)
-      : m_trajectory(trajectory), m_options(o), m_mode(render::parseColourMode(o.colour)), m_n(trajectory.grains()),
-        m_fixed(trajectory.fixed().begin(), trajectory.fixed().end()), m_values(m_n) {
-    m_trajectory.frame(0, m_x, m_v);
-    for (std::size_t i = 0; i < m_n; ++i) m_top = std::max(m_top, static_cast<double>(m_x[3 * i + 2]) + trajectory.radius()[i]);
-    if (m_mode == render::ColourMode::ModeFilter) filterMode(folder, frameDt);
-    envelope(folder.modeFrequency, frameDt);
-  }
-  // Loads frame k: positions(), velocities() and values() hold it.
-  void load(std::size_t k) {
-    m_trajectory.frame(k, m_x, m_v);
-    if (m_mode == render::ColourMode::ModeFilter) {
-      std::copy(m_filtered.begin() + static_cast<std::ptrdiff_t>(k * m_n),
-                m_filtered.begin() + static_cast<std::ptrdiff_t>((k + 1) * m_n), m_values.begin());
-    } else {
-      for (std::size_t i = 0; i < m_n; ++i) m_values[i] = valueOf(m_mode, i, m_x, m_v);
-    }
-  }
-  // The colour range of frame k (see envelope()).
-  double range(std::size_t k) const {
-    if (m_options.range) return *m_options.range;
-    if (m_mode == render::ColourMode::Height) return m_top;
-    const auto from = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, static_cast<std::ptrdiff_t>(k) - m_window));
-    const auto to = std::min(m_percentile.size(), k + static_cast<std::size_t>(m_window) + 1);
-    return *std::max_element(m_percentile.begin() + static_cast<std::ptrdiff_t>(from),
-                             m_percentile.begin() + static_cast<std::ptrdiff_t>(to));
-  }
-  const std::vector<float>& positions() const { return m_x; }
-  const std::vector<float>& values() const { return m_values; }
-  const std::vector<std::uint8_t>& fixed() const { return m_fixed; }
-  double top() const { return m_top; }  // the bed's highest grain top in the first frame, d
-  const std::vector<double>& centres() const { return m_centres; }  // the mode filter's, per frame
-  std::string rangeRule() const {
-    std::string rule = m_options.range ? "fixed (--range)"
-                                       : fmt::format("envelope: {:.0f}th percentile of |value| per frame, maximised over +-{} frames",
-                                                     100 * m_rangePercentile, m_window);
-    if (m_mode == render::ColourMode::ModeFilter) {
-      const auto [lo, hi] = std::minmax_element(m_centres.begin(), m_centres.end());
-      rule += fmt::format("; values: vz band-passed (2nd order, forward-backward, zero phase) around the "
-                          "mode tracked over +-4 periods ({:.4g} to {:.4g} sqrt(g/d)), bandwidth {:.2g} of it",
-                          *lo, *hi, m_options.modeBand);
-    }
-    return rule;
-  }
-
- private:
-  // The mode filter's zero-phase band-pass needs every frame of every grain first (frames x grains floats). Its
-  // centre follows the mode as it drifts (a bed that stops rings lower while it compacts): the peak of vz_bed
-  // over +-4 periods of the run's mode around each frame, searched within a factor 1.6 of it, smoothed by a
-  // running median over 5 frames.
-  void filterMode(const FolderFacts& folder, double frameDt) {
-    const double f = *folder.modeFrequency;
-    const Series& series = folder.series;
-    const auto& times = m_trajectory.times();
-    const std::size_t frames = m_trajectory.frames();
-    m_centres = series.time.empty() ? std::vector<double>(frames, f)
-                                    : analysis::peakTrack(series.vz, series.time, times, 4.0 / f, 4.0 / f, f / 1.6, 1.6 * f, f);
-    std::vector<double> smooth(m_centres);
-    for (std::size_t k = 0; k < frames; ++k) {
-      std::vector<double> near(m_centres.begin() + static_cast<std::ptrdiff_t>(k >= 2 ? k - 2 : 0),
-                               m_centres.begin() + static_cast<std::ptrdiff_t>(std::min(frames, k + 3)));
-      std::nth_element(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(near.size() / 2), near.end());
-      smooth[k] = near[near.size() / 2];
-    }
-    m_centres = smooth;
-    m_filtered.resize(frames * m_n);
-    for (std::size_t k = 0; k < frames; ++k) {
-      m_trajectory.frame(k, m_x, m_v);
-      for (std::size_t i = 0; i < m_n; ++i) m_filtered[k * m_n + i] = m_v[3 * i + 2];
-    }
-    std::vector<analysis::BandPassDesign> designs;
-    try {
-      for (double c : m_centres) designs.push_back(analysis::designBandPass(c, m_options.modeBand * c, 1.0 / frameDt));
-    } catch (const std::invalid_argument& e) {
-      throw render::RenderError(
-          fmt::format("the mode filter at {:.3f} sqrt(g/d): {} (lower output.frame_interval)", f, e.what()));
-    }
-    analysis::filterForwardBackward(designs, m_filtered, m_n);
-  }
-
-  // Colour range: a fixed --range, or an envelope that follows the bed's agitation: the 80th percentile of
-  // |value| per frame, maximised over a window of +-2 mode periods (so the in-phase flashing of the mode
-  // keeps its contrast while it decays, and a single frame near the turning point is not rescaled).
-  void envelope(const std::optional<double>& modeFrequency, double frameDt) {
-    const std::size_t frames = m_trajectory.frames();
-    const double framesPerPeriod =
-        modeFrequency && *modeFrequency > 0.0 && frameDt > 0.0 ? 1.0 / (*modeFrequency * frameDt) : 0.0;
-    m_window = static_cast<std::ptrdiff_t>(std::ceil(2.0 * std::max(framesPerPeriod, 4.0)));
-    m_percentile.assign(frames, 1.0);
-    m_rangePercentile = m_mode == render::ColourMode::ModeFilter ? kModePercentile : kPercentile;
-    if (m_options.range || m_mode == render::ColourMode::Height) return;
-    std::vector<double> scratch;
-    for (std::size_t k = 0; k < frames; ++k) {
-      load(k);
-      m_percentile[k] = percentileOf(m_values, m_fixed, scratch, m_rangePercentile);
-    }
-  }
-
-  const io::TrajectoryReader& m_trajectory;
-  const RenderOptions& m_options;
-  render::ColourMode m_mode;
-  std::size_t m_n;
-  std::vector<std::uint8_t> m_fixed;
-  std::vector<float> m_x, m_v, m_values, m_filtered;
-  std::vector<double> m_centres, m_percentile;
-  double m_top = 1.0;
-  std::ptrdiff_t m_window = 0;
-  double m_rangePercentile = kPercentile;
-};
-
 // The window the analysis took mode_frequency from, and the mode tracked over +-4 periods around each frame.
 void describeMode(const fs::path& dir, const Series& series, double f, const std::vector<double>& times, VideoFacts& v) {
   const auto from = io::readJsonNumber(dir / "analysis.json", "from");
@@ -353,7 +205,7 @@ int renderFolder(const RenderOptions& o, const fs::path& dir) {
     throw render::RenderError(dir.string() + " has no mode frequency for the mode filter (no analysis.json, "
                                              "series.h5 or summary.json): run booming analyse first");
   }
-  FolderColouring colouring(trajectory, o, folder, frameDt);
+  FolderColouring colouring(trajectory, {render::parseColourMode(o.colour), o.range, o.modeBand}, folder, frameDt);
   FrameComposer composer(composerSetup(o, width, height, panel, trajectory.box(), colouring.top(), folder.kn, folder.facts));
 
   render::VideoSettings settings;
@@ -408,88 +260,6 @@ int renderFolder(const RenderOptions& o, const fs::path& dir) {
 }
 
 // --- a scene, simulated and rendered at once ---------------------------------------------------------------
-
-// A frame handed from the simulation thread to the render thread, with the series rows since the last one.
-struct LiveFrame {
-  double time = 0.0;
-  std::vector<float> x, v;
-  std::vector<std::uint8_t> fixed;
-  Series rows;
-  bool last = false;
-  // With the first frame only (the render thread makes no HDF5 call: Debian's HDF5 is not thread-safe).
-  std::vector<double> radius;
-  core::Box box;
-  RunFacts facts;
-};
-
-// The render thread's side of the pipeline: a bounded queue (the engine waits when the renderer falls
-// behind, so every frame is drawn), and the first error of the render thread, rethrown on the engine's.
-class FrameQueue {
- public:
-  void push(LiveFrame f) {
-    std::unique_lock lock(m_mutex);
-    m_changed.wait(lock, [&] { return m_queue.size() < kDepth || m_error; });
-    if (m_error) std::rethrow_exception(m_error);
-    m_queue.push_back(std::move(f));
-    m_changed.notify_all();
-  }
-  LiveFrame pop() {
-    std::unique_lock lock(m_mutex);
-    m_changed.wait(lock, [&] { return !m_queue.empty(); });
-    LiveFrame f = std::move(m_queue.front());
-    m_queue.pop_front();
-    m_changed.notify_all();
-    return f;
-  }
-  void fail(std::exception_ptr e) {
-    const std::lock_guard lock(m_mutex);
-    m_error = e;
-    m_queue.clear();
-    m_changed.notify_all();
-  }
-  std::exception_ptr error() {
-    const std::lock_guard lock(m_mutex);
-    return m_error;
-  }
-
- private:
-  static constexpr std::size_t kDepth = 4;
-  std::mutex m_mutex;
-  std::condition_variable m_changed;
-  std::deque<LiveFrame> m_queue;
-  std::exception_ptr m_error;
-};
-
-class PipelineObserver : public run::RunObserver {
- public:
-  PipelineObserver(FrameQueue& queue, const scene::Scene& scene) : m_queue(queue), m_scene(scene) {}
-  void sample(double time, const core::BedSample& row) override {
-    m_rows.time.push_back(time);
-    m_rows.vz.push_back(row.vzBed);
-    m_rows.ke.push_back(row.keTranslational);
-  }
-  void frame(double time, const core::Particles& p, const core::Box& box) override {
-    LiveFrame f;
-    f.time = time;
-    copyGrains(p, box, f.x, f.v);
-    f.fixed = p.fixed;
-    if (m_first) {
-      f.radius = p.radius;
-      f.box = box;
-      f.facts = factsOf(m_scene, p, box);
-      m_first = false;
-    }
-    f.rows = std::move(m_rows);
-    m_rows = Series{};
-    m_queue.push(std::move(f));
-  }
-
- private:
-  FrameQueue& m_queue;
-  const scene::Scene& m_scene;
-  Series m_rows;
-  bool m_first = true;
-};
 
 // The scene to simulate and render, checked before anything is written: one run (not a sweep) that writes
 // frames, into a folder (and a video) that hold no result unless --force.
@@ -611,15 +381,6 @@ void drawLive(FrameQueue& queue, const RenderOptions& o, const SceneVideo& v, in
   facts.renderer = composer.description();
   facts.audio = audioNote(o, grainUnits);
   facts.panelWidth = composer.panelWidth();
-}
-
-// Tells the render thread that no frame follows and waits for it.
-void endDrawing(FrameQueue& queue, std::thread& renderThread) {
-  LiveFrame end;
-  end.last = true;
-  queue.push(std::move(end));
-  renderThread.join();
-  if (auto e = queue.error()) std::rethrow_exception(e);
 }
 
 int renderScene(const RenderOptions& o) {
