@@ -71,6 +71,7 @@ add_library(booming_study
   study/criteria.cpp
   study/repose.cpp
   study/detection.cpp
+  study/ringing.cpp
   study/point_pool.cpp
   study/segment_runner.cpp
   study/study.cpp
@@ -106,6 +107,10 @@ add_library(booming_sound
 )
 target_include_directories(booming_sound PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(booming_sound PRIVATE PkgConfig::SOUND_LIBAV booming_av booming_options)
+# The clips `booming sonify` makes of a run: the sound module over the run's analysis (sound/clips.hpp).
+add_library(booming_sound_clips sound/clips.cpp)
+target_link_libraries(booming_sound_clips PUBLIC booming_sound booming_study booming_analysis booming_io
+                      PRIVATE fmt::fmt booming_options)
 
 if(BOOMING_BUILD_APP)
   find_package(CLI11 REQUIRED)
@@ -121,7 +126,6 @@ if(BOOMING_BUILD_APP)
     app/commands/sonify.cpp
     app/commands/export.cpp
     app/commands/run_data.cpp
-    app/analysis_outputs.cpp
     app/sweep_command.cpp
     app/study.cpp
     app/reproduce_command.cpp
@@ -137,6 +141,6 @@ if(BOOMING_BUILD_APP)
     target_link_libraries(booming PRIVATE booming_explore booming_render booming_ui booming_sound booming_analysis_figures booming_study_figures)
     target_compile_definitions(booming PRIVATE BOOMING_WITH_RENDER=1)
   endif()
-  target_link_libraries(booming PRIVATE nlohmann_json::nlohmann_json booming_study booming_sound booming_analysis booming_run booming_core booming_io CLI11::CLI11 fmt::fmt booming_options)
+  target_link_libraries(booming PRIVATE nlohmann_json::nlohmann_json booming_study booming_sound booming_sound_clips booming_analysis booming_run booming_core booming_io CLI11::CLI11 fmt::fmt booming_options)
   set_target_properties(booming PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()

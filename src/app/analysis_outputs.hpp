@@ -8,16 +8,14 @@
 
 #include "analysis/bed_modes.hpp"
 #include "analysis/spectrum_file.hpp"
+#include "study/ringing.hpp"
 #ifdef BOOMING_WITH_RENDER
 #include "analysis/figures.hpp"
 #endif
 
 namespace booming::app {
 
-// The bed's lowest mode over `window`, or, with no window given, where the bed rings by itself: from 2 sqrt(d/g)
-// after it came to rest when that part is long enough to resolve a mode at half the chain model's frequency
-// (90 periods), else the whole record; windowRule says which, and the study's detection gate judges the peak.
-analysis::BedModeReport analyseWhereItRings(const std::filesystem::path& dir, const analysis::AnalysisWindow& window);
+using study::analyseWhereItRings;  // study/ringing.hpp
 
 using analysis::writeSpectrumFile;
 

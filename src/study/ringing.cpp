@@ -1,4 +1,4 @@
-#include "app/analysis_outputs.hpp"
+#include "study/ringing.hpp"
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 
 #include "study/detection.hpp"
 
-namespace booming::app {
+namespace booming::study {
 
 namespace fs = std::filesystem;
 
@@ -33,10 +33,10 @@ analysis::BedModeReport analyseWhereItRings(const fs::path& dir, const analysis:
                                  r.stopTime, std::max(0.0, end - r.stopTime - 2.0), needed);
     }
   }
-  const study::Detection d = study::detect(study::measurementOf(r));
+  const Detection d = detect(measurementOf(r));
   r.detected = d.detected;
   r.detection = d.why();
   return r;
 }
 
-}  // namespace booming::app
+}  // namespace booming::study
