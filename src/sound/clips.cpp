@@ -82,10 +82,16 @@ Clip audifyClip(const ClipOptions& o, const PhysicalScale& scale) {
 Clip synthClip(const ClipOptions& o, const PhysicalScale& scale) {
   Clip clip;
   const io::RunRecord run = io::loadRun(o.dir);
-  const analysis::BedModeReport mode = analysis::analyseBed(run, {});
+  const analysis::BedModeReport mode = study::analyseWhereItRings(o.dir, o.window);
   const io::SeriesColumn& vz = run.column("vz_bed");
-  const double dt = (vz.time.back() - vz.time.front()) / static_cast<double>(vz.time.size() - 1);
-  const analysis::Spectrum s = analysis::welch(vz.value, dt, analysis::segmentLengthFor(vz.value.size()));
+  std::vector<double> window;  // vz_bed over the window where the bed rings (as audify and analyse take it)
+  const double t0 = mode.from - 0.5 * mode.sampleInterval;
+  const double t1 = mode.from + (static_cast<double>(mode.samples) - 0.5) * mode.sampleInterval;
+  for (std::size_t i = 0; i < vz.time.size(); ++i) {
+    if (vz.time[i] >= t0 && vz.time[i] <= t1) window.push_back(vz.value[i]);
+  }
+  if (window.size() < 64) throw SoundError("synth: too few samples in the window (64 at least)");
+  const analysis::Spectrum s = analysis::welch(window, mode.sampleInterval, analysis::segmentLengthFor(window.size()));
   std::vector<std::size_t> maxima;
   for (std::size_t k = 1; k + 1 < s.power.size(); ++k) {
     const double f = s.frequency[k];
@@ -115,6 +121,10 @@ Clip synthClip(const ClipOptions& o, const PhysicalScale& scale) {
   clip.details["partials"] = std::move(list);
   clip.details["partials_hz"] = {io::significant(partials.front().frequency, 6)};
   clip.details["from_frequency"] = io::significant(mode.refinedFrequency, 6);
+  clip.details["window"] = {{"from", io::significant(mode.from, 6)},
+                            {"to", io::significant(mode.from + mode.sampleInterval * static_cast<double>(mode.samples), 6)},
+                            {"rule", mode.windowRule}};
+  clip.details["mode_detected"] = mode.detected;
   return clip;
 }
 
@@ -125,7 +135,7 @@ Clip synthClip(const ClipOptions& o, const PhysicalScale& scale) {
 Clip extrapolateClip(const ClipOptions& o, const PhysicalScale& scale) {
   Clip clip;
   const io::RunRecord run = io::loadRun(o.dir);
-  const analysis::BedModeReport mode = analysis::analyseBed(run, {});
+  const analysis::BedModeReport mode = study::analyseWhereItRings(o.dir, o.window);
   const scene::Scene simulated = scene::parseScene(run.state.scene, (o.dir / "state.h5").string());
   const bool linear = simulated.law == core::NormalLaw::Hooke;
   analysis::Material glass;
@@ -167,6 +177,10 @@ Clip extrapolateClip(const ClipOptions& o, const PhysicalScale& scale) {
   io::Json& d = clip.details;
   d["hypothesis"] = fmt::format("{} at nL = {:g} layers, d = {:g} m", hypothesis, o.layers, o.diameter);
   d["measured_frequency"] = significant(mode.refinedFrequency, 6);
+  d["window"] = {{"from", significant(mode.from, 6)},
+                 {"to", significant(mode.from + mode.sampleInterval * static_cast<double>(mode.samples), 6)},
+                 {"rule", mode.windowRule}};
+  d["mode_detected"] = mode.detected;
   d["measured_law"] = scene::toString(simulated.law);
   d["measured_kn"] = significant(mode.kn, 6);
   d["measured_layers"] = significant(mode.layers, 4);

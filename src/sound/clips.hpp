@@ -2,8 +2,11 @@
 // The clips `booming sonify` makes of a run (a folder with series.h5 and state.h5), before they are written:
 //   audify       the record itself where the bed rings (the window rule of `booming analyse`, or a window given),
 //                high-passed, stretched without a loop, faded (sonify.hpp)
-//   synth        a tone from the record's spectral peaks
-//   extrapolate  the measured tone carried by the paper's scaling laws to a real bed's depth and stiffness
+//   synth        a tone from the spectral peaks of the same window
+//   extrapolate  the mode measured in that window carried by the paper's scaling laws to a real bed's depth
+//                and stiffness
+// All three take the record where the bed rings (or the window given), so that the tone is the mode's, not a
+// stopping flow's.
 // Each clip says what share of its power lies near its tone and below 100 Hz.
 
 #include <filesystem>
@@ -26,7 +29,7 @@ struct ClipOptions {
   double diameter = 200e-6;         // m
   double gravity = 9.81;            // m/s^2
   double duration = 3.0;            // s
-  analysis::AnalysisWindow window;  // audify: the part of the record to play (none given: where it rings)
+  analysis::AnalysisWindow window;  // the part of the record taken (none given: where it rings)
   double loudness = kTargetLoudness;  // LUFS
   // extrapolate
   double layers = 500.0;            // target depth nL (the paper: H/d ~ 500)

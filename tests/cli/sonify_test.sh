@@ -53,6 +53,13 @@ for d in ["100e-6", "200e-6", "500e-6"]:
         print(f"{mode:11s} d = {d}: tone {side['tone_hz']:7.1f} Hz, {100 * near:5.1f}% near it (>= 50), {100 * below:5.2f}% "
               f"below 100 Hz (< 20), sidecar {'agrees' if agree else 'DISAGREES'}, {side['loudness']['measured_lufs']} LUFS, "
               f"spectrogram {'written' if picture else 'MISSING'}: " + ("ok" if good else "FAILED"))
+# synth and extrapolate take the mode where audify listens: synth's tone is audify's, and both say the window.
+for d in ["100e-6", "200e-6", "500e-6"]:
+    a, s = (json.load(open(f"{run}/{m}-{d}.json")) for m in ("audify", "synth"))
+    same = abs(a["tone_hz"] - s["tone_hz"]) <= 1e-5 * a["tone_hz"] and a["window"]["from"] == s["window"]["from"]
+    ok = ok and same
+    print(f"synth at d = {d}: tone {s['tone_hz']:.1f} Hz, audify's {a['tone_hz']:.1f} Hz, window from {s['window']['from']}: "
+          + ("the same mode" if same else "FAILED: another peak"))
 w = json.load(open(f"{run}/window.json"))
 given = w["window"]["rule"] == "as given" and abs(w["window"]["from"] - 22) < 0.05 and abs(w["window"]["to"] - 28) < 0.05
 print(f"--from 22 --length 6: window {w['window']['from']:.2f} .. {w['window']['to']:.2f} ({w['window']['rule']}): "

@@ -2,8 +2,8 @@
 // JSON sidecar and, with the renderer built, the clip's spectrogram as a PNG beside it:
 //   audify       the record itself where the bed rings (the window rule of `booming analyse`, or --from,
 //                --after-stop, --length), high-passed, stretched without a loop, faded (sound/sonify.hpp)
-//   synth        a tone from the record's spectral peaks
-//   extrapolate  the measured tone carried by the paper's scaling laws to a real bed's depth and stiffness
+//   synth        a tone from the spectral peaks of the same window
+//   extrapolate  the mode measured in that window carried by the paper's scaling laws to a real bed's depth and stiffness
 // Every clip is normalised to the same loudness (BS.1770 integrated, EBU R128's -23 LUFS by default), and its
 // sidecar states the share of its power near its tone (within a factor 1.4) and below 100 Hz.
 
@@ -177,9 +177,9 @@ Command addSonify(CLI::App& cli) {
   cmd->add_option("--gravity", o->clip.gravity, "g, m/s^2")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--duration", o->clip.duration, "Seconds of sound")->capture_default_str()->check(CLI::Range(0.01, 600.0));
   cmd->add_option("--from", o->clip.window.from,
-                  "audify: play from this time on, sqrt(d/g) (default: where the bed rings, as analyse chooses)");
-  cmd->add_option("--after-stop", o->clip.window.afterStop, "audify: play from this long after the flow stopped");
-  cmd->add_option("--length", o->clip.window.length, "audify: the length of the record played, sqrt(d/g)");
+                  "Take the record from this time on, sqrt(d/g) (default: where the bed rings, as analyse chooses)");
+  cmd->add_option("--after-stop", o->clip.window.afterStop, "Take the record from this long after the flow stopped");
+  cmd->add_option("--length", o->clip.window.length, "The length of the record taken, sqrt(d/g)");
   cmd->add_option("--loudness", o->clip.loudness, "Integrated loudness of the clip (ITU-R BS.1770), LUFS")
       ->capture_default_str()
       ->check(CLI::Range(-60.0, -1.0));
