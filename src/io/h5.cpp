@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <stdexcept>
 
 #include "io/errors.hpp"
 
@@ -261,6 +262,14 @@ void File::flush() { check(H5Fflush(m_file.id(), H5F_SCOPE_GLOBAL), "flushing " 
 
 void File::close() {
   if (!m_file) return;
+  // With a group, dataset or attribute of the file still open, H5Fclose only defers the real close (the last
+  // flush, the superblock's final write) to that object's release, where a failure (a full disk) goes unseen:
+  // a file whose close is checked must have every other handle closed first.
+  const ssize_t open = H5Fget_obj_count(m_file.id(), H5F_OBJ_ALL & ~H5F_OBJ_FILE);
+  if (open != 0) {
+    throw std::logic_error(fmt::format("closing {}: {} of its objects are still open (close them first, or the "
+                                       "close's errors go unseen)", m_path, open));
+  }
   // H5Fclose releases the identifier even when its last writes fail: the handle must not close it again.
   check(H5Fclose(m_file.release()), "closing " + m_path);
 }

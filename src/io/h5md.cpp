@@ -119,83 +119,88 @@ namespace {
 
 void writeStateFile(const fs::path& temporary, const SavedState& s) {
   h5::File file(temporary, h5::Mode::Create);
-  writeH5mdHeader(file.id());
-  writeBox(file.id(), "particles/all/box", s.box);
-  h5::Handle all = h5::requireGroup(file.id(), "particles/all");
-  const core::Particles& p = s.particles;
-  h5::writeDataset(all.id(), "id", p.id);
-  h5::writeDataset(all.id(), "species", widen(p.type));
-  h5::writeDataset(all.id(), "fixed", widen(p.fixed));
-  h5::writeDataset(all.id(), "radius", p.radius);
-  h5::writeDataset(all.id(), "mass", p.mass);
-  unit(all.id(), "radius", "d");
-  unit(all.id(), "mass", "m");
-  // The moving quantities as time-dependent elements of one sample, sharing position's step and time: H5MD
-  // readers (MDAnalysis) read position, velocity, force and the box only in that form.
-  h5::Handle position = h5::requireGroup(all.id(), "position");
-  h5::writeDataset(position.id(), "step", std::vector<std::int64_t>{s.step});
-  h5::writeDataset(position.id(), "time", std::vector<double>{s.time});
-  unit(position.id(), "time", "sqrt(d/g)");
-  const std::size_t n = p.size();
-  auto sample = [&](const std::string& name, const std::vector<double>& values, const char* u) {
-    h5::Handle g = h5::requireGroup(all.id(), name);
-    h5::Appendable value(g.id(), "value", H5T_NATIVE_DOUBLE, {n, 3}, 1);
-    value.append(values.data(), 1);
-    unit(value.id(), u);
-    if (name == "position") return;
-    h5::hardLink(all.id(), "position/step", name + "/step");
-    h5::hardLink(all.id(), "position/time", name + "/time");
-  };
-  sample("position", interleave(p.x, p.y, p.z), "d");
-  sample("velocity", interleave(p.vx, p.vy, p.vz), "sqrt(g d)");
-  sample("angular_velocity", interleave(p.wx, p.wy, p.wz), "sqrt(g/d)");
-  sample("force", interleave(p.fx, p.fy, p.fz), "m g");
-  sample("torque", interleave(p.tx, p.ty, p.tz), "m g d");
-  double top = 0.0;
-  for (std::size_t i = 0; i < n; ++i) top = std::max(top, p.z[i] + p.radius[i]);
-  const auto edges = edgesOf(s.box, top);
-  h5::Handle box = h5::requireGroup(all.id(), "box/edges");
-  h5::Appendable edgesValue(box.id(), "value", H5T_NATIVE_DOUBLE, {3, 3}, 1);
-  edgesValue.append(edges.data(), 1);
-  unit(edgesValue.id(), "d");
-  h5::hardLink(all.id(), "position/step", "box/edges/step");
-  h5::hardLink(all.id(), "position/time", "box/edges/time");
+  // Every group, dataset and attribute handle is closed before the file: H5Fclose with objects still open only
+  // defers the real close (the last flush, the superblock's final write) to the last handle's release, whose
+  // failure (a full disk) nobody would see, and a damaged checkpoint would be renamed over the last whole one.
+  {
+    writeH5mdHeader(file.id());
+    writeBox(file.id(), "particles/all/box", s.box);
+    h5::Handle all = h5::requireGroup(file.id(), "particles/all");
+    const core::Particles& p = s.particles;
+    h5::writeDataset(all.id(), "id", p.id);
+    h5::writeDataset(all.id(), "species", widen(p.type));
+    h5::writeDataset(all.id(), "fixed", widen(p.fixed));
+    h5::writeDataset(all.id(), "radius", p.radius);
+    h5::writeDataset(all.id(), "mass", p.mass);
+    unit(all.id(), "radius", "d");
+    unit(all.id(), "mass", "m");
+    // The moving quantities as time-dependent elements of one sample, sharing position's step and time: H5MD
+    // readers (MDAnalysis) read position, velocity, force and the box only in that form.
+    h5::Handle position = h5::requireGroup(all.id(), "position");
+    h5::writeDataset(position.id(), "step", std::vector<std::int64_t>{s.step});
+    h5::writeDataset(position.id(), "time", std::vector<double>{s.time});
+    unit(position.id(), "time", "sqrt(d/g)");
+    const std::size_t n = p.size();
+    auto sample = [&](const std::string& name, const std::vector<double>& values, const char* u) {
+      h5::Handle g = h5::requireGroup(all.id(), name);
+      h5::Appendable value(g.id(), "value", H5T_NATIVE_DOUBLE, {n, 3}, 1);
+      value.append(values.data(), 1);
+      unit(value.id(), u);
+      if (name == "position") return;
+      h5::hardLink(all.id(), "position/step", name + "/step");
+      h5::hardLink(all.id(), "position/time", name + "/time");
+    };
+    sample("position", interleave(p.x, p.y, p.z), "d");
+    sample("velocity", interleave(p.vx, p.vy, p.vz), "sqrt(g d)");
+    sample("angular_velocity", interleave(p.wx, p.wy, p.wz), "sqrt(g/d)");
+    sample("force", interleave(p.fx, p.fy, p.fz), "m g");
+    sample("torque", interleave(p.tx, p.ty, p.tz), "m g d");
+    double top = 0.0;
+    for (std::size_t i = 0; i < n; ++i) top = std::max(top, p.z[i] + p.radius[i]);
+    const auto edges = edgesOf(s.box, top);
+    h5::Handle box = h5::requireGroup(all.id(), "box/edges");
+    h5::Appendable edgesValue(box.id(), "value", H5T_NATIVE_DOUBLE, {3, 3}, 1);
+    edgesValue.append(edges.data(), 1);
+    unit(edgesValue.id(), "d");
+    h5::hardLink(all.id(), "position/step", "box/edges/step");
+    h5::hardLink(all.id(), "position/time", "box/edges/time");
 
-  h5::Handle contacts = h5::requireGroup(file.id(), "booming/contacts");
-  std::vector<std::int64_t> a, b;
-  std::vector<double> shear;
-  a.reserve(s.history.size());
-  b.reserve(s.history.size());
-  shear.reserve(3 * s.history.size());
-  for (const auto& h : s.history) {
-    a.push_back(h.idA);
-    b.push_back(h.idB);
-    shear.insert(shear.end(), h.shear.begin(), h.shear.end());
-  }
-  h5::writeDataset(contacts.id(), "id_a", a);
-  h5::writeDataset(contacts.id(), "id_b", b);
-  h5::writeDataset(contacts.id(), "shear", shear, 3);
-  unit(contacts.id(), "shear", "d");
+    h5::Handle contacts = h5::requireGroup(file.id(), "booming/contacts");
+    std::vector<std::int64_t> a, b;
+    std::vector<double> shear;
+    a.reserve(s.history.size());
+    b.reserve(s.history.size());
+    shear.reserve(3 * s.history.size());
+    for (const auto& h : s.history) {
+      a.push_back(h.idA);
+      b.push_back(h.idB);
+      shear.insert(shear.end(), h.shear.begin(), h.shear.end());
+    }
+    h5::writeDataset(contacts.id(), "id_a", a);
+    h5::writeDataset(contacts.id(), "id_b", b);
+    h5::writeDataset(contacts.id(), "shear", shear, 3);
+    unit(contacts.id(), "shear", "d");
 
-  h5::Handle run = h5::requireGroup(file.id(), "booming");
-  h5::writeAttribute(run.id(), "format", std::string("booming state 2"));
-  h5::writeAttribute(run.id(), "step", s.step);
-  h5::writeAttribute(run.id(), "time", s.time);
-  h5::writeAttribute(run.id(), "scene", s.scene);
-  h5::Handle numbers = h5::requireGroup(file.id(), "booming/numbers");
-  for (const auto& [k, v] : s.numbers) h5::writeAttribute(numbers.id(), k, v);
-  h5::Handle strings = h5::requireGroup(file.id(), "booming/strings");
-  for (const auto& [k, v] : s.strings) h5::writeAttribute(strings.id(), k, v);
-  if (s.neighbours) {
-    h5::Handle list = h5::requireGroup(file.id(), "booming/neighbour_list");
-    h5::writeDataset(list.id(), "row_start", s.neighbours->rowStart);
-    h5::writeDataset(list.id(), "partner", s.neighbours->partner);
-    h5::writeDataset(list.id(), "image", s.neighbours->image);
-    h5::writeDataset(list.id(), "hold", s.neighbours->hold, 3);
-    h5::writeAttribute(list.id(), "hold_scale", s.neighbours->holdScale);
-    h5::writeAttribute(list.id(), "meaning", std::string("the Verlet list at its last rebuild, grains in the saved order: "
-                                                         "slots [row_start[i], row_start[i+1]) pair grain i with partner, "
-                                                         "across periodic image code image; hold: positions then (d)"));
+    h5::Handle run = h5::requireGroup(file.id(), "booming");
+    h5::writeAttribute(run.id(), "format", std::string("booming state 2"));
+    h5::writeAttribute(run.id(), "step", s.step);
+    h5::writeAttribute(run.id(), "time", s.time);
+    h5::writeAttribute(run.id(), "scene", s.scene);
+    h5::Handle numbers = h5::requireGroup(file.id(), "booming/numbers");
+    for (const auto& [k, v] : s.numbers) h5::writeAttribute(numbers.id(), k, v);
+    h5::Handle strings = h5::requireGroup(file.id(), "booming/strings");
+    for (const auto& [k, v] : s.strings) h5::writeAttribute(strings.id(), k, v);
+    if (s.neighbours) {
+      h5::Handle list = h5::requireGroup(file.id(), "booming/neighbour_list");
+      h5::writeDataset(list.id(), "row_start", s.neighbours->rowStart);
+      h5::writeDataset(list.id(), "partner", s.neighbours->partner);
+      h5::writeDataset(list.id(), "image", s.neighbours->image);
+      h5::writeDataset(list.id(), "hold", s.neighbours->hold, 3);
+      h5::writeAttribute(list.id(), "hold_scale", s.neighbours->holdScale);
+      h5::writeAttribute(list.id(), "meaning", std::string("the Verlet list at its last rebuild, grains in the saved order: "
+                                                           "slots [row_start[i], row_start[i+1]) pair grain i with partner, "
+                                                           "across periodic image code image; hold: positions then (d)"));
+    }
   }
   file.close();
 }
