@@ -82,7 +82,7 @@ Clip audifyClip(const ClipOptions& o, const PhysicalScale& scale) {
 Clip synthClip(const ClipOptions& o, const PhysicalScale& scale) {
   Clip clip;
   const io::RunRecord run = io::loadRun(o.dir);
-  const analysis::BedModeReport mode = study::analyseWhereItRings(o.dir, o.window);
+  const analysis::BedModeReport mode = study::analyseWhereItRings(run, o.window);
   const io::SeriesColumn& vz = run.column("vz_bed");
   std::vector<double> window;  // vz_bed over the window where the bed rings (as audify and analyse take it)
   const double t0 = mode.from - 0.5 * mode.sampleInterval;
@@ -135,7 +135,7 @@ Clip synthClip(const ClipOptions& o, const PhysicalScale& scale) {
 Clip extrapolateClip(const ClipOptions& o, const PhysicalScale& scale) {
   Clip clip;
   const io::RunRecord run = io::loadRun(o.dir);
-  const analysis::BedModeReport mode = study::analyseWhereItRings(o.dir, o.window);
+  const analysis::BedModeReport mode = study::analyseWhereItRings(run, o.window);
   const scene::Scene simulated = scene::parseScene(run.state.scene, (o.dir / "state.h5").string());
   const bool linear = simulated.law == core::NormalLaw::Hooke;
   analysis::Material glass;

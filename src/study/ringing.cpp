@@ -15,8 +15,11 @@ namespace fs = std::filesystem;
 // frequency (8 Welch segments of 10 periods: 90 periods); else the whole record. Either way the peak is judged
 // by the study's detection gate, and a peak that fails it is not called the mode.
 analysis::BedModeReport analyseWhereItRings(const fs::path& dir, const analysis::AnalysisWindow& window) {
+  return analyseWhereItRings(io::loadRun(dir), window);
+}
+
+analysis::BedModeReport analyseWhereItRings(const io::RunRecord& run, const analysis::AnalysisWindow& window) {
   const bool given = window.from > 0.0 || window.afterStop || window.length;
-  const io::RunRecord run = io::loadRun(dir);
   analysis::BedModeReport r = analysis::analyseBed(run, window);
   r.windowRule = given ? "as given" : "the whole record";
   if (!given && r.stopTime >= 0.0) {
