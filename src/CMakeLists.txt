@@ -75,6 +75,7 @@ add_library(booming_study
   study/point_pool.cpp
   study/segment_runner.cpp
   study/study.cpp
+  study/shipped.cpp
   study/report.cpp
 )
 target_include_directories(booming_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -128,7 +129,6 @@ if(BOOMING_BUILD_APP)
     app/commands/run_data.cpp
     app/sweep_command.cpp
     app/study.cpp
-    app/reproduce_command.cpp
   )
   # Sweeps spread their points over MPI ranks when launched by mpirun (Open MPI from Debian).
   find_package(MPI COMPONENTS C)

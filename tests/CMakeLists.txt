@@ -22,6 +22,7 @@ add_executable(booming_unit_tests
   unit/live_run_test.cpp
   unit/fit_test.cpp
   unit/study_test.cpp
+  unit/study_quick_test.cpp
   unit/json_test.cpp
   unit/assets_test.cpp
 )

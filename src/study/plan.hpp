@@ -50,6 +50,23 @@ struct PointSpec {
   bool ramp = true;              // the first segment ramps kn from sourceKn (false: a bed at rest recorded as it is)
   int priority = 0;              // lower runs first
   std::string group;             // what it measures: "repose kn=2e+06 n8000", "flow kn=...", ...
+  bool steadyStart = false;      // the source is already steady at kn and theta (a shipped steady state): only the
+                                 // record runs, from it as it is
+};
+
+// A steady state the full study shipped (assets/reproduce/steady/): the point it came from, the state its
+// settle segment left (equilibrated at the point's kn and theta, then settled at the default accuracy: where
+// the point's record starts), and the evidence that it was steady when shipped.
+struct ShippedState {
+  PointSpec spec;                // the full study's point (its source: the shipped file)
+  std::string file;              // its state, relative to the manifest's folder
+  double equilibrated = 0.0;     // sqrt(d/g) of equilibration windows before the settle
+  double trend = 0.0;            // the steady rule's trend per window over its last windows (fraction)
+  double friction = 0.0;         // the bulk's friction over tan theta - 1 over the same windows
+  double reposeAngle = 0.0, reposeHalfWidth = 0.0;  // the bracket its theta was set from
+  double offset = 0.0;           // theta - repose angle
+  double fullRecordFv = 0.0;     // the full study's own record of the point (NaN: not recorded when shipped)
+  double fullRecordLength = 0.0;
 };
 
 struct Plan {
@@ -83,11 +100,22 @@ struct Plan {
   double prepareTime = 0.0;        // sqrt(d/g) at theta 20 for the beds the study prepares itself
   double recordPeriods = 100.0;    // a record lasts this many periods of the expected mode ...
   double recordMin = 25.0, recordMax = 300.0;  // ... within these bounds, sqrt(d/g)
+  // The quick plan: only these points, each one record from a steady state the full study shipped (no repose
+  // search, no equilibration); `source` names the plan they were shipped from.
+  std::vector<ShippedState> shipped;
+  std::string source;
 };
 
 // The full plan, or the smoke test's (beds of a few hundred grains prepared by the study: seconds per segment).
 Plan fullPlan();
 Plan smokePlan();
+// The quick plan: one record of each steady state shipped in `folder` (its steady.json, written by
+// shipSteadyStates), as long as the detection rule needs for the mode expected there (its minimum Welch
+// segments of its minimum periods), under the rules of the plan they were shipped from. Throws, naming the
+// file and the fix, when the manifest is missing or damaged.
+Plan quickPlan(const std::filesystem::path& folder);
+// The shipped steady states' folder (assets/reproduce/steady).
+std::filesystem::path shippedSteadyFolder();
 
 // The record length for a mode expected near `frequency`.
 double recordLength(const Plan& plan, double frequency);

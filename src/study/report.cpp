@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "analysis/fit.hpp"
@@ -91,430 +92,606 @@ std::string pointSummary(const Measured& m) {
                      r.fv / r.chain, m.detection.detected ? "**detected**" : "not detected (" + m.detection.why() + ")");
 }
 
-}  // namespace
+// The paper's statements, one function each: what it says, what the survey measured for it, the rule, the verdict.
 
-Report makeReport(const Plan& plan, const Survey& sv, double diameter) {
-  Report rep;
-  rep.planName = plan.name;
-  const auto add = [&](Statement s) { rep.statements.push_back(std::move(s)); };
-
-  // --- the brackets ---
-  std::vector<double> reposeAt(plan.kn.size(), kNaN);
-  {
-    Statement s;
-    s.id = "repose";
-    s.paper = "The angle of repose of the default bed (N = 8000) is 19.1 degrees; the oscillations are seen near it (19.5-20 degrees)";
-    s.rule = fmt::format("a steady flow lowered to grid angles {:g} degrees apart, each run in windows of {:g} sqrt(d/g) until it stops "
-                         "(the last 2 sqrt(d/g) below {:g} sqrt(gd)) or is steady (trend below {:g}% per window over {} windows "
-                         "and the bulk's -sigma_xz/sigma_zz within {:g}% of tan theta) or {:g} sqrt(d/g) pass; the bracket is the "
-                         "highest angle seen to stop below the lowest seen to flow; a second seed repeats both ends. Agrees when "
-                         "19.1 lies within the bracket widened by its half width (ours)",
-                         plan.reposeStep, plan.window, plan.steady.stopSpeed, 100.0 * plan.steady.trendPerWindow,
-                         plan.steady.trendWindows, 100.0 * plan.steady.frictionTolerance, plan.steady.cap);
-    std::vector<std::string> parts;
-    bool anyFound = false, allAgree = true;
-    for (std::size_t k = 0; k < plan.kn.size(); ++k) {
-      const std::string group = reposeGroup(plan.main, plan.kn[k]);
-      std::string trials;
-      if (sv.trials.count(group)) {
-        for (const Trial& t : sv.trials.at(group)) trials += fmt::format("{}{:.2f} {}", trials.empty() ? "" : ", ", t.theta, toString(t.outcome));
-      }
-      std::string seeds;
-      for (const auto* p : pointsOf(sv, "repose " + group + " seed 2")) {
-        seeds += fmt::format("{}{:.2f} {}", seeds.empty() ? "" : ", ", p->spec.theta, p->done() ? toString(p->state) : "running");
-      }
-      if (sv.brackets.count(group)) {
-        const Bracket& b = sv.brackets.at(group);
-        reposeAt[k] = b.angle();
-        anyFound = true;
-        allAgree = allAgree && std::abs(b.angle() - 19.1) <= 2.0 * b.halfWidth();
-        parts.push_back(fmt::format("kn = {:g}: between {:.2f} (stops) and {:.2f} (flows): {:.2f} +- {:.2f} (trials: {}; second seed: {})",
-                                    plan.kn[k], b.stops, b.flows, b.angle(), b.halfWidth(), trials, seeds.empty() ? "not run" : seeds));
-        s.values.push_back({fmt::format("repose_kn_{:g}", plan.kn[k]), b.angle()});
-        s.values.push_back({fmt::format("repose_half_width_kn_{:g}", plan.kn[k]), b.halfWidth()});
-      } else {
-        parts.push_back(fmt::format("kn = {:g}: no bracket yet (trials: {})", plan.kn[k], trials.empty() ? "none" : trials));
-      }
+Statement reposeStatement(const Plan& plan, const Survey& sv) {
+  Statement s;
+  s.id = "repose";
+  s.paper = "The angle of repose of the default bed (N = 8000) is 19.1 degrees; the oscillations are seen near it (19.5-20 degrees)";
+  s.rule = fmt::format("a steady flow lowered to grid angles {:g} degrees apart, each run in windows of {:g} sqrt(d/g) until it stops "
+                       "(the last 2 sqrt(d/g) below {:g} sqrt(gd)) or is steady (trend below {:g}% per window over {} windows "
+                       "and the bulk's -sigma_xz/sigma_zz within {:g}% of tan theta) or {:g} sqrt(d/g) pass; the bracket is the "
+                       "highest angle seen to stop below the lowest seen to flow; a second seed repeats both ends. Agrees when "
+                       "19.1 lies within the bracket widened by its half width (ours)",
+                       plan.reposeStep, plan.window, plan.steady.stopSpeed, 100.0 * plan.steady.trendPerWindow,
+                       plan.steady.trendWindows, 100.0 * plan.steady.frictionTolerance, plan.steady.cap);
+  std::vector<std::string> parts;
+  bool anyFound = false, allAgree = true;
+  for (std::size_t k = 0; k < plan.kn.size(); ++k) {
+    const std::string group = reposeGroup(plan.main, plan.kn[k]);
+    std::string trials;
+    if (sv.trials.count(group)) {
+      for (const Trial& t : sv.trials.at(group)) trials += fmt::format("{}{:.2f} {}", trials.empty() ? "" : ", ", t.theta, toString(t.outcome));
     }
-    for (const auto& p : parts) s.measured += (s.measured.empty() ? "" : "; ") + p;
-    s.verdict = anyFound ? (allAgree ? Verdict::Agrees : Verdict::Disagrees) : Verdict::NotRun;
-    add(s);
+    std::string seeds;
+    for (const auto* p : pointsOf(sv, "repose " + group + " seed 2")) {
+      seeds += fmt::format("{}{:.2f} {}", seeds.empty() ? "" : ", ", p->spec.theta, p->done() ? toString(p->state) : "running");
+    }
+    if (sv.brackets.count(group)) {
+      const Bracket& b = sv.brackets.at(group);
+      anyFound = true;
+      allAgree = allAgree && std::abs(b.angle() - 19.1) <= 2.0 * b.halfWidth();
+      parts.push_back(fmt::format("kn = {:g}: between {:.2f} (stops) and {:.2f} (flows): {:.2f} +- {:.2f} (trials: {}; second seed: {})",
+                                  plan.kn[k], b.stops, b.flows, b.angle(), b.halfWidth(), trials, seeds.empty() ? "not run" : seeds));
+      s.values.push_back({fmt::format("repose_kn_{:g}", plan.kn[k]), b.angle()});
+      s.values.push_back({fmt::format("repose_half_width_kn_{:g}", plan.kn[k]), b.halfWidth()});
+    } else {
+      parts.push_back(fmt::format("kn = {:g}: no bracket yet (trials: {})", plan.kn[k], trials.empty() ? "none" : trials));
+    }
   }
+  for (const auto& p : parts) s.measured += (s.measured.empty() ? "" : "; ") + p;
+  s.verdict = anyFound ? (allAgree ? Verdict::Agrees : Verdict::Disagrees) : Verdict::NotRun;
+  return s;
+}
 
-  // --- flows: detection near repose at the top kn ---
-  std::map<double, std::vector<Measured>> flowsAt;  // per offset, over kn
+using FlowsAt = std::map<double, std::vector<Measured>>;  // per offset above repose, over the plan's kn
+
+FlowsAt flowsOf(const Plan& plan, const Survey& sv) {
+FlowsAt flowsAt;
+for (double offset : plan.offsets) {
+  for (double kn : plan.kn) {
+    const auto pts = pointsOf(sv, fmt::format("flow kn={:g} repose{:+g}", kn, offset));
+    flowsAt[offset].push_back(measuredOf(plan, pts.empty() ? nullptr : pts.front()));
+  }
+}
+  return flowsAt;
+}
+
+Statement oscillationStatement(const Plan& plan, FlowsAt& flowsAt) {
+  Statement s;
+  s.id = "oscillation";
+  s.paper = fmt::format("Near the angle of repose (theta = 19.5-20 deg, repose 19.1) at kn d/mg = 2e6 and N = 8000 the bed "
+                        "oscillates: the kinetic energy shows regular oscillations of frequency about sqrt(g/d)");
+  s.rule = describe(plan.detection) + "; agrees when a mode is detected at every distance above repose";
+  bool all = true, any = false, run = false;
   for (double offset : plan.offsets) {
-    for (double kn : plan.kn) {
-      const auto pts = pointsOf(sv, fmt::format("flow kn={:g} repose{:+g}", kn, offset));
-      flowsAt[offset].push_back(measuredOf(plan, pts.empty() ? nullptr : pts.front()));
-    }
-  }
-  {
-    Statement s;
-    s.id = "oscillation";
-    s.paper = fmt::format("Near the angle of repose (theta = 19.5-20 deg, repose 19.1) at kn d/mg = 2e6 and N = 8000 the bed "
-                          "oscillates: the kinetic energy shows regular oscillations of frequency about sqrt(g/d)");
-    s.rule = describe(plan.detection) + "; agrees when a mode is detected at every distance above repose";
-    bool all = true, any = false, run = false;
-    for (double offset : plan.offsets) {
-      const Measured& m = flowsAt[offset].back();
-      s.measured += (s.measured.empty() ? "" : "; ") + fmt::format("repose {:+g}: {}", offset, pointSummary(m));
-      if (m.recorded) {
-        run = true;
-        any = any || m.detection.detected;
-        all = all && m.detection.detected;
-        s.values.push_back({fmt::format("f_v_repose{:+g}", offset), m.mode()->fv});
-        s.values.push_back({fmt::format("prominence_repose{:+g}", offset), m.mode()->prominence});
-        s.values.push_back({fmt::format("coherence_repose{:+g}", offset), m.mode()->coherence});
-      } else {
-        all = false;
-      }
-      if (m.point) s.points.push_back(m.point->spec.name);
-    }
-    s.verdict = !run ? Verdict::NotRun : all ? Verdict::Agrees : Verdict::NotDetected;
-    add(s);
-  }
-  // --- scaling with kn: frequency and amplitude ---
-  for (const bool amplitude : {false, true}) {
-    Statement s;
-    s.id = amplitude ? "amplitude_kn" : "f_kn";
-    s.paper = amplitude ? "The oscillations' amplitude scales as 1/kn (theta = 20)" : "The oscillations' frequency scales as sqrt(kn) (theta = 20)";
-    s.rule = describe(plan.exponent) + (amplitude ? "; the amplitude is the band r.m.s. of vz_bed within +-20% of f_v" : "; f_v weighted by its error");
-    std::vector<Verdict> verdicts;
-    for (double offset : plan.offsets) {
-      std::vector<double> x, y, e;
-      for (std::size_t k = 0; k < plan.kn.size(); ++k) {
-        const Measured& m = flowsAt[offset][k];
-        if (!m.recorded || !m.detection.detected) continue;
-        x.push_back(plan.kn[k]);
-        y.push_back(amplitude ? m.mode()->bandRms : m.mode()->fv);
-        if (!amplitude) e.push_back(m.mode()->fvError);
-      }
-      const analysis::PowerLaw fit = fitDetected(x, y, e);
-      const Verdict v = x.empty() && std::none_of(flowsAt[offset].begin(), flowsAt[offset].end(), [](const Measured& m) { return m.recorded; })
-                            ? Verdict::NotRun
-                            : exponentVerdict(fit, amplitude ? -1.0 : 0.5, plan.exponent);
-      verdicts.push_back(v);
-      s.measured += (s.measured.empty() ? "" : "; ") + fmt::format("repose {:+g}: exponent {} ({})", offset, exponentText(fit), toString(v));
-      s.values.push_back({fmt::format("exponent_repose{:+g}", offset), fit.exponent});
-      s.values.push_back({fmt::format("exponent_error_repose{:+g}", offset), fit.exponentError});
-      s.values.push_back({fmt::format("detected_points_repose{:+g}", offset), static_cast<double>(fit.points)});
-    }
-    // One verdict over the distances: disagrees if any fitted one does, agrees only if all agree.
-    Verdict v = Verdict::Agrees;
-    if (std::all_of(verdicts.begin(), verdicts.end(), [](Verdict x) { return x == Verdict::NotRun; })) v = Verdict::NotRun;
-    else if (std::any_of(verdicts.begin(), verdicts.end(), [](Verdict x) { return x == Verdict::Disagrees; })) v = Verdict::Disagrees;
-    else if (!std::all_of(verdicts.begin(), verdicts.end(), [](Verdict x) { return x == Verdict::Agrees; })) v = Verdict::NotDetected;
-    s.verdict = v;
-    add(s);
-  }
-  // --- the flowing frequency against the chain model at the top kn ---
-  {
-    Statement s;
-    s.id = "f_over_chain";
-    s.paper = "At kn d/mg = 2e6 and nL = 40 the chain model gives f = 9 sqrt(g/d), twice the measured frequency (about 4.5)";
-    s.rule = "f_v and f_KE of detected flows at the stiffest kn over their chain model sqrt(kn)/(4 nL); agrees when f_v/chain lies in "
-             "[0.4, 0.6] (ours: the paper's 'twice' read as 0.5 +- 0.1)";
-    bool run = false, detected = true, inside = true;
-    for (double offset : plan.offsets) {
-      const Measured& m = flowsAt[offset].back();
-      if (!m.recorded) {
-        detected = false;
-        continue;
-      }
+    const Measured& m = flowsAt[offset].back();
+    s.measured += (s.measured.empty() ? "" : "; ") + fmt::format("repose {:+g}: {}", offset, pointSummary(m));
+    if (m.recorded) {
       run = true;
-      detected = detected && m.detection.detected;
-      const double ratio = m.mode()->fv / m.mode()->chain;
-      inside = inside && ratio >= 0.4 && ratio <= 0.6;
-      s.measured += (s.measured.empty() ? "" : "; ") +
-                    fmt::format("repose {:+g}: f_v/chain = {:.3f}, f_KE/chain = {:.3f} (chain {:.3f}, nL {:.1f}){}", offset, ratio,
-                                m.mode()->fke / m.mode()->chain, m.mode()->chain, m.mode()->layers,
-                                m.detection.detected ? "" : " [not detected]");
-      s.values.push_back({fmt::format("f_v_over_chain_repose{:+g}", offset), ratio});
+      any = any || m.detection.detected;
+      all = all && m.detection.detected;
+      s.values.push_back({fmt::format("f_v_repose{:+g}", offset), m.mode()->fv});
+      s.values.push_back({fmt::format("prominence_repose{:+g}", offset), m.mode()->prominence});
+      s.values.push_back({fmt::format("coherence_repose{:+g}", offset), m.mode()->coherence});
+      s.values.push_back({fmt::format("detected_repose{:+g}", offset), m.detection.detected ? 1.0 : 0.0});
+    } else {
+      all = false;
     }
-    s.verdict = !run ? Verdict::NotRun : !detected ? Verdict::NotDetected : inside ? Verdict::Agrees : Verdict::Disagrees;
-    add(s);
+    if (m.point) s.points.push_back(m.point->spec.name);
   }
-  // --- depth ---
-  {
-    Statement s;
-    s.id = "f_depth";
-    s.paper = "The frequency falls as 1/nL (kn d/mg = 2e6, theta = 20, 8000 < N < 32000)";
-    s.rule = describe(plan.exponent) + fmt::format("; the beds at the main bed's repose + {:g} (one angle for all depths, as the paper "
-                                                   "keeps one theta); f_v weighted by its error", plan.offsets.front());
-    std::vector<Measured> depth = {flowsAt[plan.offsets.front()].back()};
-    for (const Bed& bed : plan.depthBeds) {
-      const auto pts = pointsOf(sv, fmt::format("depth kn={:g} {}", plan.depthKn, bed.name));
-      depth.push_back(measuredOf(plan, pts.empty() ? nullptr : pts.front()));
-    }
+  s.verdict = !run ? Verdict::NotRun : all ? Verdict::Agrees : Verdict::NotDetected;
+  return s;
+}
+
+// The frequency's (or, with `amplitude`, the amplitude's) exponent in kn over the detected flows.
+Statement scalingStatement(const Plan& plan, FlowsAt& flowsAt, bool amplitude) {
+  Statement s;
+  s.id = amplitude ? "amplitude_kn" : "f_kn";
+  s.paper = amplitude ? "The oscillations' amplitude scales as 1/kn (theta = 20)" : "The oscillations' frequency scales as sqrt(kn) (theta = 20)";
+  s.rule = describe(plan.exponent) + (amplitude ? "; the amplitude is the band r.m.s. of vz_bed within +-20% of f_v" : "; f_v weighted by its error");
+  std::vector<Verdict> verdicts;
+  for (double offset : plan.offsets) {
     std::vector<double> x, y, e;
-    bool run = false;
-    for (const Measured& m : depth) {
-      s.measured += (s.measured.empty() ? "" : "; ") + pointSummary(m);
-      run = run || m.recorded;
-      if (m.recorded && m.detection.detected) {
-        x.push_back(m.mode()->layers);
-        y.push_back(m.mode()->fv);
-        e.push_back(m.mode()->fvError);
-      }
+    for (std::size_t k = 0; k < plan.kn.size(); ++k) {
+      const Measured& m = flowsAt[offset][k];
+      if (!m.recorded || !m.detection.detected) continue;
+      x.push_back(plan.kn[k]);
+      y.push_back(amplitude ? m.mode()->bandRms : m.mode()->fv);
+      if (!amplitude) e.push_back(m.mode()->fvError);
     }
     const analysis::PowerLaw fit = fitDetected(x, y, e);
-    s.measured += fmt::format("; exponent {}", exponentText(fit));
-    s.values = {{"exponent", fit.exponent}, {"exponent_error", fit.exponentError}, {"detected_points", static_cast<double>(fit.points)}};
-    s.verdict = run ? exponentVerdict(fit, -1.0, plan.exponent) : Verdict::NotRun;
-    add(s);
+    const Verdict v = x.empty() && std::none_of(flowsAt[offset].begin(), flowsAt[offset].end(), [](const Measured& m) { return m.recorded; })
+                          ? Verdict::NotRun
+                          : exponentVerdict(fit, amplitude ? -1.0 : 0.5, plan.exponent);
+    verdicts.push_back(v);
+    s.measured += (s.measured.empty() ? "" : "; ") + fmt::format("repose {:+g}: exponent {} ({})", offset, exponentText(fit), toString(v));
+    s.values.push_back({fmt::format("exponent_repose{:+g}", offset), fit.exponent});
+    s.values.push_back({fmt::format("exponent_error_repose{:+g}", offset), fit.exponentError});
+    s.values.push_back({fmt::format("detected_points_repose{:+g}", offset), static_cast<double>(fit.points)});
   }
-  // --- beds at rest ---
-  {
-    Statement s;
-    s.id = "rest";
-    s.paper = "With a final angle of 0 the bed comes to rest, its longest-lived motions persistent oscillations at frequencies "
-              "closer to the chain model's";
-    s.rule = "the rest record analysed from 2 sqrt(d/g) after the bed stopped; detected modes only; agrees when every detected rest "
-             "frequency is nearer the chain model (ratio nearer 1) than the detected flow at the same kn and the first distance";
-    bool run = false, detected = true, closer = true;
-    for (std::size_t k = 0; k < plan.kn.size(); ++k) {
-      const auto pts = pointsOf(sv, fmt::format("rest kn={:g}", plan.kn[k]));
-      const Measured m = measuredOf(plan, pts.empty() ? nullptr : pts.front());
-      s.measured += (s.measured.empty() ? "" : "; ") + pointSummary(m);
-      if (!m.recorded) {
-        detected = false;
-        continue;
-      }
-      run = true;
-      detected = detected && m.detection.detected;
-      const double ratio = m.mode()->fv / m.mode()->chain;
-      s.values.push_back({fmt::format("f_v_over_chain_kn_{:g}", plan.kn[k]), ratio});
-      s.values.push_back({fmt::format("f_ke_over_f_v_kn_{:g}", plan.kn[k]), m.mode()->fke / m.mode()->fv});
-      s.values.push_back({fmt::format("mode_shape_deviation_kn_{:g}", plan.kn[k]), m.mode()->shapeDeviation});
-      const Measured& flowing = flowsAt[plan.offsets.front()][k];
-      if (flowing.recorded && flowing.detection.detected) {
-        closer = closer && std::abs(ratio - 1.0) < std::abs(flowing.mode()->fv / flowing.mode()->chain - 1.0);
-      }
-    }
-    s.verdict = !run ? Verdict::NotRun : !detected ? Verdict::NotDetected : closer ? Verdict::Agrees : Verdict::Disagrees;
-    add(s);
-  }
-  // --- polydispersity ---
-  {
-    Statement s;
-    s.id = "sigma";
-    s.paper = "With a uniform size distribution of width 2 d sigma the oscillations disappear for sigma = 0.2 (present for 0.05, 0.1)";
-    s.rule = fmt::format("each bed at its own repose + {:g} at kn = {:g}; agrees when the sigma = 0.05 bed's mode is detected and "
-                         "the sigma = 0.2 bed's is not (a missing control, the 0.05 mode undetected, leaves it not detected)",
-                         plan.sigmaOffset, plan.sigmaKn);
-    std::vector<Measured> beds;
-    for (const Bed& bed : plan.sigmaBeds) {
-      const auto pts = pointsOf(sv, fmt::format("sigma={:g} kn={:g} repose{:+g}", bed.sigma, plan.sigmaKn, plan.sigmaOffset));
-      beds.push_back(measuredOf(plan, pts.empty() ? nullptr : pts.front()));
-      const std::string group = reposeGroup(bed, plan.sigmaKn);
-      const std::string bracket = sv.brackets.count(group) ? fmt::format("repose {:.2f} +- {:.2f}", sv.brackets.at(group).angle(),
-                                                                         sv.brackets.at(group).halfWidth())
-                                                           : std::string("no repose bracket yet");
-      s.measured += (s.measured.empty() ? "" : "; ") + fmt::format("sigma = {:g} ({}): {}", bed.sigma, bracket, pointSummary(beds.back()));
-    }
-    const bool run = beds.size() == 2 && beds[0].recorded && beds[1].recorded;
-    s.verdict = !run ? Verdict::NotRun
-                : !beds[0].detection.detected ? Verdict::NotDetected
-                : !beds[1].detection.detected ? Verdict::Agrees
-                                              : Verdict::Disagrees;
-    add(s);
-  }
-  // --- the extrapolation to dunes, from detected flows only ---
-  {
-    Statement s;
-    s.id = "dunes";
-    s.paper = "Carried to H/d = 500 at d = 200 um with the Hertz stiffness (kn d/mg = 5.3e7), the mode lies far above the ~90 Hz of "
-              "singing dunes: the effective contact stiffness would have to be about 20 times smaller than Hertz's";
-    s.rule = "C = f_v nL / sqrt(kn) over the detected flows (each point once), mean and standard error; f = C sqrt(kn_Hertz) / 500 "
-             "sqrt(g/d) in Hz, its error from C's; agrees when f exceeds 90 Hz by more than 2 errors and the softening (f/90)^2 "
-             "lies within a factor 2 of 20 (ours)";
-    std::vector<double> c;
-    for (const auto& [offset, list] : flowsAt) {
-      for (const Measured& m : list) {
-        if (m.recorded && m.detection.detected) c.push_back(m.mode()->fv * m.mode()->layers / std::sqrt(m.point->spec.kn));
-      }
-    }
-    const analysis::Material glass;
-    const double unitHz = std::sqrt(glass.gravity / diameter);
-    const double knHertz = analysis::hertzStiffness(analysis::hertzK(glass), 500.0, diameter);
-    if (c.size() >= 2) {
-      double mean = 0.0, var = 0.0;
-      for (double v : c) mean += v / static_cast<double>(c.size());
-      for (double v : c) var += (v - mean) * (v - mean) / static_cast<double>(c.size() - 1);
-      const double err = std::sqrt(var / static_cast<double>(c.size()));
-      const double f = mean * std::sqrt(knHertz) / 500.0 * unitHz, fErr = err * std::sqrt(knHertz) / 500.0 * unitHz;
-      const double softer = std::pow(f / 90.0, 2.0);
-      s.measured = fmt::format("C = {:.4f} +- {:.4f} from {} detected flows (chain model 0.25); kn_Hertz d/mg = {:.3g} at d = {:g} m: "
-                               "f = {:.0f} +- {:.0f} Hz; softer by {:.0f} to reach 90 Hz",
-                               mean, err, c.size(), knHertz, diameter, f, fErr, softer);
-      s.values = {{"C", mean}, {"C_error", err}, {"f_hz", f}, {"f_hz_error", fErr}, {"softening_for_90hz", softer}};
-      s.verdict = f - 2.0 * fErr > 90.0 && softer > 10.0 && softer < 40.0 ? Verdict::Agrees : Verdict::Disagrees;
-    } else {
-      s.measured = fmt::format("{} detected flows: C cannot be measured from fewer than 2", c.size());
-      s.verdict = c.empty() && std::none_of(flowsAt.begin(), flowsAt.end(), [](const auto& kv) {
-                    return std::any_of(kv.second.begin(), kv.second.end(), [](const Measured& m) { return m.recorded; });
-                  })
-                      ? Verdict::NotRun
-                      : Verdict::NotDetected;
-    }
-    add(s);
-  }
-  // --- beyond the paper: Hertz beds over depth, carried to glass; the soft layer ---
-  {
-    const analysis::Material glass;
-    const double unitHz = std::sqrt(glass.gravity / diameter);
-    std::vector<double> nl, f, fe, chain, ratio;
-    std::string list;
-    const PointStatus* deepest = nullptr;
-    for (const auto* p : pointsOf(sv, "beyond hertz")) {
-      const Measured m = measuredOf(plan, p);
-      list += (list.empty() ? "" : "; ") + pointSummary(m);
-      if (!m.recorded || !m.detection.detected) continue;
-      nl.push_back(m.mode()->layers);
-      f.push_back(m.mode()->fv);
-      fe.push_back(m.mode()->fvError);
-      chain.push_back(m.mode()->chain);
-      ratio.push_back(m.mode()->fv / m.mode()->chain);
-      if (!deepest || m.mode()->layers > deepest->record->layers) deepest = p;
-    }
-    const analysis::PowerLaw fit = fitDetected(nl, f, fe), chainFit = fitDetected(nl, chain, {});
-    Statement s;
-    s.id = "hertz_depth";
-    s.paper = "(beyond the paper) With Hertz contacts (stiffness ~ load^(1/3)) the paper's argument gives f ~ nL^(-5/6), not 1/nL";
-    s.rule = describe(plan.exponent) + "; here against the Hertz chain model's own exponent over the same depths, and 1/nL must "
-             "lie more than 3 standard errors away";
-    s.measured = fmt::format("{}; exponent {}; the Hertz chain model over the same depths {}", list.empty() ? "no beds" : list,
-                             exponentText(fit), std::isfinite(chainFit.exponent) ? fmt::format("{:.3f}", chainFit.exponent) : "-");
-    s.values = {{"exponent", fit.exponent}, {"exponent_error", fit.exponentError}, {"chain_exponent", chainFit.exponent}};
-    const Verdict v = exponentVerdict(fit, std::isfinite(chainFit.exponent) ? chainFit.exponent : -5.0 / 6.0, plan.exponent);
-    s.verdict = list.empty() ? Verdict::NotRun
-                : v == Verdict::Agrees && std::abs(fit.exponent + 1.0) <= 3.0 * fit.exponentError ? Verdict::Disagrees
-                                                                                                 : v;
-    rep.beyond.push_back(s);
+  // One verdict over the distances: disagrees if any fitted one does, agrees only if all agree.
+  Verdict v = Verdict::Agrees;
+  if (std::all_of(verdicts.begin(), verdicts.end(), [](Verdict x) { return x == Verdict::NotRun; })) v = Verdict::NotRun;
+  else if (std::any_of(verdicts.begin(), verdicts.end(), [](Verdict x) { return x == Verdict::Disagrees; })) v = Verdict::Disagrees;
+  else if (!std::all_of(verdicts.begin(), verdicts.end(), [](Verdict x) { return x == Verdict::Agrees; })) v = Verdict::NotDetected;
+  s.verdict = v;
+  return s;
+}
 
-    Statement g;
-    g.id = "hertz_glass";
-    g.paper = "(beyond the paper) Real glass (Hertz, E = 50 GPa) at d = 200 um and H/d = 500 rings far above the ~90 Hz of dunes";
-    g.rule = "the detected Hertz beds' f/chain (mean and standard error) times the Hertz chain model of glass at nL = 500, in Hz; "
-             "agrees when it exceeds 90 Hz by more than 2 errors";
-    if (ratio.size() >= 2 && deepest) {
-      double mean = 0.0, var = 0.0;
-      for (double r : ratio) mean += r / static_cast<double>(ratio.size());
-      for (double r : ratio) var += (r - mean) * (r - mean) / static_cast<double>(ratio.size() - 1);
-      const double err = std::sqrt(var / static_cast<double>(ratio.size()));
-      const scene::Scene hertz = scene::loadScene(scene::resolveScenePath("hertz-depth"));
-      const double glassKn = core::hertzStiffnessOf(core::materialPreset("glass"), diameter, glass.gravity);
-      const double chain500 = core::chainModeFrequency(hertz.contactAt(glassKn), 500.0);
-      const double hz = mean * chain500 * unitHz, hzErr = err * chain500 * unitHz;
-      g.measured = fmt::format("f/chain = {:.3f} +- {:.3f} over {} detected Hertz beds; glass kn d/mg = {:.3g}: {:.0f} +- {:.0f} Hz; "
-                               "to reach 90 Hz the Hertz stiffness must be {:.0f} times lower (f ~ kn^(1/3))",
-                               mean, err, ratio.size(), glassKn, hz, hzErr, std::pow(hz / 90.0, 3.0));
-      g.values = {{"f_over_chain", mean}, {"f_over_chain_error", err}, {"f_hz", hz}, {"f_hz_error", hzErr},
-                  {"softening_for_90hz", std::pow(hz / 90.0, 3.0)}};
-      g.verdict = hz - 2.0 * hzErr > 90.0 ? Verdict::Agrees : Verdict::Disagrees;
-    } else {
-      g.measured = fmt::format("{} detected Hertz beds: fewer than 2", ratio.size());
-      g.verdict = list.empty() ? Verdict::NotRun : Verdict::NotDetected;
+Statement chainStatement(const Plan& plan, FlowsAt& flowsAt) {
+  Statement s;
+  s.id = "f_over_chain";
+  s.paper = "At kn d/mg = 2e6 and nL = 40 the chain model gives f = 9 sqrt(g/d), twice the measured frequency (about 4.5)";
+  s.rule = "f_v and f_KE of detected flows at the stiffest kn over their chain model sqrt(kn)/(4 nL); agrees when f_v/chain lies in "
+           "[0.4, 0.6] (ours: the paper's 'twice' read as 0.5 +- 0.1)";
+  bool run = false, detected = true, inside = true;
+  for (double offset : plan.offsets) {
+    const Measured& m = flowsAt[offset].back();
+    if (!m.recorded) {
+      detected = false;
+      s.measured += (s.measured.empty() ? "" : "; ") + fmt::format("repose {:+g}: {}", offset, pointSummary(m));
+      continue;
     }
-    rep.beyond.push_back(g);
+    run = true;
+    detected = detected && m.detection.detected;
+    const double ratio = m.mode()->fv / m.mode()->chain;
+    inside = inside && ratio >= 0.4 && ratio <= 0.6;
+    s.measured += (s.measured.empty() ? "" : "; ") +
+                  fmt::format("repose {:+g}: f_v/chain = {:.3f}, f_KE/chain = {:.3f} (chain {:.3f}, nL {:.1f}){}", offset, ratio,
+                              m.mode()->fke / m.mode()->chain, m.mode()->chain, m.mode()->layers,
+                              m.detection.detected ? "" : " [not detected]");
+    s.values.push_back({fmt::format("f_v_over_chain_repose{:+g}", offset), ratio});
+  }
+  s.verdict = !run ? Verdict::NotRun : !detected ? Verdict::NotDetected : inside ? Verdict::Agrees : Verdict::Disagrees;
+  return s;
+}
 
-    Statement t;
-    t.id = "soft_layer";
-    t.paper = "(beyond the paper) A soft surface layer on a Hertz core lowers the mode towards the layer's linear chain as it thickens";
-    t.rule = "f_v of the detected beds at rest against the layer's thickness; agrees when it falls as the layer thickens";
-    std::vector<std::pair<double, double>> soft;
-    std::string softList;
-    for (const auto* p : pointsOf(sv, "beyond soft")) {
-      const Measured m = measuredOf(plan, p);
-      softList += (softList.empty() ? "" : "; ") + pointSummary(m);
-      if (m.recorded && m.detection.detected) {
-        const scene::Scene sc = scene::loadScene(scene::resolveScenePath(p->spec.bed.scene));
-        scene::Scene with = sc;
-        for (const auto& a : p->spec.bed.sets) scene::applyOverride(with, a);
-        soft.push_back({with.softOverlap, m.mode()->fv});
-      }
+Statement depthStatement(const Plan& plan, const Survey& sv, FlowsAt& flowsAt) {
+  Statement s;
+  s.id = "f_depth";
+  s.paper = "The frequency falls as 1/nL (kn d/mg = 2e6, theta = 20, 8000 < N < 32000)";
+  s.rule = describe(plan.exponent) + fmt::format("; the beds at the main bed's repose + {:g} (one angle for all depths, as the paper "
+                                                 "keeps one theta); f_v weighted by its error", plan.offsets.front());
+  std::vector<Measured> depth = {flowsAt[plan.offsets.front()].back()};
+  for (const Bed& bed : plan.depthBeds) {
+    const auto pts = pointsOf(sv, fmt::format("depth kn={:g} {}", plan.depthKn, bed.name));
+    depth.push_back(measuredOf(plan, pts.empty() ? nullptr : pts.front()));
+  }
+  std::vector<double> x, y, e;
+  bool run = false;
+  for (const Measured& m : depth) {
+    s.measured += (s.measured.empty() ? "" : "; ") + pointSummary(m);
+    run = run || m.recorded;
+    if (m.recorded && m.detection.detected) {
+      x.push_back(m.mode()->layers);
+      y.push_back(m.mode()->fv);
+      e.push_back(m.mode()->fvError);
     }
-    std::sort(soft.begin(), soft.end());
-    t.measured = softList.empty() ? "no beds" : softList;
-    t.verdict = softList.empty() ? Verdict::NotRun
-                : soft.size() < 2 ? Verdict::NotDetected
-                : soft.front().second > soft.back().second ? Verdict::Agrees
-                                                           : Verdict::Disagrees;
-    rep.beyond.push_back(t);
   }
+  const analysis::PowerLaw fit = fitDetected(x, y, e);
+  s.measured += fmt::format("; exponent {}", exponentText(fit));
+  s.values = {{"exponent", fit.exponent}, {"exponent_error", fit.exponentError}, {"detected_points", static_cast<double>(fit.points)}};
+  s.verdict = run ? exponentVerdict(fit, -1.0, plan.exponent) : Verdict::NotRun;
+  return s;
+}
 
-  // --- the paper's arithmetic, checked (formulas) ---
-  {
-    const analysis::Material glass;
-    const double k = analysis::hertzK(glass), kn = analysis::hertzStiffness(k, 500.0, diameter);
-    Statement a;
-    a.id = "unit_hz";
-    a.paper = "sqrt(g/d) = 220 Hz for d = 200 um";
-    a.measured = fmt::format("{:.1f} Hz (g = {:g} m/s^2, d = {:g} m)", std::sqrt(glass.gravity / diameter), glass.gravity, diameter);
-    a.rule = "a formula: checked, not measured";
-    rep.arithmetic.push_back(a);
-    Statement b;
-    b.id = "hertz";
-    b.paper = "K = 2.3e4 m^(2/3) for glass; kn d/mg = 5.3e7 for nL = 500 and d = 200 um; overlap about 3 nm";
-    b.measured = fmt::format("K = {:.4g} m^(2/3); kn d/mg = {:.3g}; overlap {:.2f} nm (sphere-on-flat prefactor, as the paper)", k, kn,
-                             analysis::hertzOverlap(k, 500.0, diameter) * 1e9);
-    b.rule = "a formula: checked, not measured";
-    rep.arithmetic.push_back(b);
+Statement restStatement(const Plan& plan, const Survey& sv, FlowsAt& flowsAt) {
+  Statement s;
+  s.id = "rest";
+  s.paper = "With a final angle of 0 the bed comes to rest, its longest-lived motions persistent oscillations at frequencies "
+            "closer to the chain model's";
+  s.rule = "the rest record analysed from 2 sqrt(d/g) after the bed stopped; detected modes only; agrees when every detected rest "
+           "frequency is nearer the chain model (ratio nearer 1) than the detected flow at the same kn and the first distance";
+  bool run = false, detected = true, closer = true;
+  for (std::size_t k = 0; k < plan.kn.size(); ++k) {
+    const auto pts = pointsOf(sv, fmt::format("rest kn={:g}", plan.kn[k]));
+    const Measured m = measuredOf(plan, pts.empty() ? nullptr : pts.front());
+    s.measured += (s.measured.empty() ? "" : "; ") + pointSummary(m);
+    if (!m.recorded) {
+      detected = false;
+      continue;
+    }
+    run = true;
+    detected = detected && m.detection.detected;
+    const double ratio = m.mode()->fv / m.mode()->chain;
+    s.values.push_back({fmt::format("f_v_over_chain_kn_{:g}", plan.kn[k]), ratio});
+    s.values.push_back({fmt::format("f_ke_over_f_v_kn_{:g}", plan.kn[k]), m.mode()->fke / m.mode()->fv});
+    s.values.push_back({fmt::format("mode_shape_deviation_kn_{:g}", plan.kn[k]), m.mode()->shapeDeviation});
+    const Measured& flowing = flowsAt[plan.offsets.front()][k];
+    if (flowing.recorded && flowing.detection.detected) {
+      closer = closer && std::abs(ratio - 1.0) < std::abs(flowing.mode()->fv / flowing.mode()->chain - 1.0);
+    }
   }
+  s.verdict = !run ? Verdict::NotRun : !detected ? Verdict::NotDetected : closer ? Verdict::Agrees : Verdict::Disagrees;
+  return s;
+}
 
-  // --- markdown ---
+Statement sigmaStatement(const Plan& plan, const Survey& sv) {
+  Statement s;
+  s.id = "sigma";
+  s.paper = "With a uniform size distribution of width 2 d sigma the oscillations disappear for sigma = 0.2 (present for 0.05, 0.1)";
+  s.rule = fmt::format("each bed at its own repose + {:g} at kn = {:g}; agrees when the sigma = 0.05 bed's mode is detected and "
+                       "the sigma = 0.2 bed's is not (a missing control, the 0.05 mode undetected, leaves it not detected)",
+                       plan.sigmaOffset, plan.sigmaKn);
+  std::vector<Measured> beds;
+  for (const Bed& bed : plan.sigmaBeds) {
+    const auto pts = pointsOf(sv, fmt::format("sigma={:g} kn={:g} repose{:+g}", bed.sigma, plan.sigmaKn, plan.sigmaOffset));
+    beds.push_back(measuredOf(plan, pts.empty() ? nullptr : pts.front()));
+    const std::string group = reposeGroup(bed, plan.sigmaKn);
+    const std::string bracket = sv.brackets.count(group) ? fmt::format("repose {:.2f} +- {:.2f}", sv.brackets.at(group).angle(),
+                                                                       sv.brackets.at(group).halfWidth())
+                                                         : std::string("no repose bracket yet");
+    s.measured += (s.measured.empty() ? "" : "; ") + fmt::format("sigma = {:g} ({}): {}", bed.sigma, bracket, pointSummary(beds.back()));
+  }
+  const bool run = beds.size() == 2 && beds[0].recorded && beds[1].recorded;
+  s.verdict = !run ? Verdict::NotRun
+              : !beds[0].detection.detected ? Verdict::NotDetected
+              : !beds[1].detection.detected ? Verdict::Agrees
+                                            : Verdict::Disagrees;
+  return s;
+}
+
+// The extrapolation to dunes, from detected flows only.
+Statement dunesStatement(FlowsAt& flowsAt, double diameter) {
+  Statement s;
+  s.id = "dunes";
+  s.paper = "Carried to H/d = 500 at d = 200 um with the Hertz stiffness (kn d/mg = 5.3e7), the mode lies far above the ~90 Hz of "
+            "singing dunes: the effective contact stiffness would have to be about 20 times smaller than Hertz's";
+  s.rule = "C = f_v nL / sqrt(kn) over the detected flows (each point once), mean and standard error; f = C sqrt(kn_Hertz) / 500 "
+           "sqrt(g/d) in Hz, its error from C's; agrees when f exceeds 90 Hz by more than 2 errors and the softening (f/90)^2 "
+           "lies within a factor 2 of 20 (ours)";
+  std::vector<double> c;
+  for (const auto& [offset, list] : flowsAt) {
+    for (const Measured& m : list) {
+      if (m.recorded && m.detection.detected) c.push_back(m.mode()->fv * m.mode()->layers / std::sqrt(m.point->spec.kn));
+    }
+  }
+  const analysis::Material glass;
+  const double unitHz = std::sqrt(glass.gravity / diameter);
+  const double knHertz = analysis::hertzStiffness(analysis::hertzK(glass), 500.0, diameter);
+  if (c.size() >= 2) {
+    double mean = 0.0, var = 0.0;
+    for (double v : c) mean += v / static_cast<double>(c.size());
+    for (double v : c) var += (v - mean) * (v - mean) / static_cast<double>(c.size() - 1);
+    const double err = std::sqrt(var / static_cast<double>(c.size()));
+    const double f = mean * std::sqrt(knHertz) / 500.0 * unitHz, fErr = err * std::sqrt(knHertz) / 500.0 * unitHz;
+    const double softer = std::pow(f / 90.0, 2.0);
+    s.measured = fmt::format("C = {:.4f} +- {:.4f} from {} detected flows (chain model 0.25); kn_Hertz d/mg = {:.3g} at d = {:g} m: "
+                             "f = {:.0f} +- {:.0f} Hz; softer by {:.0f} to reach 90 Hz",
+                             mean, err, c.size(), knHertz, diameter, f, fErr, softer);
+    s.values = {{"C", mean}, {"C_error", err}, {"f_hz", f}, {"f_hz_error", fErr}, {"softening_for_90hz", softer}};
+    s.verdict = f - 2.0 * fErr > 90.0 && softer > 10.0 && softer < 40.0 ? Verdict::Agrees : Verdict::Disagrees;
+  } else {
+    s.measured = fmt::format("{} detected flows: C cannot be measured from fewer than 2", c.size());
+    s.verdict = c.empty() && std::none_of(flowsAt.begin(), flowsAt.end(), [](const auto& kv) {
+                  return std::any_of(kv.second.begin(), kv.second.end(), [](const Measured& m) { return m.recorded; });
+                })
+                    ? Verdict::NotRun
+                    : Verdict::NotDetected;
+  }
+  return s;
+}
+
+// Beyond the paper: Hertz beds over depth, carried to glass; the soft layer.
+std::vector<Statement> beyondStatements(const Plan& plan, const Survey& sv, double diameter) {
+  std::vector<Statement> out;
+  bool hertzRecorded = false, softRecorded = false;  // a verdict needs a recorded bed; "not finished" is not run
+  const analysis::Material glass;
+  const double unitHz = std::sqrt(glass.gravity / diameter);
+  std::vector<double> nl, f, fe, chain, ratio;
+  std::string list;
+  const PointStatus* deepest = nullptr;
+  for (const auto* p : pointsOf(sv, "beyond hertz")) {
+    const Measured m = measuredOf(plan, p);
+    hertzRecorded = hertzRecorded || m.recorded;
+    list += (list.empty() ? "" : "; ") + pointSummary(m);
+    if (!m.recorded || !m.detection.detected) continue;
+    nl.push_back(m.mode()->layers);
+    f.push_back(m.mode()->fv);
+    fe.push_back(m.mode()->fvError);
+    chain.push_back(m.mode()->chain);
+    ratio.push_back(m.mode()->fv / m.mode()->chain);
+    if (!deepest || m.mode()->layers > deepest->record->layers) deepest = p;
+  }
+  const analysis::PowerLaw fit = fitDetected(nl, f, fe), chainFit = fitDetected(nl, chain, {});
+  Statement s;
+  s.id = "hertz_depth";
+  s.paper = "(beyond the paper) With Hertz contacts (stiffness ~ load^(1/3)) the paper's argument gives f ~ nL^(-5/6), not 1/nL";
+  s.rule = describe(plan.exponent) + "; here against the Hertz chain model's own exponent over the same depths, and 1/nL must "
+           "lie more than 3 standard errors away";
+  s.measured = fmt::format("{}; exponent {}; the Hertz chain model over the same depths {}", list.empty() ? "no beds" : list,
+                           exponentText(fit), std::isfinite(chainFit.exponent) ? fmt::format("{:.3f}", chainFit.exponent) : "-");
+  s.values = {{"exponent", fit.exponent}, {"exponent_error", fit.exponentError}, {"chain_exponent", chainFit.exponent}};
+  const Verdict v = exponentVerdict(fit, std::isfinite(chainFit.exponent) ? chainFit.exponent : -5.0 / 6.0, plan.exponent);
+  s.verdict = !hertzRecorded ? Verdict::NotRun
+              : v == Verdict::Agrees && std::abs(fit.exponent + 1.0) <= 3.0 * fit.exponentError ? Verdict::Disagrees
+                                                                                               : v;
+  out.push_back(s);
+
+  Statement g;
+  g.id = "hertz_glass";
+  g.paper = "(beyond the paper) Real glass (Hertz, E = 50 GPa) at d = 200 um and H/d = 500 rings far above the ~90 Hz of dunes";
+  g.rule = "the detected Hertz beds' f/chain (mean and standard error) times the Hertz chain model of glass at nL = 500, in Hz; "
+           "agrees when it exceeds 90 Hz by more than 2 errors";
+  if (ratio.size() >= 2 && deepest) {
+    double mean = 0.0, var = 0.0;
+    for (double r : ratio) mean += r / static_cast<double>(ratio.size());
+    for (double r : ratio) var += (r - mean) * (r - mean) / static_cast<double>(ratio.size() - 1);
+    const double err = std::sqrt(var / static_cast<double>(ratio.size()));
+    const scene::Scene hertz = scene::loadScene(scene::resolveScenePath("hertz-depth"));
+    const double glassKn = core::hertzStiffnessOf(core::materialPreset("glass"), diameter, glass.gravity);
+    const double chain500 = core::chainModeFrequency(hertz.contactAt(glassKn), 500.0);
+    const double hz = mean * chain500 * unitHz, hzErr = err * chain500 * unitHz;
+    g.measured = fmt::format("f/chain = {:.3f} +- {:.3f} over {} detected Hertz beds; glass kn d/mg = {:.3g}: {:.0f} +- {:.0f} Hz; "
+                             "to reach 90 Hz the Hertz stiffness must be {:.0f} times lower (f ~ kn^(1/3))",
+                             mean, err, ratio.size(), glassKn, hz, hzErr, std::pow(hz / 90.0, 3.0));
+    g.values = {{"f_over_chain", mean}, {"f_over_chain_error", err}, {"f_hz", hz}, {"f_hz_error", hzErr},
+                {"softening_for_90hz", std::pow(hz / 90.0, 3.0)}};
+    g.verdict = hz - 2.0 * hzErr > 90.0 ? Verdict::Agrees : Verdict::Disagrees;
+  } else {
+    g.measured = fmt::format("{} detected Hertz beds: fewer than 2", ratio.size());
+    g.verdict = !hertzRecorded ? Verdict::NotRun : Verdict::NotDetected;
+  }
+  out.push_back(g);
+
+  Statement t;
+  t.id = "soft_layer";
+  t.paper = "(beyond the paper) A soft surface layer on a Hertz core lowers the mode towards the layer's linear chain as it thickens";
+  t.rule = "f_v of the detected beds at rest against the layer's thickness; agrees when it falls as the layer thickens";
+  std::vector<std::pair<double, double>> soft;
+  std::string softList;
+  for (const auto* p : pointsOf(sv, "beyond soft")) {
+    const Measured m = measuredOf(plan, p);
+    softRecorded = softRecorded || m.recorded;
+    softList += (softList.empty() ? "" : "; ") + pointSummary(m);
+    if (m.recorded && m.detection.detected) {
+      const scene::Scene sc = scene::loadScene(scene::resolveScenePath(p->spec.bed.scene));
+      scene::Scene with = sc;
+      for (const auto& a : p->spec.bed.sets) scene::applyOverride(with, a);
+      soft.push_back({with.softOverlap, m.mode()->fv});
+    }
+  }
+  std::sort(soft.begin(), soft.end());
+  t.measured = softList.empty() ? "no beds" : softList;
+  t.verdict = !softRecorded ? Verdict::NotRun
+              : soft.size() < 2 ? Verdict::NotDetected
+              : soft.front().second > soft.back().second ? Verdict::Agrees
+                                                         : Verdict::Disagrees;
+  out.push_back(t);
+  return out;
+}
+
+// The paper's arithmetic, checked (formulas).
+std::vector<Statement> arithmeticStatements(double diameter) {
+  std::vector<Statement> out;
+  const analysis::Material glass;
+  const double k = analysis::hertzK(glass), kn = analysis::hertzStiffness(k, 500.0, diameter);
+  Statement a;
+  a.id = "unit_hz";
+  a.paper = "sqrt(g/d) = 220 Hz for d = 200 um";
+  a.measured = fmt::format("{:.1f} Hz (g = {:g} m/s^2, d = {:g} m)", std::sqrt(glass.gravity / diameter), glass.gravity, diameter);
+  a.rule = "a formula: checked, not measured";
+  out.push_back(a);
+  Statement b;
+  b.id = "hertz";
+  b.paper = "K = 2.3e4 m^(2/3) for glass; kn d/mg = 5.3e7 for nL = 500 and d = 200 um; overlap about 3 nm";
+  b.measured = fmt::format("K = {:.4g} m^(2/3); kn d/mg = {:.3g}; overlap {:.2f} nm (sphere-on-flat prefactor, as the paper)", k, kn,
+                           analysis::hertzOverlap(k, 500.0, diameter) * 1e9);
+  b.rule = "a formula: checked, not measured";
+  out.push_back(b);
+  return out;
+}
+
+// What each statement is about, in plain words (the closing section's lists).
+std::string briefOf(const std::string& id) {
+  static const std::map<std::string, std::string> briefs = {
+      {"repose", "the angle of repose of the 8000-grain bed is 19.1 degrees"},
+      {"oscillation", "a steady flow near its angle of repose at the paper's stiffness rings in a mode of about sqrt(g/d)"},
+      {"f_kn", "the flowing mode's frequency grows as sqrt(kn)"},
+      {"amplitude_kn", "its amplitude falls as 1/kn"},
+      {"f_over_chain", "it rings at about half the chain model's frequency"},
+      {"f_depth", "its frequency falls as 1/nL with depth"},
+      {"rest", "a bed at rest rings nearer the chain model than the flow"},
+      {"sigma", "polydispersity (sigma = 0.2) kills the oscillation"},
+      {"dunes", "carried to a dune with Hertz contacts the mode lies far above 90 Hz, 20 times too stiff"},
+      {"hertz_depth", "with Hertz contacts f falls as the Hertz chain model, not as 1/nL"},
+      {"hertz_glass", "real glass at H/d = 500 rings far above 90 Hz"},
+      {"soft_layer", "a soft surface layer lowers the mode as it thickens"}};
+  return briefs.count(id) ? briefs.at(id) : id;
+}
+
+// Why a quick run leaves a statement unsettled.
+std::string quickCannotSettle(const std::string& id) {
+  static const std::map<std::string, std::string> why = {
+      {"repose", "the angle is measured by lowering steady flows until they stop or are steady, hours per stiffness; the quick "
+                 "run takes it from the full study (the shipped states' provenance below)"},
+      {"f_kn", "a scaling law needs detected flows at three stiffnesses; the quick run records the paper's stiffness only"},
+      {"amplitude_kn", "a scaling law needs detected flows at three stiffnesses; the quick run records the paper's stiffness only"},
+      {"f_depth", "needs steady flows of the 12000- and 16000-grain beds at the paper's stiffness (hours each)"},
+      {"rest", "needs the bed brought to rest at each stiffness and recorded as it rings (an hour at kn 2e6)"},
+      {"sigma", "needs each polydisperse bed's own repose search and steady flow"}};
+  return why.count(id) ? why.at(id) : "its points are not among the shipped steady states";
+}
+
+std::string statementTable(const std::vector<Statement>& statements) {
   std::string table;
-  for (const auto& s : rep.statements) {
-    table += fmt::format("| {} | {} | {} | {} |\n", s.paper, s.measured, s.rule, toString(s.verdict));
-  }
-  std::string beyond;
-  for (const auto& s : rep.beyond) {
-    beyond += fmt::format("| {} | {} | {} | {} |\n", s.paper, s.measured, s.rule, toString(s.verdict));
-  }
-  std::string arithmetic;
-  for (const auto& s : rep.arithmetic) arithmetic += fmt::format("| {} | {} |\n", s.paper, s.measured);
+  for (const auto& s : statements) table += fmt::format("| {} | {} | {} | {} |\n", s.paper, s.measured, s.rule, toString(s.verdict));
+  return table;
+}
+
+std::string stateOf(const PointStatus& p) {
+  if (!p.done()) return "running";
+  if (p.spec.kind == PointKind::Rest || p.spec.kind == PointKind::Prepare || p.spec.steadyStart) return "done";
+  return toString(p.state);
+}
+
+std::string runsTable(const Plan& plan, const Survey& sv) {
   std::string runs;
-  double wall = 0.0, work = 0.0;
   for (const auto& p : sv.points) {
-    wall += p.wallSeconds;
-    work += p.grainSteps;
     const Window* last = p.windows.empty() ? nullptr : &p.windows.back();
     const Measured m = measuredOf(plan, &p);
     runs += fmt::format("| {} | {} | {:g} | {:.2f} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.0f} |\n", p.spec.name, p.spec.bed.grains,
-                        p.spec.kn, p.spec.theta, !p.done() ? "running" : p.spec.kind == PointKind::Rest || p.spec.kind == PointKind::Prepare ? "done" : toString(p.state), p.windows.size() * plan.window,
-                        last ? num(last->meanVx) : "-", num(trendPerWindow(p.windows, plan.steady.trendWindows) * 100.0, "{:+.2f}%"),
+                        p.spec.kn, p.spec.theta, stateOf(p), p.windows.size() * plan.window, last ? num(last->meanVx) : "-",
+                        num(trendPerWindow(p.windows, plan.steady.trendWindows) * 100.0, "{:+.2f}%"),
                         num(frictionExcess(p.windows, plan.steady.trendWindows) * 100.0, "{:+.2f}%"),
                         p.recordWindow ? num(halvesChange(*p.recordWindow) * 100.0, "{:+.1f}%") : "-",
                         m.recorded ? num(m.mode()->fv, "{:.3f}") : "-", m.recorded ? num(m.mode()->fke / m.mode()->fv, "{:.2f}") : "-",
                         m.recorded ? (m.detection.detected ? "yes" : "no: " + m.detection.why()) : "-", p.wallSeconds);
   }
+  return runs;
+}
+
+// The quick plan's shipped steady states: where each came from, the evidence it was steady, and the quick record
+// against the full study's own.
+std::string shippedTable(const Plan& plan, const Survey& sv) {
+  std::string rows;
+  for (const ShippedState& s : plan.shipped) {
+    const PointStatus* p = sv.find(s.spec.name);
+    const double quick = p && p->record ? p->record->fv : kNaN;
+    rows += fmt::format("| {} | {:g} | {:.2f} | {} +- {} | {} | {:g} | {} | {} | {} ({} sqrt(d/g)) | {} ({:g} sqrt(d/g)) |\n", s.spec.name,
+                        s.spec.kn, s.spec.theta, num(s.reposeAngle, "{:.2f}"), num(s.reposeHalfWidth, "{:.2f}"),
+                        num(s.offset, "{:+.2f}"), s.equilibrated, num(s.trend * 100.0, "{:+.2f}%"), num(s.friction * 100.0, "{:+.2f}%"),
+                        num(s.fullRecordFv, "{:.3f}"), num(s.fullRecordLength, "{:g}"), num(quick, "{:.3f}"), s.spec.record);
+  }
+  return rows;
+}
+
+// The closing section: which claims hold, which do not, which could not be tested and why, and what that means
+// for the question. Every word follows from the verdicts and the values of the statements.
+std::string whatWeKnow(const Plan& plan, const Report& rep) {
+  std::vector<const Statement*> all;
+  for (const auto& s : rep.statements) all.push_back(&s);
+  for (const auto& s : rep.beyond) all.push_back(&s);
+  std::map<Verdict, std::string> lists;
+  for (const Statement* s : all) lists[s->verdict] += fmt::format("- {} (`{}`): {}\n", briefOf(s->id), s->id, s->measured);
+  const auto section = [&](Verdict v, const char* title) {
+    return lists.count(v) ? fmt::format("**{}**\n\n{}\n", title, lists.at(v)) : fmt::format("**{}**: none.\n\n", title);
+  };
+  const auto find = [&](const std::string& id) -> const Statement* {
+    for (const Statement* s : all) {
+      if (s->id == id) return s;
+    }
+    return nullptr;
+  };
+  const auto value = [](const Statement* s, const std::string& key) {
+    if (s) {
+      for (const auto& [k, v] : s->values) {
+        if (k == key) return v;
+      }
+    }
+    return kNaN;
+  };
+  const Statement* osc = find("oscillation");
+  const Statement* dunes = find("dunes");
+  const Statement* rest = find("rest");
+  const Statement* glass = find("hertz_glass");
+  std::string answer;
+  if (!osc || osc->verdict == Verdict::NotRun) {
+    answer = "The decisive measurement, whether a steady flow at the paper's stiffness and distances above its own angle of repose "
+             "rings in its lowest vertical mode, has not been made yet (its points are still running): the question stays open.";
+  } else if (osc->verdict == Verdict::NotDetected) {
+    std::string seen, unseen;
+    for (const auto& [k, v] : osc->values) {
+      if (k.rfind("detected_repose", 0) != 0) continue;
+      std::string& list = v > 0.5 ? seen : unseen;
+      list += fmt::format("{}repose {} deg", list.empty() ? "" : ", ", k.substr(15));
+    }
+    const std::string atRest = !rest || rest->verdict == Verdict::NotRun ? ""
+                               : rest->verdict == Verdict::NotDetected
+                                   ? " Not every bed brought to rest rang with a detected mode either (`rest`)."
+                                   : " Beds brought to rest do ring in their lowest vertical mode (`rest`): the mode exists; the flow does not sustain it.";
+    answer = seen.empty()
+                 ? fmt::format("Steady flows at the paper's stiffness near their own angle of repose ({}) show no detected mode (`oscillation` "
+                               "above): by the rule stated there, these flowing beds do not ring by themselves, so these simulations do "
+                               "not support the vibrations of a flowing bed as the source of the booming.{}",
+                               unseen, atRest)
+                 : fmt::format("A steady flow at the paper's stiffness rings with a detected mode at {} but not at {} (`oscillation` "
+                               "above): the oscillation is not a robust property of flows near repose, as the paper's claim needs.{}",
+                               seen, unseen, atRest);
+  } else {
+    const double hz = value(dunes, "f_hz"), hzErr = value(dunes, "f_hz_error"), softer = value(dunes, "softening_for_90hz");
+    answer = fmt::format("Steady flows at the paper's stiffness near their own angle of repose ring in their lowest vertical mode "
+                         "(detected at every distance run). ");
+    if (std::isfinite(hz)) {
+      answer += fmt::format("Carried to a 500-layer bed of 200 um grains with the paper's Hertz stiffness, that mode sounds at "
+                            "{:.0f} +- {:.0f} Hz, {:.1f} times the ~90 Hz of singing dunes: contacts {:.0f} times softer would be "
+                            "needed. ",
+                            hz, hzErr, hz / 90.0, softer);
+    } else {
+      answer += "Too few detected flows to carry the mode to a dune yet. ";
+    }
+    const double glassHz = value(glass, "f_hz");
+    if (std::isfinite(glassHz)) {
+      answer += fmt::format("With the Hertz law simulated (not assumed), real glass at H/d = 500 rings near {:.0f} Hz. ", glassHz);
+    }
+    answer += "So the vibrations of a flowing bed are a real mode, but at the stiffness of real grains they are far above the "
+              "booming frequency: they can be its sound only if the grains' contacts are much softer than Hertz's (a soft surface "
+              "layer), as the paper concludes.";
+  }
+  return fmt::format("## What the paper says, and what we now know{}\n\n{}{}{}{}**The question**: can the vibrations of a flowing "
+                     "sand bed be the sound of booming dunes? {}\n",
+                     plan.name == "quick" ? " (from a quick run)" : "", section(Verdict::Agrees, "Holds"),
+                     section(Verdict::Disagrees, "Does not hold"),
+                     section(Verdict::NotDetected, "Not detected (the statement rests on a mode our rule did not detect)"),
+                     section(Verdict::NotRun, "Not tested yet"), answer);
+}
+
+std::string markdownOf(const Plan& plan, const Survey& sv, const Report& rep) {
+  std::string arithmetic;
+  for (const auto& s : rep.arithmetic) arithmetic += fmt::format("| {} | {} |\n", s.paper, s.measured);
+  double wall = 0.0, work = 0.0;
+  for (const auto& p : sv.points) {
+    wall += p.wallSeconds;
+    work += p.grainSteps;
+  }
   const std::size_t done = static_cast<std::size_t>(std::count_if(sv.points.begin(), sv.points.end(), [](const PointStatus& p) { return p.done(); }));
-  rep.markdown = fmt::format(
-      "# The paper's flowing-bed claims, measured{}\n\n"
-      "Made by `booming reproduce{}`: {} points known, {} done; {:.3g} grain-steps in {:.1f} hours of one-thread runs so far. "
-      "Frequencies in cycles per sqrt(d/g), speeds in sqrt(g d), angles in degrees. Each flow is equilibrated at its own kn and "
-      "theta in windows of {:g} sqrt(d/g) at the {} accuracy, then {:g} sqrt(d/g) at the default accuracy before its record "
-      "(the default accuracy); records last {:g} periods of the expected mode (0.4 x chain model for flows, 0.5 at rest), "
-      "between {:g} and {:g} sqrt(d/g).\n\n"
+  const bool quick = !plan.shipped.empty();
+  std::string made;
+  if (quick) {
+    std::string unsettled;
+    for (const auto& s : rep.statements) {
+      if (s.verdict == Verdict::NotRun) unsettled += fmt::format("{}`{}` ({})", unsettled.empty() ? "" : ", ", s.id, briefOf(s.id));
+    }
+    made = fmt::format("Made by `booming reproduce --quick`: one record of each of the {} steady states the full study shipped "
+                       "(assets/reproduce/steady/: flows at the paper's stiffness, equilibrated at their own kn and theta and settled "
+                       "at the default accuracy), each {:g} periods of the expected mode long, the shortest record the detection rule "
+                       "resolves; {:.3g} grain-steps in {:.1f} hours of one-thread runs. **What a quick run cannot settle**: {}: "
+                       "those need the full study (`booming reproduce`, hours on 2 cores; docs/reproduce/report.md).\n\n"
+                       "## The shipped steady states\n\n| point | kn | theta | repose (full study) | offset | equilibrated | trend | "
+                       "friction | full study's f_v | quick f_v |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n{}\n",
+                       plan.shipped.size(), (plan.detection.segments + 1) * plan.detection.periodsPerSegment, work, wall / 3600.0,
+                       unsettled.empty() ? "none" : unsettled, shippedTable(plan, sv));
+  } else {
+    made = fmt::format(
+        "Made by `booming reproduce{}`: {} points known, {} done; {:.3g} grain-steps in {:.1f} hours of one-thread runs so far. "
+        "Frequencies in cycles per sqrt(d/g), speeds in sqrt(g d), angles in degrees. Each flow is equilibrated at its own kn and "
+        "theta in windows of {:g} sqrt(d/g) at the {} accuracy, then {:g} sqrt(d/g) at the default accuracy before its record "
+        "(the default accuracy); records last {:g} periods of the expected mode (0.4 x chain model for flows, 0.5 at rest), "
+        "between {:g} and {:g} sqrt(d/g).\n\n",
+        plan.name == "smoke" ? " --smoke" : "", sv.points.size(), done, work, wall / 3600.0, plan.window, plan.equilibrationAccuracy,
+        plan.settle, plan.recordPeriods, plan.recordMin, plan.recordMax);
+  }
+  return fmt::format(
+      "# The paper's flowing-bed claims, measured{}\n\n{}"
       "## The statements\n\n| the paper says | we measured | rule | verdict |\n| --- | --- | --- | --- |\n{}\n"
       "## Beyond the paper: Hertz contacts and a soft surface layer\n\n| statement | we measured | rule | verdict |\n"
       "| --- | --- | --- | --- |\n{}\n"
       "## The paper's arithmetic, checked\n\n| the paper says | computed |\n| --- | --- |\n{}\n"
+      "{}\n"
       "## The runs\n\nState: stops / flows (steady) / undecided (neither by the cap) / running. Trend: of the window means over the "
       "last {} windows, per window; friction: the bulk's -sigma_xz/sigma_zz over tan theta - 1, over the same windows; halves: the "
       "record's second half against its first.\n\n"
       "| point | N | kn | theta | state | equilibrated | vx_bed | trend | friction | halves | f_v | f_KE/f_v | detected | wall s |\n"
       "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n{}",
-      plan.name == "smoke" ? " (smoke test: beds of a few hundred grains, not the paper's numbers)" : "",
-      plan.name == "smoke" ? " --smoke" : "", sv.points.size(), done, work, wall / 3600.0, plan.window, plan.equilibrationAccuracy,
-      plan.settle, plan.recordPeriods, plan.recordMin, plan.recordMax, table, beyond, arithmetic, plan.steady.trendWindows, runs);
+      plan.name == "smoke" ? " (smoke test: beds of a few hundred grains, not the paper's numbers)"
+      : quick             ? " (quick: the shipped steady states' records)"
+                          : "",
+      made, statementTable(rep.statements), statementTable(rep.beyond), arithmetic, whatWeKnow(plan, rep), plan.steady.trendWindows,
+      runsTable(plan, sv));
+}
 
-  // --- JSON ---
+std::string jsonOf(const Plan& plan, const Survey& sv, const Report& rep) {
+  double wall = 0.0, work = 0.0;
+  for (const auto& p : sv.points) {
+    wall += p.wallSeconds;
+    work += p.grainSteps;
+  }
   json j;
   j["plan"] = plan.name;
+  if (!plan.source.empty()) j["shipped_from"] = plan.source;
   j["points_known"] = sv.points.size();
-  j["points_done"] = done;
+  j["points_done"] = std::count_if(sv.points.begin(), sv.points.end(), [](const PointStatus& p) { return p.done(); });
   j["grain_steps"] = work;
   j["wall_seconds_one_thread_runs"] = wall;
   const auto toJson = [](const Statement& s) {
@@ -528,11 +705,11 @@ Report makeReport(const Plan& plan, const Survey& sv, double diameter) {
   for (const auto& s : rep.arithmetic) j["arithmetic"].push_back(toJson(s));
   for (const auto& p : sv.points) {
     const Measured m = measuredOf(plan, &p);
-    json r = {{"point", p.spec.name},      {"kind", toString(p.spec.kind)}, {"group", p.spec.group},
-              {"grains", p.spec.bed.grains}, {"sigma", p.spec.bed.sigma},    {"kn", p.spec.kn},
-              {"theta", p.spec.theta},     {"seed", p.spec.seed},
-              {"state", !p.done() ? "running" : p.spec.kind == PointKind::Rest || p.spec.kind == PointKind::Prepare ? "done" : toString(p.state)},
+    json r = {{"point", p.spec.name},        {"kind", toString(p.spec.kind)}, {"group", p.spec.group},
+              {"grains", p.spec.bed.grains}, {"sigma", p.spec.bed.sigma},     {"kn", p.spec.kn},
+              {"theta", p.spec.theta},       {"seed", p.spec.seed},           {"state", stateOf(p)},
               {"equilibrated", p.windows.size() * plan.window}, {"wall_seconds", p.wallSeconds}, {"grain_steps", p.grainSteps}};
+    if (p.spec.steadyStart) r["from_shipped_state"] = p.spec.source.filename().string();
     if (m.recorded) {
       r["f_v"] = m.mode()->fv;
       r["f_v_error"] = m.mode()->fvError;
@@ -540,12 +717,48 @@ Report makeReport(const Plan& plan, const Survey& sv, double diameter) {
       r["prominence"] = m.mode()->prominence;
       r["coherence"] = m.mode()->coherence;
       r["chain"] = m.mode()->chain;
+      r["record_length"] = m.mode()->recordLength;
       r["detected"] = m.detection.detected;
       r["detection"] = m.detection.why();
     }
     j["runs"].push_back(r);
   }
-  rep.json = j.dump(1) + "\n";
+  return j.dump(1) + "\n";
+}
+
+}  // namespace
+
+Report makeReport(const Plan& plan, const Survey& sv, double diameter) {
+  Report rep;
+  rep.planName = plan.name;
+  FlowsAt flowsAt = flowsOf(plan, sv);
+  rep.statements = {reposeStatement(plan, sv),
+                    oscillationStatement(plan, flowsAt),
+                    scalingStatement(plan, flowsAt, false),
+                    scalingStatement(plan, flowsAt, true),
+                    chainStatement(plan, flowsAt),
+                    depthStatement(plan, sv, flowsAt),
+                    restStatement(plan, sv, flowsAt),
+                    sigmaStatement(plan, sv),
+                    dunesStatement(flowsAt, diameter)};
+  rep.beyond = beyondStatements(plan, sv, diameter);
+  rep.arithmetic = arithmeticStatements(diameter);
+  if (!plan.shipped.empty()) {
+    // A quick run says plainly what it cannot settle, and why.
+    for (auto* list : {&rep.statements, &rep.beyond}) {
+      for (Statement& s : *list) {
+        // The shipped states are flows at the paper's stiffness: they settle whether such flows ring, where, and what that
+        // means for dunes; a law over kn, depth or sigma, the repose angle and the beds at rest need the full study.
+        const bool settles = s.id == "oscillation" || s.id == "f_over_chain" || s.id == "dunes";
+        if (!settles || s.verdict == Verdict::NotRun) {
+          s.measured = "a quick run cannot settle this: " + quickCannotSettle(s.id);
+          s.verdict = Verdict::NotRun;
+        }
+      }
+    }
+  }
+  rep.markdown = markdownOf(plan, sv, rep);
+  rep.json = jsonOf(plan, sv, rep);
   return rep;
 }
 

@@ -177,6 +177,8 @@ Plan smokePlan() {
   return p;
 }
 
+double expectedFlowFrequency(const Plan& plan, const Bed& bed, double kn) { return 0.4 * chainOf(bed, plan, kn); }
+
 double recordLength(const Plan& plan, double frequency) {
   return std::clamp(std::ceil(plan.recordPeriods / frequency), plan.recordMin, plan.recordMax);
 }
@@ -230,7 +232,7 @@ PointStatus statusOf(const Plan& plan, const PointSpec& spec, const fs::path& ro
     single("protocol");
     return st;
   }
-  if (spec.kind == PointKind::Rest) {
+  if (spec.kind == PointKind::Rest || spec.steadyStart) {
     single("record");
     return st;
   }
@@ -282,6 +284,11 @@ Survey survey(const Plan& plan, const fs::path& root) {
     sv.points.push_back(statusOf(plan, spec, root));
     return sv.points.back();
   };
+  if (!plan.shipped.empty()) {
+    // The quick plan: its shipped steady states' records, nothing derived.
+    for (const ShippedState& s : plan.shipped) add(s.spec);
+    return sv;
+  }
   // A bed's source: its shipped state, or the study's own preparation (once done).
   std::map<std::string, std::optional<fs::path>> sources;
   const auto source = [&](const Bed& bed) -> std::optional<fs::path> {
@@ -359,7 +366,7 @@ Survey survey(const Plan& plan, const fs::path& root) {
     p.theta = theta;
     p.source = from;
     p.sourceKn = fromKn;
-    p.record = recordLength(plan, 0.4 * chainOf(bed, plan, kn));
+    p.record = recordLength(plan, expectedFlowFrequency(plan, bed, kn));
     p.priority = priority;
     p.group = group;
     add(p);
@@ -557,11 +564,15 @@ double planEstimate(const Plan& plan) {
     scene::validate(s, "estimate");
     return static_cast<double>(bed.grains) / s.timeStepAt(kn, 1.0).dt;
   };
-  const double eq = plan.name == "smoke" ? 2.0 * plan.window : 200.0;
   double total = 0.0;
+  if (!plan.shipped.empty()) {
+    for (const ShippedState& s : plan.shipped) total += perTime(s.spec.bed, s.spec.kn, "default") * s.spec.record;
+    return total;
+  }
+  const double eq = plan.name == "smoke" ? 2.0 * plan.window : 200.0;
   const auto flowCost = [&](const Bed& bed, double kn) {
     return perTime(bed, kn, plan.equilibrationAccuracy) * eq +
-           perTime(bed, kn, "default") * (plan.settle + recordLength(plan, 0.4 * chainOf(bed, plan, kn)));
+           perTime(bed, kn, "default") * (plan.settle + recordLength(plan, expectedFlowFrequency(plan, bed, kn)));
   };
   for (double kn : plan.kn) {
     total += 5.0 * perTime(plan.main, kn, plan.equilibrationAccuracy) * eq;
@@ -573,8 +584,29 @@ double planEstimate(const Plan& plan) {
   return total;
 }
 
+namespace {
+
+// A study's folder holds one plan's points (the quick plan's and the full one's share names): study.json says whose.
+void claimFolder(const Plan& plan, const fs::path& root) {
+  const fs::path marker = root / "study.json";
+  if (fs::exists(marker)) {
+    const std::string owner = readJson(marker).value("plan", "");
+    if (owner != plan.name) {
+      throw std::invalid_argument(fmt::format("{} holds the {} study (its study.json): give the {} plan another folder (-o)",
+                                              root.string(), owner, plan.name));
+    }
+    return;
+  }
+  io::writeTextAtomically(marker, json{{"plan", plan.name}}.dump() + "\n");
+}
+
+}  // namespace
+
 Survey runStudy(const Plan& plan, const fs::path& root, const StudyOptions& options) {
-  if (!options.dryRun) fs::create_directories(root);
+  if (!options.dryRun) {
+    fs::create_directories(root);
+    claimFolder(plan, root);
+  }
   Survey sv = survey(plan, root);
   double done = 0.0;
   for (const auto& p : sv.points) done += p.grainSteps;

@@ -58,4 +58,14 @@ Survey runStudy(const Plan& plan, const std::filesystem::path& root, const Study
 // The estimated grain-steps of the whole plan (for the progress line's ETA): stated, not measured.
 double planEstimate(const Plan& plan);
 
+// The mode a flow of `bed` at `kn` is expected near (0.4 x its chain model), sqrt(g/d): it sets record lengths.
+double expectedFlowFrequency(const Plan& plan, const Bed& bed, double kn);
+// The quick plan's record for a mode near `frequency`: the shortest that the detection rule resolves.
+double quickRecordLength(const Plan& plan, double frequency);
+// Copies the state each settled flow at the plan's stiffest kn on its main bed left after its settle segment
+// (where its record starts) into `folder`, with steady.json: the points, their rules' evidence that they were
+// steady, the repose bracket their angle came from. Returns how many it shipped.
+int shipSteadyStates(const Plan& plan, const Survey& survey, const std::filesystem::path& root,
+                     const std::filesystem::path& folder);
+
 }  // namespace booming::study

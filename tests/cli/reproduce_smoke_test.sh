@@ -36,6 +36,30 @@ PY
 "$booming" reproduce --smoke -o "$work/r" > "$work/again" 2>&1
 if grep -q "started" "$work/again"; then cat "$work/again"; echo "FAILED: the rerun started segments again"; exit 1; fi
 echo "rerun: no segment started"
+# Its settled flows at the stiffest kn shipped (--ship), then recorded by the quick plan from those states alone: each
+# quick record is the study's own record again (the same state, length and rules: the engine is deterministic), and
+# the quick report says which statements a quick run cannot settle.
+"$booming" reproduce --smoke -o "$work/r" --ship "$work/steady" > "$work/ship.log"
+"$booming" reproduce --quick --steady-states "$work/steady" -o "$work/q" > "$work/quick.log" 2>&1 || { tail -30 "$work/quick.log"; exit 1; }
+/usr/bin/python3 - "$work/r/report.json" "$work/q/report.json" "$work/steady/steady.json" <<'PY'
+import json, sys
+full, quick, steady = (json.load(open(p)) for p in sys.argv[1:4])
+fv = {r["point"]: r.get("f_v") for r in full["runs"]}
+shipped = [s["point"] for s in steady["states"]]
+ok = len(shipped) >= 1 and quick["plan"] == "quick" and sorted(r["point"] for r in quick["runs"]) == sorted(shipped)
+ok = ok and all(r.get("f_v") is not None and r["f_v"] == fv[r["point"]] for r in quick["runs"])
+verdicts = {s["id"]: s for s in quick["statements"]}
+ok = ok and all(verdicts[i]["verdict"] == "not run" and verdicts[i]["measured"].startswith("a quick run cannot settle this")
+                for i in ("repose", "f_kn", "amplitude_kn", "f_depth", "rest", "sigma"))
+print(f"quick from {len(shipped)} shipped state(s): " + ("the study's records again, the unsettled claims named" if ok else "FAILED"))
+sys.exit(0 if ok else 1)
+PY
+grep -q "What a quick run cannot settle" "$work/q/report.md" || { echo "FAILED: the quick report does not say what it cannot settle"; exit 1; }
+# A quick run never writes into the full study's folder (their points share names).
+if "$booming" reproduce --quick --steady-states "$work/steady" -o "$work/r" > "$work/clash.log" 2>&1; then
+  echo "FAILED: the quick plan ran in the smoke study's folder"; exit 1
+fi
+grep -q "holds the smoke study" "$work/clash.log" || { cat "$work/clash.log"; exit 1; }
 # Carried to another machine (scripts/study save, then its folder brought back): what was kept is all the study
 # needs, so the study there starts no segment and reports the same points.
 mkdir -p "$work/s"

@@ -1,0 +1,177 @@
+// The quick plan (one record of each steady state the full study shipped) and the report's verdicts on it: what a
+// quick run settles, what it says plainly it cannot, and the closing section that follows from the verdicts.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+
+#include "study/plan.hpp"
+#include "study/report.hpp"
+#include "study/study.hpp"
+
+namespace booming::study {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct TempFolder {
+  fs::path path;
+  TempFolder() {
+    path = fs::temp_directory_path() / ("booming-quick-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempFolder() { fs::remove_all(path); }
+};
+
+void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+json entry(const std::string& point, double theta, double offset) {
+  return {{"point", point},     {"group", fmt::format("flow kn=2e+06 repose{:+g}", offset)},
+          {"bed", "n8000"},     {"grains", 8000},
+          {"sigma", 0.0},       {"kn", 2e6},
+          {"theta", theta},     {"file", "state-" + std::to_string(theta) + ".h5"},
+          {"equilibrated", 150}, {"trend_per_window", 0.001},
+          {"friction_excess", 0.002}, {"repose_angle", 18.25},
+          {"repose_half_width", 0.25}, {"offset", offset},
+          {"full_record_f_v", nullptr}, {"full_record_length", nullptr}};
+}
+
+// A manifest of the two flows at the paper's stiffness, each state a copy of a shipped prepared one.
+void shipTwo(const fs::path& folder) {
+  json states = json::array({entry("flow/kn2e+06-n8000/theta18.65", 18.65, 0.4), entry("flow/kn2e+06-n8000/theta19.15", 19.15, 0.9)});
+  for (const auto& e : states) fs::copy_file(shippedState("n8000"), folder / e.at("file").get<std::string>());
+  write(folder / "steady.json", json{{"source_plan", "full"}, {"states", states}}.dump());
+}
+
+// A mode that passes every criterion of the detection rule, at `f` with chain model `chain`.
+ModeMeasurement detectedMode(double f, double chain) {
+  ModeMeasurement m;
+  m.fv = m.peakBin = f;
+  m.fvError = 0.01;
+  m.fke = f;
+  m.prominence = 100.0;
+  m.coherence = 0.95;
+  m.chain = chain;
+  m.bandLow = 0.1 * chain;
+  m.bandHigh = 3.0 * chain;
+  m.resolution = 0.05;
+  m.segments = 9;
+  m.segmentDuration = 12.0 / f;
+  m.recordLength = 100.0 / f;
+  m.layers = 38.5;
+  return m;
+}
+
+TEST(QuickPlan, AMissingManifestNamesHowToShipIt) {
+  TempFolder t;
+  try {
+    quickPlan(t.path);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("steady.json is missing"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("scripts/study ship"), std::string::npos) << e.what();
+  }
+}
+
+TEST(QuickPlan, ADamagedManifestOrAMissingStateIsNamed) {
+  TempFolder t;
+  write(t.path / "steady.json", "{\"states\": [");
+  EXPECT_THROW(quickPlan(t.path), std::invalid_argument);
+  write(t.path / "steady.json", json{{"states", json::array({entry("flow/x", 18.65, 0.4)})}}.dump());
+  try {
+    quickPlan(t.path);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("which is missing"), std::string::npos) << e.what();
+  }
+  write(t.path / "steady.json", json{{"states", json::array()}}.dump());
+  EXPECT_THROW(quickPlan(t.path), std::invalid_argument);
+  write(t.path / "steady.json", json{{"source_plan", "elsewhere"}, {"states", json::array()}}.dump());
+  EXPECT_THROW(quickPlan(t.path), std::invalid_argument);
+}
+
+TEST(QuickPlan, RecordsEachShippedStateAsItIsForTheShortestResolvableRecord) {
+  TempFolder t;
+  shipTwo(t.path);
+  const Plan plan = quickPlan(t.path);
+  ASSERT_EQ(plan.shipped.size(), 2u);
+  // The detection rule resolves 8 half-overlapping segments of 10 periods in (8 + 1) x 10 periods of the mode expected
+  // at 0.4 of the chain model sqrt(kn) / (4 nL), nL = 8000 / 200 - 1.5.
+  const double expected = 0.4 * std::sqrt(2e6) / (4.0 * (8000.0 / 200.0 - 1.5));
+  EXPECT_DOUBLE_EQ(plan.shipped[0].spec.record, std::ceil(90.0 / expected));
+  const Survey sv = survey(plan, t.path / "run");
+  ASSERT_EQ(sv.points.size(), 2u);
+  for (const PointStatus& p : sv.points) {
+    ASSERT_TRUE(p.next.has_value());
+    EXPECT_EQ(p.next->name, "record");  // no equilibration, no settle: the state is steady already
+    const scene::Scene s = segmentScene(plan, p);
+    EXPECT_EQ(s.file, p.spec.source.string());
+    EXPECT_EQ(s.stage, "run");
+    EXPECT_DOUBLE_EQ(s.kn, 2e6);
+    EXPECT_DOUBLE_EQ(s.runTime, p.spec.record);
+  }
+  EXPECT_GT(planEstimate(plan), 0.0);
+}
+
+TEST(QuickReport, SettlesOnlyWhatFlowsAtThePapersStiffnessCanAndSaysWhy) {
+  TempFolder t;
+  shipTwo(t.path);
+  const Plan plan = quickPlan(t.path);
+  Survey sv = survey(plan, t.path / "run");
+  // Not run yet: every statement says so, the question stays open.
+  Report before = makeReport(plan, sv, 200e-6);
+  for (const Statement& s : before.statements) EXPECT_EQ(s.verdict, Verdict::NotRun) << s.id;
+  EXPECT_NE(before.markdown.find("has not been made yet"), std::string::npos);
+  // Both flows recorded with a detected mode at about half the chain model.
+  for (PointStatus& p : sv.points) {
+    p.next.reset();
+    p.state = FlowState::Steady;
+    p.record = detectedMode(4.5, 9.04);
+  }
+  const Report rep = makeReport(plan, sv, 200e-6);
+  for (const Statement& s : rep.statements) {
+    if (s.id == "oscillation" || s.id == "f_over_chain") {
+      EXPECT_EQ(s.verdict, Verdict::Agrees) << s.id << ": " << s.measured;
+    } else if (s.id != "dunes") {
+      // One stiffness, one depth, no rest, no sigma: a scaling law or a repose angle is never settled here.
+      EXPECT_EQ(s.verdict, Verdict::NotRun) << s.id;
+      EXPECT_EQ(s.measured.rfind("a quick run cannot settle this", 0), 0u) << s.id << ": " << s.measured;
+    }
+  }
+  EXPECT_NE(rep.markdown.find("**What a quick run cannot settle**"), std::string::npos);
+  EXPECT_NE(rep.markdown.find("## What the paper says, and what we now know (from a quick run)"), std::string::npos);
+  EXPECT_NE(rep.markdown.find("ring in their lowest vertical mode"), std::string::npos);
+  // Detected at one distance only: the oscillation is not detected, and the closing words say where it was.
+  sv.points[1].record->prominence = 2.0;
+  const Report half = makeReport(plan, sv, 200e-6);
+  EXPECT_EQ(half.statements[1].id, "oscillation");
+  EXPECT_EQ(half.statements[1].verdict, Verdict::NotDetected);
+  EXPECT_NE(half.markdown.find("rings with a detected mode at repose +0.4 deg but not at repose +0.9 deg"), std::string::npos)
+      << half.markdown;
+}
+
+TEST(StudyFolder, HoldsOnePlansPoints) {
+  TempFolder t;
+  write(t.path / "study.json", json{{"plan", "full"}}.dump());
+  shipTwo(t.path);
+  StudyOptions o;
+  o.jobs = 1;
+  try {
+    runStudy(quickPlan(t.path), t.path, o);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("holds the full study"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace booming::study
