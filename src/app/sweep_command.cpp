@@ -180,73 +180,56 @@ void plotFits(const fs::path& path, const std::vector<Fit>& fits) {
 }
 #endif
 
-}  // namespace
-
-int sweepCommand(const SweepOptions& o) {
-  if (study::serveSegmentsIfWorker()) return 0;  // an MPI rank other than 0: it ran what rank 0 sent
-  scene::Scene s = scene::loadScene(scene::resolveScenePath(o.scene));
-  for (const auto& a : o.overrides) scene::applyOverride(s, a);
-  scene::validate(s, "the scene after --set");
-  if (s.sweepValues.empty() && s.sweepSeeds.empty()) {
-    throw std::invalid_argument("the scene '" + s.name + "' has no [sweep]: give sweep.key and sweep.values (and "
-                                "sweep.seeds for error bars), or use booming run");
-  }
-  const auto runs = scene::expandSweep(s);
-  const fs::path root = o.output.empty() ? fs::path("recordings") / s.name : o.output;
-  fmt::print("sweep {}: {} runs ({} x {} seeds) into {}\n", s.name, runs.size(), s.sweepValues.empty() ? 1 : s.sweepValues.size(),
-             s.sweepSeeds.empty() ? 1 : s.sweepSeeds.size(), root.string());
-  // The study's segment runner: local processes (one engine thread each), or the MPI ranks under mpirun; each
-  // finished run is analysed here.
+// Runs every point not done yet (the study's segment runner: local processes, one engine thread each, or the MPI
+// ranks under mpirun) and analyses each as it ends; returns the analyses' problems.
+std::vector<std::string> runPoints(const SweepOptions& o, const std::vector<scene::SweepRun>& runs, const fs::path& root) {
   std::vector<std::string> problems;
   const auto analyse = [&](std::size_t i) {
     const std::string problem = runAndAnalyse(runs[i].scene, root / runs[i].folder, o.window, false, "sweep: " + runs[i].folder);
     if (!problem.empty()) problems.push_back(runs[i].folder + ": " + problem);
   };
-  {
-    const std::unique_ptr<study::SegmentRunner> runner = study::makeSegmentRunner(o.jobs, o.force, "sweep");
-    std::vector<std::size_t> waiting;
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      const fs::path dir = root / runs[i].folder;
-      if (!o.force && fs::exists(dir / "summary.json") && fs::exists(dir / "analysis.json")) {
-        analyse(i);  // done: says so and skips
-        continue;
-      }
-      waiting.push_back(i);
-      runner->expect(study::pointCost(runs[i].scene));
-    }
-    std::map<std::string, std::size_t> byName;
-    std::size_t next = 0;
-    std::vector<std::string> failures;
-    while (true) {
-      while (failures.empty() && next < waiting.size() && runner->idleWorker()) {
-        const std::size_t i = waiting[next++];
-        const fs::path dir = root / runs[i].folder;
-        fs::create_directories(dir.parent_path());
-        fmt::print("sweep: {} ({} of {})\n", runs[i].folder, i + 1, runs.size());
-        if (runner->start(runs[i].folder, runs[i].scene, dir, study::pointCost(runs[i].scene))) byName[runs[i].folder] = i;
-        else analyse(i);
-      }
-      if (!runner->busy()) break;
-      const study::SegmentRunner::Finished f = runner->waitOne();
-      if (!f.failure.empty()) {
-        failures.push_back(f.failure);
-        continue;
-      }
-      analyse(byName.at(f.name));
-    }
-    if (!failures.empty()) {
-      std::string all;
-      for (const auto& f : failures) all += "\n  " + f;
-      throw std::runtime_error(fmt::format("{} run(s) failed (a rerun continues from their checkpoints):{}", failures.size(), all));
-    }
-  }
-  for (const auto& p : problems) fmt::print(stderr, "sweep: the analysis of {}\n", p);
-  std::vector<std::vector<double>> rows(runs.size());
+  const std::unique_ptr<study::SegmentRunner> runner = study::makeSegmentRunner(o.jobs, o.force, "sweep");
+  std::vector<std::size_t> waiting;
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    std::string problem;
-    rows[i] = rowOf(runs[i], root / runs[i].folder, problem);
+    const fs::path dir = root / runs[i].folder;
+    if (!o.force && fs::exists(dir / "summary.json") && fs::exists(dir / "analysis.json")) {
+      analyse(i);  // done: says so and skips
+      continue;
+    }
+    waiting.push_back(i);
+    runner->expect(study::pointCost(runs[i].scene));
   }
+  std::map<std::string, std::size_t> byName;
+  std::size_t next = 0;
+  std::vector<std::string> failures;
+  while (true) {
+    while (failures.empty() && next < waiting.size() && runner->idleWorker()) {
+      const std::size_t i = waiting[next++];
+      const fs::path dir = root / runs[i].folder;
+      fs::create_directories(dir.parent_path());
+      fmt::print("sweep: {} ({} of {})\n", runs[i].folder, i + 1, runs.size());
+      if (runner->start(runs[i].folder, runs[i].scene, dir, study::pointCost(runs[i].scene))) byName[runs[i].folder] = i;
+      else analyse(i);
+    }
+    if (!runner->busy()) break;
+    const study::SegmentRunner::Finished f = runner->waitOne();
+    if (!f.failure.empty()) {
+      failures.push_back(f.failure);
+      continue;
+    }
+    analyse(byName.at(f.name));
+  }
+  if (!failures.empty()) {
+    std::string all;
+    for (const auto& f : failures) all += "\n  " + f;
+    throw std::runtime_error(fmt::format("{} run(s) failed (a rerun continues from their checkpoints):{}", failures.size(), all));
+  }
+  return problems;
+}
 
+// sweep.csv and sweep.h5: a row per run (kColumns); returns how many runs have no analysis.
+std::size_t writeTables(const scene::Scene& s, const std::vector<scene::SweepRun>& runs, const std::vector<std::vector<double>>& rows,
+                        const fs::path& root) {
   std::string csv = "folder";
   for (const auto& c : kColumns) csv += "," + c;
   csv += "\n";
@@ -260,23 +243,24 @@ int sweepCommand(const SweepOptions& o) {
     failed += rows[i].back() > 0.5 ? 0 : 1;
   }
   io::writeTextAtomically(root / "sweep.csv", csv);
+  const fs::path temporary = root / "sweep.h5.tmp";
   {
-    const fs::path temporary = root / "sweep.h5.tmp";
-    {
-      io::h5::File file(temporary, io::h5::Mode::Create);
-      io::h5::writeDataset(file.id(), "results", flat, kColumns.size());
-      io::h5::writeAttribute(file.id(), "columns", kColumns);
-      std::vector<std::string> folders;
-      for (const auto& r : runs) folders.push_back(r.folder);
-      io::h5::writeAttribute(file.id(), "folders", folders);
-      io::h5::writeAttribute(file.id(), "sweep_key", s.sweepKey);
-      io::h5::writeAttribute(file.id(), "units", std::string("frequencies sqrt(g/d), amplitudes sqrt(g d), kn mg/d, times sqrt(d/g)"));
-      file.close();
-    }
-    io::renameFile(temporary, root / "sweep.h5");
+    io::h5::File file(temporary, io::h5::Mode::Create);
+    io::h5::writeDataset(file.id(), "results", flat, kColumns.size());
+    io::h5::writeAttribute(file.id(), "columns", kColumns);
+    std::vector<std::string> folders;
+    for (const auto& r : runs) folders.push_back(r.folder);
+    io::h5::writeAttribute(file.id(), "folders", folders);
+    io::h5::writeAttribute(file.id(), "sweep_key", s.sweepKey);
+    io::h5::writeAttribute(file.id(), "units", std::string("frequencies sqrt(g/d), amplitudes sqrt(g d), kn mg/d, times sqrt(d/g)"));
+    file.close();
   }
+  io::renameFile(temporary, root / "sweep.h5");
+  return failed;
+}
 
-  // Power laws: frequency and amplitude against the swept key (when it varies), frequency against nL.
+// Power laws: frequency and amplitude against the swept key (when it varies), frequency against nL; fits.json.
+std::vector<Fit> writeFits(const scene::Scene& s, const std::vector<std::vector<double>>& rows, const fs::path& root) {
   const auto column = [&](const std::string& name) {
     return static_cast<std::size_t>(std::find(kColumns.begin(), kColumns.end(), name) - kColumns.begin());
   };
@@ -313,6 +297,32 @@ int sweepCommand(const SweepOptions& o) {
   fitsFile["errors"] = "seed ensembles: standard error over seeds; single runs: the peak's own uncertainty "
                        "(frequencies) or none (amplitudes; the fit's errors then come from its residuals)";
   io::writeJsonAtomically(root / "fits.json", fitsFile);
+  return fits;
+}
+
+}  // namespace
+
+int sweepCommand(const SweepOptions& o) {
+  if (study::serveSegmentsIfWorker()) return 0;  // an MPI rank other than 0: it ran what rank 0 sent
+  scene::Scene s = scene::loadScene(scene::resolveScenePath(o.scene));
+  for (const auto& a : o.overrides) scene::applyOverride(s, a);
+  scene::validate(s, "the scene after --set");
+  if (s.sweepValues.empty() && s.sweepSeeds.empty()) {
+    throw std::invalid_argument("the scene '" + s.name + "' has no [sweep]: give sweep.key and sweep.values (and "
+                                "sweep.seeds for error bars), or use booming run");
+  }
+  const auto runs = scene::expandSweep(s);
+  const fs::path root = o.output.empty() ? fs::path("recordings") / s.name : o.output;
+  fmt::print("sweep {}: {} runs ({} x {} seeds) into {}\n", s.name, runs.size(), s.sweepValues.empty() ? 1 : s.sweepValues.size(),
+             s.sweepSeeds.empty() ? 1 : s.sweepSeeds.size(), root.string());
+  for (const auto& p : runPoints(o, runs, root)) fmt::print(stderr, "sweep: the analysis of {}\n", p);
+  std::vector<std::vector<double>> rows(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    std::string problem;
+    rows[i] = rowOf(runs[i], root / runs[i].folder, problem);
+  }
+  const std::size_t failed = writeTables(s, runs, rows, root);
+  const std::vector<Fit> fits = writeFits(s, rows, root);
 #ifdef BOOMING_WITH_RENDER
   plotFits(root / "sweep.png", fits);
 #endif

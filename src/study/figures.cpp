@@ -51,11 +51,8 @@ void drawDots(ImDrawList* list, const ui::Plot& plot, const std::vector<Dot>& do
   }
 }
 
-}  // namespace
-
-std::vector<fs::path> writeFigures(const Plan& plan, const Survey& sv, const fs::path& root) {
-  std::vector<fs::path> written;
-  // --- repose: each trial's window means of vx_bed over its time at the candidate angle ---
+// repose.png: each trial's window means of vx_bed over its time at the candidate angle
+void drawRepose(const Plan& plan, const Survey& sv, const fs::path& root, std::vector<fs::path>& written) {
   std::vector<std::string> groups;
   for (const auto& [group, trials] : sv.trials) groups.push_back(group);
   if (!groups.empty()) {
@@ -94,7 +91,10 @@ std::vector<fs::path> writeFigures(const Plan& plan, const Survey& sv, const fs:
     });
     written.push_back(path.filename());
   }
-  // --- frequencies and amplitudes against kn ---
+}
+
+// frequency_kn.png, amplitude_kn.png: the main bed's records against kn, the paper's laws beside them
+void drawKnLaws(const Plan& plan, const Survey& sv, const fs::path& root, std::vector<fs::path>& written) {
   std::vector<Dot> fDots, aDots;
   std::vector<double> xs, fs_, as;
   for (const auto& p : sv.points) {
@@ -144,7 +144,10 @@ std::vector<fs::path> writeFigures(const Plan& plan, const Survey& sv, const fs:
       written.push_back(path.filename());
     }
   }
-  // --- frequency against depth at the depth kn ---
+}
+
+// frequency_depth.png: the flows' frequency against depth at the depth series' kn, 1/nL beside it
+void drawDepth(const Plan& plan, const Survey& sv, const fs::path& root, std::vector<fs::path>& written) {
   std::vector<Dot> dDots;
   std::vector<double> nls, dfs;
   for (const auto& p : sv.points) {
@@ -175,6 +178,15 @@ std::vector<fs::path> writeFigures(const Plan& plan, const Survey& sv, const fs:
     });
     written.push_back(path.filename());
   }
+}
+
+}  // namespace
+
+std::vector<fs::path> writeFigures(const Plan& plan, const Survey& sv, const fs::path& root) {
+  std::vector<fs::path> written;
+  drawRepose(plan, sv, root, written);
+  drawKnLaws(plan, sv, root, written);
+  drawDepth(plan, sv, root, written);
   return written;
 }
 

@@ -278,86 +278,121 @@ PointStatus statusOf(const Plan& plan, const PointSpec& spec, const fs::path& ro
 
 // --- the plan's points, derived from what was measured -------------------------------------------------------
 
-Survey survey(const Plan& plan, const fs::path& root) {
-  Survey sv;
-  const auto add = [&](const PointSpec& spec) -> const PointStatus& {
-    sv.points.push_back(statusOf(plan, spec, root));
-    return sv.points.back();
-  };
-  if (!plan.shipped.empty()) {
-    // The quick plan: its shipped steady states' records, nothing derived.
-    for (const ShippedState& s : plan.shipped) add(s.spec);
-    return sv;
+namespace {
+
+std::string pointName(PointKind kind, const Bed& bed, double kn, double theta, std::int64_t seed) {
+  return fmt::format("{}/kn{:g}-{}/theta{:.2f}{}", toString(kind), kn, bed.name, theta, seed > 1 ? fmt::format("-seed{}", seed) : "");
+}
+
+// The plan's points in order, each as its folders show it; later points are derived from what earlier ones measured.
+class SurveyBuilder {
+ public:
+  SurveyBuilder(const Plan& plan, const fs::path& root) : plan_(plan), root_(root) {}
+
+  Survey build() {
+    if (!plan_.shipped.empty()) {
+      // The quick plan: its shipped steady states' records, nothing derived.
+      for (const ShippedState& s : plan_.shipped) add(s.spec);
+      return std::move(sv_);
+    }
+    // Rests first in the list (they depend on nothing), then the repose searches: kn 2e4 from the paper's
+    // neighbourhood, the stiffer ones from its bracket; the flows at repose + offsets from each bracket's flowing
+    // end; the depth series at the main bed's repose + the first offset; the polydisperse beds at their own.
+    rests();
+    std::map<double, Found> found;
+    if (const auto base = repose(plan_.main, plan_.kn.front(), plan_.reposeFirst, 0)) {
+      found[plan_.kn.front()] = *base;
+      for (std::size_t k = plan_.kn.size(); k-- > 1;) {
+        // The stiffest first: the study's longest chain (its repose, flows, then the depth series).
+        const int priority = k + 1 == plan_.kn.size() ? 1 : 3;
+        if (const auto f = repose(plan_.main, plan_.kn[k], base->bracket.stops, priority)) found[plan_.kn[k]] = *f;
+      }
+    }
+    for (const auto& [kn, f] : found) {
+      for (double offset : plan_.offsets) {
+        flow(plan_.main, kn, f.bracket.angle() + offset, f.flowing, kn, kn == plan_.kn.back() ? 1 : 3,
+             fmt::format("flow kn={:g} repose{:+g}", kn, offset));
+      }
+    }
+    if (found.count(plan_.depthKn)) {
+      const double theta = found[plan_.depthKn].bracket.angle() + plan_.offsets.front();
+      for (const Bed& bed : plan_.depthBeds) {
+        if (const auto from = source(bed)) {
+          flow(bed, plan_.depthKn, theta, *from, 2e4, 2, fmt::format("depth kn={:g} {}", plan_.depthKn, bed.name));
+        }
+      }
+    }
+    polydisperse(found);
+    beyond();
+    return std::move(sv_);
   }
+
+ private:
+  // A repose search's bracket and the state of its flowing end.
+  struct Found {
+    Bracket bracket;
+    fs::path flowing;
+  };
+
+  const PointStatus& add(const PointSpec& spec) {
+    sv_.points.push_back(statusOf(plan_, spec, root_));
+    return sv_.points.back();
+  }
+
   // A bed's source: its shipped state, or the study's own preparation (once done).
-  std::map<std::string, std::optional<fs::path>> sources;
-  const auto source = [&](const Bed& bed) -> std::optional<fs::path> {
+  std::optional<fs::path> source(const Bed& bed) {
     if (!bed.state.empty()) return shippedState(bed.state);
-    if (sources.count(bed.name)) return sources.at(bed.name);
+    if (sources_.count(bed.name)) return sources_.at(bed.name);
     PointSpec p;
     p.name = "prepare/" + bed.name;
     p.kind = PointKind::Prepare;
     p.bed = bed;
     p.group = "prepare " + bed.name;
     const PointStatus& st = add(p);
-    return sources[bed.name] = st.done() ? std::optional<fs::path>(st.lastState) : std::nullopt;
-  };
-  const auto pointName = [](PointKind kind, const Bed& bed, double kn, double theta, std::int64_t seed) {
-    return fmt::format("{}/kn{:g}-{}/theta{:.2f}{}", toString(kind), kn, bed.name, theta,
-                       seed > 1 ? fmt::format("-seed{}", seed) : "");
-  };
-  // The repose search of a bed at kn (first candidates from `first`); returns the bracket and the state of its
-  // flowing end, once found.
-  struct Found {
-    Bracket bracket;
-    fs::path flowing;
-  };
-  const auto repose = [&](const Bed& bed, double kn, double first, int priority) -> std::optional<Found> {
+    return sources_[bed.name] = st.done() ? std::optional<fs::path>(st.lastState) : std::nullopt;
+  }
+
+  PointSpec reposePoint(const Bed& bed, double kn, double theta, std::int64_t seed, const fs::path& from, int priority,
+                        const std::string& group) const {
+    PointSpec p;
+    p.kind = PointKind::Repose;
+    p.name = pointName(p.kind, bed, kn, theta, seed);
+    p.bed = bed;
+    p.kn = kn;
+    p.theta = theta;
+    p.seed = seed;
+    p.source = from;
+    p.priority = priority;
+    p.group = group;
+    return p;
+  }
+
+  // The repose search of a bed at kn (first candidates from `first`), then its bracket's ends again from a second
+  // ensemble member of the same source.
+  std::optional<Found> repose(const Bed& bed, double kn, double first, int priority) {
     const auto from = source(bed);
     if (!from) return std::nullopt;
     const std::string group = reposeGroup(bed, kn);
-    const ReposeSearch search{first, plan.reposeStep, plan.name == "smoke" ? 3 : 8};
-    std::vector<Trial>& trials = sv.trials[group];
+    const ReposeSearch search{first, plan_.reposeStep, plan_.name == "smoke" ? 3 : 8};
+    std::vector<Trial>& trials = sv_.trials[group];
     std::map<double, fs::path> states;
     while (true) {
       const std::vector<double> next = nextCandidates(trials, search);
       if (next.empty()) break;
       for (double theta : next) {
-        PointSpec p;
-        p.kind = PointKind::Repose;
-        p.name = pointName(p.kind, bed, kn, theta, 1);
-        p.bed = bed;
-        p.kn = kn;
-        p.theta = theta;
-        p.source = *from;
-        p.priority = priority;
-        p.group = "repose " + group;
-        const PointStatus& st = add(p);
+        const PointStatus& st = add(reposePoint(bed, kn, theta, 1, *from, priority, "repose " + group));
         trials.push_back({theta, st.done() ? st.state : FlowState::Running});
         states[theta] = st.lastState;
       }
     }
     const Bracket b = bracketOf(trials, search);
     if (!b.found) return std::nullopt;
-    sv.brackets[group] = b;
-    // The bracket's ends again from an ensemble member of the same source.
-    for (double theta : {b.stops, b.flows}) {
-      PointSpec p;
-      p.kind = PointKind::Repose;
-      p.name = pointName(p.kind, bed, kn, theta, 2);
-      p.bed = bed;
-      p.kn = kn;
-      p.theta = theta;
-      p.seed = 2;
-      p.source = *from;
-      p.priority = priority + 1;
-      p.group = "repose " + group + " seed 2";
-      add(p);
-    }
+    sv_.brackets[group] = b;
+    for (double theta : {b.stops, b.flows}) add(reposePoint(bed, kn, theta, 2, *from, priority + 1, "repose " + group + " seed 2"));
     return Found{b, states[b.flows]};
-  };
-  const auto flow = [&](const Bed& bed, double kn, double theta, const fs::path& from, double fromKn, int priority,
-                        const std::string& group) {
+  }
+
+  void flow(const Bed& bed, double kn, double theta, const fs::path& from, double fromKn, int priority, const std::string& group) {
     PointSpec p;
     p.kind = PointKind::Flow;
     p.name = pointName(p.kind, bed, kn, theta, 1);
@@ -366,89 +401,80 @@ Survey survey(const Plan& plan, const fs::path& root) {
     p.theta = theta;
     p.source = from;
     p.sourceKn = fromKn;
-    p.record = recordLength(plan, expectedFlowFrequency(plan, bed, kn));
+    p.record = recordLength(plan_, expectedFlowFrequency(plan_, bed, kn));
     p.priority = priority;
     p.group = group;
     add(p);
-  };
+  }
 
-  // Rests first in the list (they depend on nothing), then the repose searches: kn 2e4 from the paper's
-  // neighbourhood, the stiffer ones from its bracket; the flows at repose + offsets from each bracket's flowing
-  // end; the depth series at the main bed's repose + the first offset; the polydisperse beds at their own.
-  if (const auto from = source(plan.main)) {
-    for (double kn : plan.kn) {
+  // The main bed brought to rest at each kn, recorded as it rings.
+  void rests() {
+    const auto from = source(plan_.main);
+    if (!from) return;
+    for (double kn : plan_.kn) {
       PointSpec p;
       p.kind = PointKind::Rest;
-      p.name = fmt::format("rest/kn{:g}-{}", kn, plan.main.name);
-      p.bed = plan.main;
+      p.name = fmt::format("rest/kn{:g}-{}", kn, plan_.main.name);
+      p.bed = plan_.main;
       p.kn = kn;
       p.theta = 0.0;
       p.source = *from;
-      p.record = 20.0 + recordLength(plan, 0.5 * chainOf(plan.main, plan, kn));
-      if (plan.name == "smoke") p.record = plan.recordMax;
+      p.record = 20.0 + recordLength(plan_, 0.5 * chainOf(plan_.main, plan_, kn));
+      if (plan_.name == "smoke") p.record = plan_.recordMax;
       p.priority = 6;
       p.group = fmt::format("rest kn={:g}", kn);
       add(p);
     }
   }
-  std::map<double, Found> found;
-  if (const auto base = repose(plan.main, plan.kn.front(), plan.reposeFirst, 0)) {
-    found[plan.kn.front()] = *base;
-    for (std::size_t k = plan.kn.size(); k-- > 1;) {
-      // The stiffest first: the study's longest chain (its repose, flows, then the depth series).
-      const int priority = k + 1 == plan.kn.size() ? 1 : 3;
-      if (const auto f = repose(plan.main, plan.kn[k], base->bracket.stops, priority)) found[plan.kn[k]] = *f;
-    }
-  }
-  for (const auto& [kn, f] : found) {
-    for (double offset : plan.offsets) {
-      flow(plan.main, kn, f.bracket.angle() + offset, f.flowing, kn, kn == plan.kn.back() ? 1 : 3,
-           fmt::format("flow kn={:g} repose{:+g}", kn, offset));
-    }
-  }
-  if (found.count(plan.depthKn)) {
-    const double theta = found[plan.depthKn].bracket.angle() + plan.offsets.front();
-    for (const Bed& bed : plan.depthBeds) {
-      if (const auto from = source(bed)) {
-        flow(bed, plan.depthKn, theta, *from, 2e4, 2, fmt::format("depth kn={:g} {}", plan.depthKn, bed.name));
+
+  // The narrow distribution starts at the monodisperse bracket at its kn (once found); the wide one, which barely
+  // flows at 20 degrees at kn 2e4, a degree above the first guess.
+  void polydisperse(std::map<double, Found>& found) {
+    for (const Bed& bed : plan_.sigmaBeds) {
+      if (bed.sigma < 0.1 && !found.count(plan_.sigmaKn)) continue;
+      const double first = bed.sigma < 0.1 ? found[plan_.sigmaKn].bracket.stops : plan_.reposeFirst + 1.0;
+      if (const auto f = repose(bed, plan_.sigmaKn, first, 5)) {
+        flow(bed, plan_.sigmaKn, f->bracket.angle() + plan_.sigmaOffset, f->flowing, plan_.sigmaKn, 5,
+             fmt::format("sigma={:g} kn={:g} repose{:+g}", bed.sigma, plan_.sigmaKn, plan_.sigmaOffset));
       }
     }
   }
-  for (const Bed& bed : plan.sigmaBeds) {
-    // The narrow distribution starts at the monodisperse bracket at its kn (once found); the wide one, which
-    // barely flows at 20 degrees at kn 2e4, a degree above the first guess.
-    if (bed.sigma < 0.1 && !found.count(plan.sigmaKn)) continue;
-    const double first = bed.sigma < 0.1 ? found[plan.sigmaKn].bracket.stops : plan.reposeFirst + 1.0;
-    if (const auto f = repose(bed, plan.sigmaKn, first, 5)) {
-      flow(bed, plan.sigmaKn, f->bracket.angle() + plan.sigmaOffset, f->flowing, plan.sigmaKn, 5,
-           fmt::format("sigma={:g} kn={:g} repose{:+g}", bed.sigma, plan.sigmaKn, plan.sigmaOffset));
-    }
-  }
+
   // Beyond the paper: beds at rest with other laws, recorded as they are (their own kn, no ramp).
-  for (const auto* beds : {&plan.hertzBeds, &plan.softBeds}) {
-    for (const Bed& bed : *beds) {
-      const auto from = source(bed);
-      if (!from) continue;
-      PointSpec p;
-      p.kind = PointKind::Rest;
-      p.name = fmt::format("rest/{}", bed.name);
-      p.bed = bed;
-      const scene::Scene base = scene::loadScene(scene::resolveScenePath(bed.scene));
-      p.kn = base.kn;
-      p.sourceKn = base.kn;
-      p.theta = 0.0;
-      p.source = *from;
-      p.ramp = false;
-      // Beds at rest ring near 0.6 of their own law's chain model (docs/beyond-the-paper.md).
-      const double layers = std::max(2.0, static_cast<double>(bed.grains) / (base.lx * base.ly) - 1.5);
-      p.record = recordLength(plan, 0.6 * core::chainModeFrequency(base.contact(), layers));
-      p.priority = 7;
-      p.group = beds == &plan.hertzBeds ? "beyond hertz" : "beyond soft";
-      add(p);
+  void beyond() {
+    for (const auto* beds : {&plan_.hertzBeds, &plan_.softBeds}) {
+      for (const Bed& bed : *beds) {
+        const auto from = source(bed);
+        if (!from) continue;
+        PointSpec p;
+        p.kind = PointKind::Rest;
+        p.name = fmt::format("rest/{}", bed.name);
+        p.bed = bed;
+        const scene::Scene base = scene::loadScene(scene::resolveScenePath(bed.scene));
+        p.kn = base.kn;
+        p.sourceKn = base.kn;
+        p.theta = 0.0;
+        p.source = *from;
+        p.ramp = false;
+        // Beds at rest ring near 0.6 of their own law's chain model (docs/beyond-the-paper.md).
+        const double layers = std::max(2.0, static_cast<double>(bed.grains) / (base.lx * base.ly) - 1.5);
+        p.record = recordLength(plan_, 0.6 * core::chainModeFrequency(base.contact(), layers));
+        p.priority = 7;
+        p.group = beds == &plan_.hertzBeds ? "beyond hertz" : "beyond soft";
+        add(p);
+      }
     }
   }
-  return sv;
-}
+
+  const Plan& plan_;
+  fs::path root_;
+  Survey sv_;
+  std::map<std::string, std::optional<fs::path>> sources_;
+};
+
+}  // namespace
+
+Survey survey(const Plan& plan, const fs::path& root) { return SurveyBuilder(plan, root).build(); }
 
 // --- segments -----------------------------------------------------------------------------------------------
 
