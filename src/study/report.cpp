@@ -162,6 +162,8 @@ Statement oscillationStatement(const Plan& plan, FlowsAt& flowsAt) {
       any = any || m.detection.detected;
       all = all && m.detection.detected;
       s.values.push_back({fmt::format("f_v_repose{:+g}", offset), m.mode()->fv});
+      s.values.push_back({fmt::format("f_v_error_repose{:+g}", offset), m.mode()->fvError});
+      s.values.push_back({fmt::format("f_ke_repose{:+g}", offset), m.mode()->fke});
       s.values.push_back({fmt::format("prominence_repose{:+g}", offset), m.mode()->prominence});
       s.values.push_back({fmt::format("coherence_repose{:+g}", offset), m.mode()->coherence});
       s.values.push_back({fmt::format("detected_repose{:+g}", offset), m.detection.detected ? 1.0 : 0.0});
@@ -232,6 +234,9 @@ Statement chainStatement(const Plan& plan, FlowsAt& flowsAt) {
                               m.mode()->fke / m.mode()->chain, m.mode()->chain, m.mode()->layers,
                               m.detection.detected ? "" : " [not detected]");
     s.values.push_back({fmt::format("f_v_over_chain_repose{:+g}", offset), ratio});
+    s.values.push_back({fmt::format("f_v_over_chain_error_repose{:+g}", offset), m.mode()->fvError / m.mode()->chain});
+    s.values.push_back({fmt::format("f_ke_over_chain_repose{:+g}", offset), m.mode()->fke / m.mode()->chain});
+    s.values.push_back({fmt::format("detected_repose{:+g}", offset), m.detection.detected ? 1.0 : 0.0});
   }
   s.verdict = !run ? Verdict::NotRun : !detected ? Verdict::NotDetected : inside ? Verdict::Agrees : Verdict::Disagrees;
   return s;
@@ -288,6 +293,9 @@ Statement restStatement(const Plan& plan, const Survey& sv, FlowsAt& flowsAt) {
     s.values.push_back({fmt::format("f_v_over_chain_kn_{:g}", plan.kn[k]), ratio});
     s.values.push_back({fmt::format("f_ke_over_f_v_kn_{:g}", plan.kn[k]), m.mode()->fke / m.mode()->fv});
     s.values.push_back({fmt::format("mode_shape_deviation_kn_{:g}", plan.kn[k]), m.mode()->shapeDeviation});
+    s.values.push_back({fmt::format("f_v_kn_{:g}", plan.kn[k]), m.mode()->fv});
+    s.values.push_back({fmt::format("f_v_error_kn_{:g}", plan.kn[k]), m.mode()->fvError});
+    s.values.push_back({fmt::format("detected_kn_{:g}", plan.kn[k]), m.detection.detected ? 1.0 : 0.0});
     const Measured& flowing = flowsAt[plan.offsets.front()][k];
     if (flowing.recorded && flowing.detection.detected) {
       closer = closer && std::abs(ratio - 1.0) < std::abs(flowing.mode()->fv / flowing.mode()->chain - 1.0);
