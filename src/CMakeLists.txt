@@ -2,6 +2,7 @@
 add_library(booming_core
   core/contact_model.cpp
   core/particles.cpp
+  core/column.cpp
   core/engine.cpp
   core/verlet_backend.cpp
   core/brute_force_backend.cpp

@@ -45,7 +45,7 @@ void PipelineObserver::frame(double time, const core::Particles& p, const core::
   copyGrains(p, box, f.x, f.v);
   f.fixed = p.fixed;
   if (m_first) {
-    f.radius = p.radius;
+    f.radius.assign(p.radius.begin(), p.radius.end());
     f.box = box;
     f.facts = factsOf(m_scene, p, box);
     m_first = false;

@@ -6,8 +6,9 @@ namespace booming::core {
 
 namespace {
 
-template <typename T, typename Scratch>
-void permuteArray(std::vector<T>& values, const std::vector<std::uint32_t>& order, Scratch& scratch, int threads) {
+template <typename Values, typename Scratch>
+void permuteArray(Values& values, const std::vector<std::uint32_t>& order, Scratch& scratch, int threads) {
+  using T = typename Values::value_type;
   static_assert(sizeof(T) <= sizeof(typename Scratch::value_type));
   const std::int64_t n = static_cast<std::int64_t>(values.size());
   scratch.resize(values.size());
@@ -56,7 +57,7 @@ void Particles::clear() {
   }
 }
 
-void Particles::permute(const std::vector<std::uint32_t>& order, std::vector<double>& scratch, int threads) {
+void Particles::permute(const std::vector<std::uint32_t>& order, Column<double>& scratch, int threads) {
   for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius, &mass}) {
     permuteArray(*v, order, scratch, threads);
   }

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/column.hpp"
+
 namespace booming::core {
 
 // Moment of inertia of a solid sphere: I = kInertiaFactor m r^2 (= m d^2 / 10).
@@ -14,13 +16,13 @@ struct Particles {
   std::vector<std::int64_t> id;    // stable identifier (LAMMPS atom id), unchanged by sorting
   std::vector<std::uint8_t> type;  // LAMMPS atom type (1 mobile, 2 base in data.chute); informational
   std::vector<std::uint8_t> fixed; // 1: never moves, gets no force integration (the rough base)
-  std::vector<double> x, y, z;     // position, d
-  std::vector<double> vx, vy, vz;  // velocity, sqrt(gd)
-  std::vector<double> wx, wy, wz;  // angular velocity, sqrt(g/d)
-  std::vector<double> fx, fy, fz;  // force, mg (contacts plus gravity)
-  std::vector<double> tx, ty, tz;  // torque, mgd
-  std::vector<double> radius;      // d
-  std::vector<double> mass;        // m
+  Column<double> x, y, z;     // position, d
+  Column<double> vx, vy, vz;  // velocity, sqrt(gd)
+  Column<double> wx, wy, wz;  // angular velocity, sqrt(g/d)
+  Column<double> fx, fy, fz;  // force, mg (contacts plus gravity)
+  Column<double> tx, ty, tz;  // torque, mgd
+  Column<double> radius;      // d
+  Column<double> mass;        // m
 
   std::size_t size() const { return x.size(); }
 
@@ -32,7 +34,7 @@ struct Particles {
   void clear();
 
   // Applies new[k] = old[order[k]] to every array, on `threads` threads.
-  void permute(const std::vector<std::uint32_t>& order, std::vector<double>& scratch, int threads = 1);
+  void permute(const std::vector<std::uint32_t>& order, Column<double>& scratch, int threads = 1);
 };
 
 }  // namespace booming::core

@@ -28,8 +28,8 @@ constexpr std::uint8_t imageCode(int ix, int iy, int iz) {
 
 // Resizes to n with an eighth of headroom instead of std::vector's doubling: contact counts drift by a few
 // per cent from step to step, and doubling would hold up to twice the memory they need.
-template <typename T>
-void resizeWithHeadroom(std::vector<T>& v, std::size_t n) {
+template <typename Vector>
+void resizeWithHeadroom(Vector& v, std::size_t n) {
   if (v.capacity() < n) v.reserve(n + n / 8 + 64);
   v.resize(n);
 }
@@ -187,9 +187,9 @@ class VerletBackend final : public ForceBackend {
   std::optional<NeighbourList> neighbourList() const override {
     if (!m_valid) return std::nullopt;
     NeighbourList list;
-    list.rowStart = m_rowStart;
-    list.partner = m_pairJ;
-    list.image = m_pairImage;
+    list.rowStart.assign(m_rowStart.begin(), m_rowStart.end());
+    list.partner.assign(m_pairJ.begin(), m_pairJ.end());
+    list.image.assign(m_pairImage.begin(), m_pairImage.end());
     list.hold.resize(3 * m_holdX.size());
     for (std::size_t i = 0; i < m_holdX.size(); ++i) {
       list.hold[3 * i] = m_holdX[i];
@@ -213,9 +213,9 @@ class VerletBackend final : public ForceBackend {
       }
     }
     if (!fits) throw ParameterError("the saved neighbour list does not fit the saved grains");
-    m_rowStart = list.rowStart;
-    m_pairJ = list.partner;
-    m_pairImage = list.image;
+    m_rowStart.assign(list.rowStart.begin(), list.rowStart.end());
+    m_pairJ.assign(list.partner.begin(), list.partner.end());
+    m_pairImage.assign(list.image.begin(), list.image.end());
     m_pairI.resize(total);
     for (std::size_t i = 0; i < n; ++i) {
       for (std::uint32_t s = m_rowStart[i]; s < m_rowStart[i + 1]; ++s) m_pairI[s] = static_cast<std::uint32_t>(i);
@@ -628,7 +628,7 @@ class VerletBackend final : public ForceBackend {
       m_historyById.clear();
     } else {
       // Old indices -> new ones through the inverse of the sort's permutation.
-      std::vector<std::uint32_t>& newIndex = m_cellOf;  // free until the next rebuild's binning
+      Column<std::uint32_t>& newIndex = m_cellOf;  // free until the next rebuild's binning
       newIndex.resize(n);
       for (std::size_t k = 0; k < n; ++k) newIndex[m_order[k]] = static_cast<std::uint32_t>(k);
       remembered.swap(m_carried);
@@ -1028,8 +1028,8 @@ class VerletBackend final : public ForceBackend {
     }
   }
 
-  template <typename T>
-  static std::size_t bytesOf(const std::vector<T>& v) {
+  template <typename T, typename A>
+  static std::size_t bytesOf(const std::vector<T, A>& v) {
     return v.capacity() * sizeof(T);
   }
 
@@ -1051,7 +1051,7 @@ class VerletBackend final : public ForceBackend {
 
   // Per contact: the force on i and the torque direction t (torque -r_i t on i, -r_j t on j).
   struct ContactOutput {
-    std::vector<double> fx, fy, fz, t1, t2, t3;
+    Column<double> fx, fy, fz, t1, t2, t3;
     void resize(std::size_t n) {
       for (auto* v : {&fx, &fy, &fz, &t1, &t2, &t3}) {
         resizeWithHeadroom(*v, n);
@@ -1067,27 +1067,27 @@ class VerletBackend final : public ForceBackend {
   // Cells
   int m_cellsX = 0, m_cellsY = 0, m_cellsZ = 0;
   double m_cellEdgeZ = 1.0;
-  std::vector<std::uint32_t> m_cellOf;
-  std::vector<double> m_permuteScratch;
-  std::vector<std::uint32_t> m_cellStart;
+  Column<std::uint32_t> m_cellOf;
+  Column<double> m_permuteScratch;
+  Column<std::uint32_t> m_cellStart;
 
   // Half list (CSR by i), with the periodic image of j
-  std::vector<std::uint32_t> m_rowStart, m_pairI, m_pairJ;
-  std::vector<std::uint8_t> m_pairImage;
+  Column<std::uint32_t> m_rowStart, m_pairI, m_pairJ;
+  Column<std::uint8_t> m_pairImage;
   std::vector<std::vector<std::uint32_t>> m_threadPairs;
   std::size_t m_lastPairCount = 0;
   std::vector<std::vector<std::uint8_t>> m_threadImages;
   std::array<double, 27> m_imageX{}, m_imageY{}, m_imageZ{};
-  std::vector<float> m_holdX, m_holdY, m_holdZ;  // positions at the last rebuild (floats: 12 B per grain)
+  Column<float> m_holdX, m_holdY, m_holdZ;  // positions at the last rebuild (floats: 12 B per grain)
   double m_holdScale = 0.0;                      // largest |coordinate| then, for the rounding margin
 
   // Touching pairs (increasing slots) with their tangential history
-  std::vector<std::uint32_t> m_contactSlot, m_newSlot;
-  std::vector<double> m_shearX, m_shearY, m_shearZ, m_newShearX, m_newShearY, m_newShearZ;
+  Column<std::uint32_t> m_contactSlot, m_newSlot;
+  Column<double> m_shearX, m_shearY, m_shearZ, m_newShearX, m_newShearY, m_newShearZ;
   std::vector<std::vector<std::uint32_t>> m_threadSlots;
   std::vector<std::size_t> m_threadCounts, m_threadOffsets;
   ContactOutput m_out;
-  std::vector<double> m_auditDamping, m_auditFx, m_auditFy, m_auditFz;
+  Column<double> m_auditDamping, m_auditFx, m_auditFy, m_auditFz;
   bool m_audited = false;
   mutable std::vector<double> m_blockSums;
 

@@ -82,7 +82,7 @@ core::Box readBox(hid_t group, const std::string& file) {
   return box;
 }
 
-std::vector<double> interleave(const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& c) {
+std::vector<double> interleave(const core::Column<double>& a, const core::Column<double>& b, const core::Column<double>& c) {
   std::vector<double> out(3 * a.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     out[3 * i] = a[i];
@@ -92,7 +92,7 @@ std::vector<double> interleave(const std::vector<double>& a, const std::vector<d
   return out;
 }
 
-void split(const std::vector<double>& in, std::vector<double>& a, std::vector<double>& b, std::vector<double>& c) {
+void split(const std::vector<double>& in, core::Column<double>& a, core::Column<double>& b, core::Column<double>& c) {
   const std::size_t n = in.size() / 3;
   a.resize(n);
   b.resize(n);
@@ -130,8 +130,8 @@ void writeStateFile(const fs::path& temporary, const SavedState& s) {
     h5::writeDataset(all.id(), "id", p.id);
     h5::writeDataset(all.id(), "species", widen(p.type));
     h5::writeDataset(all.id(), "fixed", widen(p.fixed));
-    h5::writeDataset(all.id(), "radius", p.radius);
-    h5::writeDataset(all.id(), "mass", p.mass);
+    h5::writeDataset(all.id(), "radius", std::vector<double>(p.radius.begin(), p.radius.end()));
+    h5::writeDataset(all.id(), "mass", std::vector<double>(p.mass.begin(), p.mass.end()));
     unit(all.id(), "radius", "d");
     unit(all.id(), "mass", "m");
     // The moving quantities as time-dependent elements of one sample, sharing position's step and time: H5MD
@@ -322,8 +322,10 @@ SavedState readStateFile(const fs::path& path) {
     if (which == "force") split(values, p.fx, p.fy, p.fz);
     if (which == "torque") split(values, p.tx, p.ty, p.tz);
   }
-  p.radius = h5::readDoubles(all.id(), "radius", {n});
-  p.mass = h5::readDoubles(all.id(), "mass", {n});
+  const auto radius = h5::readDoubles(all.id(), "radius", {n});
+  const auto mass = h5::readDoubles(all.id(), "mass", {n});
+  p.radius.assign(radius.begin(), radius.end());
+  p.mass.assign(mass.begin(), mass.end());
   for (std::size_t i = 0; i < n; ++i) {
     if (!(p.radius[i] > 0.0) || !(p.mass[i] > 0.0) || !std::isfinite(p.radius[i]) || !std::isfinite(p.mass[i])) {
       damaged(fmt::format("grain {} has radius {} and mass {}: both must be positive numbers", p.id[i], p.radius[i], p.mass[i]));
@@ -672,7 +674,7 @@ void TrajectoryWriter::appendEdges(const float* position) {
 void TrajectoryWriter::append(std::int64_t step, double time, const core::Particles& p) {
   assert(m_file && "append after finish");
   m_buffer.resize(3 * m_grains);
-  auto fill = [&](const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& c) {
+  auto fill = [&](const core::Column<double>& a, const core::Column<double>& b, const core::Column<double>& c) {
     for (std::size_t k = 0; k < m_grains; ++k) {
       const std::uint32_t i = m_byId[k];
       m_buffer[3 * k] = static_cast<float>(a[i]);

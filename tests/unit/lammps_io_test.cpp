@@ -11,7 +11,9 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path writeFile(const std::string& name, const std::string& text) {
-  const fs::path path = fs::temp_directory_path() / ("booming_io_test_" + name);
+  // Named after the test too: ctest runs the tests of this file in parallel processes.
+  const fs::path path = fs::temp_directory_path() /
+                        ("booming_io_test_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" + name);
   std::ofstream(path, std::ios::binary) << text;
   return path;
 }
