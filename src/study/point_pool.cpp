@@ -47,8 +47,8 @@ double pointCost(const scene::Scene& s) {
   return static_cast<double>(s.count) * time / dt;
 }
 
-PointPool::PointPool(int workers, bool force, std::string label)
-    : m_workers(std::max(1, workers)), m_force(force), m_label(std::move(label)) {
+PointPool::PointPool(int workers, bool force, std::string label, int threads)
+    : m_workers(std::max(1, workers)), m_threads(std::max(1, threads)), m_force(force), m_label(std::move(label)) {
   // One stop mechanism for the whole program (run/stop_request): the first signal is recorded and forwarded to
   // the running points, which checkpoint and stop; a second one ends this process at once.
   run::catchStopSignals();
@@ -68,12 +68,13 @@ bool PointPool::start(const std::string& name, scene::Scene s, const fs::path& d
     m_expected -= cost;
     return false;
   }
-  s.threads = 1;
+  s.threads = m_threads;
   const fs::path sceneFile = fs::path(dir.string() + ".toml");
   const fs::path log = fs::path(dir.string() + ".log");
   io::writeTextAtomically(sceneFile, scene::toToml(s));
-  // This very program (/proc/self/exe stays this image even if the file is rebuilt meanwhile), one thread.
-  std::vector<std::string> args = {"booming", "--threads", "1", "run"};
+  // This very program (/proc/self/exe stays this image even if the file is rebuilt meanwhile).
+  const std::string threads = std::to_string(m_threads);
+  std::vector<std::string> args = {"booming", "--threads", threads, "run"};
   const bool resume = !m_force && fs::exists(dir / "state.h5");
   if (resume) {
     args.insert(args.end(), {"--resume", dir.string()});  // a checkpoint: continue it

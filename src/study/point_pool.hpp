@@ -24,8 +24,9 @@ namespace booming::study {
 
 class PointPool : public SegmentRunner {
  public:
-  // `workers` processes at once; `force` reruns points already done; `label` starts its progress lines.
-  PointPool(int workers, bool force, std::string label = "study");
+  // `workers` processes at once, `threads` engine threads each; `force` reruns points already done; `label` starts
+  // its progress lines.
+  PointPool(int workers, bool force, std::string label = "study", int threads = 1);
   ~PointPool() override;
   PointPool(const PointPool&) = delete;
   PointPool& operator=(const PointPool&) = delete;
@@ -54,6 +55,7 @@ class PointPool : public SegmentRunner {
   double runningFraction(const Running& r) const;
 
   int m_workers;
+  int m_threads;
   bool m_force;
   std::string m_label;
   bool m_forwarded = false;

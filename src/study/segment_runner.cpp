@@ -128,14 +128,14 @@ int mpiSize() {
 #endif
 }
 
-std::unique_ptr<SegmentRunner> makeSegmentRunner(int jobs, bool force, const std::string& label) {
+std::unique_ptr<SegmentRunner> makeSegmentRunner(int jobs, bool force, const std::string& label, int threads) {
 #ifdef BOOMING_WITH_MPI
   if (mpi().size > 1) {
     fmt::print("study: {} MPI ranks: rank 0 schedules, {} run segments\n", mpi().size, mpi().size - 1);
     return std::make_unique<MpiPool>(force);
   }
 #endif
-  return std::make_unique<PointPool>(jobs, force, label);
+  return std::make_unique<PointPool>(jobs, force, label, threads);
 }
 
 bool serveSegmentsIfWorker() {

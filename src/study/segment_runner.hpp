@@ -38,7 +38,7 @@ class SegmentRunner {
 };
 
 // MPI ranks when launched by mpirun with at least 2 ranks, else `jobs` local processes.
-std::unique_ptr<SegmentRunner> makeSegmentRunner(int jobs, bool force, const std::string& label = "study");
+std::unique_ptr<SegmentRunner> makeSegmentRunner(int jobs, bool force, const std::string& label = "study", int threads = 1);
 
 // Under mpirun, on a rank other than 0: serves the segments rank 0 sends until it says stop, and returns true
 // (the command then ends). Elsewhere returns false at once.

@@ -646,7 +646,7 @@ Survey runStudy(const Plan& plan, const fs::path& root, const StudyOptions& opti
     }
     return sv;
   }
-  const std::unique_ptr<SegmentRunner> runner = makeSegmentRunner(options.jobs, false);
+  const std::unique_ptr<SegmentRunner> runner = makeSegmentRunner(options.jobs, false, "study", options.threads);
   SegmentRunner& pool = *runner;
   pool.alreadyDone(done);  // the bar shows the whole study; its rate and ETA only this process's work
   pool.expect(std::max(estimate - done, 0.0));

@@ -50,6 +50,7 @@ std::string reposeGroup(const Bed& bed, double kn);
 
 struct StudyOptions {
   int jobs = 2;
+  int threads = 1;      // engine threads per segment (local processes; the engine's results do not depend on it)
   bool dryRun = false;  // print what would run next and the estimate, run nothing
 };
 // Runs every point of the plan to its end (resumable); returns the final survey.

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <memory>
 #include <stdexcept>
 
@@ -70,6 +71,8 @@ int reproduce(const ReproduceOptions& o) {
   const std::string again = fmt::format("booming reproduce{} -o {}", o.quick ? " --quick" : o.smoke ? " --smoke" : "", root.string());
   study::StudyOptions options;
   options.jobs = o.jobs;
+  // The quick plan's few records share the cores (the engine's results do not depend on its threads).
+  if (o.quick) options.threads = std::max(1, o.jobs / static_cast<int>(plan.shipped.size()));
   options.dryRun = o.dryRun;
   study::Survey survey;
   try {
