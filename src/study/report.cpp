@@ -499,17 +499,22 @@ std::string briefOf(const std::string& id) {
   return briefs.count(id) ? briefs.at(id) : id;
 }
 
-// Why a quick run leaves a statement unsettled.
-std::string quickCannotSettle(const std::string& id) {
-  static const std::map<std::string, std::string> why = {
-      {"repose", "the angle is measured by lowering steady flows until they stop or are steady, hours per stiffness; the quick "
-                 "run takes it from the full study (the shipped states' provenance below)"},
-      {"f_kn", "a scaling law needs detected flows at three stiffnesses; the quick run records the paper's stiffness only"},
-      {"amplitude_kn", "a scaling law needs detected flows at three stiffnesses; the quick run records the paper's stiffness only"},
-      {"f_depth", "needs steady flows of the 12000- and 16000-grain beds at the paper's stiffness (hours each)"},
-      {"rest", "needs the bed brought to rest at each stiffness and recorded as it rings (an hour at kn 2e6)"},
-      {"sigma", "needs each polydisperse bed's own repose search and steady flow"}};
-  return why.count(id) ? why.at(id) : "its points are not among the shipped steady states";
+// Why a quick run leaves a statement unsettled (from the plan the states were shipped from).
+std::string quickCannotSettle(const Plan& plan, const std::string& id) {
+  std::string kn, depth;
+  for (double k : plan.kn) kn += fmt::format("{}{:g}", kn.empty() ? "" : ", ", k);
+  for (const Bed& b : plan.depthBeds) depth += fmt::format("{}{}", depth.empty() ? "" : " and ", b.grains);
+  if (id == "repose") {
+    return "the angle is measured by lowering steady flows until they stop or are steady; the quick run takes it from the full "
+           "study (the shipped states' provenance below)";
+  }
+  if (id == "f_kn" || id == "amplitude_kn") {
+    return fmt::format("a scaling law needs detected flows at each of kn = {}; the quick run records the stiffest only", kn);
+  }
+  if (id == "f_depth") return fmt::format("needs steady flows of the {}-grain beds at kn = {:g}", depth, plan.depthKn);
+  if (id == "rest") return fmt::format("needs the bed brought to rest at each of kn = {} and recorded as it rings", kn);
+  if (id == "sigma") return "needs each polydisperse bed's own repose search and steady flow";
+  return "its points are not among the shipped steady states";
 }
 
 std::string statementTable(const std::vector<Statement>& statements) {
@@ -612,7 +617,7 @@ std::string whatWeKnow(const Plan& plan, const Report& rep) {
     answer = fmt::format("Steady flows at the paper's stiffness near their own angle of repose ring in their lowest vertical mode "
                          "(detected at every distance run). ");
     if (std::isfinite(hz)) {
-      answer += fmt::format("Carried to a 500-layer bed of 200 um grains with the paper's Hertz stiffness, that mode sounds at "
+      answer += fmt::format("Carried to a 500-layer bed with the paper's Hertz stiffness (`dunes` above, at its grain diameter), that mode sounds at "
                             "{:.0f} +- {:.0f} Hz, {:.1f} times the ~90 Hz of singing dunes: contacts {:.0f} times softer would be "
                             "needed. ",
                             hz, hzErr, hz / 90.0, softer);
@@ -759,7 +764,7 @@ Report makeReport(const Plan& plan, const Survey& sv, double diameter) {
         // means for dunes; a law over kn, depth or sigma, the repose angle and the beds at rest need the full study.
         const bool settles = s.id == "oscillation" || s.id == "f_over_chain" || s.id == "dunes";
         if (!settles || s.verdict == Verdict::NotRun) {
-          s.measured = "a quick run cannot settle this: " + quickCannotSettle(s.id);
+          s.measured = "a quick run cannot settle this: " + quickCannotSettle(plan, s.id);
           s.verdict = Verdict::NotRun;
         }
       }
