@@ -617,9 +617,9 @@ std::string whatWeKnow(const Plan& plan, const Report& rep) {
     answer = fmt::format("Steady flows at the paper's stiffness near their own angle of repose ring in their lowest vertical mode "
                          "(detected at every distance run). ");
     if (std::isfinite(hz)) {
-      answer += fmt::format("Carried to a 500-layer bed with the paper's Hertz stiffness (`dunes` above, at its grain diameter), that mode sounds at "
-                            "{:.0f} +- {:.0f} Hz, {:.1f} times the ~90 Hz of singing dunes: contacts {:.0f} times softer would be "
-                            "needed. ",
+      answer += fmt::format("Carried to a 500-layer bed with the paper's Hertz stiffness (`dunes` above, at its grain diameter), "
+                            "that mode sounds at {:.0f} +- {:.0f} Hz, {:.1f} times the ~90 Hz of singing dunes: contacts {:.0f} "
+                            "times softer would be needed. ",
                             hz, hzErr, hz / 90.0, softer);
     } else {
       answer += "Too few detected flows to carry the mode to a dune yet. ";
