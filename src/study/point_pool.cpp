@@ -104,7 +104,8 @@ bool PointPool::start(const std::string& name, scene::Scene s, const fs::path& d
   posix_spawnattr_destroy(&attributes);
   if (error != 0) throw std::runtime_error(fmt::format("cannot start booming for {}: {}", name, std::strerror(error)));
   m_running.push_back({pid, name, dir, log, cost});
-  fmt::print("{}: started (process {}, one thread; its log: {})\n", name, pid, log.string());
+  fmt::print("{}: started (process {}, {}; its log: {})\n", name, pid, m_threads == 1 ? std::string("one thread") : fmt::format("{} threads", m_threads),
+             log.string());
   std::fflush(stdout);
   return true;
 }

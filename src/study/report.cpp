@@ -153,13 +153,13 @@ Statement oscillationStatement(const Plan& plan, FlowsAt& flowsAt) {
   s.paper = fmt::format("Near the angle of repose (theta = 19.5-20 deg, repose 19.1) at kn d/mg = 2e6 and N = 8000 the bed "
                         "oscillates: the kinetic energy shows regular oscillations of frequency about sqrt(g/d)");
   s.rule = describe(plan.detection) + "; agrees when a mode is detected at every distance above repose";
-  bool all = true, any = false, run = false;
+  bool all = true, missed = false, run = false;
   for (double offset : plan.offsets) {
     const Measured& m = flowsAt[offset].back();
     s.measured += (s.measured.empty() ? "" : "; ") + fmt::format("repose {:+g}: {}", offset, pointSummary(m));
     if (m.recorded) {
       run = true;
-      any = any || m.detection.detected;
+      missed = missed || !m.detection.detected;
       all = all && m.detection.detected;
       s.values.push_back({fmt::format("f_v_repose{:+g}", offset), m.mode()->fv});
       s.values.push_back({fmt::format("f_v_error_repose{:+g}", offset), m.mode()->fvError});
@@ -172,7 +172,8 @@ Statement oscillationStatement(const Plan& plan, FlowsAt& flowsAt) {
     }
     if (m.point) s.points.push_back(m.point->spec.name);
   }
-  s.verdict = !run ? Verdict::NotRun : all ? Verdict::Agrees : Verdict::NotDetected;
+  // A distance without its record leaves the statement not run, unless a recorded one already missed its mode.
+  s.verdict = missed ? Verdict::NotDetected : run && all ? Verdict::Agrees : Verdict::NotRun;
   return s;
 }
 
@@ -217,11 +218,11 @@ Statement chainStatement(const Plan& plan, FlowsAt& flowsAt) {
   s.paper = "At kn d/mg = 2e6 and nL = 40 the chain model gives f = 9 sqrt(g/d), twice the measured frequency (about 4.5)";
   s.rule = "f_v and f_KE of detected flows at the stiffest kn over their chain model sqrt(kn)/(4 nL); agrees when f_v/chain lies in "
            "[0.4, 0.6] (ours: the paper's 'twice' read as 0.5 +- 0.1)";
-  bool run = false, detected = true, inside = true;
+  bool run = false, detected = true, inside = true, pending = false;
   for (double offset : plan.offsets) {
     const Measured& m = flowsAt[offset].back();
     if (!m.recorded) {
-      detected = false;
+      pending = true;
       s.measured += (s.measured.empty() ? "" : "; ") + fmt::format("repose {:+g}: {}", offset, pointSummary(m));
       continue;
     }
@@ -238,7 +239,12 @@ Statement chainStatement(const Plan& plan, FlowsAt& flowsAt) {
     s.values.push_back({fmt::format("f_ke_over_chain_repose{:+g}", offset), m.mode()->fke / m.mode()->chain});
     s.values.push_back({fmt::format("detected_repose{:+g}", offset), m.detection.detected ? 1.0 : 0.0});
   }
-  s.verdict = !run ? Verdict::NotRun : !detected ? Verdict::NotDetected : inside ? Verdict::Agrees : Verdict::Disagrees;
+  // A recorded flow whose mode was missed decides; else a distance still to record leaves it not run.
+  s.verdict = !run      ? Verdict::NotRun
+              : !detected ? Verdict::NotDetected
+              : pending   ? Verdict::NotRun
+              : inside    ? Verdict::Agrees
+                          : Verdict::Disagrees;
   return s;
 }
 
@@ -362,11 +368,11 @@ Statement dunesStatement(FlowsAt& flowsAt, double diameter) {
     s.verdict = f - 2.0 * fErr > 90.0 && softer > 10.0 && softer < 40.0 ? Verdict::Agrees : Verdict::Disagrees;
   } else {
     s.measured = fmt::format("{} detected flows: C cannot be measured from fewer than 2", c.size());
-    s.verdict = c.empty() && std::none_of(flowsAt.begin(), flowsAt.end(), [](const auto& kv) {
-                  return std::any_of(kv.second.begin(), kv.second.end(), [](const Measured& m) { return m.recorded; });
-                })
-                    ? Verdict::NotRun
-                    : Verdict::NotDetected;
+    // Not detected only once every flow in the plan is recorded; while some are still to come, not run.
+    const bool pending = std::any_of(flowsAt.begin(), flowsAt.end(), [](const auto& kv) {
+      return std::any_of(kv.second.begin(), kv.second.end(), [](const Measured& m) { return !m.recorded; });
+    });
+    s.verdict = pending ? Verdict::NotRun : Verdict::NotDetected;
   }
   return s;
 }
@@ -591,8 +597,16 @@ std::string whatWeKnow(const Plan& plan, const Report& rep) {
   const Statement* glass = find("hertz_glass");
   std::string answer;
   if (!osc || osc->verdict == Verdict::NotRun) {
+    std::string seen;
+    for (const auto& [k, v] : osc ? osc->values : std::vector<std::pair<std::string, double>>{}) {
+      if (k.rfind("detected_repose", 0) == 0 && v > 0.5) seen += fmt::format("{}repose {} deg", seen.empty() ? "" : ", ", k.substr(15));
+    }
     answer = "The decisive measurement, whether a steady flow at the paper's stiffness and distances above its own angle of repose "
-             "rings in its lowest vertical mode, has not been made yet (its points are still running): the question stays open.";
+             "rings in its lowest vertical mode, is not complete: ";
+    answer += seen.empty() ? "its points are still running; the question stays open."
+                           : fmt::format("so far the flow rings with a detected mode at {} (`oscillation` above) and the other "
+                                         "distances are still running; the question stays open until they are done.",
+                                         seen);
   } else if (osc->verdict == Verdict::NotDetected) {
     std::string seen, unseen;
     for (const auto& [k, v] : osc->values) {
@@ -763,9 +777,12 @@ Report makeReport(const Plan& plan, const Survey& sv, double diameter) {
         // The shipped states are flows at the paper's stiffness: they settle whether such flows ring, where, and what that
         // means for dunes; a law over kn, depth or sigma, the repose angle and the beds at rest need the full study.
         const bool settles = s.id == "oscillation" || s.id == "f_over_chain" || s.id == "dunes";
-        if (!settles || s.verdict == Verdict::NotRun) {
+        if (!settles) {
           s.measured = "a quick run cannot settle this: " + quickCannotSettle(plan, s.id);
           s.verdict = Verdict::NotRun;
+        } else if (s.verdict == Verdict::NotRun) {
+          s.measured += "; a quick run cannot settle this yet: not all its points are among the shipped steady states (the "
+                        "full study ships each once it is steady)";
         }
       }
     }

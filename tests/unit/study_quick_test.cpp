@@ -130,7 +130,7 @@ TEST(QuickReport, SettlesOnlyWhatFlowsAtThePapersStiffnessCanAndSaysWhy) {
   // Not run yet: every statement says so, the question stays open.
   Report before = makeReport(plan, sv, 200e-6);
   for (const Statement& s : before.statements) EXPECT_EQ(s.verdict, Verdict::NotRun) << s.id;
-  EXPECT_NE(before.markdown.find("has not been made yet"), std::string::npos);
+  EXPECT_NE(before.markdown.find("is not complete: its points are still running"), std::string::npos);
   // Both flows recorded with a detected mode at about half the chain model.
   for (PointStatus& p : sv.points) {
     p.next.reset();
@@ -150,6 +150,16 @@ TEST(QuickReport, SettlesOnlyWhatFlowsAtThePapersStiffnessCanAndSaysWhy) {
   EXPECT_NE(rep.markdown.find("**What a quick run cannot settle**"), std::string::npos);
   EXPECT_NE(rep.markdown.find("## What the paper says, and what we now know (from a quick run)"), std::string::npos);
   EXPECT_NE(rep.markdown.find("ring in their lowest vertical mode"), std::string::npos);
+  // One distance recorded with its mode, the other not yet: not run (never agrees early), and the closing words say
+  // what is known so far.
+  {
+    Survey partial = sv;
+    partial.points[1].record.reset();
+    partial.points[1].next = Segment{"record", false};
+    const Report r = makeReport(plan, partial, 200e-6);
+    EXPECT_EQ(r.statements[1].verdict, Verdict::NotRun);
+    EXPECT_NE(r.markdown.find("so far the flow rings with a detected mode at repose +0.4 deg"), std::string::npos) << r.markdown;
+  }
   // Detected at one distance only: the oscillation is not detected, and the closing words say where it was.
   sv.points[1].record->prominence = 2.0;
   const Report half = makeReport(plan, sv, 200e-6);
