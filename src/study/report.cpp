@@ -194,9 +194,10 @@ Statement scalingStatement(const Plan& plan, FlowsAt& flowsAt, bool amplitude) {
       if (!amplitude) e.push_back(m.mode()->fvError);
     }
     const analysis::PowerLaw fit = fitDetected(x, y, e);
-    const Verdict v = x.empty() && std::none_of(flowsAt[offset].begin(), flowsAt[offset].end(), [](const Measured& m) { return m.recorded; })
-                          ? Verdict::NotRun
-                          : exponentVerdict(fit, amplitude ? -1.0 : 0.5, plan.exponent);
+    // Too few detected points while some are still to be recorded: not run yet, not "not detected".
+    const bool pending = std::any_of(flowsAt[offset].begin(), flowsAt[offset].end(), [](const Measured& m) { return !m.recorded; });
+    const Verdict fitted = exponentVerdict(fit, amplitude ? -1.0 : 0.5, plan.exponent);
+    const Verdict v = fitted == Verdict::NotDetected && pending ? Verdict::NotRun : fitted;
     verdicts.push_back(v);
     s.measured += (s.measured.empty() ? "" : "; ") + fmt::format("repose {:+g}: exponent {} ({})", offset, exponentText(fit), toString(v));
     s.values.push_back({fmt::format("exponent_repose{:+g}", offset), fit.exponent});
@@ -273,7 +274,9 @@ Statement depthStatement(const Plan& plan, const Survey& sv, FlowsAt& flowsAt) {
   const analysis::PowerLaw fit = fitDetected(x, y, e);
   s.measured += fmt::format("; exponent {}", exponentText(fit));
   s.values = {{"exponent", fit.exponent}, {"exponent_error", fit.exponentError}, {"detected_points", static_cast<double>(fit.points)}};
-  s.verdict = run ? exponentVerdict(fit, -1.0, plan.exponent) : Verdict::NotRun;
+  const bool pending = std::any_of(depth.begin(), depth.end(), [](const Measured& m) { return !m.recorded; });
+  const Verdict fitted = exponentVerdict(fit, -1.0, plan.exponent);
+  s.verdict = !run || (fitted == Verdict::NotDetected && pending) ? Verdict::NotRun : fitted;
   return s;
 }
 
