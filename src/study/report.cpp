@@ -73,6 +73,24 @@ analysis::PowerLaw fitDetected(const std::vector<double>& x, const std::vector<d
   }
 }
 
+// Whether any of these points is still to be recorded (a verdict then waits: not run).
+bool anyPending(const std::vector<Measured>& points) {
+  return std::any_of(points.begin(), points.end(), [](const Measured& m) { return !m.recorded; });
+}
+
+// The work and one-thread wall time of the survey's segments so far.
+struct Totals {
+  double wall = 0.0, work = 0.0;
+};
+Totals totalsOf(const Survey& sv) {
+  Totals t;
+  for (const auto& p : sv.points) {
+    t.wall += p.wallSeconds;
+    t.work += p.grainSteps;
+  }
+  return t;
+}
+
 std::string exponentText(const analysis::PowerLaw& p) {
   if (!std::isfinite(p.exponent)) return fmt::format("not fitted ({} detected points)", p.points);
   return fmt::format("{:.3f} +- {:.3f} over {} detected points", p.exponent, p.exponentError, p.points);
@@ -195,7 +213,7 @@ Statement scalingStatement(const Plan& plan, FlowsAt& flowsAt, bool amplitude) {
     }
     const analysis::PowerLaw fit = fitDetected(x, y, e);
     // Too few detected points while some are still to be recorded: not run yet, not "not detected".
-    const bool pending = std::any_of(flowsAt[offset].begin(), flowsAt[offset].end(), [](const Measured& m) { return !m.recorded; });
+    const bool pending = anyPending(flowsAt[offset]);
     const Verdict fitted = exponentVerdict(fit, amplitude ? -1.0 : 0.5, plan.exponent);
     const Verdict v = fitted == Verdict::NotDetected && pending ? Verdict::NotRun : fitted;
     verdicts.push_back(v);
@@ -274,7 +292,7 @@ Statement depthStatement(const Plan& plan, const Survey& sv, FlowsAt& flowsAt) {
   const analysis::PowerLaw fit = fitDetected(x, y, e);
   s.measured += fmt::format("; exponent {}", exponentText(fit));
   s.values = {{"exponent", fit.exponent}, {"exponent_error", fit.exponentError}, {"detected_points", static_cast<double>(fit.points)}};
-  const bool pending = std::any_of(depth.begin(), depth.end(), [](const Measured& m) { return !m.recorded; });
+  const bool pending = anyPending(depth);
   const Verdict fitted = exponentVerdict(fit, -1.0, plan.exponent);
   s.verdict = !run || (fitted == Verdict::NotDetected && pending) ? Verdict::NotRun : fitted;
   return s;
@@ -372,9 +390,7 @@ Statement dunesStatement(FlowsAt& flowsAt, double diameter) {
   } else {
     s.measured = fmt::format("{} detected flows: C cannot be measured from fewer than 2", c.size());
     // Not detected only once every flow in the plan is recorded; while some are still to come, not run.
-    const bool pending = std::any_of(flowsAt.begin(), flowsAt.end(), [](const auto& kv) {
-      return std::any_of(kv.second.begin(), kv.second.end(), [](const Measured& m) { return !m.recorded; });
-    });
+    const bool pending = std::any_of(flowsAt.begin(), flowsAt.end(), [](const auto& kv) { return anyPending(kv.second); });
     s.verdict = pending ? Verdict::NotRun : Verdict::NotDetected;
   }
   return s;
@@ -660,11 +676,7 @@ std::string whatWeKnow(const Plan& plan, const Report& rep) {
 std::string markdownOf(const Plan& plan, const Survey& sv, const Report& rep) {
   std::string arithmetic;
   for (const auto& s : rep.arithmetic) arithmetic += fmt::format("| {} | {} |\n", s.paper, s.measured);
-  double wall = 0.0, work = 0.0;
-  for (const auto& p : sv.points) {
-    wall += p.wallSeconds;
-    work += p.grainSteps;
-  }
+  const auto [wall, work] = totalsOf(sv);
   const std::size_t done = static_cast<std::size_t>(std::count_if(sv.points.begin(), sv.points.end(), [](const PointStatus& p) { return p.done(); }));
   const bool quick = !plan.shipped.empty();
   std::string made;
@@ -712,11 +724,7 @@ std::string markdownOf(const Plan& plan, const Survey& sv, const Report& rep) {
 }
 
 std::string jsonOf(const Plan& plan, const Survey& sv, const Report& rep) {
-  double wall = 0.0, work = 0.0;
-  for (const auto& p : sv.points) {
-    wall += p.wallSeconds;
-    work += p.grainSteps;
-  }
+  const auto [wall, work] = totalsOf(sv);
   json j;
   j["plan"] = plan.name;
   if (!plan.source.empty()) j["shipped_from"] = plan.source;

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "io/text_file.hpp"
+#include "study/json_numbers.hpp"
 #include "scene/scene.hpp"
 #include "study/plan.hpp"
 #include "study/study.hpp"
@@ -23,10 +24,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr const char* kManifest = "steady.json";
 
-json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-double numberOf(const json& j, const char* key) {
-  return j.contains(key) && j.at(key).is_number() ? j.at(key).get<double>() : kNaN;
-}
+using detail::number;
+using detail::numberOf;
 
 // "flow/kn2e+06-n8000/theta18.65" -> "flow-kn2e+06-n8000-theta18.65.h5"
 std::string fileFor(const std::string& point) {

@@ -15,6 +15,7 @@
 #include "core/protocol.hpp"
 #include "io/h5md.hpp"
 #include "io/text_file.hpp"
+#include "study/json_numbers.hpp"
 #include "study/point_pool.hpp"
 #include "study/segment_runner.hpp"
 
@@ -29,10 +30,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kDegree = std::numbers::pi / 180.0;
 
 // JSON has no NaN: unmeasured values are null.
-json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-double numberOf(const json& j, const char* key) {
-  return j.contains(key) && j.at(key).is_number() ? j.at(key).get<double>() : kNaN;
-}
+using detail::number;
+using detail::numberOf;
 
 json toJson(const Window& w) {
   return {{"start", w.start},         {"end", w.end},       {"mean_vx_bed", number(w.meanVx)},
