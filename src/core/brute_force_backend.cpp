@@ -18,6 +18,24 @@ using Vec = Eigen::Vector3d;
 
 class BruteForceBackend final : public ForceBackend {
  public:
+  // The pair's contact force on i (its opposite on j) and the torques -r_i lever on i and -r_j lever on j.
+  static void applyToPair(Particles& p, std::size_t i, std::size_t j, const Vec& force, const Vec& lever) {
+    const double ri = p.radius[i];
+    const double rj = p.radius[j];
+    p.fx[i] += force.x();
+    p.fy[i] += force.y();
+    p.fz[i] += force.z();
+    p.fx[j] -= force.x();
+    p.fy[j] -= force.y();
+    p.fz[j] -= force.z();
+    p.tx[i] -= ri * lever.x();
+    p.ty[i] -= ri * lever.y();
+    p.tz[i] -= ri * lever.z();
+    p.tx[j] -= rj * lever.x();
+    p.ty[j] -= rj * lever.y();
+    p.tz[j] -= rj * lever.z();
+  }
+
   void compute(Particles& p, const Box& box, const ContactParams& k, const Eigen::Vector3d& gravity, double dt,
                bool updateHistory, bool audit) override {
     const std::size_t n = p.size();
@@ -97,19 +115,7 @@ class BruteForceBackend final : public ForceBackend {
         const Vec force = fnormal * normal + ft;
         m_forces.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), {del.x(), del.y(), del.z()},
                             {force.x(), force.y(), force.z()}});
-        const Vec lever = normal.cross(ft);
-        p.fx[i] += force.x();
-        p.fy[i] += force.y();
-        p.fz[i] += force.z();
-        p.fx[j] -= force.x();
-        p.fy[j] -= force.y();
-        p.fz[j] -= force.z();
-        p.tx[i] -= ri * lever.x();
-        p.ty[i] -= ri * lever.y();
-        p.tz[i] -= ri * lever.z();
-        p.tx[j] -= rj * lever.x();
-        p.ty[j] -= rj * lever.y();
-        p.tz[j] -= rj * lever.z();
+        applyToPair(p, i, j, force, normal.cross(ft));
       }
     }
     m_history.swap(touching);
