@@ -7,6 +7,7 @@ set(BOOMING_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 add_executable(booming_unit_tests
   unit/contact_model_test.cpp
   unit/neighbor_list_test.cpp
+  unit/observer_test.cpp
   unit/lammps_io_test.cpp
   unit/scene_test.cpp
   unit/spectrum_test.cpp

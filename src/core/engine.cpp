@@ -251,6 +251,19 @@ void Engine::run(std::int64_t steps, const std::function<void(const Engine&)>& o
   }
 }
 
+void Engine::run(std::int64_t steps, std::int64_t every, const std::function<void(const Engine&)>& observe) {
+  if (every <= 1) {
+    run(steps, observe);
+    return;
+  }
+  // The observed steps are the last and every `every`-th before it: a first block of steps % every (or every).
+  std::int64_t block = steps % every == 0 ? every : steps % every;
+  for (std::int64_t done = 0; done < steps; done += block, block = every) {
+    run(block);
+    observe(*this);
+  }
+}
+
 void Engine::requestRebuild() { m_backend->setHistory(m_particles, m_backend->history(m_particles)); }
 
 namespace {

@@ -180,6 +180,9 @@ class Engine {
   // The same, calling `observe` after every step with the step's final state (read-only). The final half
   // kick and the next initial half kick then run as two passes, with the same bits as the fused one.
   void run(std::int64_t steps, const std::function<void(const Engine&)>& observe);
+  // The same, calling `observe` after every `every`-th step only, counted back from the last (the last step is
+  // always observed); the steps in between fuse their passes as run(steps) does. every <= 1: every step.
+  void run(std::int64_t steps, std::int64_t every, const std::function<void(const Engine&)>& observe);
   // Makes the next step rebuild (and re-sort) its neighbour list, exactly as a restored checkpoint does.
   void requestRebuild();
 

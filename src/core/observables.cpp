@@ -9,6 +9,10 @@
 
 namespace booming::core {
 
+namespace {
+using Row = double __attribute__((vector_size(32)));  // four doubles added in one AVX operation
+}  // namespace
+
 BedObserver::BedObserver(const Particles& p, double layerWidth) : m_width(layerWidth) {
   std::vector<double> heights;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -40,8 +44,20 @@ BedObserver::BedObserver(std::size_t layers, double layerWidth, double surface)
   resetSums();
 }
 
+std::int64_t observerStride(double stepsPerCollision, std::int64_t sampleSteps) {
+  const auto byCollision = static_cast<std::int64_t>(std::floor(stepsPerCollision / 10.0));
+  return std::max<std::int64_t>(1, std::min(byCollision, sampleSteps / 8));
+}
+
+void BedObserver::setStride(std::int64_t steps) {
+  const auto stride = static_cast<double>(std::max<std::int64_t>(1, steps));
+  m_profileEvery = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(kProfileSteps / stride)));
+  m_stressEvery = m_profileEvery * std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(
+                                       kStressSteps / (stride * static_cast<double>(m_profileEvery)))));
+}
+
 void BedObserver::accumulate(const Engine& engine) {
-  const bool stress = m_steps % kStressEvery == 0;
+  const bool stress = m_steps % m_stressEvery == 0;
   if (stress) engine.contactForces(m_contacts);
   accumulate(engine.particles(), engine.config().threads, stress ? &m_contacts : nullptr);
 }
@@ -78,65 +94,112 @@ void BedObserver::addContactStress(const std::vector<ContactForce>& contacts, co
 }
 
 // Chunk c's sums (grains [c kChunk, (c + 1) kChunk)): the bed's totals into m_partial, the bins' into
-// m_partialBins (the profiles' fields only when `profiles`).
+// m_partialBins (the profiles' fields only when `profiles`). Every step pays for the totals and the three
+// per-step bins (vz, n, vx), so they take one vectorised pass over the chunk (a mobile weight instead of a
+// branch, each grain's bin kept) and a scatter into two interleaved copies of those bins (neighbouring grains
+// often share a bin: two copies halve the chain of additions that wait on each other through memory).
 void BedObserver::sumChunk(const Particles& p, std::size_t c, bool profiles) {
   const std::size_t n = p.size();
   const double invWidth = 1.0 / m_width;
   const std::size_t bins = m_bins;
-  double ke = 0.0, rot = 0.0, vz = 0.0, vzTop = 0.0, top = 0.0, mz = 0.0, m = 0.0, vx = 0.0, count = 0.0;
+  const std::size_t begin = c * kChunk, end = std::min(n, (c + 1) * kChunk);
+  const double* __restrict vx = p.vx.data();
+  const double* __restrict vy = p.vy.data();
+  const double* __restrict vz = p.vz.data();
+  const double* __restrict wx = p.wx.data();
+  const double* __restrict wy = p.wy.data();
+  const double* __restrict wz = p.wz.data();
+  const double* __restrict z = p.z.data();
+  const double* __restrict mass = p.mass.data();
+  const double* __restrict radius = p.radius.data();
+  const std::uint8_t* __restrict fixed = p.fixed.data();
+  std::int32_t* __restrict key = m_binOf.data() + begin;
+  const double topFrom = m_topFrom;
+  const double lastBin = bins > 0 ? static_cast<double>(bins - 1) : 0.0;
+  double ke = 0.0, rot = 0.0, sumVz = 0.0, vzTop = 0.0, top = 0.0, mz = 0.0, m = 0.0, sumVx = 0.0, count = 0.0;
+#pragma omp simd reduction(+ : ke, rot, sumVz, vzTop, top, mz, m, sumVx, count)
+  for (std::size_t i = begin; i < end; ++i) {
+    const double w = fixed[i] ? 0.0 : 1.0;
+    const double mi = w * mass[i];
+    ke += mi * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]);
+    rot += mi * radius[i] * radius[i] * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]);
+    sumVz += w * vz[i];
+    sumVx += w * vx[i];
+    mz += mi * z[i];
+    m += mi;
+    count += w;
+    const double t = z[i] >= topFrom ? w : 0.0;
+    vzTop += t * vz[i];
+    top += t;
+    // max(0, NaN) is 0: a grain whose height is not a number lands in the lowest bin (the watchdog stops it).
+    key[i - begin] = static_cast<std::int32_t>(std::min(lastBin, std::max(0.0, std::floor(z[i] * invWidth))));
+  }
   double* bin = m_partialBins.data() + c * kBinFields * bins;  // field f of bin b at bin[f * bins + b]
-  const std::size_t end = std::min(n, (c + 1) * kChunk);
-  for (std::size_t i = c * kChunk; i < end; ++i) {
-    if (profiles && bins > 0) {
-      // The grain's volume in each bin it spans: pi (r^2 u - u^3 / 3) between the bin's faces, u = z' - z.
-      const double r = p.radius[i];
-      const auto lo = static_cast<std::ptrdiff_t>(std::floor((p.z[i] - r) * invWidth));
-      const auto hi = static_cast<std::ptrdiff_t>(std::floor((p.z[i] + r) * invWidth));
-      for (std::ptrdiff_t b = std::max<std::ptrdiff_t>(lo, 0); b <= hi && b < static_cast<std::ptrdiff_t>(bins); ++b) {
-        const double u0 = std::max(static_cast<double>(b) * m_width - p.z[i], -r);
-        const double u1 = std::min(static_cast<double>(b + 1) * m_width - p.z[i], r);
-        if (u1 > u0) bin[7 * bins + static_cast<std::size_t>(b)] += kPi * (r * r * (u1 - u0) - (u1 * u1 * u1 - u0 * u0 * u0) / 3.0);
-      }
+  if (bins > 0) {
+    // Each grain adds (vz, 1, vx, 0) to its bin's row of four in one vector addition; even and odd grains into
+    // two copies of the rows, summed and spread into the fields 0, 1, 2 at the end.
+    Row* __restrict rowsA = reinterpret_cast<Row*>(m_rowScratch.data() + c * kRowDoubles * bins);
+    Row* __restrict rowsB = rowsA + bins;
+    std::fill_n(rowsA, 2 * bins, Row{0.0, 0.0, 0.0, 0.0});
+    std::size_t i = begin;
+    for (; i + 1 < end; i += 2) {
+      const double wa = fixed[i] ? 0.0 : 1.0, wb = fixed[i + 1] ? 0.0 : 1.0;
+      rowsA[key[i - begin]] += Row{wa * vz[i], wa, wa * vx[i], 0.0};
+      rowsB[key[i + 1 - begin]] += Row{wb * vz[i + 1], wb, wb * vx[i + 1], 0.0};
     }
-    if (p.fixed[i]) continue;
-    const double mass = p.mass[i];
-    ke += 0.5 * mass * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
-    rot += 0.5 * kInertiaFactor * mass * p.radius[i] * p.radius[i] *
-           (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]);
-    vz += p.vz[i];
-    vx += p.vx[i];
-    mz += mass * p.z[i];
-    m += mass;
-    count += 1.0;
-    if (p.z[i] >= m_topFrom) {
-      vzTop += p.vz[i];
-      top += 1.0;
+    if (i < end) {
+      const double wa = fixed[i] ? 0.0 : 1.0;
+      rowsA[key[i - begin]] += Row{wa * vz[i], wa, wa * vx[i], 0.0};
     }
-    if (bins > 0) {
-      const double b = std::floor(p.z[i] * invWidth);
-      const std::size_t k = b < 0.0 ? 0 : std::min(bins - 1, static_cast<std::size_t>(b));
-      bin[0 * bins + k] += p.vz[i];
-      bin[1 * bins + k] += 1.0;
-      bin[2 * bins + k] += p.vx[i];
-      if (profiles) {
-        bin[3 * bins + k] += p.vy[i];
-        bin[4 * bins + k] += p.vx[i] * p.vx[i];
-        bin[5 * bins + k] += p.vy[i] * p.vy[i];
-        bin[6 * bins + k] += p.vz[i] * p.vz[i];
-        bin[8 * bins + k] += mass;
-        bin[9 * bins + k] += mass * p.vx[i];
-        bin[10 * bins + k] += mass * p.vy[i];
-        bin[11 * bins + k] += mass * p.vz[i];
-        bin[12 * bins + k] += mass * p.vx[i] * p.vx[i];
-        bin[13 * bins + k] += mass * p.vy[i] * p.vy[i];
-        bin[14 * bins + k] += mass * p.vz[i] * p.vz[i];
-        bin[15 * bins + k] += mass * p.vx[i] * p.vz[i];
-      }
+    for (std::size_t k = 0; k < bins; ++k) {
+      const Row r = rowsA[k] + rowsB[k];
+      bin[k] = r[0];
+      bin[bins + k] = r[1];
+      bin[2 * bins + k] = r[2];
     }
+    if (profiles) sumProfiles(p, c);
   }
   double* out = m_partial.data() + c * kFields;
-  out[0] = ke; out[1] = rot; out[2] = vz; out[3] = vzTop; out[4] = top; out[5] = mz; out[6] = m; out[7] = vx;
-  out[8] = count;
+  out[0] = 0.5 * ke; out[1] = 0.5 * kInertiaFactor * rot; out[2] = sumVz; out[3] = vzTop; out[4] = top; out[5] = mz;
+  out[6] = m; out[7] = sumVx; out[8] = count;
+}
+
+// The profiles' fields of chunk c (every m_profileEvery-th observation): each grain's volume in the bins it spans, and the
+// mobile grains' velocity moments and momenta in their own bin (kept by sumChunk).
+void BedObserver::sumProfiles(const Particles& p, std::size_t c) {
+  const std::size_t n = p.size();
+  const double invWidth = 1.0 / m_width;
+  const std::size_t bins = m_bins;
+  const std::size_t begin = c * kChunk, end = std::min(n, (c + 1) * kChunk);
+  double* bin = m_partialBins.data() + c * kBinFields * bins;
+  // The mobile grains' twelve moments in their bin's three rows of four (fields 3-6, 8-11, 12-15), one vector
+  // addition each.
+  Row* __restrict rows = reinterpret_cast<Row*>(m_rowScratch.data() + c * kRowDoubles * bins) + 2 * bins;
+  std::fill_n(rows, 3 * bins, Row{0.0, 0.0, 0.0, 0.0});
+  for (std::size_t i = begin; i < end; ++i) {
+    // The grain's volume in each bin it spans: pi (r^2 u - u^3 / 3) between the bin's faces, u = z' - z.
+    const double r = p.radius[i];
+    const auto lo = static_cast<std::ptrdiff_t>(std::floor((p.z[i] - r) * invWidth));
+    const auto hi = static_cast<std::ptrdiff_t>(std::floor((p.z[i] + r) * invWidth));
+    for (std::ptrdiff_t b = std::max<std::ptrdiff_t>(lo, 0); b <= hi && b < static_cast<std::ptrdiff_t>(bins); ++b) {
+      const double u0 = std::max(static_cast<double>(b) * m_width - p.z[i], -r);
+      const double u1 = std::min(static_cast<double>(b + 1) * m_width - p.z[i], r);
+      if (u1 > u0) bin[7 * bins + static_cast<std::size_t>(b)] += kPi * (r * r * (u1 - u0) - (u1 * u1 * u1 - u0 * u0 * u0) / 3.0);
+    }
+    if (p.fixed[i]) continue;
+    const double m = p.mass[i], vx = p.vx[i], vy = p.vy[i], vz = p.vz[i];
+    Row* row = rows + 3 * static_cast<std::size_t>(m_binOf[i]);
+    row[0] += Row{vy, vx * vx, vy * vy, vz * vz};
+    row[1] += Row{m, m * vx, m * vy, m * vz};
+    row[2] += Row{m * vx * vx, m * vy * vy, m * vz * vz, m * vx * vz};
+  }
+  for (std::size_t k = 0; k < bins; ++k) {
+    for (std::size_t f = 0; f < 4; ++f) {
+      bin[(3 + f) * bins + k] = rows[3 * k][f];
+      bin[(8 + f) * bins + k] = rows[3 * k + 1][f];
+      bin[(12 + f) * bins + k] = rows[3 * k + 2][f];
+    }
+  }
 }
 
 // The bins' averages of this step added to the sample's sums: mean vz and vx, and on the steps that take them
@@ -185,16 +248,18 @@ void BedObserver::accumulate(const Particles& p, int threads, const std::vector<
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
   m_partial.assign(chunks * kFields, 0.0);
   // Between profile samples only the first three fields (vz, n, vx) are summed: only they are cleared and reduced.
-  const bool profiles = m_steps % kProfileEvery == 0;
-  const bool stress = m_steps % kStressEvery == 0;
+  const bool profiles = m_steps % m_profileEvery == 0;
+  const bool stress = m_steps % m_stressEvery == 0;
   const std::size_t fields = profiles ? kBinFields : 3;
   m_partialBins.resize(chunks * kBinFields * m_bins);
+  m_binOf.resize(chunks * kChunk);
+  m_rowScratch.resize(chunks * kRowDoubles * m_bins);
   for (std::size_t c = 0; c < chunks; ++c) {
     std::fill_n(m_partialBins.begin() + static_cast<std::ptrdiff_t>(c * kBinFields * m_bins), fields * m_bins, 0.0);
   }
   const std::size_t bins = m_bins;
-  // The solid fraction and the temperature change slowly: they are taken every kProfileEvery-th step (from
-  // the first of each sample on), the stress every kStressEvery-th, which keeps the observer's cost per step
+  // The solid fraction and the temperature change slowly: they are taken every m_profileEvery-th observation
+  // (from the first of each sample on), the stress every m_stressEvery-th, which keeps the observer's cost per step
   // near what the velocities need.
 #pragma omp parallel for schedule(static) num_threads(std::max(1, threads)) if (chunks > 1)
   for (std::size_t c = 0; c < chunks; ++c) sumChunk(p, c, profiles);

@@ -1,9 +1,11 @@
 #pragma once
-// Observables of the mobile bed, averaged over a sampling interval (every step contributes), so that
-// collision noise above the sampling rate does not alias into the band of the bed's modes.
+// Observables of the mobile bed, averaged over a sampling interval (every step contributes, or every stride-th
+// step with at least 10 per collision time: observerStride), so that collision noise above the sampling rate
+// does not alias into the band of the bed's modes.
 // Units: energies mgd per mobile grain, velocities sqrt(gd), heights d.
 
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -47,6 +49,12 @@ struct BedSample {
   double energyResidual = std::numeric_limits<double>::quiet_NaN();
 };
 
+// Engine steps between two observations of the bed: at least 10 per collision time t_c (the fastest motion in
+// the bed; `stepsPerCollision` = t_c / dt) and at least 8 per sampling interval of `sampleSteps` steps. The
+// sample's boxcar average over the interval is then still the anti-alias filter of every series: the first
+// frequency folded into it, 1 / (stride dt), lies at 10 / t_c or above, where a step-resolved bed holds no motion.
+std::int64_t observerStride(double stepsPerCollision, std::int64_t sampleSteps);
+
 class BedObserver {
  public:
   // Takes the layer bins and the top layer from the grains' current heights: bins of `layerWidth` from
@@ -62,6 +70,9 @@ class BedObserver {
   void accumulate(const Particles& particles, int threads = 1, const std::vector<ContactForce>* contacts = nullptr);
   // The same for an engine's current step, with its contacts' forces on the steps that sample the stress.
   void accumulate(const Engine& engine);
+  // Observations come every `steps` engine steps (Engine::run with `every`): the solid fraction, temperature and
+  // stress keep their cadence in steps (every 8th and 32nd, to the nearest observation).
+  void setStride(std::int64_t steps);
   // The average since the last call (or construction); resets the running sums.
   BedSample take();
 
@@ -81,18 +92,25 @@ class BedObserver {
   // vz, n, vx, vy, vx^2, vy^2, vz^2, volume, m, m vx, m vy, m vz, m vx^2, m vy^2, m vz^2, m vx vz, then the
   // contacts' xx, yy, zz, xz.
   static constexpr std::size_t kBinFields = 20;
-  static constexpr std::size_t kProfileEvery = 8;  // steps between the solid fraction's and temperature's samples
-  static constexpr std::size_t kStressEvery = 32;  // steps between the stress's samples (a multiple of kProfileEvery)
-  static_assert(kStressEvery % kProfileEvery == 0, "a stress sample needs the profile sample's momentum sums");
+  static constexpr std::size_t kProfileSteps = 8;  // steps between the solid fraction's and temperature's samples
+  static constexpr std::size_t kStressSteps = 32;  // steps between the stress's samples
+  // The same in observations (setStride): the stress's a multiple of the profiles' (it needs their momentum sums).
+  std::size_t m_profileEvery = kProfileSteps, m_stressEvery = kStressSteps;
   std::size_t m_profileSteps = 0, m_stressSteps = 0;
   std::vector<double> m_bin;  // kBinFields x bins, summed over the chunks
   std::vector<double> m_partial;      // per chunk of grains (scratch)
-  std::vector<double> m_partialBins;
+  std::vector<double> m_partialBins;  // kBinFields x bins per chunk (scratch)
+  // Per chunk and bin: two rows of (vz, n, vx, 0) for sumChunk and three of four moments for sumProfiles
+  // (scratch; 64-byte aligned, so each row of four is aligned for one vector addition).
+  static constexpr std::size_t kRowDoubles = 20;
+  Column<double> m_rowScratch;
+  std::vector<std::int32_t> m_binOf;  // each grain's bin on this step (scratch)
   std::vector<ContactForce> m_contacts;  // scratch for accumulate(const Engine&)
   void addContactStress(const std::vector<ContactForce>& contacts, const Particles& particles);
   static constexpr std::size_t kChunk = 2048;  // grains per chunk of the sums
   static constexpr std::size_t kFields = 10;   // ke, rot, vz, vzTop, top, mz, m, vx, n, (pad)
   void sumChunk(const Particles& particles, std::size_t chunk, bool profiles);
+  void sumProfiles(const Particles& particles, std::size_t chunk);
   void addLayers(bool profiles, bool stress);
 };
 

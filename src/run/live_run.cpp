@@ -343,7 +343,9 @@ void LiveRun::advance(std::vector<float>& vz) {
   const double dt = m_engine->config().dt;
   const auto steps = std::max<std::int64_t>(1, std::llround(m_sample / dt));
   const auto wallFrom = Clock::now();
-  m_engine->run(steps, [&](const core::Engine& e) { m_observer->accumulate(e); });
+  const std::int64_t stride = observerStrideOf(m_scene, *m_engine, m_lightest, steps);
+  m_observer->setStride(stride);
+  m_engine->run(steps, stride, [&](const core::Engine& e) { m_observer->accumulate(e); });
   const core::BedSample row = m_observer->take();
   m_rowTime.push_back(m_engine->time());
   m_rowVz.push_back(row.vzBed);

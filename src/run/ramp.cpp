@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/observables.hpp"
+
 namespace booming::run {
 
 double RampPlan::knOf(std::int64_t part) const {
@@ -37,6 +39,16 @@ core::EngineConfig engineConfigAt(const scene::Scene& scene, double kn, double l
 
 double sampleIntervalOf(const scene::Scene& scene, double chainFrequency) {
   return scene.sampleInterval > 0.0 ? scene.sampleInterval : 1.0 / (40.0 * chainFrequency);
+}
+
+std::int64_t observerStrideOf(const scene::Scene& scene, const core::Engine& engine, double lightest,
+                              std::int64_t sampleSteps) {
+  try {
+    const double resolution = scene.stepFor(engine.config().contact, lightest, engine.config().dt).stepsPerCollision;
+    return core::observerStride(resolution, sampleSteps);
+  } catch (const core::ParameterError&) {
+    return 1;
+  }
 }
 
 }  // namespace booming::run

@@ -38,4 +38,9 @@ core::EngineConfig engineConfigAt(const scene::Scene& scene, double kn, double l
 // (`chainFrequency`, sqrt(g/d)).
 double sampleIntervalOf(const scene::Scene& scene, double chainFrequency);
 
+// Engine steps between the bed observer's observations in a sampling interval of `sampleSteps` steps of this
+// engine (core::observerStride of its collision resolution t_c / dt; 1 if the scene cannot state it).
+std::int64_t observerStrideOf(const scene::Scene& scene, const core::Engine& engine, double lightest,
+                              std::int64_t sampleSteps);
+
 }  // namespace booming::run

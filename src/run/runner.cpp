@@ -482,6 +482,8 @@ struct Runner::Impl {
                                                      observerSurface);
     }
     observer->setCellArea(engine->box().lx * engine->box().ly);
+    const std::int64_t stride = observerStrideOf(scene, *engine, lightest, sampleSteps);
+    observer->setStride(stride);
     series = std::make_unique<io::SeriesWriter>(out / "series.h5", observer->layers(), scene.layerWidth,
                                                 resumedRunStage, static_cast<std::size_t>(seriesRows));
     if (frameEvery > 0) {
@@ -492,7 +494,7 @@ struct Runner::Impl {
     timed(Stage::Run, total, [&] {
       while (stageStep < total) {
         const std::int64_t n = std::min(sampleSteps, total - stageStep);
-        engine->run(n, [&](const core::Engine& e) { observer->accumulate(e); });
+        engine->run(n, stride, [&](const core::Engine& e) { observer->accumulate(e); });
         stageStep += n;
         core::BedSample row = observer->take();
         std::optional<core::EnergyLedger> ledger;

@@ -1,0 +1,101 @@
+// The bed observer at a stride: the engine observed every k-th step (the steps between fused, the same bits as
+// every step observed), the observer's averages over the observed steps (free fall: analytic), and the stride
+// rule (at least 10 observations per collision time and 8 per sampling interval).
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "core/engine.hpp"
+#include "core/observables.hpp"
+#include "core/packing.hpp"
+
+using namespace booming::core;
+
+namespace {
+
+EngineConfig packingConfig() {
+  EngineConfig config;
+  config.contact = paperContact(2e4, 0.7, 0.5);
+  config.gravity = Eigen::Vector3d(0.3, 0.0, -1.0);
+  config.dt = chooseTimeStep(config.contact, 0.6).dt;
+  config.skin = 0.1;
+  config.threads = 2;
+  return config;
+}
+
+void expectSameState(const Particles& a, const Particles& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.id[i], b.id[i]);
+    ASSERT_EQ(a.x[i], b.x[i]);
+    ASSERT_EQ(a.z[i], b.z[i]);
+    ASSERT_EQ(a.vx[i], b.vx[i]);
+    ASSERT_EQ(a.vz[i], b.vz[i]);
+    ASSERT_EQ(a.wy[i], b.wy[i]);
+  }
+}
+
+}  // namespace
+
+TEST(ObservedRun, ObservesEveryKthStepCountedBackFromTheLastWithTheSameBits) {
+  Box box;
+  const Particles start = makeDensePeriodicPacking(6, 0.97, 0.12, 0.6, 7, box);
+  Engine strided(start, box, packingConfig());
+  Engine everyStep(start, box, packingConfig());
+  Engine bare(start, box, packingConfig());
+  std::vector<std::int64_t> seen, all;
+  strided.run(23, 5, [&](const Engine& e) { seen.push_back(e.stepCount()); });
+  everyStep.run(23, [&](const Engine& e) { all.push_back(e.stepCount()); });
+  bare.run(23);
+  EXPECT_EQ(seen, (std::vector<std::int64_t>{3, 8, 13, 18, 23}));
+  EXPECT_EQ(all.size(), 23u);
+  expectSameState(strided.particles(), everyStep.particles());
+  expectSameState(strided.particles(), bare.particles());
+  // A multiple of the stride: the first observation after a whole stride.
+  seen.clear();
+  strided.run(10, 5, [&](const Engine& e) { seen.push_back(e.stepCount()); });
+  EXPECT_EQ(seen, (std::vector<std::int64_t>{28, 33}));
+}
+
+TEST(BedObserver, AveragesAFreeFallOverTheObservedStepsOnly) {
+  // Grains far apart falling from rest under g = -z: after s steps of velocity Verlet vz = -s dt exactly (up to
+  // rounding), so the sample's mean vz over the steps observed is -dt times the mean of their step numbers, and
+  // the kinetic energy per grain the mean of (s dt)^2 / 2. A fixed grain takes no part.
+  Particles p;
+  for (int k = 0; k < 4; ++k) p.add(k, 2.0 + 4.0 * k, 5.0, 10.5 + 3.0 * k, 0.5, 1.0, false);
+  p.add(4, 18.0, 5.0, 0.5, 0.5, 1.0, true);
+  Box box;
+  EngineConfig config = packingConfig();
+  config.gravity = Eigen::Vector3d(0.0, 0.0, -1.0);
+  config.dt = 1e-3;
+  Engine engine(p, box, config);
+  BedObserver observer(engine.particles(), 1.0);
+  observer.setStride(5);
+  engine.run(23, 5, [&](const Engine& e) { observer.accumulate(e); });
+  const BedSample s = observer.take();
+  const double steps[] = {3, 8, 13, 18, 23};
+  double vz = 0.0, ke = 0.0;
+  for (double k : steps) {
+    vz += -k * config.dt / 5.0;
+    ke += 0.5 * (k * config.dt) * (k * config.dt) / 5.0;
+  }
+  EXPECT_NEAR(s.vzBed, vz, 1e-12);
+  EXPECT_NEAR(s.keTranslational, ke, 1e-12);
+  EXPECT_NEAR(s.vxBed, 0.0, 1e-15);
+  // The top layer (above the surface, the 99th percentile height, minus 1 d) holds the two highest grains; the
+  // bin of the lowest (z = 10.5) holds it alone; both means are the same vz.
+  EXPECT_NEAR(s.vzTop, vz, 1e-12);
+  ASSERT_GT(s.vzLayers.size(), 10u);
+  EXPECT_NEAR(s.vzLayers[10], vz, 1e-12);
+  EXPECT_EQ(s.vzLayers[9], 0.0);
+}
+
+TEST(BedObserver, StrideKeepsTenObservationsPerCollisionAndEightPerSample) {
+  EXPECT_EQ(observerStride(50.0, 88), 5);   // the default accuracy: t_c / dt = 50, 88 steps per sample
+  EXPECT_EQ(observerStride(20.0, 35), 2);   // draft
+  EXPECT_EQ(observerStride(200.0, 352), 20);  // reference
+  EXPECT_EQ(observerStride(50.0, 16), 2);   // a short sampling interval: 8 observations in it
+  EXPECT_EQ(observerStride(12.0, 1000), 1);  // a coarse step: every step
+  EXPECT_EQ(observerStride(50.0, 1), 1);
+}
