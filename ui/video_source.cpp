@@ -43,14 +43,33 @@ FolderFacts readFolderFacts(const fs::path& dir) {
 FolderColouring::FolderColouring(const io::TrajectoryReader& trajectory, const ColouringOptions& o, const FolderFacts& folder, double frameDt)
     : m_trajectory(trajectory), m_options(o), m_mode(o.mode), m_n(trajectory.grains()),
       m_fixed(trajectory.fixed().begin(), trajectory.fixed().end()), m_values(m_n) {
-  m_trajectory.frame(0, m_x, m_v);
+  const std::size_t frames = trajectory.frames();
+  if (frames * m_n * 6 * sizeof(float) <= kCacheBytes) {
+    m_cache.resize(frames * m_n * 6);
+    m_cached.assign(frames, 0);
+  }
+  readFrame(0);
   for (std::size_t i = 0; i < m_n; ++i) m_top = std::max(m_top, static_cast<double>(m_x[3 * i + 2]) + trajectory.radius()[i]);
   if (m_mode == render::ColourMode::ModeFilter) filterMode(folder, frameDt);
   envelope(folder.modeFrequency, frameDt);
 }
 
+void FolderColouring::readFrame(std::size_t k) {
+  if (m_cache.empty() || !m_cached[k]) {
+    m_trajectory.frame(k, m_x, m_v);
+    if (m_cache.empty()) return;
+    std::copy(m_x.begin(), m_x.end(), m_cache.begin() + static_cast<std::ptrdiff_t>(6 * k * m_n));
+    std::copy(m_v.begin(), m_v.end(), m_cache.begin() + static_cast<std::ptrdiff_t>((6 * k + 3) * m_n));
+    m_cached[k] = 1;
+    return;
+  }
+  const auto from = m_cache.begin() + static_cast<std::ptrdiff_t>(6 * k * m_n);
+  m_x.assign(from, from + static_cast<std::ptrdiff_t>(3 * m_n));
+  m_v.assign(from + static_cast<std::ptrdiff_t>(3 * m_n), from + static_cast<std::ptrdiff_t>(6 * m_n));
+}
+
 void FolderColouring::load(std::size_t k) {
-  m_trajectory.frame(k, m_x, m_v);
+  readFrame(k);
   if (m_mode == render::ColourMode::ModeFilter) {
     std::copy(m_filtered.begin() + static_cast<std::ptrdiff_t>(k * m_n),
               m_filtered.begin() + static_cast<std::ptrdiff_t>((k + 1) * m_n), m_values.begin());
@@ -102,7 +121,7 @@ void FolderColouring::filterMode(const FolderFacts& folder, double frameDt) {
   m_centres = smooth;
   m_filtered.resize(frames * m_n);
   for (std::size_t k = 0; k < frames; ++k) {
-    m_trajectory.frame(k, m_x, m_v);
+    readFrame(k);
     for (std::size_t i = 0; i < m_n; ++i) m_filtered[k * m_n + i] = m_v[3 * i + 2];
   }
   std::vector<analysis::BandPassDesign> designs;

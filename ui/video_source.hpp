@@ -53,6 +53,11 @@ class FolderColouring {
  private:
   void filterMode(const FolderFacts& folder, double frameDt);
   void envelope(const std::optional<double>& modeFrequency, double frameDt);
+  // Frame k's positions and velocities into m_x and m_v: from the trajectory the first time, then from memory
+  // when every frame fits in kCacheBytes (the mode filter, the envelope and the drawing each visit every frame:
+  // one read of the file instead of up to three).
+  void readFrame(std::size_t k);
+  static constexpr std::size_t kCacheBytes = std::size_t{1} << 30;
 
   const io::TrajectoryReader& m_trajectory;
   ColouringOptions m_options;
@@ -60,6 +65,8 @@ class FolderColouring {
   std::size_t m_n;
   std::vector<std::uint8_t> m_fixed;
   std::vector<float> m_x, m_v, m_values, m_filtered;
+  std::vector<float> m_cache;          // every frame's positions then velocities (6 floats per grain), or empty
+  std::vector<std::uint8_t> m_cached;  // per frame: in m_cache
   std::vector<double> m_centres, m_percentile;
   double m_top = 1.0;
   std::ptrdiff_t m_window = 0;
