@@ -25,7 +25,7 @@ struct BedSample {
   std::vector<double> vxLayers;  // mean vx (downslope) in the same bins: the velocity profile
   // The solid fraction in the same bins: every grain's volume inside the bin (exact sphere slices, fixed
   // grains included) over the bin's volume lx ly w (NaN until the observer knows the cell's area). It and the
-  // temperature are averaged over every 8th step of the interval (the first included).
+  // temperature are averaged over every 16th step of the interval (the first included).
   std::vector<double> phiLayers;
   // The granular temperature in the same bins: the mobile grains' velocity variance about the bin's mean
   // velocity, averaged over x, y and z ((g d); 0 for bins with fewer than two grains).
@@ -71,7 +71,7 @@ class BedObserver {
   // The same for an engine's current step, with its contacts' forces on the steps that sample the stress.
   void accumulate(const Engine& engine);
   // Observations come every `steps` engine steps (Engine::run with `every`): the solid fraction, temperature and
-  // stress keep their cadence in steps (every 8th and 32nd, to the nearest observation).
+  // stress keep their cadence in steps (every 16th and 32nd, to the nearest observation).
   void setStride(std::int64_t steps);
   // The average since the last call (or construction); resets the running sums.
   BedSample take();
@@ -92,7 +92,7 @@ class BedObserver {
   // vz, n, vx, vy, vx^2, vy^2, vz^2, volume, m, m vx, m vy, m vz, m vx^2, m vy^2, m vz^2, m vx vz, then the
   // contacts' xx, yy, zz, xz.
   static constexpr std::size_t kBinFields = 20;
-  static constexpr std::size_t kProfileSteps = 8;  // steps between the solid fraction's and temperature's samples
+  static constexpr std::size_t kProfileSteps = 16;  // steps between the solid fraction's and temperature's samples
   static constexpr std::size_t kStressSteps = 32;  // steps between the stress's samples
   // The same in observations (setStride): the stress's a multiple of the profiles' (it needs their momentum sums).
   std::size_t m_profileEvery = kProfileSteps, m_stressEvery = kStressSteps;

@@ -460,15 +460,20 @@ SeriesWriter::SeriesWriter(const fs::path& path, std::size_t layers, double laye
   writeH5mdHeader(m_file->id());
   auto add = [&](const std::string& name, std::vector<std::size_t> shape, const std::string& unitText) {
     h5::Handle group = h5::requireGroup(m_file->id(), "observables/" + name);
-    Element e{h5::Appendable(group.id(), "value", H5T_NATIVE_DOUBLE, shape, 1024),
+    // Chunks of about 8-16 kB: every flush (each kFlushSeconds, for the readers that follow the run) compresses
+    // the chunks being filled again, and 1024 rows of a layered value were 300 kB each (2.5% of a run stage).
+    const std::size_t columns = shape.empty() ? 1 : shape[0];
+    const std::size_t chunkRows = std::clamp<std::size_t>(2048 / columns, 16, 1024);
+    Element e{h5::Appendable(group.id(), "value", H5T_NATIVE_DOUBLE, shape, chunkRows),
               h5::Appendable(group.id(), "step", H5T_NATIVE_INT64, {}, 1024),
-              h5::Appendable(group.id(), "time", H5T_NATIVE_DOUBLE, {}, 1024)};
+              h5::Appendable(group.id(), "time", H5T_NATIVE_DOUBLE, {}, 1024), {}};
     unit(e.value.id(), unitText);
     unit(e.time.id(), "sqrt(d/g)");
     h5::writeAttribute(e.value.id(), "averaging",
                        std::string(name.rfind("energy_", 0) == 0
                                        ? "the value at time (the energy ledger; NaN when integration.energy_audit = off)"
-                                       : "mean over the sampling interval ending at time (every step contributes)"));
+                                       : "mean over the sampling interval ending at time (of the bed observed every k-th step, "
+                                         "at least 10 per collision time: docs/protocol.md)"));
     if (copy && !old.count(name) && !old.empty()) {
       // A series written before this observable existed: NaN rows to keep the columns aligned.
       const std::size_t width = shape.empty() ? 1 : shape[0];
@@ -511,29 +516,47 @@ SeriesWriter::SeriesWriter(const fs::path& path, std::size_t layers, double laye
 }
 
 void SeriesWriter::append(std::int64_t step, double time, const core::BedSample& sample) {
-  for (const auto& s : kScalars) {
-    Element& e = m_elements.at(s.name);
-    const double v = sample.*(s.member);
-    e.value.append(&v, 1);
-    e.step.append(&step, 1);
-    e.time.append(&time, 1);
-  }
+  for (const auto& s : kScalars) m_elements.at(s.name).held.push_back(sample.*(s.member));
   for (const auto& l : kLayered) {
-    Element& layers = m_elements.at(l.name);
-    std::vector<double> row = sample.*(l.member);
-    row.resize(m_layers, 0.0);
-    layers.value.append(row.data(), 1);
-    layers.step.append(&step, 1);
-    layers.time.append(&time, 1);
+    std::vector<double>& held = m_elements.at(l.name).held;
+    const std::vector<double>& row = sample.*(l.member);
+    const std::size_t from = held.size();
+    held.resize(from + m_layers, 0.0);
+    std::copy_n(row.begin(), std::min(row.size(), m_layers), held.begin() + static_cast<std::ptrdiff_t>(from));
   }
+  m_heldSteps.push_back(step);
+  m_heldTimes.push_back(time);
   ++m_rows;
+  if (m_heldSteps.size() >= kBlockRows) writeHeld();
+}
+
+void SeriesWriter::writeHeld() {
+  const std::size_t rows = m_heldSteps.size();
+  if (rows == 0) return;
+  for (auto& [name, e] : m_elements) {
+    e.value.append(e.held.data(), rows);
+    e.step.append(m_heldSteps.data(), rows);
+    e.time.append(m_heldTimes.data(), rows);
+    e.held.clear();
+  }
+  m_heldSteps.clear();
+  m_heldTimes.clear();
 }
 
 void SeriesWriter::flush() {
+  writeHeld();
   for (auto& [name, e] : m_elements) {
     e.value.flush();
     e.step.flush();
     e.time.flush();
+  }
+}
+
+SeriesWriter::~SeriesWriter() {
+  try {
+    writeHeld();
+  } catch (const std::exception&) {
+    // flush() reports it; a writer dropped unflushed (an exception already on its way) loses its held rows.
   }
 }
 

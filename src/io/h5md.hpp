@@ -61,16 +61,28 @@ class SeriesWriter {
  public:
   SeriesWriter(const std::filesystem::path& path, std::size_t layers, double layerWidth, bool resume,
                std::size_t keepRows);
+  // Writes the rows still held (an error there is lost: flush() first, as the runner does before every
+  // checkpoint and at the end).
+  ~SeriesWriter();
+  SeriesWriter(const SeriesWriter&) = delete;
+  SeriesWriter& operator=(const SeriesWriter&) = delete;
+  // Rows are held in memory and written kBlockRows at a time (one HDF5 write per dataset instead of one per
+  // dataset and row: a run stage appends a row every ~90 steps) and at every flush().
   void append(std::int64_t step, double time, const core::BedSample& sample);
   void flush();
-  std::size_t rows() const { return m_rows; }
+  std::size_t rows() const { return m_rows; }  // the rows appended, held ones included
 
  private:
   struct Element {
     h5::Appendable value, step, time;
+    std::vector<double> held;  // the values of the rows not yet written
   };
+  void writeHeld();
+  static constexpr std::size_t kBlockRows = 64;
   std::unique_ptr<h5::File> m_file;
   std::map<std::string, Element> m_elements;
+  std::vector<std::int64_t> m_heldSteps;
+  std::vector<double> m_heldTimes;
   std::size_t m_layers = 0;
   std::size_t m_rows = 0;
 };
