@@ -164,8 +164,8 @@ void BedObserver::sumChunk(const Particles& p, std::size_t c, bool profiles) {
   out[6] = m; out[7] = sumVx; out[8] = count;
 }
 
-// The profiles' fields of chunk c (every m_profileEvery-th observation): each grain's volume in the bins it spans, and the
-// mobile grains' velocity moments and momenta in their own bin (kept by sumChunk).
+// The profiles' fields of chunk c (every m_profileEvery-th observation): each grain's volume in the bins it
+// spans, and the mobile grains' velocity moments and momenta in their own bin (kept by sumChunk).
 void BedObserver::sumProfiles(const Particles& p, std::size_t c) {
   const std::size_t n = p.size();
   const double invWidth = 1.0 / m_width;
