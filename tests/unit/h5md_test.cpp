@@ -358,3 +358,33 @@ TEST(H5md, StressProfileSharesEachContactAlongItsSegmentAndAddsTheMomentumFlux) 
   unknown.accumulate(p, 1, &contacts);
   EXPECT_TRUE(std::isnan(unknown.take().stressZzLayers[1]));
 }
+
+TEST(H5md, SeriesRowsHeldInBlocksAreAllWrittenInOrder) {
+  // The writer holds rows in memory and writes them 64 at a time, at flush() and when it closes: a run of 70
+  // rows, a flush, 3 more rows and the close leave the 73 rows in order, each with its step and time.
+  const auto dir = std::filesystem::temp_directory_path() / ("booming-held-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  booming::core::BedSample s;
+  s.vzLayers.assign(3, 0.0);
+  s.vxLayers.assign(3, 0.0);
+  {
+    booming::io::SeriesWriter writer(dir / "series.h5", 3, 1.0, false, 0);
+    for (int k = 0; k < 73; ++k) {
+      s.vzBed = k;
+      s.vzLayers[1] = -k;
+      writer.append(k, 0.5 * k, s);
+      EXPECT_EQ(writer.rows(), static_cast<std::size_t>(k + 1));
+      if (k == 69) writer.flush();
+    }
+  }
+  const booming::io::SeriesColumn vz = booming::io::readSeries(dir / "series.h5", "vz_bed");
+  const booming::io::SeriesColumn layers = booming::io::readSeries(dir / "series.h5", "vz_layers");
+  ASSERT_EQ(vz.value.size(), 73u);
+  ASSERT_EQ(layers.value.size(), 73u * 3u);
+  for (std::size_t k = 0; k < 73; ++k) {
+    EXPECT_EQ(vz.value[k], static_cast<double>(k));
+    EXPECT_EQ(vz.time[k], 0.5 * static_cast<double>(k));
+    EXPECT_EQ(layers.value[3 * k + 1], -static_cast<double>(k));
+  }
+  std::filesystem::remove_all(dir);
+}
