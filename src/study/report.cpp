@@ -185,6 +185,9 @@ Statement oscillationStatement(const Plan& plan, FlowsAt& flowsAt) {
       s.values.push_back({fmt::format("prominence_repose{:+g}", offset), m.mode()->prominence});
       s.values.push_back({fmt::format("coherence_repose{:+g}", offset), m.mode()->coherence});
       s.values.push_back({fmt::format("detected_repose{:+g}", offset), m.detection.detected ? 1.0 : 0.0});
+      // A flow recorded at the cap while still accelerating (undecided) is no steady flow: the answer says so.
+      s.values.push_back({fmt::format("steady_repose{:+g}", offset),
+                          m.point && m.point->state == FlowState::Steady ? 1.0 : 0.0});
     } else {
       all = false;
     }
@@ -627,17 +630,27 @@ std::string whatWeKnow(const Plan& plan, const Report& rep) {
                                          "distances are still running; the question stays open until they are done.",
                                          seen);
   } else if (osc->verdict == Verdict::NotDetected) {
-    std::string seen, unseen;
+    std::string seen, unseen, unsteady;
     for (const auto& [k, v] : osc->values) {
       if (k.rfind("detected_repose", 0) != 0) continue;
-      std::string& list = v > 0.5 ? seen : unseen;
-      list += fmt::format("{}repose {} deg", list.empty() ? "" : ", ", k.substr(15));
+      const std::string offset = k.substr(15);
+      const bool steady = value(osc, "steady_repose" + offset) > 0.5;
+      std::string& list = v > 0.5 ? seen : steady ? unseen : unsteady;
+      list += fmt::format("{}repose {} deg", list.empty() ? "" : ", ", offset);
     }
+    if (!seen.empty() && unseen.empty() && !unsteady.empty()) {
+      answer = fmt::format("A steady flow at the paper's stiffness rings with a detected mode at {}; at {} the flow did not become "
+                           "steady within the cap (it was still accelerating when recorded) and its record shows no mode "
+                           "(`oscillation` above): the ringing is seen in the slow steady flow just above repose, not in the "
+                           "faster flow above it, which the paper's claim (19.5-20 degrees, repose 19.1) includes.",
+                           seen, unsteady);
+    }
+    unseen += (unseen.empty() || unsteady.empty() ? "" : ", ") + unsteady;
     const std::string atRest = !rest || rest->verdict == Verdict::NotRun ? ""
                                : rest->verdict == Verdict::NotDetected
                                    ? " Not every bed brought to rest rang with a detected mode either (`rest`)."
                                    : " Beds brought to rest do ring in their lowest vertical mode (`rest`): the mode exists; the flow does not sustain it.";
-    answer = seen.empty()
+    if (answer.empty()) answer = seen.empty()
                  ? fmt::format("Steady flows at the paper's stiffness near their own angle of repose ({}) show no detected mode (`oscillation` "
                                "above): by the rule stated there, these flowing beds do not ring by themselves, so these simulations do "
                                "not support the vibrations of a flowing bed as the source of the booming.{}",

@@ -150,7 +150,10 @@ int shipSteadyStates(const Plan& plan, const Survey& sv, const fs::path& root, c
   fs::create_directories(folder);
   for (const PointStatus& p : sv.points) {
     // The flows at the paper's stiffness (the stiffest kn) on the main bed, once settled: their record starts there.
+    // Only steady ones: a flow that reached the cap undecided (still accelerating) is settled and recorded by the
+    // full study, but it is no steady state for --quick to start from.
     if (p.spec.kind != PointKind::Flow || !p.settled || p.spec.bed.name != plan.main.name || p.spec.kn != plan.kn.back()) continue;
+    if (p.state != FlowState::Steady) continue;
     ShippedState s;
     s.spec = p.spec;
     s.file = fileFor(p.spec.name);
