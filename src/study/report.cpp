@@ -638,26 +638,27 @@ std::string whatWeKnow(const Plan& plan, const Report& rep) {
       std::string& list = v > 0.5 ? seen : steady ? unseen : unsteady;
       list += fmt::format("{}repose {} deg", list.empty() ? "" : ", ", offset);
     }
-    if (!seen.empty() && unseen.empty() && !unsteady.empty()) {
+    const std::string atRest = !rest || rest->verdict == Verdict::NotRun ? ""
+                               : rest->verdict == Verdict::NotDetected
+                                   ? " Not every bed brought to rest rang with a detected mode either (`rest`)."
+                                   : " Beds brought to rest do ring in their lowest vertical mode (`rest`): the mode exists; the flow does not sustain it.";
+    const std::string missed = unseen + (unseen.empty() || unsteady.empty() ? "" : ", ") + unsteady;
+    if (!seen.empty() && unseen.empty()) {
       answer = fmt::format("A steady flow at the paper's stiffness rings with a detected mode at {}; at {} the flow did not become "
                            "steady within the cap (it was still accelerating when recorded) and its record shows no mode "
                            "(`oscillation` above): the ringing is seen in the slow steady flow just above repose, not in the "
                            "faster flow above it, which the paper's claim (19.5-20 degrees, repose 19.1) includes.",
                            seen, unsteady);
+    } else if (seen.empty()) {
+      answer = fmt::format("Steady flows at the paper's stiffness near their own angle of repose ({}) show no detected mode (`oscillation` "
+                           "above): by the rule stated there, these flowing beds do not ring by themselves, so these simulations do "
+                           "not support the vibrations of a flowing bed as the source of the booming.{}",
+                           missed, atRest);
+    } else {
+      answer = fmt::format("A steady flow at the paper's stiffness rings with a detected mode at {} but not at {} (`oscillation` "
+                           "above): the oscillation is not a robust property of flows near repose, as the paper's claim needs.{}",
+                           seen, missed, atRest);
     }
-    unseen += (unseen.empty() || unsteady.empty() ? "" : ", ") + unsteady;
-    const std::string atRest = !rest || rest->verdict == Verdict::NotRun ? ""
-                               : rest->verdict == Verdict::NotDetected
-                                   ? " Not every bed brought to rest rang with a detected mode either (`rest`)."
-                                   : " Beds brought to rest do ring in their lowest vertical mode (`rest`): the mode exists; the flow does not sustain it.";
-    if (answer.empty()) answer = seen.empty()
-                 ? fmt::format("Steady flows at the paper's stiffness near their own angle of repose ({}) show no detected mode (`oscillation` "
-                               "above): by the rule stated there, these flowing beds do not ring by themselves, so these simulations do "
-                               "not support the vibrations of a flowing bed as the source of the booming.{}",
-                               unseen, atRest)
-                 : fmt::format("A steady flow at the paper's stiffness rings with a detected mode at {} but not at {} (`oscillation` "
-                               "above): the oscillation is not a robust property of flows near repose, as the paper's claim needs.{}",
-                               seen, unseen, atRest);
   } else {
     const double hz = value(dunes, "f_hz"), hzErr = value(dunes, "f_hz_error"), softer = value(dunes, "softening_for_90hz");
     answer = fmt::format("Steady flows at the paper's stiffness near their own angle of repose ring in their lowest vertical mode "
