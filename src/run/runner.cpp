@@ -164,11 +164,19 @@ struct Runner::Impl {
   }
 
   // A refusal during the run, with what is left and how to go on.
+  // A removed folder is named as such whichever write found it gone (the check between steps, or a checkpoint's
+  // rename caught in the middle).
   io::SystemError inContext(const io::SystemError& e) const {
     std::string left;
     if (!fs::exists(out)) {
-      left = fmt::format("{} is gone, and its files with it: run the scene again", folderName());
-    } else if (savedTime >= 0.0 && fs::exists(out / "state.h5")) {
+      const std::string removed = fmt::format("the output folder {} was removed while the run wrote into it", folderName());
+      const std::string what = e.what();
+      const std::string cause = what.find(removed) != std::string::npos ? what : removed + " (" + what + ")";
+      return io::SystemError(e.path, e.code, e.doing,
+                             fmt::format("the run in {} stopped: {}. Its files are gone with it: run the scene again",
+                                         folderName(), cause));
+    }
+    if (savedTime >= 0.0 && fs::exists(out / "state.h5")) {
       left = fmt::format("The files written so far are left as they were, and readable: {}/state.h5 holds the checkpoint "
                          "at t = {:.4g} sqrt(d/g) ({} stage){}. Once that is cured (free space, or move {} to a disk with "
                          "room), continue with: booming run --resume {} (the folder where it is then)",
