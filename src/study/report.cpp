@@ -588,17 +588,12 @@ std::string shippedTable(const Plan& plan, const Survey& sv) {
   return rows;
 }
 
-// The closing section: which claims hold, which do not, which could not be tested and why, and what that means
-// for the question. Every word follows from the verdicts and the values of the statements.
-std::string whatWeKnow(const Plan& plan, const Report& rep) {
+}  // namespace
+
+std::string closingAnswer(const Report& rep) {
   std::vector<const Statement*> all;
   for (const auto& s : rep.statements) all.push_back(&s);
   for (const auto& s : rep.beyond) all.push_back(&s);
-  std::map<Verdict, std::string> lists;
-  for (const Statement* s : all) lists[s->verdict] += fmt::format("- {} (`{}`): {}\n", briefOf(s->id), s->id, s->measured);
-  const auto section = [&](Verdict v, const char* title) {
-    return lists.count(v) ? fmt::format("**{}**\n\n{}\n", title, lists.at(v)) : fmt::format("**{}**: none.\n\n", title);
-  };
   const auto find = [&](const std::string& id) -> const Statement* {
     for (const Statement* s : all) {
       if (s->id == id) return s;
@@ -643,7 +638,7 @@ std::string whatWeKnow(const Plan& plan, const Report& rep) {
                                    ? " Not every bed brought to rest rang with a detected mode either (`rest`)."
                                    : " Beds brought to rest do ring in their lowest vertical mode (`rest`): the mode exists; the flow does not sustain it.";
     const std::string missed = unseen + (unseen.empty() || unsteady.empty() ? "" : ", ") + unsteady;
-    if (!seen.empty() && unseen.empty()) {
+    if (!seen.empty() && unseen.empty() && !unsteady.empty()) {
       answer = fmt::format("A steady flow at the paper's stiffness rings with a detected mode at {}; at {} the flow did not become "
                            "steady within the cap (it was still accelerating when recorded) and its record shows no mode "
                            "(`oscillation` above): the ringing is seen in the slow steady flow just above repose, not in the "
@@ -679,12 +674,27 @@ std::string whatWeKnow(const Plan& plan, const Report& rep) {
               "booming frequency: they can be its sound only if the grains' contacts are much softer than Hertz's (a soft surface "
               "layer), as the paper concludes.";
   }
+  return answer;
+}
+
+namespace {
+
+// The closing section: which claims hold, which do not, which could not be tested and why, and what that means
+// for the question. Every word follows from the verdicts and the values of the statements.
+std::string whatWeKnow(const Plan& plan, const Report& rep) {
+  std::map<Verdict, std::string> lists;
+  for (const auto* list : {&rep.statements, &rep.beyond}) {
+    for (const Statement& s : *list) lists[s.verdict] += fmt::format("- {} (`{}`): {}\n", briefOf(s.id), s.id, s.measured);
+  }
+  const auto section = [&](Verdict v, const char* title) {
+    return lists.count(v) ? fmt::format("**{}**\n\n{}\n", title, lists.at(v)) : fmt::format("**{}**: none.\n\n", title);
+  };
   return fmt::format("## What the paper says, and what we now know{}\n\n{}{}{}{}**The question**: can the vibrations of a flowing "
                      "sand bed be the sound of booming dunes? {}\n",
                      plan.name == "quick" ? " (from a quick run)" : "", section(Verdict::Agrees, "Holds"),
                      section(Verdict::Disagrees, "Does not hold"),
                      section(Verdict::NotDetected, "Not detected (the statement rests on a mode our rule did not detect)"),
-                     section(Verdict::NotRun, "Not tested yet"), answer);
+                     section(Verdict::NotRun, "Not tested yet"), closingAnswer(rep));
 }
 
 std::string markdownOf(const Plan& plan, const Survey& sv, const Report& rep) {

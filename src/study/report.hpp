@@ -34,6 +34,10 @@ struct Report {
 
 // `diameter` (m) for the physical Hz; `wallSeconds` the study's wall time so far (this and earlier sessions).
 Report makeReport(const Plan& plan, const Survey& survey, double diameter);
+// The closing answer to the question "can the vibrations of a flowing sand bed be the sound of booming dunes?",
+// in words that follow from the statements' verdicts and values alone (the `oscillation` statement's detections
+// and steadiness per distance above repose, `rest`, `dunes`, `hertz_glass`).
+std::string closingAnswer(const Report& report);
 // Writes report.md and report.json into root (atomically).
 void writeReport(const Report& report, const std::filesystem::path& root);
 

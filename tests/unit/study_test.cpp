@@ -1,6 +1,7 @@
 // The study's rules: when a flow counts as stopped, steady or undecided; how the angle of repose is
 // bracketed; what counts as a detected mode (on synthetic spectra: a coherent tone in noise, noise alone,
-// a tone in a record too short to resolve it); and how exponents get their verdicts.
+// a tone in a record too short to resolve it); how exponents get their verdicts; and how the closing answer
+// follows from the statements.
 
 #include <numbers>
 #include <gtest/gtest.h>
@@ -12,6 +13,7 @@
 #include "analysis/spectrum.hpp"
 #include "study/criteria.hpp"
 #include "study/detection.hpp"
+#include "study/report.hpp"
 #include "study/repose.hpp"
 
 namespace booming::study {
@@ -218,6 +220,84 @@ TEST(Verdicts, ExponentsNeedThreeDetectedPointsAndAgreeWithinTheirErrors) {
   p.exponentError = 0.03;
   EXPECT_EQ(exponentVerdict(p, 0.5), Verdict::Disagrees);    // 0.30 > 0.06 + 0.05
   EXPECT_EQ(toString(Verdict::NotDetected), "not detected");
+}
+
+// The `oscillation` statement as the report makes it: per distance above repose, whether a mode was detected
+// and whether the flow was steady when recorded.
+Statement oscillation(Verdict verdict, std::vector<std::pair<std::string, double>> values) {
+  Statement s;
+  s.id = "oscillation";
+  s.verdict = verdict;
+  s.values = std::move(values);
+  return s;
+}
+
+Statement statement(const std::string& id, Verdict verdict, std::vector<std::pair<std::string, double>> values = {}) {
+  Statement s;
+  s.id = id;
+  s.verdict = verdict;
+  s.values = std::move(values);
+  return s;
+}
+
+bool says(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+TEST(ClosingAnswer, WhileTheFlowsRunTheQuestionStaysOpenAndNamesWhatRangSoFar) {
+  Report rep;
+  rep.statements = {oscillation(Verdict::NotRun, {{"detected_repose+0.4", 1.0}, {"steady_repose+0.4", 1.0}})};
+  const std::string a = closingAnswer(rep);
+  EXPECT_TRUE(says(a, "is not complete")) << a;
+  EXPECT_TRUE(says(a, "detected mode at repose +0.4 deg")) << a;
+  EXPECT_TRUE(says(a, "stays open")) << a;
+  rep.statements = {oscillation(Verdict::NotRun, {})};
+  EXPECT_TRUE(says(closingAnswer(rep), "its points are still running")) << closingAnswer(rep);
+}
+
+TEST(ClosingAnswer, AModeOnlyInTheSlowSteadyFlowAndAnUnsteadyFasterFlowIsSaidSo) {
+  Report rep;
+  rep.statements = {oscillation(Verdict::NotDetected, {{"detected_repose+0.4", 1.0}, {"steady_repose+0.4", 1.0},
+                                                       {"detected_repose+0.9", 0.0}, {"steady_repose+0.9", 0.0}})};
+  const std::string a = closingAnswer(rep);
+  EXPECT_TRUE(says(a, "rings with a detected mode at repose +0.4 deg; at repose +0.9 deg the flow did not become steady")) << a;
+  EXPECT_TRUE(says(a, "not in the faster flow above it")) << a;
+  EXPECT_FALSE(says(a, "Hz")) << a;  // nothing is carried to a dune from a statement that was not detected
+}
+
+TEST(ClosingAnswer, SteadyFlowsWithoutAModeDoNotSupportTheClaimAndTheBedAtRestIsNamed) {
+  Report rep;
+  rep.statements = {oscillation(Verdict::NotDetected, {{"detected_repose+0.4", 0.0}, {"steady_repose+0.4", 1.0},
+                                                       {"detected_repose+0.9", 0.0}, {"steady_repose+0.9", 1.0}}),
+                    statement("rest", Verdict::Agrees)};
+  const std::string a = closingAnswer(rep);
+  EXPECT_TRUE(says(a, "near their own angle of repose (repose +0.4 deg, repose +0.9 deg) show no detected mode")) << a;
+  EXPECT_TRUE(says(a, "do not support")) << a;
+  EXPECT_TRUE(says(a, "Beds brought to rest do ring")) << a;
+  rep.statements[1].verdict = Verdict::NotDetected;
+  EXPECT_TRUE(says(closingAnswer(rep), "Not every bed brought to rest rang")) << closingAnswer(rep);
+  rep.statements.pop_back();
+  EXPECT_FALSE(says(closingAnswer(rep), "brought to rest")) << closingAnswer(rep);
+}
+
+TEST(ClosingAnswer, AModeAtOneSteadyDistanceOnlyIsNotRobust) {
+  Report rep;
+  rep.statements = {oscillation(Verdict::NotDetected, {{"detected_repose+0.4", 1.0}, {"steady_repose+0.4", 1.0},
+                                                       {"detected_repose+0.9", 0.0}, {"steady_repose+0.9", 1.0}})};
+  const std::string a = closingAnswer(rep);
+  EXPECT_TRUE(says(a, "at repose +0.4 deg but not at repose +0.9 deg")) << a;
+  EXPECT_TRUE(says(a, "not a robust property")) << a;
+}
+
+TEST(ClosingAnswer, ADetectedOscillationIsCarriedToADuneFromTheMeasuredValues) {
+  Report rep;
+  rep.statements = {oscillation(Verdict::Agrees, {{"detected_repose+0.4", 1.0}, {"detected_repose+0.9", 1.0}}),
+                    statement("dunes", Verdict::Agrees, {{"f_hz", 450.0}, {"f_hz_error", 40.0}, {"softening_for_90hz", 25.0}})};
+  rep.beyond = {statement("hertz_glass", Verdict::Agrees, {{"f_hz", 470.0}})};
+  const std::string a = closingAnswer(rep);
+  EXPECT_TRUE(says(a, "450 +- 40 Hz, 5.0 times the ~90 Hz")) << a;
+  EXPECT_TRUE(says(a, "contacts 25 times softer")) << a;
+  EXPECT_TRUE(says(a, "real glass at H/d = 500 rings near 470 Hz")) << a;
+  rep.statements[1].values = {{"f_hz", std::nan("")}};
+  EXPECT_TRUE(says(closingAnswer(rep), "Too few detected flows")) << closingAnswer(rep);
 }
 
 }  // namespace
