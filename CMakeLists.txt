@@ -23,6 +23,17 @@ set(BOOMING_SANITIZE "" CACHE STRING "Sanitizers for a checking build, e.g. addr
 # CI builds with warnings as errors (scripts/test), so a new warning fails there rather than piling up.
 option(BOOMING_WERROR "Treat compiler warnings as errors" OFF)
 
+# Unity builds: the libraries and the program outside the engine core and the renderer compile as a few
+# translation units each, so that the headers they share (CLI11, nlohmann-json, toml++, fmt) are parsed and
+# their inline code generated once per unit instead of once per file: the program builds in 40% of the CPU
+# time (docs/build.md). The engine core and the renderer, whose speed is measured, build file by file as before.
+option(BOOMING_UNITY_BUILD "Build the libraries outside the engine core and the renderer as unity builds" ON)
+function(booming_unity)
+  if(BOOMING_UNITY_BUILD)
+    set_target_properties(${ARGN} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
+endfunction()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 find_package(ZLIB REQUIRED)

@@ -113,6 +113,7 @@ target_link_libraries(booming_sound PRIVATE PkgConfig::SOUND_LIBAV booming_av bo
 add_library(booming_sound_clips sound/clips.cpp)
 target_link_libraries(booming_sound_clips PUBLIC booming_sound booming_study booming_analysis booming_io
                       PRIVATE fmt::fmt booming_options)
+booming_unity(booming_io booming_scene booming_run booming_analysis booming_study booming_sound)
 
 if(BOOMING_BUILD_APP)
   find_package(CLI11 REQUIRED)
@@ -144,4 +145,5 @@ if(BOOMING_BUILD_APP)
   endif()
   target_link_libraries(booming PRIVATE nlohmann_json::nlohmann_json booming_study booming_sound booming_sound_clips booming_analysis booming_run booming_core booming_io CLI11::CLI11 fmt::fmt booming_options)
   set_target_properties(booming PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  booming_unity(booming)
 endif()

@@ -51,3 +51,4 @@ target_include_directories(booming_explore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..
 # prefix, or the source tree's assets/ from the build tree).
 target_link_libraries(booming_explore PUBLIC booming_ui booming_run PkgConfig::SDL2 tomlplusplus::tomlplusplus
                       PRIVATE booming_sound PkgConfig::HTTPLIB nlohmann_json::nlohmann_json fmt::fmt booming_options)
+booming_unity(booming_ui booming_explore)

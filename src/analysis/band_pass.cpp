@@ -7,10 +7,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/units.hpp"
+
 namespace booming::analysis {
 
 namespace {
-constexpr double kPi = std::numbers::pi;
+using core::kPi;
 }
 
 BandPassDesign designBandPass(double centre, double bandwidth, double sampleRate) {

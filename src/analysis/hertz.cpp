@@ -3,10 +3,12 @@
 #include <numbers>
 #include <cmath>
 
+#include "core/units.hpp"
+
 namespace booming::analysis {
 
 namespace {
-constexpr double kPi = std::numbers::pi;
+using core::kPi;
 }
 
 double hertzK(const Material& m, HertzContact contact) {

@@ -10,11 +10,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/units.hpp"
+
 namespace booming::analysis {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using core::kPi;
 
 // One FFTW real-to-complex plan and its buffers; FFTW's planner is not thread-safe, so plans are made
 // by the caller's thread only.

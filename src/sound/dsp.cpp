@@ -9,8 +9,6 @@ namespace booming::sound {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 double sampleRate(int rate) {
   if (rate <= 0) throw std::invalid_argument("the sample rate must be positive");
   return static_cast<double>(rate);

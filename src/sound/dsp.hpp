@@ -4,11 +4,13 @@
 // at -70 LUFS and the relative gate 10 LU below), to which a clip is normalised (EBU R128's -23 LUFS
 // unless told otherwise) instead of to its peak.
 
+#include <numbers>
 #include <optional>
 #include <vector>
 
 namespace booming::sound {
 
+inline constexpr double kPi = std::numbers::pi;
 inline constexpr int kSampleRate = 48000;    // Hz, every clip
 inline constexpr double kTargetLoudness = -23.0;  // LUFS: EBU R128's programme loudness
 inline constexpr double kPeakCeiling = 0.891;     // -1 dBFS sample peak, EBU R128's ceiling

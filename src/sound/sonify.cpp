@@ -12,12 +12,11 @@ extern "C" {
 #include <cmath>
 
 #include "av_error.hpp"
+#include "sound/dsp.hpp"
 
 namespace booming::sound {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 void check(int code, const std::string& what) {
   if (code < 0) throw SoundError(av::failure(code, what));

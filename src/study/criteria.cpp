@@ -5,10 +5,6 @@
 
 namespace booming::study {
 
-namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-}
-
 std::string toString(FlowState s) {
   switch (s) {
     case FlowState::Running: return "running";

@@ -3,10 +3,14 @@
 // once and applied to the windows (segments) of an equilibrating flow. Pure functions of data: unit-tested.
 // Units: speeds in sqrt(g d), times in sqrt(d/g).
 
+#include <limits>
 #include <string>
 #include <vector>
 
 namespace booming::study {
+
+// An unmeasured number in the study's data.
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // One window (segment) of a flow: what the study keeps of it (window.json in its folder).
 struct Window {

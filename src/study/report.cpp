@@ -22,8 +22,6 @@ using nlohmann::json;
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
 // A point's record and whether its mode was detected.
 struct Measured {
   const PointStatus* point = nullptr;

@@ -21,7 +21,6 @@ using nlohmann::json;
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr const char* kManifest = "steady.json";
 
 using detail::number;

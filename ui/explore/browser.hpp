@@ -17,7 +17,7 @@ class Browser final : public Backend {
   Browser(FrameServer& server, int width, int height) : m_server(server), m_jpeg(width, height) {}
   bool pump(Explorer&) override { return true; }  // the server's threads queue the input as it comes
   void present(const std::vector<std::uint8_t>& rgba) override;
-  void publishState(const std::string& json) override { m_server.publishState(json); }
+  void publishState(const std::string& state) override { m_server.publishState(state); }
   void offerSound(const std::vector<std::uint8_t>& wav) override { m_server.publishSound(wav); }
 
  private:

@@ -169,9 +169,9 @@ void FrameServer::publishFrame(std::vector<std::uint8_t> jpeg) {
   m_newFrame.notify_all();
 }
 
-void FrameServer::publishState(std::string json) {
+void FrameServer::publishState(std::string state) {
   const std::lock_guard lock(m_mutex);
-  m_state = std::move(json);
+  m_state = std::move(state);
 }
 
 void FrameServer::publishSound(std::vector<std::uint8_t> wav) {

@@ -33,7 +33,7 @@ class FrameServer {
   // Whether a page asked for a frame within the last two seconds (frames are encoded only then).
   bool watched() const;
   void publishFrame(std::vector<std::uint8_t> jpeg);
-  void publishState(std::string json);
+  void publishState(std::string state);
   void publishSound(std::vector<std::uint8_t> wav);
   std::uint64_t framesServed() const;
 

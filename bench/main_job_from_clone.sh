@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# The main job from a fresh clone (issue 19's fourth goal: <= 4 minutes on 2 cores, the build included): the
+# repository's committed tree cloned into a temporary folder, configured and built as `scripts/run` builds it
+# (Release, the `booming` target only, no compiler cache), then the job's commands as `scripts/run` runs them,
+# each timed. The packages are taken as installed (scripts/setup is not timed). Run it alone: the study paused or
+# stopped, nothing else building.
+#   bench/main_job_from_clone.sh [UNITY]    UNITY: ON (default, as shipped) or OFF (file by file, for the A/B)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+unity=${1:-ON}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+git clone -q "$root" "$work/booming"
+cd "$work/booming"
+export CCACHE_DISABLE=1
+now() { date +%s.%N; }
+since() { echo "$(now) - $1" | bc; }
+lines=()
+timed() {  # timed LABEL COMMAND...: runs it, its output to a log, its wall time kept
+  local label=$1 start
+  shift
+  start=$(now)
+  "$@" > "$work/$label.log" 2>&1 || { echo "failed: $label (see below)" >&2; tail -n 20 "$work/$label.log" >&2; exit 1; }
+  lines+=("$(printf '%-34s %7.1f s' "$label" "$(since "$start")")")
+}
+total=$(now)
+timed "configure" cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DBOOMING_UNITY_BUILD="$unity"
+timed "build (booming, $(nproc) jobs)" cmake --build build -j "$(nproc)" --target booming
+b=build/booming
+timed "run teaching-demo" $b run teaching-demo --force
+timed "analyse" $b analyse recordings/teaching-demo --force
+timed "render video.mp4 (--audio)" $b render recordings/teaching-demo --audio --force
+timed "render video-mode.mp4" $b render recordings/teaching-demo --color mode -o recordings/teaching-demo/video-mode.mp4 --force
+timed "sonify (3 clips)" bash -c "$b sonify recordings/teaching-demo --diameter 200e-6 --duration 3 --force &&
+  $b sonify recordings/teaching-demo --mode extrapolate -o recordings/teaching-demo/sound-hertz.wav --force &&
+  $b sonify recordings/teaching-demo --mode extrapolate --softer 20 -o recordings/teaching-demo/sound-softer20.wav --force"
+echo "main job from a fresh clone of $(git -C "$root" rev-parse --short HEAD), unity build $unity, $(date -u +%F)"
+printf '%s\n' "${lines[@]}"
+printf '%-34s %7.1f s (goal 240 s)\n' "total" "$(since "$total")"
