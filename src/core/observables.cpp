@@ -37,6 +37,16 @@ void BedObserver::resetSums() {
   m_sum.temperatureLayers.assign(m_bins, 0.0);
   for (auto* v : {&m_sum.stressXxLayers, &m_sum.stressYyLayers, &m_sum.stressZzLayers, &m_sum.stressXzLayers}) v->assign(m_bins, 0.0);
   m_bin.assign(kBinFields * m_bins, 0.0);
+  // Each chunk keeps its own bins (2 x kBinFields doubles per bin, whatever its grains): chunks of at least
+  // kGrainsPerBin grains per bin keep that scratch below 20 bytes a grain however tall the bed (a 580-layer bed of
+  // 128,000 grains in chunks of 2048 kept 12 MB of it, 94 bytes a grain, growing as N^2), and its clearing and
+  // reduction below a tenth of the grains' own work. Beds up to 128 bins keep chunks of kMinChunk.
+  m_chunk = std::max(kMinChunk, kGrainsPerBin * m_bins);
+}
+
+std::size_t BedObserver::scratchBytes() const {
+  return m_partial.capacity() * sizeof(double) + m_partialBins.capacity() * sizeof(double) +
+         m_rowScratch.capacity() * sizeof(double) + m_binOf.capacity() * sizeof(std::int32_t);
 }
 
 BedObserver::BedObserver(std::size_t layers, double layerWidth, double surface)
@@ -93,7 +103,7 @@ void BedObserver::addContactStress(const std::vector<ContactForce>& contacts, co
   }
 }
 
-// Chunk c's sums (grains [c kChunk, (c + 1) kChunk)): the bed's totals into m_partial, the bins' into
+// Chunk c's sums (grains [c m_chunk, (c + 1) m_chunk)): the bed's totals into m_partial, the bins' into
 // m_partialBins (the profiles' fields only when `profiles`). Every step pays for the totals and the three
 // per-step bins (vz, n, vx), so they take one vectorised pass over the chunk (a mobile weight instead of a
 // branch, each grain's bin kept) and a scatter into two interleaved copies of those bins (neighbouring grains
@@ -102,7 +112,7 @@ void BedObserver::sumChunk(const Particles& p, std::size_t c, bool profiles) {
   const std::size_t n = p.size();
   const double invWidth = 1.0 / m_width;
   const std::size_t bins = m_bins;
-  const std::size_t begin = c * kChunk, end = std::min(n, (c + 1) * kChunk);
+  const std::size_t begin = c * m_chunk, end = std::min(n, (c + 1) * m_chunk);
   const double* __restrict vx = p.vx.data();
   const double* __restrict vy = p.vy.data();
   const double* __restrict vz = p.vz.data();
@@ -170,7 +180,7 @@ void BedObserver::sumProfiles(const Particles& p, std::size_t c) {
   const std::size_t n = p.size();
   const double invWidth = 1.0 / m_width;
   const std::size_t bins = m_bins;
-  const std::size_t begin = c * kChunk, end = std::min(n, (c + 1) * kChunk);
+  const std::size_t begin = c * m_chunk, end = std::min(n, (c + 1) * m_chunk);
   double* bin = m_partialBins.data() + c * kBinFields * bins;
   // The mobile grains' twelve moments in their bin's three rows of four (fields 3-6, 8-11, 12-15), one vector
   // addition each.
@@ -245,14 +255,14 @@ void BedObserver::accumulate(const Particles& p, int threads, const std::vector<
   // Sums over fixed chunks of grains (in parallel), then over the chunks in order: the same rounding
   // whatever the thread count.
   const std::size_t n = p.size();
-  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  const std::size_t chunks = (n + m_chunk - 1) / m_chunk;
   m_partial.assign(chunks * kFields, 0.0);
   // Between profile samples only the first three fields (vz, n, vx) are summed: only they are cleared and reduced.
   const bool profiles = m_steps % m_profileEvery == 0;
   const bool stress = m_steps % m_stressEvery == 0;
   const std::size_t fields = profiles ? kBinFields : 3;
   m_partialBins.resize(chunks * kBinFields * m_bins);
-  m_binOf.resize(chunks * kChunk);
+  m_binOf.resize(chunks * m_chunk);
   m_rowScratch.resize(chunks * kRowDoubles * m_bins);
   for (std::size_t c = 0; c < chunks; ++c) {
     std::fill_n(m_partialBins.begin() + static_cast<std::ptrdiff_t>(c * kBinFields * m_bins), fields * m_bins, 0.0);

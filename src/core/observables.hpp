@@ -79,6 +79,9 @@ class BedObserver {
   std::size_t layers() const { return m_bins; }
   double layerWidth() const { return m_width; }
   double surface() const { return m_surface; }
+  // The per-chunk scratch the sums hold (bytes): below 40 a grain for any bed (chunks of at least 16 grains per
+  // bin), once the first observation has sized it.
+  std::size_t scratchBytes() const;
 
  private:
   double m_width;
@@ -107,7 +110,9 @@ class BedObserver {
   std::vector<std::int32_t> m_binOf;  // each grain's bin on this step (scratch)
   std::vector<ContactForce> m_contacts;  // scratch for accumulate(const Engine&)
   void addContactStress(const std::vector<ContactForce>& contacts, const Particles& particles);
-  static constexpr std::size_t kChunk = 2048;  // grains per chunk of the sums
+  static constexpr std::size_t kMinChunk = 2048;    // grains per chunk of the sums, at least ...
+  static constexpr std::size_t kGrainsPerBin = 16;  // ... and at least this many per bin (resetSums)
+  std::size_t m_chunk = kMinChunk;
   static constexpr std::size_t kFields = 10;   // ke, rot, vz, vzTop, top, mz, m, vx, n, (pad)
   void sumChunk(const Particles& particles, std::size_t chunk, bool profiles);
   void sumProfiles(const Particles& particles, std::size_t chunk);

@@ -300,6 +300,7 @@ struct Runner::Impl {
       throw WatchdogError(cause + "." + saved);
     }
     if (engine->time() >= nextGood) {
+      lastGood.reset();  // one copy of the state at a time, not the old beside the new while it is made
       lastGood = makeState();
       nextGood = engine->time() + 1.0;
     }

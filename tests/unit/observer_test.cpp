@@ -1,9 +1,11 @@
 // The bed observer at a stride: the engine observed every k-th step (the steps between fused, the same bits as
 // every step observed), the observer's averages over the observed steps (free fall: analytic), and the stride
-// rule (at least 10 observations per collision time and 8 per sampling interval).
+// rule (at least 10 observations per collision time and 8 per sampling interval), and a tall bed's sums (the
+// same on any thread count, its scratch linear in the grains).
 
 #include <gtest/gtest.h>
 
+#include <random>
 #include <vector>
 
 #include "core/engine.hpp"
@@ -98,4 +100,39 @@ TEST(BedObserver, StrideKeepsTenObservationsPerCollisionAndEightPerSample) {
   EXPECT_EQ(observerStride(50.0, 16), 2);   // a short sampling interval: 8 observations in it
   EXPECT_EQ(observerStride(12.0, 1000), 1);  // a coarse step: every step
   EXPECT_EQ(observerStride(50.0, 1), 1);
+}
+
+TEST(BedObserver, ATallBedSumsTheSameOnAnyThreadCountWithScratchLinearInItsGrains) {
+  // 20,000 grains strewn over 2000 d of height (2002 bins of 1 d): in chunks of 2048 grains the observer's
+  // per-chunk bins held 10 x 2 x 20 doubles per bin, 800 bytes a grain. Each bin's mean vz is the mean of its
+  // grains' vz (brute force), and one thread and two give the same bits.
+  Particles p;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<double> sum(2002, 0.0), count(2002, 0.0);
+  for (int k = 0; k < 20000; ++k) {
+    const double z = 0.5 + 1999.0 * unit(rng);
+    p.add(k, 20.0 * unit(rng), 10.0 * unit(rng), z, 0.5, 1.0, false);
+    p.vz[static_cast<std::size_t>(k)] = unit(rng) - 0.5;
+    sum[static_cast<std::size_t>(z)] += p.vz[static_cast<std::size_t>(k)];
+    count[static_cast<std::size_t>(z)] += 1.0;
+  }
+  BedObserver one(p, 1.0), two(p, 1.0);
+  one.setCellArea(200.0);
+  two.setCellArea(200.0);
+  ASSERT_GE(one.layers(), 2001u);
+  one.accumulate(p, 1);
+  two.accumulate(p, 2);
+  EXPECT_LE(one.scratchBytes(), 40u * p.size());
+  const BedSample a = one.take(), b = two.take();
+  ASSERT_EQ(a.vzLayers.size(), one.layers());
+  for (std::size_t bin = 0; bin < 2000; ++bin) {
+    ASSERT_EQ(a.vzLayers[bin], b.vzLayers[bin]) << bin;
+    ASSERT_EQ(a.phiLayers[bin], b.phiLayers[bin]) << bin;
+    if (count[bin] > 0.0) {
+      ASSERT_NEAR(a.vzLayers[bin], sum[bin] / count[bin], 1e-12) << bin;
+    }
+  }
+  EXPECT_EQ(a.vzBed, b.vzBed);
+  EXPECT_EQ(a.keTranslational, b.keTranslational);
 }
