@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <tuple>
 
 #include "io/errors.hpp"
 #include "io/text_file.hpp"
@@ -804,9 +805,31 @@ TrajectoryReader::TrajectoryReader(const fs::path& path) : m_path(path) {
       damaged(fmt::format("its frames are not {} grains x 3 (position/value and velocity/value)", n));
     }
     m_times.resize(std::min({m_times.size(), m_steps.size(), shape[0], velocity[0]}));
+    m_position = openFrames(m_file->id(), "particles/all/position/value");
+    m_velocity = openFrames(m_file->id(), "particles/all/velocity/value");
   } catch (const h5::H5Error& e) {
     throw DamagedFileError(path, e.problem, damageAdvice(path));
   }
+}
+
+// A trajectory's frames dataset, opened once with a chunk cache that holds two of its chunks: frames are read
+// one by one and a chunk holds several (36 of 2400 grains), so each chunk is decompressed and checksummed once, not
+// once for every frame in it (a dataset opened per frame starts with an empty cache).
+h5::Handle TrajectoryReader::openFrames(hid_t file, const char* name) {
+  hsize_t chunkBytes = 0;
+  {
+    h5::Handle set(H5Dopen2(file, name, H5P_DEFAULT), H5Dclose, std::string("opening ") + name);
+    h5::Handle create(H5Dget_create_plist(set.id()), H5Pclose, "reading the frames' layout");
+    h5::Handle type(H5Dget_type(set.id()), H5Tclose, "reading the frames' type");
+    hsize_t dims[3] = {0, 0, 0};
+    if (H5Pget_layout(create.id()) == H5D_CHUNKED && H5Pget_chunk(create.id(), 3, dims) == 3) {
+      chunkBytes = dims[0] * dims[1] * dims[2] * H5Tget_size(type.id());
+    }
+  }
+  h5::Handle access(H5Pcreate(H5P_DATASET_ACCESS), H5Pclose, "setting the frames' chunk cache");
+  const std::size_t cache = std::max<std::size_t>(static_cast<std::size_t>(2 * chunkBytes), std::size_t{1} << 20);
+  H5Pset_chunk_cache(access.id(), 521, cache, 1.0);
+  return h5::Handle(H5Dopen2(file, name, access.id()), H5Dclose, std::string("opening ") + name);
 }
 
 void TrajectoryReader::frame(std::size_t k, std::vector<float>& position, std::vector<float>& velocity) const {
@@ -814,9 +837,9 @@ void TrajectoryReader::frame(std::size_t k, std::vector<float>& position, std::v
   position.resize(3 * n);
   velocity.resize(3 * n);
   try {
-    for (const auto& [name, out] : {std::pair<const char*, std::vector<float>*>{"particles/all/position/value", &position},
-                                    {"particles/all/velocity/value", &velocity}}) {
-      h5::Handle set(H5Dopen2(m_file->id(), name, H5P_DEFAULT), H5Dclose, std::string("opening ") + name);
+    using Frames = std::tuple<const h5::Handle&, const char*, std::vector<float>*>;
+    for (const auto& [set, name, out] : {Frames{m_position, "particles/all/position/value", &position},
+                                         Frames{m_velocity, "particles/all/velocity/value", &velocity}}) {
       h5::Handle space(H5Dget_space(set.id()), H5Sclose, "selecting a frame");
       const hsize_t start[3] = {k, 0, 0};
       const hsize_t count[3] = {1, n, 3};

@@ -132,8 +132,10 @@ class TrajectoryReader {
   void frame(std::size_t k, std::vector<float>& position, std::vector<float>& velocity) const;
 
  private:
+  static h5::Handle openFrames(hid_t file, const char* name);
   std::filesystem::path m_path;
   std::unique_ptr<h5::File> m_file;
+  h5::Handle m_position, m_velocity;  // the frames' datasets, open for the reader's life (after m_file: closed first)
   std::vector<double> m_times;
   std::vector<std::int64_t> m_steps;
   std::vector<double> m_radius;
