@@ -222,16 +222,8 @@ TEST(Verdicts, ExponentsNeedThreeDetectedPointsAndAgreeWithinTheirErrors) {
   EXPECT_EQ(toString(Verdict::NotDetected), "not detected");
 }
 
-// The `oscillation` statement as the report makes it: per distance above repose, whether a mode was detected
-// and whether the flow was steady when recorded.
-Statement oscillation(Verdict verdict, std::vector<std::pair<std::string, double>> values) {
-  Statement s;
-  s.id = "oscillation";
-  s.verdict = verdict;
-  s.values = std::move(values);
-  return s;
-}
-
+// A statement as the report makes it; the `oscillation` statement's values say, per distance above repose, whether a
+// mode was detected and whether the flow was steady when recorded.
 Statement statement(const std::string& id, Verdict verdict, std::vector<std::pair<std::string, double>> values = {}) {
   Statement s;
   s.id = id;
@@ -244,19 +236,19 @@ bool says(const std::string& text, const std::string& part) { return text.find(p
 
 TEST(ClosingAnswer, WhileTheFlowsRunTheQuestionStaysOpenAndNamesWhatRangSoFar) {
   Report rep;
-  rep.statements = {oscillation(Verdict::NotRun, {{"detected_repose+0.4", 1.0}, {"steady_repose+0.4", 1.0}})};
+  rep.statements = {statement("oscillation", Verdict::NotRun, {{"detected_repose+0.4", 1.0}, {"steady_repose+0.4", 1.0}})};
   const std::string a = closingAnswer(rep);
   EXPECT_TRUE(says(a, "is not complete")) << a;
   EXPECT_TRUE(says(a, "detected mode at repose +0.4 deg")) << a;
   EXPECT_TRUE(says(a, "stays open")) << a;
-  rep.statements = {oscillation(Verdict::NotRun, {})};
+  rep.statements = {statement("oscillation", Verdict::NotRun, {})};
   EXPECT_TRUE(says(closingAnswer(rep), "its points are still running")) << closingAnswer(rep);
 }
 
 TEST(ClosingAnswer, AModeOnlyInTheSlowSteadyFlowAndAnUnsteadyFasterFlowIsSaidSo) {
   Report rep;
-  rep.statements = {oscillation(Verdict::NotDetected, {{"detected_repose+0.4", 1.0}, {"steady_repose+0.4", 1.0},
-                                                       {"detected_repose+0.9", 0.0}, {"steady_repose+0.9", 0.0}})};
+  rep.statements = {statement("oscillation", Verdict::NotDetected, {{"detected_repose+0.4", 1.0}, {"steady_repose+0.4", 1.0},
+                                                                    {"detected_repose+0.9", 0.0}, {"steady_repose+0.9", 0.0}})};
   const std::string a = closingAnswer(rep);
   EXPECT_TRUE(says(a, "rings with a detected mode at repose +0.4 deg; at repose +0.9 deg the flow did not become steady")) << a;
   EXPECT_TRUE(says(a, "not in the faster flow above it")) << a;
@@ -265,8 +257,8 @@ TEST(ClosingAnswer, AModeOnlyInTheSlowSteadyFlowAndAnUnsteadyFasterFlowIsSaidSo)
 
 TEST(ClosingAnswer, SteadyFlowsWithoutAModeDoNotSupportTheClaimAndTheBedAtRestIsNamed) {
   Report rep;
-  rep.statements = {oscillation(Verdict::NotDetected, {{"detected_repose+0.4", 0.0}, {"steady_repose+0.4", 1.0},
-                                                       {"detected_repose+0.9", 0.0}, {"steady_repose+0.9", 1.0}}),
+  rep.statements = {statement("oscillation", Verdict::NotDetected, {{"detected_repose+0.4", 0.0}, {"steady_repose+0.4", 1.0},
+                                                                    {"detected_repose+0.9", 0.0}, {"steady_repose+0.9", 1.0}}),
                     statement("rest", Verdict::Agrees)};
   const std::string a = closingAnswer(rep);
   EXPECT_TRUE(says(a, "near their own angle of repose (repose +0.4 deg, repose +0.9 deg) show no detected mode")) << a;
@@ -280,8 +272,8 @@ TEST(ClosingAnswer, SteadyFlowsWithoutAModeDoNotSupportTheClaimAndTheBedAtRestIs
 
 TEST(ClosingAnswer, AModeAtOneSteadyDistanceOnlyIsNotRobust) {
   Report rep;
-  rep.statements = {oscillation(Verdict::NotDetected, {{"detected_repose+0.4", 1.0}, {"steady_repose+0.4", 1.0},
-                                                       {"detected_repose+0.9", 0.0}, {"steady_repose+0.9", 1.0}})};
+  rep.statements = {statement("oscillation", Verdict::NotDetected, {{"detected_repose+0.4", 1.0}, {"steady_repose+0.4", 1.0},
+                                                                    {"detected_repose+0.9", 0.0}, {"steady_repose+0.9", 1.0}})};
   const std::string a = closingAnswer(rep);
   EXPECT_TRUE(says(a, "at repose +0.4 deg but not at repose +0.9 deg")) << a;
   EXPECT_TRUE(says(a, "not a robust property")) << a;
@@ -289,7 +281,7 @@ TEST(ClosingAnswer, AModeAtOneSteadyDistanceOnlyIsNotRobust) {
 
 TEST(ClosingAnswer, ADetectedOscillationIsCarriedToADuneFromTheMeasuredValues) {
   Report rep;
-  rep.statements = {oscillation(Verdict::Agrees, {{"detected_repose+0.4", 1.0}, {"detected_repose+0.9", 1.0}}),
+  rep.statements = {statement("oscillation", Verdict::Agrees, {{"detected_repose+0.4", 1.0}, {"detected_repose+0.9", 1.0}}),
                     statement("dunes", Verdict::Agrees, {{"f_hz", 450.0}, {"f_hz_error", 40.0}, {"softening_for_90hz", 25.0}})};
   rep.beyond = {statement("hertz_glass", Verdict::Agrees, {{"f_hz", 470.0}})};
   const std::string a = closingAnswer(rep);
