@@ -827,7 +827,10 @@ h5::Handle TrajectoryReader::openFrames(hid_t file, const char* name) {
     }
   }
   h5::Handle access(H5Pcreate(H5P_DATASET_ACCESS), H5Pclose, "setting the frames' chunk cache");
-  const std::size_t cache = std::max<std::size_t>(static_cast<std::size_t>(2 * chunkBytes), std::size_t{1} << 20);
+  // Between HDF5's default 1 MiB and 256 MiB (a damaged file's chunk shape must not ask for more; a chunk larger
+  // than the cache is read past it, as before).
+  const double wanted = 2.0 * static_cast<double>(chunkBytes);
+  const std::size_t cache = static_cast<std::size_t>(std::clamp(wanted, double(1 << 20), double(1 << 28)));
   H5Pset_chunk_cache(access.id(), 521, cache, 1.0);
   return h5::Handle(H5Dopen2(file, name, access.id()), H5Dclose, std::string("opening ") + name);
 }
