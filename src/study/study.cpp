@@ -419,7 +419,9 @@ class SurveyBuilder {
       p.source = *from;
       p.record = 20.0 + recordLength(plan_, 0.5 * chainOf(plan_.main, plan_, kn));
       if (plan_.name == "smoke") p.record = plan_.recordMax;
-      p.priority = 6;
+      // With the stiffest flows' chain (priority 1), and first among its points: the beds at rest are part of the
+      // decisive core (they show the mode exists), cost minutes each, and depend on nothing.
+      p.priority = 1;
       p.group = fmt::format("rest kn={:g}", kn);
       add(p);
     }
