@@ -118,7 +118,7 @@ fs::path previousCheckpoint(const fs::path& path) {
 
 namespace {
 
-void writeStateFile(const fs::path& temporary, const SavedState& s) {
+void writeStateFile(const fs::path& temporary, const SavedState& s, const core::Particles& p) {
   h5::File file(temporary, h5::Mode::Create);
   // Every group, dataset and attribute handle is closed before the file: H5Fclose with objects still open only
   // defers the real close (the last flush, the superblock's final write) to the last handle's release, whose
@@ -127,7 +127,6 @@ void writeStateFile(const fs::path& temporary, const SavedState& s) {
     writeH5mdHeader(file.id());
     writeBox(file.id(), "particles/all/box", s.box);
     h5::Handle all = h5::requireGroup(file.id(), "particles/all");
-    const core::Particles& p = s.particles;
     h5::writeDataset(all.id(), "id", p.id);
     h5::writeDataset(all.id(), "species", widen(p.type));
     h5::writeDataset(all.id(), "fixed", widen(p.fixed));
@@ -208,10 +207,12 @@ void writeStateFile(const fs::path& temporary, const SavedState& s) {
 
 }  // namespace
 
-void writeState(const fs::path& path, const SavedState& s) {
+void writeState(const fs::path& path, const SavedState& s) { writeState(path, s, s.particles); }
+
+void writeState(const fs::path& path, const SavedState& s, const core::Particles& particles) {
   const fs::path temporary = path.string() + ".tmp";
   try {
-    writeStateFile(temporary, s);
+    writeStateFile(temporary, s, particles);
     syncFile(temporary);
   } catch (...) {
     std::error_code ignored;

@@ -45,6 +45,9 @@ struct SavedState {
 // checkpoint at every moment and a damaged last checkpoint costs one interval. Throws io::SystemError when
 // the system refuses (the temporary file is removed, the earlier checkpoints kept).
 void writeState(const std::filesystem::path& path, const SavedState& state);
+// The same with the grains taken from `particles` (state.particles is not read): a running engine's checkpoint
+// written from its own columns, without a copy of them (17 doubles a grain).
+void writeState(const std::filesystem::path& path, const SavedState& state, const core::Particles& particles);
 std::filesystem::path previousCheckpoint(const std::filesystem::path& path);
 // Throws DamagedFileError (truncated, a failing checksum, a missing or misshapen dataset, non-finite or
 // impossible values) or FormatError (not a booming state, an unknown format) naming the file.

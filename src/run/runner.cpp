@@ -127,7 +127,7 @@ struct Runner::Impl {
     requireFolder();
     if (series) series->flush();
     if (trajectory) trajectory->flush();
-    io::writeState(out / "state.h5", makeState());
+    io::writeState(out / "state.h5", makeState(false), engine->particles());
     checkpointStep = engine->stepCount();
     noteSaved();
     // The continuing run rebuilds its lists exactly as a run resumed from this file does.
@@ -188,9 +188,10 @@ struct Runner::Impl {
     return io::SystemError(e.path, e.code, e.doing, fmt::format("the run in {} stopped: {}. {}", folderName(), e.what(), left));
   }
 
-  io::SavedState makeState() const {
+  // `withParticles` false: the grains left out, for a checkpoint written from the engine's own columns.
+  io::SavedState makeState(bool withParticles = true) const {
     io::SavedState s;
-    s.particles = engine->particles();
+    if (withParticles) s.particles = engine->particles();
     s.box = engine->box();
     s.history = engine->history();
     s.step = engine->stepCount();
@@ -324,11 +325,11 @@ struct Runner::Impl {
     // A periodic checkpoint at this very step is the one to resume from (the engine rebuilds after it, as the
     // resumed run will).
     if (checkpointStep == engine->stepCount()) stopped(signal);
-    io::SavedState s = makeState();
+    io::SavedState s = makeState(false);
     s.neighbours = engine->neighbourList();  // none while a rebuild is pending: the resumed run rebuilds too
     if (series) series->flush();
     if (trajectory) trajectory->flush();
-    io::writeState(out / "state.h5", s);
+    io::writeState(out / "state.h5", s, engine->particles());
     noteSaved();
     stopped(signal);
   }
