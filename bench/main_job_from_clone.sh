@@ -2,8 +2,8 @@
 # The main job from a fresh clone (issue 19's fourth goal: <= 4 minutes on 2 cores, the build included): the
 # repository's committed tree cloned into a temporary folder, configured and built as `scripts/run` builds it
 # (Release, the `booming` target only, no compiler cache), then `scripts/run` itself (the job as the user runs
-# it; its setup and build find nothing to do), each timed. The packages are taken as installed (scripts/setup is not timed). Run it alone: the study paused or
-# stopped, nothing else building.
+# it; its setup only checks, in under a second, and its build finds nothing to do), each timed. The packages are
+# taken as installed. Run it alone: the study paused or stopped, nothing else building.
 #   bench/main_job_from_clone.sh [UNITY]    UNITY: ON (default, as shipped) or OFF (file by file, for the A/B)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)

@@ -37,10 +37,11 @@ void BedObserver::resetSums() {
   m_sum.temperatureLayers.assign(m_bins, 0.0);
   for (auto* v : {&m_sum.stressXxLayers, &m_sum.stressYyLayers, &m_sum.stressZzLayers, &m_sum.stressXzLayers}) v->assign(m_bins, 0.0);
   m_bin.assign(kBinFields * m_bins, 0.0);
-  // Each chunk keeps its own bins (2 x kBinFields doubles per bin, whatever its grains): chunks of at least
-  // kGrainsPerBin grains per bin keep that scratch below 20 bytes a grain however tall the bed (a 580-layer bed of
-  // 128,000 grains in chunks of 2048 kept 12 MB of it, 94 bytes a grain, growing as N^2), and its clearing and
-  // reduction below a tenth of the grains' own work. Beds up to 128 bins keep chunks of kMinChunk.
+  // Each chunk keeps its own bins (2 x kBinFields doubles, 320 bytes, per bin, whatever its grains): chunks of at
+  // least kGrainsPerBin grains per bin keep that scratch at 20 bytes a grain of a full chunk (40 at most, the last
+  // chunk nearly empty) however tall the bed, where a 580-layer bed of 128,000 grains in chunks of 2048 kept 12 MB
+  // of it (94 bytes a grain, growing as N^2); its clearing and reduction stay a small part of the grains' own work.
+  // Beds up to 128 bins keep chunks of kMinChunk (and their bits).
   m_chunk = std::max(kMinChunk, kGrainsPerBin * m_bins);
 }
 
@@ -262,7 +263,7 @@ void BedObserver::accumulate(const Particles& p, int threads, const std::vector<
   const bool stress = m_steps % m_stressEvery == 0;
   const std::size_t fields = profiles ? kBinFields : 3;
   m_partialBins.resize(chunks * kBinFields * m_bins);
-  m_binOf.resize(chunks * m_chunk);
+  m_binOf.resize(n);
   m_rowScratch.resize(chunks * kRowDoubles * m_bins);
   for (std::size_t c = 0; c < chunks; ++c) {
     std::fill_n(m_partialBins.begin() + static_cast<std::ptrdiff_t>(c * kBinFields * m_bins), fields * m_bins, 0.0);

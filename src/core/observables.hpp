@@ -79,8 +79,8 @@ class BedObserver {
   std::size_t layers() const { return m_bins; }
   double layerWidth() const { return m_width; }
   double surface() const { return m_surface; }
-  // The per-chunk scratch the sums hold (bytes): below 40 a grain for any bed (chunks of at least 16 grains per
-  // bin), once the first observation has sized it.
+  // The scratch the sums hold (bytes), once the first observation has sized it: at most 44 a grain (40 of the
+  // chunks' bins, 4 of each grain's bin) for a bed of at least 16 grains per bin, however tall.
   std::size_t scratchBytes() const;
 
  private:

@@ -832,7 +832,7 @@ h5::Handle TrajectoryReader::openFrames(hid_t file, const char* name) {
   // than the cache is read past it, as before).
   const double wanted = 2.0 * static_cast<double>(chunkBytes);
   const std::size_t cache = static_cast<std::size_t>(std::clamp(wanted, double(1 << 20), double(1 << 28)));
-  H5Pset_chunk_cache(access.id(), 521, cache, 1.0);
+  if (H5Pset_chunk_cache(access.id(), 521, cache, 1.0) < 0) throw h5::H5Error(std::string("setting the chunk cache of ") + name);
   return h5::Handle(H5Dopen2(file, name, access.id()), H5Dclose, std::string("opening ") + name);
 }
 

@@ -103,14 +103,15 @@ TEST(BedObserver, StrideKeepsTenObservationsPerCollisionAndEightPerSample) {
 }
 
 TEST(BedObserver, ATallBedSumsTheSameOnAnyThreadCountWithScratchLinearInItsGrains) {
-  // 20,000 grains strewn over 2000 d of height (2002 bins of 1 d): in chunks of 2048 grains the observer's
-  // per-chunk bins held 10 x 2 x 20 doubles per bin, 800 bytes a grain. Each bin's mean vz is the mean of its
-  // grains' vz (brute force), and one thread and two give the same bits.
+  // 100,000 grains strewn over 2000 d of height (about 2002 bins of 1 d): in chunks of 2048 grains the
+  // observer's per-chunk bins held 49 x 2 x 20 doubles per bin, 314 bytes a grain; in chunks of 16 grains per bin
+  // (4 chunks, summed on 2 threads) 30. Each bin's mean vz is the mean of its grains' vz (brute force), and one
+  // thread and two give the same bits.
   Particles p;
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::vector<double> sum(2002, 0.0), count(2002, 0.0);
-  for (int k = 0; k < 20000; ++k) {
+  for (int k = 0; k < 100000; ++k) {
     const double z = 0.5 + 1999.0 * unit(rng);
     p.add(k, 20.0 * unit(rng), 10.0 * unit(rng), z, 0.5, 1.0, false);
     p.vz[static_cast<std::size_t>(k)] = unit(rng) - 0.5;
@@ -123,7 +124,7 @@ TEST(BedObserver, ATallBedSumsTheSameOnAnyThreadCountWithScratchLinearInItsGrain
   ASSERT_GE(one.layers(), 2001u);
   one.accumulate(p, 1);
   two.accumulate(p, 2);
-  EXPECT_LE(one.scratchBytes(), 40u * p.size());
+  EXPECT_LE(one.scratchBytes(), 44u * p.size());
   const BedSample a = one.take(), b = two.take();
   ASSERT_EQ(a.vzLayers.size(), one.layers());
   for (std::size_t bin = 0; bin < 2000; ++bin) {
