@@ -305,17 +305,20 @@ Statement restStatement(const Plan& plan, const Survey& sv, FlowsAt& flowsAt) {
   s.paper = "With a final angle of 0 the bed comes to rest, its longest-lived motions persistent oscillations at frequencies "
             "closer to the chain model's";
   s.rule = "the rest record analysed from 2 sqrt(d/g) after the bed stopped; detected modes only; agrees when every detected rest "
-           "frequency is nearer the chain model (ratio nearer 1) than the detected flow at the same kn and the first distance";
-  bool run = false, detected = true, closer = true;
+           "frequency is nearer the chain model (ratio nearer 1) than the detected flow at the same kn and the first distance, "
+           "compared at least once; not run while a bed at rest or one of those flows is still to be recorded";
+  bool pending = false, detected = true, closer = true;
+  int compared = 0;
   for (std::size_t k = 0; k < plan.kn.size(); ++k) {
     const auto pts = pointsOf(sv, fmt::format("rest kn={:g}", plan.kn[k]));
     const Measured m = measuredOf(plan, pts.empty() ? nullptr : pts.front());
     s.measured += (s.measured.empty() ? "" : "; ") + pointSummary(m);
+    const Measured& flowing = flowsAt[plan.offsets.front()][k];
+    pending = pending || !flowing.recorded;
     if (!m.recorded) {
-      detected = false;
+      pending = true;
       continue;
     }
-    run = true;
     detected = detected && m.detection.detected;
     const double ratio = m.mode()->fv / m.mode()->chain;
     s.values.push_back({fmt::format("f_v_over_chain_kn_{:g}", plan.kn[k]), ratio});
@@ -324,12 +327,18 @@ Statement restStatement(const Plan& plan, const Survey& sv, FlowsAt& flowsAt) {
     s.values.push_back({fmt::format("f_v_kn_{:g}", plan.kn[k]), m.mode()->fv});
     s.values.push_back({fmt::format("f_v_error_kn_{:g}", plan.kn[k]), m.mode()->fvError});
     s.values.push_back({fmt::format("detected_kn_{:g}", plan.kn[k]), m.detection.detected ? 1.0 : 0.0});
-    const Measured& flowing = flowsAt[plan.offsets.front()][k];
-    if (flowing.recorded && flowing.detection.detected) {
+    if (m.detection.detected && flowing.recorded && flowing.detection.detected) {
       closer = closer && std::abs(ratio - 1.0) < std::abs(flowing.mode()->fv / flowing.mode()->chain - 1.0);
+      ++compared;
     }
   }
-  s.verdict = !run ? Verdict::NotRun : !detected ? Verdict::NotDetected : closer ? Verdict::Agrees : Verdict::Disagrees;
+  s.values.push_back({"compared_with_a_detected_flow", static_cast<double>(compared)});
+  // Pending points leave it not run; a bed at rest without a detected mode, or no detected flow to compare
+  // with, not detected: a comparison never made neither agrees nor disagrees.
+  s.verdict = pending                       ? Verdict::NotRun
+              : !detected || compared == 0 ? Verdict::NotDetected
+              : closer                     ? Verdict::Agrees
+                                           : Verdict::Disagrees;
   return s;
 }
 
