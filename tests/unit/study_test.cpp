@@ -234,6 +234,13 @@ Statement statement(const std::string& id, Verdict verdict, std::vector<std::pai
 
 bool says(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
+// The `oscillation` statement's values at the two distances above repose: detected and steady at each.
+std::vector<std::pair<std::string, double>> atTwoDistances(bool detected04, bool steady04, bool detected09, bool steady09) {
+  const auto flag = [](bool b) { return b ? 1.0 : 0.0; };
+  return {{"detected_repose+0.4", flag(detected04)}, {"steady_repose+0.4", flag(steady04)},
+          {"detected_repose+0.9", flag(detected09)}, {"steady_repose+0.9", flag(steady09)}};
+}
+
 TEST(ClosingAnswer, WhileTheFlowsRunTheQuestionStaysOpenAndNamesWhatRangSoFar) {
   Report rep;
   rep.statements = {statement("oscillation", Verdict::NotRun, {{"detected_repose+0.4", 1.0}, {"steady_repose+0.4", 1.0}})};
@@ -247,8 +254,7 @@ TEST(ClosingAnswer, WhileTheFlowsRunTheQuestionStaysOpenAndNamesWhatRangSoFar) {
 
 TEST(ClosingAnswer, AModeOnlyInTheSlowSteadyFlowAndAnUnsteadyFasterFlowIsSaidSo) {
   Report rep;
-  rep.statements = {statement("oscillation", Verdict::NotDetected, {{"detected_repose+0.4", 1.0}, {"steady_repose+0.4", 1.0},
-                                                                    {"detected_repose+0.9", 0.0}, {"steady_repose+0.9", 0.0}})};
+  rep.statements = {statement("oscillation", Verdict::NotDetected, atTwoDistances(true, true, false, false))};
   const std::string a = closingAnswer(rep);
   EXPECT_TRUE(says(a, "rings with a detected mode at repose +0.4 deg; at repose +0.9 deg the flow did not become steady")) << a;
   EXPECT_TRUE(says(a, "not in the faster flow above it")) << a;
@@ -257,8 +263,7 @@ TEST(ClosingAnswer, AModeOnlyInTheSlowSteadyFlowAndAnUnsteadyFasterFlowIsSaidSo)
 
 TEST(ClosingAnswer, SteadyFlowsWithoutAModeDoNotSupportTheClaimAndTheBedAtRestIsNamed) {
   Report rep;
-  rep.statements = {statement("oscillation", Verdict::NotDetected, {{"detected_repose+0.4", 0.0}, {"steady_repose+0.4", 1.0},
-                                                                    {"detected_repose+0.9", 0.0}, {"steady_repose+0.9", 1.0}}),
+  rep.statements = {statement("oscillation", Verdict::NotDetected, atTwoDistances(false, true, false, true)),
                     statement("rest", Verdict::Agrees)};
   const std::string a = closingAnswer(rep);
   EXPECT_TRUE(says(a, "near their own angle of repose (repose +0.4 deg, repose +0.9 deg) show no detected mode")) << a;
@@ -272,8 +277,7 @@ TEST(ClosingAnswer, SteadyFlowsWithoutAModeDoNotSupportTheClaimAndTheBedAtRestIs
 
 TEST(ClosingAnswer, AModeAtOneSteadyDistanceOnlyIsNotRobust) {
   Report rep;
-  rep.statements = {statement("oscillation", Verdict::NotDetected, {{"detected_repose+0.4", 1.0}, {"steady_repose+0.4", 1.0},
-                                                                    {"detected_repose+0.9", 0.0}, {"steady_repose+0.9", 1.0}})};
+  rep.statements = {statement("oscillation", Verdict::NotDetected, atTwoDistances(true, true, false, true))};
   const std::string a = closingAnswer(rep);
   EXPECT_TRUE(says(a, "at repose +0.4 deg but not at repose +0.9 deg")) << a;
   EXPECT_TRUE(says(a, "not a robust property")) << a;
