@@ -34,6 +34,20 @@ function(booming_unity)
   endif()
 endfunction()
 
+# Cold code at -O1: the command line, the study's orchestration and report, scene parsing, the figures and the
+# sound clips' assembly run for milliseconds of a job that the engine, the observers, the readers and the
+# renderer (all at the build type's -O3) spend minutes in. -O1 compiles these units in ~28% less CPU time
+# (docs/build.md), and gives the same results: no -ffast-math, and ISO C++ keeps -ffp-contract=off, so no
+# optimisation level changes a floating-point result. Debug builds keep their -O0.
+option(BOOMING_COLD_O1 "Compile the cold targets (app, study, scene, figures, clips) at -O1 in optimised builds" ON)
+function(booming_cold)
+  if(BOOMING_COLD_O1)
+    foreach(target ${ARGN})
+      target_compile_options(${target} PRIVATE $<$<CONFIG:Release,RelWithDebInfo,MinSizeRel>:-O1>)
+    endforeach()
+  endif()
+endfunction()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 find_package(ZLIB REQUIRED)

@@ -94,7 +94,7 @@ if(BOOMING_BUILD_RENDER)
   target_link_libraries(booming_analysis_figures PUBLIC booming_analysis PRIVATE booming_ui fmt::fmt booming_options)
   # The study's figures (plots drawn offscreen by the ui module).
   add_library(booming_study_figures study/figures.cpp)
-  target_link_libraries(booming_study_figures PUBLIC booming_study PRIVATE booming_ui fmt::fmt booming_options)
+  target_link_libraries(booming_study_figures PUBLIC booming_study PRIVATE booming_ui nlohmann_json::nlohmann_json fmt::fmt booming_options)
 endif()
 
 # libav's error codes in words (header only), for the two libraries that call libav: sound and render.
@@ -114,6 +114,7 @@ add_library(booming_sound_clips sound/clips.cpp)
 target_link_libraries(booming_sound_clips PUBLIC booming_sound booming_study booming_analysis booming_io
                       PRIVATE fmt::fmt booming_options)
 booming_unity(booming_io booming_scene booming_run booming_analysis booming_study booming_sound)
+booming_cold(booming_scene booming_study booming_sound_clips)
 
 if(BOOMING_BUILD_APP)
   find_package(CLI11 REQUIRED)
@@ -146,4 +147,8 @@ if(BOOMING_BUILD_APP)
   target_link_libraries(booming PRIVATE nlohmann_json::nlohmann_json booming_study booming_sound booming_sound_clips booming_analysis booming_run booming_core booming_io CLI11::CLI11 fmt::fmt booming_options)
   set_target_properties(booming PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
   booming_unity(booming)
+  booming_cold(booming)
+  if(BOOMING_BUILD_RENDER)
+    booming_cold(booming_analysis_figures booming_study_figures)
+  endif()
 endif()
