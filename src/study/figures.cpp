@@ -2,8 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 
 #include "ui/figure.hpp"
 #include "ui/palette.hpp"
@@ -180,6 +183,49 @@ void drawDepth(const Plan& plan, const Survey& sv, const fs::path& root, std::ve
   }
 }
 
+// mode_shape_rest.png: each detected bed at rest's mode shape (amplitude against the top layer's, from its record's
+// analysis.json) over the height between the base and the surface, the quarter wave beside it
+void drawRestShapes(const Plan& plan, const Survey& sv, const fs::path& root, std::vector<fs::path>& written) {
+  struct Shape {
+    std::string label;
+    std::vector<double> height, amplitude, quarter;
+  };
+  std::vector<Shape> shapes;
+  for (const auto& p : sv.points) {
+    if (p.spec.kind != PointKind::Rest || p.spec.bed.name != plan.main.name || !p.record || !detect(*p.record, plan.detection).detected) continue;
+    std::ifstream in(root / p.spec.name / "record" / "analysis.json");
+    const nlohmann::json a = nlohmann::json::parse(in, nullptr, false);
+    if (a.is_discarded() || !a.contains("mode_shape") || !a.contains("base_height") || !a.contains("surface_height")) continue;
+    const double base = a["base_height"].get<double>(), height = a["surface_height"].get<double>() - base;
+    if (!(height > 0.0)) continue;
+    Shape s{fmt::format("kn {:g}: f_v {:.3f}, {:.3f} r.m.s. off", p.spec.kn, p.record->fv, p.record->shapeDeviation), {}, {}, {}};
+    for (const auto& l : a["mode_shape"]) {
+      s.height.push_back((l["z"].get<double>() - base) / height);
+      s.amplitude.push_back(l["amplitude"].get<double>());
+      s.quarter.push_back(l["quarter_wave"].get<double>());
+    }
+    shapes.push_back(std::move(s));
+  }
+  if (shapes.empty()) return;
+  const fs::path path = root / "mode_shape_rest.png";
+  ui::writeFigure(path, 640, 560, [&](ImVec2 size) {
+    ImDrawList* list = ImGui::GetForegroundDrawList();
+    ui::Plot plot(list, ImVec2(10, 10), ImVec2(size.x - 20, size.y - 20), ui::Axis{0.0, 1.15, false, "vz amplitude against the top layer's"},
+                  ui::Axis{0.0, 1.05, false, "height above the base / bed height"}, "the beds at rest: measured mode shapes and the quarter wave");
+    std::vector<std::pair<std::string, ImU32>> legend;
+    for (std::size_t k = 0; k < shapes.size(); ++k) {
+      const ImU32 colour = ui::palette::kSeries[k % 3];
+      plot.line(shapes[k].quarter, shapes[k].height, ui::palette::kModel, 1.0f);
+      plot.line(shapes[k].amplitude, shapes[k].height, colour, 2.5f);
+      for (std::size_t i = 0; i < shapes[k].height.size(); ++i) plot.dot(shapes[k].amplitude[i], shapes[k].height[i], colour, 3.0f);
+      legend.push_back({shapes[k].label, colour});
+    }
+    legend.push_back({"quarter wave sin(pi z / 2H)", ui::palette::kModel});
+    plot.legend(legend);
+  });
+  written.push_back(path.filename());
+}
+
 }  // namespace
 
 std::vector<fs::path> writeFigures(const Plan& plan, const Survey& sv, const fs::path& root) {
@@ -187,6 +233,7 @@ std::vector<fs::path> writeFigures(const Plan& plan, const Survey& sv, const fs:
   drawRepose(plan, sv, root, written);
   drawKnLaws(plan, sv, root, written);
   drawDepth(plan, sv, root, written);
+  drawRestShapes(plan, sv, root, written);
   return written;
 }
 

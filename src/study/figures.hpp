@@ -1,6 +1,7 @@
 #pragma once
 // The study's figures (PNG, drawn offscreen with the ui module's plots): each repose search's trials over
-// time, the flows' and rests' frequencies against kn and depth, and the amplitude against kn. Detected modes are
+// time, the flows' and rests' frequencies against kn and depth, the amplitude against kn, and the beds at rest's mode
+// shapes against the quarter wave. Detected modes are
 // filled dots; peaks that failed the detection gate are hollow rings, never fitted.
 
 #include <filesystem>

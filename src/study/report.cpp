@@ -704,6 +704,23 @@ std::string whatWeKnow(const Plan& plan, const Report& rep) {
                      section(Verdict::NotRun, "Not tested yet"), closingAnswer(rep));
 }
 
+// The figures beside the report, each under what it shows (filled dots: detected modes; rings: peaks that are not).
+std::string figuresSection(const std::vector<std::string>& figures) {
+  static const std::map<std::string, std::string> captions = {
+      {"repose.png", "Each repose trial's vx_bed per window at its candidate angle (blue stops, red flows, gray undecided)"},
+      {"frequency_kn.png", "f_v against kn, the paper's sqrt(kn) through the detected points"},
+      {"amplitude_kn.png", "The band r.m.s. of vz_bed against kn, the paper's 1/kn through the detected points"},
+      {"frequency_depth.png", "f_v against the bed's depth nL at the depth series' kn, the paper's 1/nL beside it"},
+      {"mode_shape_rest.png", "The beds at rest's measured mode shapes against the quarter wave"}};
+  if (figures.empty()) return "";
+  std::string out = "## Figures\n\n";
+  for (const std::string& f : figures) {
+    const auto c = captions.find(f);
+    out += fmt::format("{}\n\n![{}]({})\n\n", c != captions.end() ? c->second : f, f, f);
+  }
+  return out;
+}
+
 std::string markdownOf(const Plan& plan, const Survey& sv, const Report& rep) {
   std::string arithmetic;
   for (const auto& s : rep.arithmetic) arithmetic += fmt::format("| {} | {} |\n", s.paper, s.measured);
@@ -742,6 +759,7 @@ std::string markdownOf(const Plan& plan, const Survey& sv, const Report& rep) {
       "| --- | --- | --- | --- |\n{}\n"
       "## The paper's arithmetic, checked\n\n| the paper says | computed |\n| --- | --- |\n{}\n"
       "{}\n"
+      "{}"
       "## The runs\n\nState: stops / flows (steady) / undecided (neither by the cap) / running. Trend: of the window means over the "
       "last {} windows, per window; friction: the bulk's -sigma_xz/sigma_zz over tan theta - 1, over the same windows; halves: the "
       "record's second half against its first.\n\n"
@@ -750,7 +768,8 @@ std::string markdownOf(const Plan& plan, const Survey& sv, const Report& rep) {
       plan.name == "smoke" ? " (smoke test: beds of a few hundred grains, not the paper's numbers)"
       : quick             ? " (quick: the shipped steady states' records)"
                           : "",
-      made, statementTable(rep.statements), statementTable(rep.beyond), arithmetic, whatWeKnow(plan, rep), plan.steady.trendWindows,
+      made, statementTable(rep.statements), statementTable(rep.beyond), arithmetic, whatWeKnow(plan, rep), figuresSection(rep.figures),
+      plan.steady.trendWindows,
       runsTable(plan, sv));
 }
 
@@ -758,6 +777,7 @@ std::string jsonOf(const Plan& plan, const Survey& sv, const Report& rep) {
   const auto [wall, work] = totalsOf(sv);
   json j;
   j["plan"] = plan.name;
+  j["figures"] = rep.figures;
   if (!plan.source.empty()) j["shipped_from"] = plan.source;
   j["points_known"] = sv.points.size();
   j["points_done"] = std::count_if(sv.points.begin(), sv.points.end(), [](const PointStatus& p) { return p.done(); });
@@ -797,9 +817,10 @@ std::string jsonOf(const Plan& plan, const Survey& sv, const Report& rep) {
 
 }  // namespace
 
-Report makeReport(const Plan& plan, const Survey& sv, double diameter) {
+Report makeReport(const Plan& plan, const Survey& sv, double diameter, const std::vector<std::string>& figures) {
   Report rep;
   rep.planName = plan.name;
+  rep.figures = figures;
   FlowsAt flowsAt = flowsOf(plan, sv);
   rep.statements = {reposeStatement(plan, sv),
                     oscillationStatement(plan, flowsAt),

@@ -28,12 +28,13 @@ struct Report {
   std::vector<Statement> statements;
   std::vector<Statement> beyond;      // beyond the paper: Hertz contacts and a soft surface layer simulated
   std::vector<Statement> arithmetic;  // the paper's calculations checked (formulas, no verdict on measurement)
+  std::vector<std::string> figures;   // the figures drawn beside the report (file names), shown in its markdown
   std::string markdown;
   std::string json;
 };
 
-// `diameter` (m) for the physical Hz; `wallSeconds` the study's wall time so far (this and earlier sessions).
-Report makeReport(const Plan& plan, const Survey& survey, double diameter);
+// `diameter` (m) for the physical Hz; `figures`: the figures' file names beside report.md (writeFigures()).
+Report makeReport(const Plan& plan, const Survey& survey, double diameter, const std::vector<std::string>& figures = {});
 // The closing answer to the question "can the vibrations of a flowing sand bed be the sound of booming dunes?",
 // in words that follow from the statements' verdicts and values alone (the `oscillation` statement's detections
 // and steadiness per distance above repose, `rest`, `dunes`, `hertz_glass`).

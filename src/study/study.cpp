@@ -316,7 +316,9 @@ class SurveyBuilder {
       const double theta = found[plan_.depthKn].bracket.angle() + plan_.offsets.front();
       for (const Bed& bed : plan_.depthBeds) {
         if (const auto from = source(bed)) {
-          flow(bed, plan_.depthKn, theta, *from, 2e4, 2, fmt::format("depth kn={:g} {}", plan_.depthKn, bed.name));
+          // After the flows over kn (priority 3): the decisive core (steady flows at every kn, the beds at rest) comes
+          // first; a deep bed at kn 2e6 costs hours of a core.
+          flow(bed, plan_.depthKn, theta, *from, 2e4, 4, fmt::format("depth kn={:g} {}", plan_.depthKn, bed.name));
         }
       }
     }

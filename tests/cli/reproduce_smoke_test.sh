@@ -70,11 +70,16 @@ cp -r "$work/archive/." "$work/restored/"
 "$booming" reproduce --smoke -o "$work/restored" > "$work/restored.log" 2>&1
 if grep -q "started" "$work/restored.log"; then cat "$work/restored.log"; echo "FAILED: the study brought back started segments again"; exit 1; fi
 /usr/bin/python3 - "$work/r/report.json" "$work/restored/report.json" <<'PY'
-import json, sys
+import json, os, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:3])
 key = lambda r: (r["point"], r.get("f_v"), r["state"])
 ok = sorted(map(key, a["runs"])) == sorted(map(key, b["runs"]))
-print(f"saved and brought back: {len(b['runs'])} points, " + ("the same study" if ok else "FAILED: another study"))
+# The figures are drawn again from what was kept (the records' series are not kept), each shown in the report.
+root = os.path.dirname(sys.argv[2])
+md = open(os.path.join(root, "report.md")).read()
+ok = ok and a["figures"] == b["figures"] and "repose.png" in b["figures"]
+ok = ok and all(os.path.getsize(os.path.join(root, f)) > 0 and f"]({f})" in md for f in b["figures"])
+print(f"saved and brought back: {len(b['runs'])} points, {len(b['figures'])} figures, " + ("the same study" if ok else "FAILED: another study"))
 sys.exit(0 if ok else 1)
 PY
 # The same study under mpirun (rank 0 schedules, ranks 1 and 2 run the segments): the same points, the same

@@ -169,6 +169,23 @@ TEST(QuickReport, SettlesOnlyWhatFlowsAtThePapersStiffnessCanAndSaysWhy) {
       << half.markdown;
 }
 
+TEST(QuickReport, ShowsTheFiguresDrawnBesideItUnderWhatTheyShow) {
+  TempFolder t;
+  shipTwo(t.path);
+  const Plan plan = quickPlan(t.path);
+  const Survey sv = survey(plan, t.path / "run");
+  EXPECT_EQ(makeReport(plan, sv, 200e-6).markdown.find("## Figures"), std::string::npos);
+  const Report rep = makeReport(plan, sv, 200e-6, {"frequency_kn.png", "mode_shape_rest.png"});
+  const std::size_t figures = rep.markdown.find("## Figures");
+  ASSERT_NE(figures, std::string::npos);
+  EXPECT_LT(figures, rep.markdown.find("## The runs"));
+  const std::size_t shape = rep.markdown.find("![mode_shape_rest.png](mode_shape_rest.png)");
+  ASSERT_NE(shape, std::string::npos);
+  EXPECT_LT(rep.markdown.find("mode shapes against the quarter wave"), shape);
+  EXPECT_LT(rep.markdown.find("![frequency_kn.png](frequency_kn.png)"), shape);
+  EXPECT_EQ(json::parse(rep.json).at("figures"), json({"frequency_kn.png", "mode_shape_rest.png"}));
+}
+
 TEST(StudyFolder, HoldsOnePlansPoints) {
   TempFolder t;
   write(t.path / "study.json", json{{"plan", "full"}}.dump());

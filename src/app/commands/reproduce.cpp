@@ -38,19 +38,24 @@ struct ReproduceOptions {
 
 #ifdef BOOMING_WITH_RENDER
 // The figures of the study and, beside each bed at rest whose mode was detected, its mode shape (the quarter wave).
-void drawFigures(const study::Plan& plan, const study::Survey& survey, const fs::path& root) {
-  study::writeFigures(plan, survey, root);
+// The study's figures beside the report (their names, for it), and each detected bed at rest's own plots in its
+// record's folder while its series are there (a record brought back from the saved progress has only its analysis).
+std::vector<std::string> drawFigures(const study::Plan& plan, const study::Survey& survey, const fs::path& root) {
+  std::vector<std::string> names;
+  for (const fs::path& f : study::writeFigures(plan, survey, root)) names.push_back(f.string());
   for (const auto& p : survey.points) {
     if (p.spec.kind != study::PointKind::Rest || !p.record || !study::detect(*p.record, plan.detection).detected) continue;
     analysis::AnalysisWindow ringing;
     ringing.afterStop = 2.0;
     const fs::path dir = root / p.spec.name / "record";
+    if (!fs::exists(dir / "series.h5")) continue;
     try {
       writeAnalysisPlots(dir, analysis::analyseBed(dir, ringing));
     } catch (const std::runtime_error&) {
       writeAnalysisPlots(dir, analysis::analyseBed(dir));  // it never came to rest: the whole record, as judged
     }
   }
+  return names;
 }
 #endif
 
@@ -84,10 +89,11 @@ int reproduce(const ReproduceOptions& o) {
     return run::stopExitCode(stop.signal);
   }
   if (o.dryRun) return 0;
+  std::vector<std::string> figures;
 #ifdef BOOMING_WITH_RENDER
-  drawFigures(plan, survey, root);
+  figures = drawFigures(plan, survey, root);
 #endif
-  study::writeReport(study::makeReport(plan, survey, o.diameter), root);
+  study::writeReport(study::makeReport(plan, survey, o.diameter, figures), root);
   fmt::print("wrote {} and report.json\n", (root / "report.md").string());
   return 0;
 }
