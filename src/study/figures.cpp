@@ -67,8 +67,9 @@ void drawRepose(const Plan& plan, const Survey& sv, const fs::path& root, std::v
         const std::string& group = groups[k];
         const std::string title = fmt::format("repose {}: vx_bed per window; blue stops, red flows, gray undecided, yellow running, thin: seed 2{}",
                                               group,
-                                              sv.brackets.count(group) ? fmt::format("; bracket {:.2f}-{:.2f}", sv.brackets.at(group).stops,
-                                                                                     sv.brackets.at(group).flows)
+                                              sv.brackets.count(group) ? fmt::format("; {} {:.2f}-{:.2f}", sv.brackets.at(group).overlap ? "overlap" : "bracket",
+                                                                                     std::min(sv.brackets.at(group).stops, sv.brackets.at(group).flows),
+                                                                                     std::max(sv.brackets.at(group).stops, sv.brackets.at(group).flows))
                                                                        : "");
         ui::Plot plot(list, ImVec2(10, 10 + 300.0f * k), ImVec2(size.x - 20, 280), ui::Axis{0.0, plan.steady.cap, false, "time at the angle, sqrt(d/g)"},
                       ui::Axis{1e-3, 10.0, true, ""}, title);

@@ -117,7 +117,9 @@ Statement reposeStatement(const Plan& plan, const Survey& sv) {
   s.rule = fmt::format("a steady flow lowered to grid angles {:g} degrees apart, each run in windows of {:g} sqrt(d/g) until it stops "
                        "(the last 2 sqrt(d/g) below {:g} sqrt(gd)) or is steady (trend below {:g}% per window over {} windows "
                        "and the bulk's -sigma_xz/sigma_zz within {:g}% of tan theta) or {:g} sqrt(d/g) pass; the bracket is the "
-                       "highest angle seen to stop below the lowest seen to flow; a second seed repeats both ends. Agrees when "
+                       "highest angle seen to stop below the lowest seen to flow, or, where a run stops above one that flows, their overlap "
+                       "(the transition is not sharp: the band between the lowest angle seen to flow and the highest seen to stop); "
+                       "a second seed repeats both ends. Agrees when "
                        "19.1 lies within the bracket widened by its half width (ours)",
                        plan.reposeStep, plan.window, plan.steady.stopSpeed, 100.0 * plan.steady.trendPerWindow,
                        plan.steady.trendWindows, 100.0 * plan.steady.frictionTolerance, plan.steady.cap);
@@ -137,8 +139,12 @@ Statement reposeStatement(const Plan& plan, const Survey& sv) {
       const Bracket& b = sv.brackets.at(group);
       anyFound = true;
       allAgree = allAgree && std::abs(b.angle() - 19.1) <= 2.0 * b.halfWidth();
-      parts.push_back(fmt::format("kn = {:g}: between {:.2f} (stops) and {:.2f} (flows): {:.2f} +- {:.2f} (trials: {}; second seed: {})",
-                                  plan.kn[k], b.stops, b.flows, b.angle(), b.halfWidth(), trials, seeds.empty() ? "not run" : seeds));
+      const std::string ends = b.overlap ? fmt::format("the outcomes overlap: {:.2f} flows and {:.2f} above it stops (not a sharp "
+                                                       "transition)", b.flows, b.stops)
+                                         : fmt::format("between {:.2f} (stops) and {:.2f} (flows)", b.stops, b.flows);
+      parts.push_back(fmt::format("kn = {:g}: {}: {:.2f} +- {:.2f} (trials: {}; second seed: {})", plan.kn[k], ends, b.angle(),
+                                  b.halfWidth(), trials, seeds.empty() ? "not run" : seeds));
+      s.values.push_back({fmt::format("repose_overlap_kn_{:g}", plan.kn[k]), b.overlap ? 1.0 : 0.0});
       s.values.push_back({fmt::format("repose_kn_{:g}", plan.kn[k]), b.angle()});
       s.values.push_back({fmt::format("repose_half_width_kn_{:g}", plan.kn[k]), b.halfWidth()});
     } else {

@@ -40,7 +40,13 @@ Bracket bracketOf(const std::vector<Trial>& trials, const ReposeSearch& s) {
   Bracket b;
   if (trials.empty()) return b;
   const Extremes e = extremesOf(trials, s);
-  if (!e.stops || !e.flows || *e.stops >= *e.flows) return b;
+  if (!e.stops || !e.flows) return b;
+  if (*e.stops >= *e.flows) {
+    b.found = b.overlap = true;
+    b.stops = gridAngle(*e.stops, s);
+    b.flows = gridAngle(*e.flows, s);
+    return b;
+  }
   for (long k = *e.stops + 1; k < *e.flows; ++k) {
     if (!tried(trials, k, s)) return b;
   }
@@ -71,7 +77,6 @@ std::vector<double> nextCandidates(const std::vector<Trial>& trials, const Repos
     }
     if (best) next = {*best};
   }
-  // A stop above a flow (the bed's hysteresis or its noise): nothing more to try; the report says so.
   std::vector<double> angles;
   for (long k : next) {
     if (static_cast<int>(trials.size() + angles.size()) < s.maxTrials) angles.push_back(gridAngle(k, s));

@@ -128,11 +128,24 @@ TEST(ReposeSearch, UndecidedRunsAreNeitherEndOfTheBracket) {
   EXPECT_DOUBLE_EQ(b.flows, 19.5);
 }
 
-TEST(ReposeSearch, AStopAboveAFlowIsNoBracketAndEndsTheSearch) {
+TEST(ReposeSearch, AStopAboveAFlowIsTheirOverlapAndEndsTheSearch) {
   const ReposeSearch s{18.5, 0.5, 8};
   const std::vector<Trial> trials = {{18.5, FlowState::Steady}, {19.0, FlowState::Stopped}};
-  EXPECT_FALSE(bracketOf(trials, s).found);
+  const Bracket b = bracketOf(trials, s);
+  ASSERT_TRUE(b.found);
+  EXPECT_TRUE(b.overlap);
+  EXPECT_DOUBLE_EQ(b.stops, 19.0);
+  EXPECT_DOUBLE_EQ(b.flows, 18.5);
+  EXPECT_DOUBLE_EQ(b.angle(), 18.75);
+  EXPECT_DOUBLE_EQ(b.halfWidth(), 0.25);
   EXPECT_TRUE(nextCandidates(trials, s).empty());
+  // A wider overlap (the highest stop two steps above the lowest flow) is the whole band of mixed outcomes.
+  const Bracket wide = bracketOf({{18.5, FlowState::Steady}, {19.0, FlowState::Steady}, {19.5, FlowState::Stopped}}, s);
+  ASSERT_TRUE(wide.found && wide.overlap);
+  EXPECT_DOUBLE_EQ(wide.angle(), 19.0);
+  EXPECT_DOUBLE_EQ(wide.halfWidth(), 0.5);
+  // The ordinary bracket is no overlap.
+  EXPECT_FALSE(bracketOf({{18.5, FlowState::Stopped}, {19.0, FlowState::Steady}}, s).overlap);
 }
 
 TEST(ReposeSearch, GivesUpAfterMaxTrials) {
