@@ -23,11 +23,11 @@ set(BOOMING_SANITIZE "" CACHE STRING "Sanitizers for a checking build, e.g. addr
 # CI builds with warnings as errors (scripts/test), so a new warning fails there rather than piling up.
 option(BOOMING_WERROR "Treat compiler warnings as errors" OFF)
 
-# Unity builds: the libraries and the program outside the engine core and the renderer compile as a few
-# translation units each, so that the headers they share (CLI11, nlohmann-json, toml++, fmt) are parsed and
-# their inline code generated once per unit instead of once per file: the program builds in 40% of the CPU
-# time (docs/build.md). The engine core and the renderer, whose speed is measured, build file by file as before.
-option(BOOMING_UNITY_BUILD "Build the libraries outside the engine core and the renderer as unity builds" ON)
+# Unity builds: the libraries and the program compile as a few translation units each, so that the headers they
+# share (CLI11, nlohmann-json, toml++, fmt, Eigen) are parsed and their inline code generated once per unit instead
+# of once per file: the program builds in 40% of the CPU time (docs/build.md). The engine's and the renderer's
+# speed was measured again built so (docs/performance.md).
+option(BOOMING_UNITY_BUILD "Build the libraries and the program as unity builds" ON)
 function(booming_unity)
   if(BOOMING_UNITY_BUILD)
     set_target_properties(${ARGN} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)

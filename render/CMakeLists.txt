@@ -15,3 +15,4 @@ add_library(booming_render
 )
 target_include_directories(booming_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(booming_render PUBLIC Eigen3::Eigen PRIVATE PkgConfig::OSMESA PkgConfig::LIBAV booming_av booming_options)
+booming_unity(booming_render)

@@ -113,7 +113,7 @@ target_link_libraries(booming_sound PRIVATE PkgConfig::SOUND_LIBAV booming_av bo
 add_library(booming_sound_clips sound/clips.cpp)
 target_link_libraries(booming_sound_clips PUBLIC booming_sound booming_study booming_analysis booming_io
                       PRIVATE fmt::fmt booming_options)
-booming_unity(booming_io booming_scene booming_run booming_analysis booming_study booming_sound)
+booming_unity(booming_core booming_io booming_scene booming_run booming_analysis booming_study booming_sound)
 booming_cold(booming_scene booming_study booming_sound_clips)
 
 if(BOOMING_BUILD_APP)
