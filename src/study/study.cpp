@@ -316,9 +316,9 @@ class SurveyBuilder {
       const double theta = found[plan_.depthKn].bracket.angle() + plan_.offsets.front();
       for (const Bed& bed : plan_.depthBeds) {
         if (const auto from = source(bed)) {
-          // After the flows over kn (priority 3): the decisive core (steady flows at every kn, the beds at rest) comes
-          // first; a deep bed at kn 2e6 costs hours of a core.
-          flow(bed, plan_.depthKn, theta, *from, 2e4, 4, fmt::format("depth kn={:g} {}", plan_.depthKn, bed.name));
+          // After the flows over kn (priority 3) and the cheap beds beyond the paper (4): the decisive core (steady
+          // flows at every kn, the beds at rest) comes first; a deep bed at kn 2e6 costs hours of a core.
+          flow(bed, plan_.depthKn, theta, *from, 2e4, 5, fmt::format("depth kn={:g} {}", plan_.depthKn, bed.name));
         }
       }
     }
@@ -435,8 +435,8 @@ class SurveyBuilder {
     for (const Bed& bed : plan_.sigmaBeds) {
       if (bed.sigma < 0.1 && !found.count(plan_.sigmaKn)) continue;
       const double first = bed.sigma < 0.1 ? found[plan_.sigmaKn].bracket.stops : plan_.reposeFirst + 1.0;
-      if (const auto f = repose(bed, plan_.sigmaKn, first, 5)) {
-        flow(bed, plan_.sigmaKn, f->bracket.angle() + plan_.sigmaOffset, f->flowing, plan_.sigmaKn, 5,
+      if (const auto f = repose(bed, plan_.sigmaKn, first, 6)) {
+        flow(bed, plan_.sigmaKn, f->bracket.angle() + plan_.sigmaOffset, f->flowing, plan_.sigmaKn, 6,
              fmt::format("sigma={:g} kn={:g} repose{:+g}", bed.sigma, plan_.sigmaKn, plan_.sigmaOffset));
       }
     }
@@ -461,7 +461,8 @@ class SurveyBuilder {
         // Beds at rest ring near 0.6 of their own law's chain model (docs/beyond-the-paper.md).
         const double layers = std::max(2.0, static_cast<double>(bed.grains) / (base.lx * base.ly) - 1.5);
         p.record = recordLength(plan_, 0.6 * core::chainModeFrequency(base.contact(), layers));
-        p.priority = 7;
+        // Small beds (500-2000 grains): minutes each, and three statements rest on them.
+        p.priority = 4;
         p.group = beds == &plan_.hertzBeds ? "beyond hertz" : "beyond soft";
         add(p);
       }
