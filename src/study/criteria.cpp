@@ -11,6 +11,7 @@ std::string toString(FlowState s) {
     case FlowState::Stopped: return "stops";
     case FlowState::Steady: return "flows";
     case FlowState::Undecided: return "undecided";
+    case FlowState::Drifted: return "drifted";
   }
   return "?";
 }

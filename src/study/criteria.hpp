@@ -31,9 +31,12 @@ struct SteadyRule {
   int minimumWindows = 5;           // never judged steady before this many windows (the first one holds the change)
   double cap = 400.0;               // sqrt(d/g): a flow neither stopped nor steady by then is undecided
   double halvesTolerance = 0.02;    // a record is steady when its halves' mean vx_bed differ by less than this
+  int recordAttempts = 3;           // a flow whose record drifts (halves) equilibrates on at the default accuracy and is
+                                    // recorded again, up to this many records in all (ours)
 };
 
-enum class FlowState { Running, Stopped, Steady, Undecided };
+// Drifted: judged steady by its windows, but each of its records drifted (halves beyond the tolerance): a transient.
+enum class FlowState { Running, Stopped, Steady, Undecided, Drifted };
 std::string toString(FlowState s);
 
 // The least-squares slope of the last `n` window means, over their mean (fraction per window); NaN if fewer.

@@ -24,7 +24,8 @@ ImU32 colourOf(const PointStatus& p) {
   switch (p.state) {
     case FlowState::Stopped: return ui::palette::kVz;
     case FlowState::Steady: return ui::palette::kFlows;
-    case FlowState::Undecided: return ui::palette::kUndecided;
+    case FlowState::Undecided:
+    case FlowState::Drifted: return ui::palette::kUndecided;
     case FlowState::Running: return ui::palette::kRunning;
   }
   return ui::palette::kRunning;

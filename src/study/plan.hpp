@@ -122,8 +122,9 @@ double recordLength(const Plan& plan, double frequency);
 
 // A point's segment: its folder name and scene.
 struct Segment {
-  std::string name;  // eq-00, eq-01, ..., settle, record, protocol
+  std::string name;  // eq-00, eq-01, ..., settle, record, protocol; after a drifted record: re1-00, ..., record-1
   bool equilibration = false;
+  bool draft = true;  // an equilibration window at the plan's equilibration accuracy (false: the default accuracy)
 };
 
 // The scene a segment of `point` runs (its source: the point's source or the previous segment's state).

@@ -30,12 +30,24 @@ struct Measured {
   const ModeMeasurement* mode() const { return point && point->record ? &*point->record : nullptr; }
 };
 
+// A flow's mode counts only as a steady flow's: a record of a flow that was not steady (undecided at the cap, or every
+// record drifted) is reported with its peak, but its mode is not detected, and the reason is named.
 Measured measuredOf(const Plan& plan, const PointStatus* p) {
   Measured m;
   m.point = p;
-  if (p && p->record) {
+  // A flow equilibrating on after a drifted record has no final record yet (its statements wait: not run).
+  if (p && p->record && p->done()) {
     m.recorded = true;
     m.detection = detect(*p->record, plan.detection);
+    if (p->spec.kind == PointKind::Flow && p->state != FlowState::Steady) {
+      m.detection.detected = false;
+      m.detection.failed.push_back(
+          p->state == FlowState::Drifted && p->recordWindow
+              ? fmt::format("not a steady flow: each of its {} records drifted (the last one's halves {:+.1f}%, needs within {:g}%)",
+                            p->records, 100.0 * halvesChange(*p->recordWindow), 100.0 * plan.steady.halvesTolerance)
+              : p->state == FlowState::Stopped ? std::string("not a steady flow: it stopped while equilibrating on after a drifted record")
+                                               : std::string("not a steady flow: neither stopped nor steady by the cap"));
+    }
   }
   return m;
 }
@@ -579,7 +591,8 @@ std::string runsTable(const Plan& plan, const Survey& sv) {
                         p.spec.kn, p.spec.theta, stateOf(p), p.windows.size() * plan.window, last ? num(last->meanVx) : "-",
                         num(trendPerWindow(p.windows, plan.steady.trendWindows) * 100.0, "{:+.2f}%"),
                         num(frictionExcess(p.windows, plan.steady.trendWindows) * 100.0, "{:+.2f}%"),
-                        p.recordWindow ? num(halvesChange(*p.recordWindow) * 100.0, "{:+.1f}%") : "-",
+                        p.recordWindow ? num(halvesChange(*p.recordWindow) * 100.0, "{:+.1f}%") + (p.records > 1 ? fmt::format(" (record {})", p.records) : "")
+                                      : "-",
                         m.recorded ? num(m.mode()->fv, "{:.3f}") : "-", m.recorded ? num(m.mode()->fke / m.mode()->fv, "{:.2f}") : "-",
                         m.recorded ? (m.detection.detected ? "yes" : "no: " + m.detection.why()) : "-", p.wallSeconds);
   }
@@ -754,9 +767,12 @@ std::string markdownOf(const Plan& plan, const Survey& sv, const Report& rep) {
         "Frequencies in cycles per sqrt(d/g), speeds in sqrt(g d), angles in degrees. Each flow is equilibrated at its own kn and "
         "theta in windows of {:g} sqrt(d/g) at the {} accuracy, then {:g} sqrt(d/g) at the default accuracy before its record "
         "(the default accuracy); records last {:g} periods of the expected mode (0.4 x chain model for flows, 0.5 at rest), "
-        "between {:g} and {:g} sqrt(d/g).\n\n",
+        "between {:g} and {:g} sqrt(d/g). A record whose halves' mean vx_bed differ by more than {:g}% was a transient: the "
+        "flow equilibrates on at the default accuracy until steady again and is recorded again, up to {} records; a flow "
+        "whose every record drifted is \"drifted\", and its mode is no steady flow's.\n\n",
         plan.name == "smoke" ? " --smoke" : "", sv.points.size(), done, work, wall / 3600.0, plan.window, plan.equilibrationAccuracy,
-        plan.settle, plan.recordPeriods, plan.recordMin, plan.recordMax);
+        plan.settle, plan.recordPeriods, plan.recordMin, plan.recordMax, 100.0 * plan.steady.halvesTolerance,
+        plan.steady.recordAttempts);
   }
   return fmt::format(
       "# The paper's flowing-bed claims, measured{}\n\n{}"
@@ -766,9 +782,10 @@ std::string markdownOf(const Plan& plan, const Survey& sv, const Report& rep) {
       "## The paper's arithmetic, checked\n\n| the paper says | computed |\n| --- | --- |\n{}\n"
       "{}\n"
       "{}"
-      "## The runs\n\nState: stops / flows (steady) / undecided (neither by the cap) / running. Trend: of the window means over the "
+      "## The runs\n\nState: stops / flows (steady) / undecided (neither by the cap) / drifted (steady windows, but every record "
+      "drifted) / running. Trend: of the window means over the "
       "last {} windows, per window; friction: the bulk's -sigma_xz/sigma_zz over tan theta - 1, over the same windows; halves: the "
-      "record's second half against its first.\n\n"
+      "last record's second half against its first.\n\n"
       "| point | N | kn | theta | state | equilibrated | vx_bed | trend | friction | halves | f_v | f_KE/f_v | detected | wall s |\n"
       "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n{}",
       plan.name == "smoke" ? " (smoke test: beds of a few hundred grains, not the paper's numbers)"

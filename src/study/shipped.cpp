@@ -144,7 +144,7 @@ Plan quickPlan(const fs::path& folder) {
   return plan;
 }
 
-int shipSteadyStates(const Plan& plan, const Survey& sv, const fs::path& root, const fs::path& folder) {
+int shipSteadyStates(const Plan& plan, const Survey& sv, const fs::path& folder) {
   json states = json::array();
   fs::create_directories(folder);
   for (const PointStatus& p : sv.points) {
@@ -166,14 +166,15 @@ int shipSteadyStates(const Plan& plan, const Survey& sv, const fs::path& root, c
     s.fullRecordFv = p.record ? p.record->fv : kNaN;
     s.fullRecordLength = p.record ? p.spec.record : kNaN;
     const fs::path tmp = folder / (s.file + ".tmp");
-    fs::copy_file(root / p.spec.name / "settle" / "state.h5", tmp, fs::copy_options::overwrite_existing);
+    fs::copy_file(p.recordStart, tmp, fs::copy_options::overwrite_existing);
     io::syncFile(tmp);
     io::renameFile(tmp, folder / s.file);
     states.push_back(toJson(s));
   }
   const json manifest = {{"source_plan", plan.name},
-                         {"what", "steady flows at the stiffest kn, each the state its settle segment left (equilibrated at "
-                                  "the point's kn and theta, then settled at the default accuracy): where its record starts"},
+                         {"what", "steady flows at the stiffest kn, each the state its steady record started from (equilibrated "
+                                  "at the point's kn and theta, then settled at the default accuracy, and equilibrated on at it "
+                                  "where an earlier record drifted)"},
                          {"states", states}};
   io::writeTextAtomically(folder / kManifest, manifest.dump(1) + "\n");
   return static_cast<int>(states.size());

@@ -210,6 +210,53 @@ void account(PointStatus& st, const json& w) {
   st.grainSteps += w.value("grain_steps", 0.0);
 }
 
+// A flow whose record drifted (its halves beyond the tolerance) was not steady while recorded: it equilibrates on in
+// windows at the default accuracy (re1-00, re1-01, ...) until they are steady again, and is recorded again (record-1);
+// up to plan.steady.recordAttempts records. The point's state and record are its last record's.
+void continueAfterDrift(const Plan& plan, PointStatus& st, const fs::path& dir) {
+  SteadyRule rule = plan.steady;
+  rule.minimumWindows = rule.trendWindows;  // no change of angle or kn at their start: the trend's windows suffice
+  for (int attempt = 1; st.recordWindow && std::abs(halvesChange(*st.recordWindow)) > plan.steady.halvesTolerance; ++attempt) {
+    if (attempt >= plan.steady.recordAttempts) {
+      st.state = FlowState::Drifted;
+      return;
+    }
+    std::vector<Window> more;
+    const auto windowName = [&](std::size_t k) { return fmt::format("re{}-{:02d}", attempt, k); };
+    for (;;) {
+      const SegmentResult r = segmentResult(plan, st, dir / windowName(more.size()));
+      if (!r.finished) break;
+      account(st, r.window);
+      st.lastState = dir / windowName(more.size()) / "state.h5";
+      more.push_back(windowOf(r.window.at("record")));
+    }
+    st.windows.insert(st.windows.end(), more.begin(), more.end());
+    st.state = judge(more, rule);
+    if (st.state == FlowState::Running) {
+      st.next = Segment{windowName(more.size()), true, false};
+      return;
+    }
+    if (st.state != FlowState::Steady) {
+      // It stopped, or reached the cap again undecided: its last record is kept, for what it shows.
+      return;
+    }
+    const std::string name = fmt::format("record-{}", attempt);
+    const SegmentResult record = segmentResult(plan, st, dir / name);
+    if (!record.finished) {
+      st.next = Segment{name, false};
+      return;
+    }
+    account(st, record.window);
+    st.recordStart = st.lastState;
+    st.lastState = dir / name / "state.h5";
+    st.records = attempt + 1;
+    st.recordWindow = windowOf(record.window.at("record"));
+    st.record.reset();
+    if (record.window.contains("mode")) st.record = measurementOf(record.window.at("mode"));
+    st.analysisProblem = record.window.value("analysis_problem", "");
+  }
+}
+
 PointStatus statusOf(const Plan& plan, const PointSpec& spec, const fs::path& root) {
   PointStatus st;
   st.spec = spec;
@@ -265,10 +312,13 @@ PointStatus statusOf(const Plan& plan, const PointSpec& spec, const fs::path& ro
     return st;
   }
   account(st, record.window);
+  st.recordStart = st.lastState;
   st.lastState = dir / "record" / "state.h5";
+  st.records = 1;
   st.recordWindow = windowOf(record.window.at("record"));
   if (record.window.contains("mode")) st.record = measurementOf(record.window.at("mode"));
   st.analysisProblem = record.window.value("analysis_problem", "");
+  if (st.state == FlowState::Steady) continueAfterDrift(plan, st, dir);
   return st;
 }
 
@@ -479,6 +529,8 @@ class SurveyBuilder {
 
 Survey survey(const Plan& plan, const fs::path& root) { return SurveyBuilder(plan, root).build(); }
 
+PointStatus pointStatus(const Plan& plan, const PointSpec& spec, const fs::path& root) { return statusOf(plan, spec, root); }
+
 // --- segments -----------------------------------------------------------------------------------------------
 
 scene::Scene segmentScene(const Plan& plan, const PointStatus& point) {
@@ -512,7 +564,7 @@ scene::Scene segmentScene(const Plan& plan, const PointStatus& point) {
     }
     const double time = seg.equilibration ? plan.window : seg.name == "settle" ? plan.settle : p.record;
     sets.push_back(fmt::format("run.time={}", time));
-    sets.push_back(fmt::format("integration.accuracy={}", seg.equilibration ? plan.equilibrationAccuracy : "default"));
+    sets.push_back(fmt::format("integration.accuracy={}", seg.equilibration && seg.draft ? plan.equilibrationAccuracy : "default"));
   }
   for (const auto& a : sets) scene::applyOverride(s, a);
   s.threads = 1;
@@ -558,7 +610,7 @@ void finishSegment(const Plan& plan, const PointStatus& point, const fs::path& d
     }
     w.tanTheta = std::tan(point.spec.theta * kDegree);
     w.friction = kNaN;
-    const bool record = dir.filename() == "record";
+    const bool record = dir.filename().string().rfind("record", 0) == 0;  // record, record-1, ...
     analysis::AnalysisWindow window;
     try {
       if (record && point.spec.kind == PointKind::Rest) {

@@ -20,7 +20,9 @@ struct PointStatus {
   FlowState state = FlowState::Running; // judged on the windows (Prepare and Rest: Steady once done)
   bool settled = false;                 // the default-accuracy settle segment is done
   std::optional<Window> recordWindow;   // the record's window
-  std::optional<ModeMeasurement> record;  // the record's analysis
+  std::optional<ModeMeasurement> record;  // the record's analysis (the last record, after a drifted one)
+  int records = 0;                      // records made (more than one: the earlier ones drifted)
+  std::filesystem::path recordStart;    // the state the last record started from
   std::string analysisProblem;          // why the record's analysis failed ("" if it did not)
   std::optional<Segment> next;          // the segment to run next (none: done)
   std::filesystem::path lastState;      // the state its last finished segment left
@@ -38,6 +40,8 @@ struct Survey {
 
 // The plan's points and their state, from the folders under root.
 Survey survey(const Plan& plan, const std::filesystem::path& root);
+// One point's state from its folder under root (what survey() does for each point).
+PointStatus pointStatus(const Plan& plan, const PointSpec& spec, const std::filesystem::path& root);
 
 // The scene of a point's next segment.
 scene::Scene segmentScene(const Plan& plan, const PointStatus& point);
@@ -63,10 +67,9 @@ double planEstimate(const Plan& plan);
 double expectedFlowFrequency(const Plan& plan, const Bed& bed, double kn);
 // The quick plan's record for a mode near `frequency`: the shortest that the detection rule resolves.
 double quickRecordLength(const Plan& plan, double frequency);
-// Copies the state each settled flow at the plan's stiffest kn on its main bed left after its settle segment
-// (where its record starts) into `folder`, with steady.json: the points, their rules' evidence that they were
-// steady, the repose bracket their angle came from. Returns how many it shipped.
-int shipSteadyStates(const Plan& plan, const Survey& survey, const std::filesystem::path& root,
-                     const std::filesystem::path& folder);
+// Copies the state each steady flow at the plan's stiffest kn on its main bed recorded from (its settle segment's, or
+// the last window's after a drifted record) into `folder`, with steady.json: the points, their rules' evidence that
+// they were steady, the repose bracket their angle came from. Returns how many it shipped.
+int shipSteadyStates(const Plan& plan, const Survey& survey, const std::filesystem::path& folder);
 
 }  // namespace booming::study

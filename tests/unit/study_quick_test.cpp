@@ -8,6 +8,7 @@
 #include <fstream>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -184,6 +185,66 @@ TEST(QuickReport, ShowsTheFiguresDrawnBesideItUnderWhatTheyShow) {
   EXPECT_LT(rep.markdown.find("mode shapes against the quarter wave"), shape);
   EXPECT_LT(rep.markdown.find("![frequency_kn.png](frequency_kn.png)"), shape);
   EXPECT_EQ(json::parse(rep.json).at("figures"), json({"frequency_kn.png", "mode_shape_rest.png"}));
+}
+
+// A finished segment of a flow at theta: its summary and its window (vx_bed's halves), and a mode when it is a record.
+void segment(const fs::path& dir, double theta, double firstHalf, double secondHalf, double fv = 0.0) {
+  fs::create_directories(dir);
+  write(dir / "summary.json", "{}");
+  const double tanTheta = std::tan(theta * std::numbers::pi / 180.0);
+  json w = {{"record", {{"start", 0.0}, {"end", 25.0}, {"mean_vx_bed", 0.5 * (firstHalf + secondHalf)}, {"final_vx_bed", secondHalf},
+                        {"friction", tanTheta}, {"tan_theta", tanTheta}, {"first_half_vx_bed", firstHalf},
+                        {"second_half_vx_bed", secondHalf}}},
+            {"wall_seconds", 1.0}, {"grain_steps", 1e6}};
+  if (fv > 0.0) w["mode"] = {{"f_v", fv}, {"prominence", 100.0}, {"coherence", 0.95}};
+  write(dir / "window.json", w.dump());
+}
+
+TEST(StudyFlow, ARecordThatDriftsIsATransientTheFlowEquilibratesOnAndIsRecordedAgain) {
+  TempFolder t;
+  const Plan plan = fullPlan();
+  PointSpec spec;
+  spec.kind = PointKind::Flow;
+  spec.name = "flow/drifting";
+  spec.bed = plan.main;
+  spec.kn = 2e4;
+  spec.theta = 19.15;
+  spec.source = shippedState("n8000");
+  spec.record = 100.0;
+  const fs::path dir = t.path / spec.name;
+  // Steady by its draft windows, settled, then a record that slows by 26% over its length.
+  for (int k = 0; k < plan.steady.minimumWindows; ++k) segment(dir / fmt::format("eq-{:02d}", k), spec.theta, 0.5, 0.5);
+  segment(dir / "settle", spec.theta, 0.5, 0.5);
+  segment(dir / "record", spec.theta, 0.5, 0.37, 0.466);
+  PointStatus st = pointStatus(plan, spec, t.path);
+  ASSERT_TRUE(st.next.has_value());
+  EXPECT_EQ(st.next->name, "re1-00");
+  EXPECT_TRUE(st.next->equilibration);
+  EXPECT_FALSE(st.next->draft);  // on at the default accuracy, the record's own
+  EXPECT_EQ(segmentScene(plan, st).accuracy, scene::Accuracy::Default);
+  EXPECT_EQ(segmentScene(plan, st).file, (dir / "record" / "state.h5").string());
+  // Steady again over the trend's windows: recorded again, from the last window's state.
+  for (int k = 0; k < plan.steady.trendWindows; ++k) segment(dir / fmt::format("re1-{:02d}", k), spec.theta, 0.37, 0.37);
+  st = pointStatus(plan, spec, t.path);
+  ASSERT_TRUE(st.next.has_value());
+  EXPECT_EQ(st.next->name, "record-1");
+  EXPECT_EQ(segmentScene(plan, st).accuracy, scene::Accuracy::Default);
+  segment(dir / "record-1", spec.theta, 0.37, 0.371, 0.52);
+  st = pointStatus(plan, spec, t.path);
+  EXPECT_TRUE(st.done());
+  EXPECT_EQ(st.state, FlowState::Steady);
+  EXPECT_EQ(st.records, 2);
+  ASSERT_TRUE(st.record.has_value());
+  EXPECT_DOUBLE_EQ(st.record->fv, 0.52);  // the steady record's mode, not the transient's
+  EXPECT_EQ(st.recordStart, dir / fmt::format("re1-{:02d}", plan.steady.trendWindows - 1) / "state.h5");
+  // Had every record drifted, the flow is a transient: drifted, and its mode is no steady flow's.
+  segment(dir / "record-1", spec.theta, 0.37, 0.30, 0.52);
+  for (int k = 0; k < plan.steady.trendWindows; ++k) segment(dir / fmt::format("re2-{:02d}", k), spec.theta, 0.30, 0.30);
+  segment(dir / "record-2", spec.theta, 0.30, 0.25, 0.55);
+  st = pointStatus(plan, spec, t.path);
+  EXPECT_TRUE(st.done());
+  EXPECT_EQ(st.state, FlowState::Drifted);
+  EXPECT_EQ(st.records, plan.steady.recordAttempts);
 }
 
 TEST(StudyFolder, HoldsOnePlansPoints) {

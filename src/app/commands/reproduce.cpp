@@ -69,7 +69,7 @@ int reproduce(const ReproduceOptions& o) {
   const fs::path root = !o.output.empty() ? o.output : o.quick ? "recordings/reproduce-quick" : "recordings/reproduce";
   if (!o.ship.empty()) {
     if (o.quick) throw std::invalid_argument("reproduce: --ship copies the full study's steady states: drop --quick");
-    const int n = study::shipSteadyStates(plan, study::survey(plan, root), root, o.ship);
+    const int n = study::shipSteadyStates(plan, study::survey(plan, root), o.ship);
     fmt::print("shipped {} steady state(s) of {} into {} (steady.json)\n", n, root.string(), o.ship.string());
     return 0;
   }
