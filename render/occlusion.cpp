@@ -54,25 +54,52 @@ std::optional<PixelBox> imageBounds(const Eigen::Vector3f& c, float r, float px,
 void OcclusionCuller::sortFrontToBack(const SphereBatch& spheres, const Eigen::Matrix4f& view, float py, float h) {
   // Front to back by nearest point; spheres that reach the near plane stay (and occlude nothing).
   const std::size_t n = spheres.size();
-  m_order.clear();
   m_centres.resize(n);
+  m_near.resize(n);
   std::vector<float> radiusPixels;
   radiusPixels.reserve(std::min<std::size_t>(n, 4096));
+  std::size_t inFront = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector4f c = view * Eigen::Vector4f(spheres.xyzr[4 * i], spheres.xyzr[4 * i + 1],
                                                      spheres.xyzr[4 * i + 2], 1.0f);
     m_centres[i] = c.head<3>();
     const float r = spheres.xyzr[4 * i + 3];
-    const float nearDepth = -c.z() - r;
-    if (nearDepth <= 0.0f) continue;
-    m_order.push_back({nearDepth, static_cast<std::uint32_t>(i)});
+    m_near[i] = -c.z() - r;
+    if (m_near[i] > 0.0f) ++inFront;
     if (radiusPixels.size() < radiusPixels.capacity() && i % std::max<std::size_t>(1, n / 4096) == 0) {
       radiusPixels.push_back(0.5f * h * py * r / -c.z());
     }
   }
-  std::sort(m_order.begin(), m_order.end(), [](const Projected& a, const Projected& b) {
-    return a.nearDepth < b.nearDepth;
-  });
+  const auto nearer = [](const Projected& a, const Projected& b) { return a.nearDepth < b.nearDepth; };
+  // A video's frames follow each other closely: the last frame's order, with the new depths, is nearly sorted, and
+  // an insertion sort puts it right in about one pass. Otherwise (the first frame, other spheres in front, or too
+  // many moves) a full sort. Either way the spheres end up nearest first (ties in either order: the culling is
+  // conservative, so the image does not depend on it).
+  bool reuse = m_order.size() == inFront && m_orderOf == n;
+  if (reuse) {
+    for (Projected& s : m_order) {
+      s.nearDepth = m_near[s.index];
+      if (!(s.nearDepth > 0.0f)) reuse = false;
+    }
+  }
+  std::size_t moves = 0;
+  if (reuse) {
+    for (std::size_t k = 1; k < m_order.size() && moves <= 8 * n; ++k) {
+      const Projected s = m_order[k];
+      std::size_t j = k;
+      for (; j > 0 && nearer(s, m_order[j - 1]); --j) m_order[j] = m_order[j - 1];
+      m_order[j] = s;
+      moves += k - j;
+    }
+  }
+  if (!reuse || moves > 8 * n) {
+    m_order.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (m_near[i] > 0.0f) m_order.push_back({m_near[i], static_cast<std::uint32_t>(i)});
+    }
+    std::sort(m_order.begin(), m_order.end(), nearer);
+  }
+  m_orderOf = n;
   // Cells of about a third of a typical sphere's radius: small enough that the cells inside a sphere's
   // outline cover most of it, large enough that the test costs little beside the drawing.
   if (!radiusPixels.empty()) {

@@ -38,7 +38,9 @@ class OcclusionCuller {
   bool covered(const CellRange& cells, int cw, float limit) const;
   // Draws the sphere (view-space centre c, radius r) into the cells' depths as an occluder.
   void occlude(const Eigen::Vector3f& c, float r, const CellRange& cells, int cw, float px, float py, float w, float h);
-  std::vector<Projected> m_order;
+  std::vector<Projected> m_order;  // kept from frame to frame (a nearly sorted start for the next)
+  std::size_t m_orderOf = 0;       // the batch size m_order was made for
+  std::vector<float> m_near;       // each sphere's eye depth of its nearest point, d
   std::vector<float> m_depth;    // coarse depth buffer: eye depth, d (+inf where nothing is drawn yet)
   std::vector<float> m_corners;  // a sphere's surface depth at the corners of its cells (scratch)
   std::vector<Eigen::Vector3f> m_centres;

@@ -160,6 +160,40 @@ TEST(Culling, HiddenGrainsAreDroppedAndTheImageIsUnchanged) {
   }
 }
 
+TEST(Culling, TheNextFrameCulledFromTheLastOnesOrderIsTheSame) {
+  // A video's next frame: every grain moved by its velocity over 10 steps. The culler that drew the frame before
+  // starts from that frame's order (nearly sorted); a fresh one sorts from scratch. Same spheres kept, same pixels.
+  constexpr int w = 480, h = 270;
+  OffscreenContext context(w, h);
+  SphereRenderer warm, fresh;
+  const io::LammpsData data = io::readLammpsData(std::filesystem::path(BOOMING_TEST_DATA) / "lammps-chute" / "data.chute.gz", {2});
+  const core::Particles& p = data.particles;
+  SphereBatch before, after;
+  float top = 0.0f;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const float dt = 10 * 1e-4f;
+    before.xyzr.insert(before.xyzr.end(), {float(p.x[i]), float(p.y[i]), float(p.z[i]), float(p.radius[i])});
+    after.xyzr.insert(after.xyzr.end(), {float(p.x[i] + dt * p.vx[i]), float(p.y[i] + dt * p.vy[i]), float(p.z[i] + dt * p.vz[i]),
+                                         float(p.radius[i])});
+    top = std::max(top, float(p.z[i] + p.radius[i]));
+    const Rgba c = p.fixed[i] ? kFixedGray : diverging(p.vz[i], 0.05);
+    before.rgba.insert(before.rgba.end(), c.begin(), c.end());
+  }
+  after.rgba = before.rgba;
+  const float lx = float(data.box.lx), ly = float(data.box.ly);
+  const Camera camera = frameCell(CameraPreset::Oblique, lx, ly, top, static_cast<float>(w) / h, 0.0f, 1.0f);
+  const RenderStyle style;
+  warm.render(before, camera, w, h, style, lx, ly, top);
+  warm.render(after, camera, w, h, style, lx, ly, top);
+  std::vector<std::uint8_t> fromLast, fromScratch;
+  context.readPixels(fromLast);
+  fresh.render(after, camera, w, h, style, lx, ly, top);
+  context.readPixels(fromScratch);
+  EXPECT_EQ(warm.drawn(), fresh.drawn());
+  EXPECT_LT(warm.drawn(), after.size() / 2);
+  EXPECT_TRUE(fromLast == fromScratch);
+}
+
 TEST(Video, EncodedFramesDecodeBackWithTheirCountSizeAndColours) {
   const std::filesystem::path path =
       std::filesystem::temp_directory_path() / ("booming-video-" + std::to_string(::getpid()) + ".mp4");
