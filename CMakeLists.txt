@@ -37,8 +37,9 @@ endfunction()
 # Cold code at -O1: the command line, the study's orchestration and report, scene parsing, the figures and the
 # sound clips' assembly run for milliseconds of a job that the engine, the observers, the readers and the
 # renderer (all at the build type's -O3) spend minutes in. -O1 compiles these units in ~28% less CPU time
-# (docs/build.md), and gives the same results: no -ffast-math, and ISO C++ keeps -ffp-contract=off, so no
-# optimisation level changes a floating-point result. Debug builds keep their -O0.
+# (docs/build.md). GCC contracts a * b + c into an FMA from -O2 on (also in ISO C++), not at -O1: the cold code's
+# last bits can differ from an -O3 build's (the study's report came out byte-identical; the engine's results in the
+# program are the same bits as before: a run's state.h5 h5diff-identical). Debug builds keep their -O0.
 option(BOOMING_COLD_O1 "Compile the cold targets (app, study, scene, figures, clips) at -O1 in optimised builds" ON)
 function(booming_cold)
   if(BOOMING_COLD_O1)

@@ -104,7 +104,7 @@ void drawKnLaws(const Plan& plan, const Survey& sv, const fs::path& root, std::v
   std::vector<double> xs, fs_, as;
   for (const auto& p : sv.points) {
     if (!p.record || p.spec.bed.name != plan.main.name || !(p.spec.kind == PointKind::Flow || p.spec.kind == PointKind::Rest)) continue;
-    const bool detected = detect(*p.record, plan.detection).detected;
+    const bool detected = detectionOf(plan, p).detected;
     ImU32 colour = ui::palette::kSeries[2];
     for (std::size_t k = 0; k < plan.offsets.size() && k < 2; ++k) {
       if (p.spec.group.find(fmt::format("repose{:+g}", plan.offsets[k])) != std::string::npos) colour = ui::palette::kSeries[k];
@@ -160,7 +160,7 @@ void drawDepth(const Plan& plan, const Survey& sv, const fs::path& root, std::ve
     const bool depth = p.spec.group.rfind("depth", 0) == 0 ||
                        p.spec.group.find(fmt::format("repose{:+g}", plan.offsets.front())) != std::string::npos;
     if (!depth || p.spec.bed.sigma > 0.0) continue;
-    dDots.push_back({p.record->layers, p.record->fv, ui::palette::kSeries[0], detect(*p.record, plan.detection).detected});
+    dDots.push_back({p.record->layers, p.record->fv, ui::palette::kSeries[0], detectionOf(plan, p).detected});
     nls.push_back(p.record->layers);
     dfs.push_back(p.record->fv);
   }
@@ -194,17 +194,21 @@ void drawRestShapes(const Plan& plan, const Survey& sv, const fs::path& root, st
   };
   std::vector<Shape> shapes;
   for (const auto& p : sv.points) {
-    if (p.spec.kind != PointKind::Rest || p.spec.bed.name != plan.main.name || !p.record || !detect(*p.record, plan.detection).detected) continue;
+    if (p.spec.kind != PointKind::Rest || p.spec.bed.name != plan.main.name || !p.record || !detectionOf(plan, p).detected) continue;
     std::ifstream in(root / p.spec.name / "record" / "analysis.json");
     const nlohmann::json a = nlohmann::json::parse(in, nullptr, false);
     if (a.is_discarded() || !a.contains("mode_shape") || !a.contains("base_height") || !a.contains("surface_height")) continue;
-    const double base = a["base_height"].get<double>(), height = a["surface_height"].get<double>() - base;
+    const auto number = [](const nlohmann::json& j, const char* key) {
+      return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
+    };
+    const double base = number(a, "base_height"), height = number(a, "surface_height") - base;
     if (!(height > 0.0)) continue;
     Shape s{fmt::format("kn {:g}: f_v {:.3f}, {:.3f} r.m.s. off", p.spec.kn, p.record->fv, p.record->shapeDeviation), {}, {}, {}};
     for (const auto& l : a["mode_shape"]) {
-      s.height.push_back((l["z"].get<double>() - base) / height);
-      s.amplitude.push_back(l["amplitude"].get<double>());
-      s.quarter.push_back(l["quarter_wave"].get<double>());
+      // A layer with an unmeasured value (null in the file) breaks the curve there.
+      s.height.push_back((number(l, "z") - base) / height);
+      s.amplitude.push_back(number(l, "amplitude"));
+      s.quarter.push_back(number(l, "quarter_wave"));
     }
     shapes.push_back(std::move(s));
   }
@@ -219,7 +223,9 @@ void drawRestShapes(const Plan& plan, const Survey& sv, const fs::path& root, st
       const ImU32 colour = ui::palette::kSeries[k % 3];
       plot.line(shapes[k].quarter, shapes[k].height, ui::palette::kModel, 1.0f);
       plot.line(shapes[k].amplitude, shapes[k].height, colour, 2.5f);
-      for (std::size_t i = 0; i < shapes[k].height.size(); ++i) plot.dot(shapes[k].amplitude[i], shapes[k].height[i], colour, 3.0f);
+      for (std::size_t i = 0; i < shapes[k].height.size(); ++i) {
+        if (std::isfinite(shapes[k].amplitude[i]) && std::isfinite(shapes[k].height[i])) plot.dot(shapes[k].amplitude[i], shapes[k].height[i], colour, 3.0f);
+      }
       legend.push_back({shapes[k].label, colour});
     }
     legend.push_back({"quarter wave sin(pi z / 2H)", ui::palette::kModel});

@@ -30,24 +30,15 @@ struct Measured {
   const ModeMeasurement* mode() const { return point && point->record ? &*point->record : nullptr; }
 };
 
-// A flow's mode counts only as a steady flow's: a record of a flow that was not steady (undecided at the cap, or every
-// record drifted) is reported with its peak, but its mode is not detected, and the reason is named.
+// A flow's mode counts only as a steady flow's (detectionOf): a record of a flow that was not steady (undecided at the
+// cap, or every record drifted) is reported with its peak, but its mode is not detected, and the reason is named.
 Measured measuredOf(const Plan& plan, const PointStatus* p) {
   Measured m;
   m.point = p;
   // A flow equilibrating on after a drifted record has no final record yet (its statements wait: not run).
   if (p && p->record && p->done()) {
     m.recorded = true;
-    m.detection = detect(*p->record, plan.detection);
-    if (p->spec.kind == PointKind::Flow && p->state != FlowState::Steady) {
-      m.detection.detected = false;
-      m.detection.failed.push_back(
-          p->state == FlowState::Drifted && p->recordWindow
-              ? fmt::format("not a steady flow: each of its {} records drifted (the last one's halves {:+.1f}%, needs within {:g}%)",
-                            p->records, 100.0 * halvesChange(*p->recordWindow), 100.0 * plan.steady.halvesTolerance)
-              : p->state == FlowState::Stopped ? std::string("not a steady flow: it stopped while equilibrating on after a drifted record")
-                                               : std::string("not a steady flow: neither stopped nor steady by the cap"));
-    }
+    m.detection = detectionOf(plan, *p);
   }
   return m;
 }
@@ -201,7 +192,7 @@ Statement oscillationStatement(const Plan& plan, FlowsAt& flowsAt) {
       s.values.push_back({fmt::format("prominence_repose{:+g}", offset), m.mode()->prominence});
       s.values.push_back({fmt::format("coherence_repose{:+g}", offset), m.mode()->coherence});
       s.values.push_back({fmt::format("detected_repose{:+g}", offset), m.detection.detected ? 1.0 : 0.0});
-      // A flow recorded at the cap while still accelerating (undecided) is no steady flow: the answer says so.
+      // A flow recorded while not steady (undecided at the cap, drifted) is no steady flow: the answer says so.
       s.values.push_back({fmt::format("steady_repose{:+g}", offset),
                           m.point && m.point->state == FlowState::Steady ? 1.0 : 0.0});
     } else {
@@ -666,8 +657,8 @@ std::string closingAnswer(const Report& rep) {
     const std::string missed = unseen + (unseen.empty() || unsteady.empty() ? "" : ", ") + unsteady;
     if (!seen.empty() && unseen.empty() && !unsteady.empty()) {
       answer = fmt::format("A steady flow at the paper's stiffness rings with a detected mode at {}; at {} the flow did not become "
-                           "steady within the cap (it was still accelerating when recorded) and its record shows no mode "
-                           "(`oscillation` above): the ringing is seen in the slow steady flow just above repose, not in the "
+                           "steady (undecided at the cap, or each of its records drifted), so its record holds no steady "
+                           "flow's mode (`oscillation` above says which and shows its peak): the ringing is seen in the slow steady flow just above repose, not in the "
                            "faster flow above it, which the paper's claim (19.5-20 degrees, repose 19.1) includes.",
                            seen, unsteady);
     } else if (seen.empty()) {

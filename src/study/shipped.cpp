@@ -152,7 +152,8 @@ int shipSteadyStates(const Plan& plan, const Survey& sv, const fs::path& folder)
     // Only steady ones: a flow that reached the cap undecided (still accelerating) is settled and recorded by the
     // full study, but it is no steady state for --quick to start from.
     if (p.spec.kind != PointKind::Flow || !p.settled || p.spec.bed.name != plan.main.name || p.spec.kn != plan.kn.back()) continue;
-    if (p.state != FlowState::Steady) continue;
+    // Its steady record done (a flow waiting to be recorded again after a drifted record is not yet steady).
+    if (!p.done() || p.state != FlowState::Steady || p.recordStart.empty()) continue;
     ShippedState s;
     s.spec = p.spec;
     s.file = fileFor(p.spec.name);

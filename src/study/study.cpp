@@ -332,6 +332,9 @@ std::string pointName(PointKind kind, const Bed& bed, double kn, double theta, s
   return fmt::format("{}/kn{:g}-{}/theta{:.2f}{}", toString(kind), kn, bed.name, theta, seed > 1 ? fmt::format("-seed{}", seed) : "");
 }
 
+// A bracket's lower end: its stopping end, or, where the outcomes overlap, its flowing end.
+double lowerEnd(const Bracket& b) { return std::min(b.stops, b.flows); }
+
 // The plan's points in order, each as its folders show it; later points are derived from what earlier ones measured.
 class SurveyBuilder {
  public:
@@ -353,7 +356,7 @@ class SurveyBuilder {
       for (std::size_t k = plan_.kn.size(); k-- > 1;) {
         // The stiffest first: the study's longest chain (its repose, flows, then the depth series).
         const int priority = k + 1 == plan_.kn.size() ? 1 : 3;
-        if (const auto f = repose(plan_.main, plan_.kn[k], base->bracket.stops, priority)) found[plan_.kn[k]] = *f;
+        if (const auto f = repose(plan_.main, plan_.kn[k], lowerEnd(base->bracket), priority)) found[plan_.kn[k]] = *f;
       }
     }
     for (const auto& [kn, f] : found) {
@@ -484,7 +487,7 @@ class SurveyBuilder {
   void polydisperse(std::map<double, Found>& found) {
     for (const Bed& bed : plan_.sigmaBeds) {
       if (bed.sigma < 0.1 && !found.count(plan_.sigmaKn)) continue;
-      const double first = bed.sigma < 0.1 ? found[plan_.sigmaKn].bracket.stops : plan_.reposeFirst + 1.0;
+      const double first = bed.sigma < 0.1 ? lowerEnd(found[plan_.sigmaKn].bracket) : plan_.reposeFirst + 1.0;
       if (const auto f = repose(bed, plan_.sigmaKn, first, 6)) {
         flow(bed, plan_.sigmaKn, f->bracket.angle() + plan_.sigmaOffset, f->flowing, plan_.sigmaKn, 6,
              fmt::format("sigma={:g} kn={:g} repose{:+g}", bed.sigma, plan_.sigmaKn, plan_.sigmaOffset));
@@ -530,6 +533,24 @@ class SurveyBuilder {
 Survey survey(const Plan& plan, const fs::path& root) { return SurveyBuilder(plan, root).build(); }
 
 PointStatus pointStatus(const Plan& plan, const PointSpec& spec, const fs::path& root) { return statusOf(plan, spec, root); }
+
+Detection detectionOf(const Plan& plan, const PointStatus& p) {
+  if (!p.record) return Detection{false, {"no record"}};
+  Detection d = detect(*p.record, plan.detection);
+  if (p.spec.kind != PointKind::Flow || (p.done() && p.state == FlowState::Steady)) return d;
+  d.detected = false;
+  if (!p.done()) {
+    d.failed.push_back("not a steady flow yet: its record drifted, and it equilibrates on to be recorded again");
+  } else if (p.state == FlowState::Drifted && p.recordWindow) {
+    d.failed.push_back(fmt::format("not a steady flow: each of its {} records drifted (the last one's halves {:+.1f}%, needs within {:g}%)",
+                                   p.records, 100.0 * halvesChange(*p.recordWindow), 100.0 * plan.steady.halvesTolerance));
+  } else if (p.state == FlowState::Stopped) {
+    d.failed.push_back("not a steady flow: it stopped while equilibrating on after a drifted record");
+  } else {
+    d.failed.push_back("not a steady flow: neither stopped nor steady by the cap");
+  }
+  return d;
+}
 
 // --- segments -----------------------------------------------------------------------------------------------
 

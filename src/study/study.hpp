@@ -40,6 +40,10 @@ struct Survey {
 
 // The plan's points and their state, from the folders under root.
 Survey survey(const Plan& plan, const std::filesystem::path& root);
+// The detection rule on a point's record and, for a flow, its steadiness: a flow's peak is a steady flow's mode only
+// once the point is done and steady (not undecided at the cap, drifted, or equilibrating on after a drifted record);
+// otherwise it is not detected, and the reason is named. No record: not detected ("no record").
+Detection detectionOf(const Plan& plan, const PointStatus& point);
 // One point's state from its folder under root (what survey() does for each point).
 PointStatus pointStatus(const Plan& plan, const PointSpec& spec, const std::filesystem::path& root);
 
