@@ -98,6 +98,59 @@ void drawRepose(const Plan& plan, const Survey& sv, const fs::path& root, std::v
   }
 }
 
+// flows.png: each flow's vx_bed per window over its time at its angle (equilibration, then any windows after a
+// drifted record), one panel per kn and the depth beds, coloured by its state as the repose trials are; its distance
+// above repose and its state at the curve's end
+void drawFlows(const Plan& plan, const Survey& sv, const fs::path& root, std::vector<fs::path>& written) {
+  std::vector<std::pair<std::string, std::vector<const PointStatus*>>> panels;
+  for (double kn : plan.kn) panels.push_back({fmt::format("kn {:g}, N = {}", kn, plan.main.grains), {}});
+  panels.push_back({fmt::format("depth series, kn {:g}", plan.depthKn), {}});
+  for (const auto& p : sv.points) {
+    if (p.spec.kind != PointKind::Flow || p.windows.empty() || p.spec.bed.sigma > 0.0) continue;
+    if (p.spec.bed.name != plan.main.name) {
+      panels.back().second.push_back(&p);
+      continue;
+    }
+    for (std::size_t k = 0; k < plan.kn.size(); ++k) {
+      if (p.spec.kn == plan.kn[k]) panels[k].second.push_back(&p);
+    }
+  }
+  std::erase_if(panels, [](const auto& panel) { return panel.second.empty(); });
+  if (panels.empty()) return;
+  const int count = static_cast<int>(panels.size());
+  const fs::path path = root / "flows.png";
+  ui::writeFigure(path, 960, 300 * count, [&](ImVec2 size) {
+    ImDrawList* list = ImGui::GetForegroundDrawList();
+    double longest = plan.steady.cap;
+    for (const auto& [title, points] : panels) {
+      for (const PointStatus* p : points) longest = std::max(longest, static_cast<double>(p->windows.size()) * plan.window);
+    }
+    for (int k = 0; k < count; ++k) {
+      ui::Plot plot(list, ImVec2(10, 10 + 300.0f * k), ImVec2(size.x - 20, 280), ui::Axis{0.0, longest, false, "time at the angle, sqrt(d/g)"},
+                    ui::Axis{1e-3, 10.0, true, ""},
+                    fmt::format("flows, {}: vx_bed per window; red steady, blue stopped, gray undecided or drifted, yellow running",
+                                panels[k].first));
+      for (const PointStatus* p : panels[k].second) {
+        std::vector<double> t, v;
+        for (std::size_t w = 0; w < p->windows.size(); ++w) {
+          t.push_back((static_cast<double>(w) + 0.5) * plan.window);
+          v.push_back(std::max(std::abs(p->windows[w].meanVx), 1e-3));
+        }
+        plot.line(t, v, colourOf(*p), 2.5f);
+        const ImVec2 end = plot.toScreen(t.back(), v.back());
+        const std::string label = fmt::format("{:.2f} {}{}", p->spec.theta, p->spec.bed.name == plan.main.name ? "" : p->spec.bed.name + " ",
+                                              p->done() ? toString(p->state) : "running");
+        const float width = ImGui::CalcTextSize(label.c_str()).x;
+        const float right = plot.toScreen(longest, 1.0).x;
+        const float x = end.x + 4 + width <= right ? end.x + 4 : end.x - 4 - width;
+        list->AddText(ImVec2(x, end.y - 8), colourOf(*p), label.c_str());
+      }
+      plot.line({0.0, longest}, {plan.steady.stopSpeed, plan.steady.stopSpeed}, ui::palette::kModel, 1.0f);
+    }
+  });
+  written.push_back(path.filename());
+}
+
 // frequency_kn.png, amplitude_kn.png: the main bed's records against kn, the paper's laws beside them
 void drawKnLaws(const Plan& plan, const Survey& sv, const fs::path& root, std::vector<fs::path>& written) {
   std::vector<Dot> fDots, aDots;
@@ -239,6 +292,7 @@ void drawRestShapes(const Plan& plan, const Survey& sv, const fs::path& root, st
 std::vector<fs::path> writeFigures(const Plan& plan, const Survey& sv, const fs::path& root) {
   std::vector<fs::path> written;
   drawRepose(plan, sv, root, written);
+  drawFlows(plan, sv, root, written);
   drawKnLaws(plan, sv, root, written);
   drawDepth(plan, sv, root, written);
   drawRestShapes(plan, sv, root, written);

@@ -1,6 +1,6 @@
 #pragma once
 // The study's figures (PNG, drawn offscreen with the ui module's plots): each repose search's trials over
-// time, the flows' and rests' frequencies against kn and depth, the amplitude against kn, and the beds at rest's mode
+// time, each flow's windows, the flows' and rests' frequencies against kn and depth, the amplitude against kn, and the beds at rest's mode
 // shapes against the quarter wave. Detected modes are
 // filled dots; peaks that failed the detection gate are hollow rings, never fitted.
 

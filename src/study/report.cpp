@@ -718,6 +718,8 @@ std::string whatWeKnow(const Plan& plan, const Report& rep) {
 std::string figuresSection(const std::vector<std::string>& figures) {
   static const std::map<std::string, std::string> captions = {
       {"repose.png", "Each repose trial's vx_bed per window at its candidate angle (blue stops, red flows, gray undecided)"},
+      {"flows.png", "Each flow's vx_bed per window at its distance above repose (red steady, blue stopped, gray undecided or "
+                    "drifted): how near repose the flows settle, stop or run away"},
       {"frequency_kn.png", "f_v against kn, the paper's sqrt(kn) through the detected points"},
       {"amplitude_kn.png", "The band r.m.s. of vz_bed against kn, the paper's 1/kn through the detected points"},
       {"frequency_depth.png", "f_v against the bed's depth nL at the depth series' kn, the paper's 1/nL beside it"},
