@@ -538,6 +538,7 @@ Detection detectionOf(const Plan& plan, const PointStatus& p) {
   if (!p.record) return Detection{false, {"no record"}};
   Detection d = detect(*p.record, plan.detection);
   if (p.spec.kind != PointKind::Flow || (p.done() && p.state == FlowState::Steady)) return d;
+  const bool peakPasses = d.detected;
   d.detected = false;
   if (!p.done()) {
     d.failed.push_back("not a steady flow yet: its record drifted, and it equilibrates on to be recorded again");
@@ -549,6 +550,7 @@ Detection detectionOf(const Plan& plan, const PointStatus& p) {
   } else {
     d.failed.push_back("not a steady flow: neither stopped nor steady by the cap");
   }
+  if (peakPasses) d.failed.back() += " (its peak passes the spectral rule)";
   return d;
 }
 
