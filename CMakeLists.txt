@@ -39,12 +39,13 @@ endfunction()
 # renderer (all at the build type's -O3) spend minutes in. -O1 compiles these units in ~28% less CPU time
 # (docs/build.md). GCC contracts a * b + c into an FMA from -O2 on (also in ISO C++), not at -O1: the cold code's
 # last bits can differ from an -O3 build's (the study's report came out byte-identical; the engine's results in the
-# program are the same bits as before: a run's state.h5 h5diff-identical). Debug builds keep their -O0.
-option(BOOMING_COLD_O1 "Compile the cold targets (app, study, scene, figures, clips) at -O1 in optimised builds" ON)
+# program are the same bits as before: a run's state.h5 h5diff-identical). Release builds only: the sanitizer build
+# (RelWithDebInfo) keeps its -O2, where GCC 12's std::regex gives false maybe-uninitialized warnings at -O1 under ASan.
+option(BOOMING_COLD_O1 "Compile the cold targets (app, study, scene, figures, clips) at -O1 in Release builds" ON)
 function(booming_cold)
   if(BOOMING_COLD_O1)
     foreach(target ${ARGN})
-      target_compile_options(${target} PRIVATE $<$<CONFIG:Release,RelWithDebInfo,MinSizeRel>:-O1>)
+      target_compile_options(${target} PRIVATE $<$<CONFIG:Release,MinSizeRel>:-O1>)
     endforeach()
   endif()
 endfunction()
