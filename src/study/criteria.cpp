@@ -53,9 +53,19 @@ FlowState judge(const std::vector<Window>& w, const SteadyRule& rule) {
     const bool balanced = std::isinf(rule.frictionTolerance) || std::abs(friction) < rule.frictionTolerance;
     if (std::abs(trend) < rule.trendPerWindow && balanced) return FlowState::Steady;
   }
+  // A window's series spans its length less one sample interval (its first sample comes one interval after its
+  // start): 16 windows of 25 measure 399.94. Half a sqrt(d/g) of slack makes the cap 16 windows, not 17.
   double length = 0.0;
   for (const Window& x : w) length += x.end - x.start;
-  return length >= rule.cap - 1e-6 ? FlowState::Undecided : FlowState::Running;
+  return length >= rule.cap - 0.5 ? FlowState::Undecided : FlowState::Running;
+}
+
+FlowState judgeInOrder(const std::vector<Window>& w, const SteadyRule& rule) {
+  for (std::size_t k = 1; k <= w.size(); ++k) {
+    const FlowState s = judge(std::vector<Window>(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(k)), rule);
+    if (s != FlowState::Running) return s;
+  }
+  return FlowState::Running;
 }
 
 double halvesChange(const Window& r) {

@@ -46,6 +46,9 @@ double frictionExcess(const std::vector<Window>& windows, int n);
 // What the windows so far say: Stopped as soon as a window ends at rest; Steady once the trend and the
 // friction both pass (after minimumWindows); Undecided once their total length reaches the cap; else Running.
 FlowState judge(const std::vector<Window>& windows, const SteadyRule& rule);
+// The state at the first window where judge() decides (the windows as they were run, one by one); Running if none
+// does. Windows run past that point (an earlier rule's, e.g. a cap one window later) do not change it.
+FlowState judgeInOrder(const std::vector<Window>& windows, const SteadyRule& rule);
 // The record's halves: (second - first) / first of the mean vx_bed.
 double halvesChange(const Window& record);
 

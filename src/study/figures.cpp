@@ -248,7 +248,7 @@ void drawRestShapes(const Plan& plan, const Survey& sv, const fs::path& root, st
   std::vector<Shape> shapes;
   for (const auto& p : sv.points) {
     if (p.spec.kind != PointKind::Rest || p.spec.bed.name != plan.main.name || !p.record || !detectionOf(plan, p).detected) continue;
-    std::ifstream in(root / p.spec.name / "record" / "analysis.json");
+    std::ifstream in((p.recordFolder.empty() ? root / p.spec.name / "record" : p.recordFolder) / "analysis.json");
     const nlohmann::json a = nlohmann::json::parse(in, nullptr, false);
     if (a.is_discarded() || !a.contains("mode_shape") || !a.contains("base_height") || !a.contains("surface_height")) continue;
     const auto number = [](const nlohmann::json& j, const char* key) {

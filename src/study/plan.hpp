@@ -125,6 +125,7 @@ struct Segment {
   std::string name;  // eq-00, eq-01, ..., settle, record, protocol; after a drifted record: re1-00, ..., record-1
   bool equilibration = false;
   bool draft = true;  // an equilibration window at the plan's equilibration accuracy (false: the default accuracy)
+  bool fromSource = false;  // starts from the point's source as its first segment did (a bed at rest recorded again)
 };
 
 // The scene a segment of `point` runs (its source: the point's source or the previous segment's state).

@@ -231,7 +231,7 @@ void continueAfterDrift(const Plan& plan, PointStatus& st, const fs::path& dir) 
       more.push_back(windowOf(r.window.at("record")));
     }
     st.windows.insert(st.windows.end(), more.begin(), more.end());
-    st.state = judge(more, rule);
+    st.state = judgeInOrder(more, rule);
     if (st.state == FlowState::Running) {
       st.next = Segment{windowName(more.size()), true, false};
       return;
@@ -249,12 +249,40 @@ void continueAfterDrift(const Plan& plan, PointStatus& st, const fs::path& dir) 
     account(st, record.window);
     st.recordStart = st.lastState;
     st.lastState = dir / name / "state.h5";
+    st.recordFolder = dir / name;
     st.records = attempt + 1;
     st.recordWindow = windowOf(record.window.at("record"));
     st.record.reset();
     if (record.window.contains("mode")) st.record = measurementOf(record.window.at("mode"));
     st.analysisProblem = record.window.value("analysis_problem", "");
   }
+}
+
+// A bed at rest whose record is too short for the detection rule at the frequency it rang at (lower than expected: the
+// soft layers) is recorded again from its source, long enough for the rule (with 15% to spare, at most the plan's
+// longest record): record-1. Its record is then that one.
+void lengthenUnresolvedRest(const Plan& plan, PointStatus& st, const fs::path& dir) {
+  if (!st.record || !(st.record->fv > 0.0) || !std::isfinite(st.record->recordLength)) return;
+  const DetectionRule& rule = plan.detection;
+  const ModeMeasurement& m = *st.record;
+  if (m.segments >= rule.segments && m.fv * m.segmentDuration >= rule.periodsPerSegment) return;  // resolved
+  const double needed = (rule.segments + 1) * rule.periodsPerSegment / m.fv;                   // analysed, sqrt(d/g)
+  const double length = std::min(std::ceil(st.spec.record + 1.15 * needed - m.recordLength), std::max(plan.recordMax, st.spec.record));
+  if (!(length > st.spec.record)) return;
+  const SegmentResult again = segmentResult(plan, st, dir / "record-1");
+  if (!again.finished) {
+    st.next = Segment{"record-1", false, true, true};
+    st.nextRecord = length;
+    return;
+  }
+  account(st, again.window);
+  st.lastState = dir / "record-1" / "state.h5";
+  st.recordFolder = dir / "record-1";
+  st.records = 2;
+  st.record.reset();
+  if (again.window.contains("mode")) st.record = measurementOf(again.window.at("mode"));
+  if (again.window.contains("record")) st.recordWindow = windowOf(again.window.at("record"));
+  st.analysisProblem = again.window.value("analysis_problem", "");
 }
 
 PointStatus statusOf(const Plan& plan, const PointSpec& spec, const fs::path& root) {
@@ -272,6 +300,8 @@ PointStatus statusOf(const Plan& plan, const PointSpec& spec, const fs::path& ro
     if (r.window.contains("mode")) st.record = measurementOf(r.window.at("mode"));
     if (r.window.contains("record")) st.recordWindow = windowOf(r.window.at("record"));
     st.analysisProblem = r.window.value("analysis_problem", "");
+    st.recordFolder = dir / segment;
+    st.records = 1;
   };
   if (spec.kind == PointKind::Prepare) {
     single("protocol");
@@ -279,6 +309,7 @@ PointStatus statusOf(const Plan& plan, const PointSpec& spec, const fs::path& ro
   }
   if (spec.kind == PointKind::Rest || spec.steadyStart) {
     single("record");
+    if (spec.kind == PointKind::Rest && st.done()) lengthenUnresolvedRest(plan, st, dir);
     return st;
   }
   for (int k = 0;; ++k) {
@@ -290,7 +321,7 @@ PointStatus statusOf(const Plan& plan, const PointSpec& spec, const fs::path& ro
     st.lastState = dir / segmentName(k) / "state.h5";
     st.next.reset();
   }
-  st.state = judge(st.windows, plan.steady);
+  st.state = judgeInOrder(st.windows, plan.steady);
   if (st.state == FlowState::Running) {
     st.next = Segment{segmentName(static_cast<int>(st.windows.size())), true};
     return st;
@@ -314,6 +345,7 @@ PointStatus statusOf(const Plan& plan, const PointSpec& spec, const fs::path& ro
   account(st, record.window);
   st.recordStart = st.lastState;
   st.lastState = dir / "record" / "state.h5";
+  st.recordFolder = dir / "record";
   st.records = 1;
   st.recordWindow = windowOf(record.window.at("record"));
   if (record.window.contains("mode")) st.record = measurementOf(record.window.at("mode"));
@@ -574,7 +606,7 @@ scene::Scene segmentScene(const Plan& plan, const PointStatus& point) {
     if (p.bed.scene.empty()) sets.insert(sets.end(), {"contact.kn=2e4", "run.theta=20"});
     sets.push_back(fmt::format("run.time={}", plan.prepareTime));
   } else {
-    const bool first = point.lastState.empty();
+    const bool first = point.lastState.empty() || seg.fromSource;
     if (p.bed.scene.empty() || p.ramp) sets.push_back(fmt::format("contact.kn={:e}", p.kn));
     sets.insert(sets.end(), {fmt::format("run.theta={}", p.theta), "start.from=state",
                              "start.file=" + (first ? p.source : point.lastState).string(),
@@ -585,7 +617,10 @@ scene::Scene segmentScene(const Plan& plan, const PointStatus& point) {
         sets.insert(sets.end(), {fmt::format("scene.seed={}", p.seed), fmt::format("start.jitter={}", plan.secondSeedJitter)});
       }
     }
-    const double time = seg.equilibration ? plan.window : seg.name == "settle" ? plan.settle : p.record;
+    const double time = seg.equilibration    ? plan.window
+                        : seg.name == "settle" ? plan.settle
+                        : point.nextRecord > 0 ? point.nextRecord
+                                               : p.record;
     sets.push_back(fmt::format("run.time={}", time));
     sets.push_back(fmt::format("integration.accuracy={}", seg.equilibration && seg.draft ? plan.equilibrationAccuracy : "default"));
   }

@@ -23,6 +23,8 @@ struct PointStatus {
   std::optional<ModeMeasurement> record;  // the record's analysis (the last record, after a drifted one)
   int records = 0;                      // records made (more than one: the earlier ones drifted)
   std::filesystem::path recordStart;    // the state the last record started from
+  std::filesystem::path recordFolder;   // the last record's folder (record, record-1, ...)
+  double nextRecord = 0.0;              // sqrt(d/g) of the next record when it differs from spec.record (0: the same)
   std::string analysisProblem;          // why the record's analysis failed ("" if it did not)
   std::optional<Segment> next;          // the segment to run next (none: done)
   std::filesystem::path lastState;      // the state its last finished segment left

@@ -247,6 +247,42 @@ TEST(StudyFlow, ARecordThatDriftsIsATransientTheFlowEquilibratesOnAndIsRecordedA
   EXPECT_EQ(st.records, plan.steady.recordAttempts);
 }
 
+TEST(StudyRest, ARecordTooShortForItsFrequencyIsMadeAgainLongEnoughFromTheSource) {
+  TempFolder t;
+  const Plan plan = fullPlan();
+  PointSpec spec;
+  spec.kind = PointKind::Rest;
+  spec.name = "rest/soft";
+  spec.bed = plan.main;
+  spec.theta = 0.0;
+  spec.source = shippedState("n8000");
+  spec.ramp = false;
+  spec.record = 100.0;
+  const fs::path dir = t.path / spec.name;
+  // It rang at 0.645, lower than expected: 8 Welch segments of 9.1 periods in its 80 analysed sqrt(d/g).
+  segment(dir / "record", 0.0, 0.0, 0.0, 0.645);
+  json w = json::parse(std::ifstream(dir / "record" / "window.json"));
+  w["mode"]["segments"] = 8;
+  w["mode"]["segment_duration"] = 9.1 / 0.645;
+  w["mode"]["record_length"] = 80.0;
+  write(dir / "record" / "window.json", w.dump());
+  PointStatus st = pointStatus(plan, spec, t.path);
+  ASSERT_TRUE(st.next.has_value());
+  EXPECT_EQ(st.next->name, "record-1");
+  EXPECT_TRUE(st.next->fromSource);
+  // The rule's 9 x 10 periods at 0.645 (139.5 analysed) with 15% to spare, beside what the first record did not analyse.
+  EXPECT_DOUBLE_EQ(st.nextRecord, std::ceil(100.0 + 1.15 * 90.0 / 0.645 - 80.0));
+  const scene::Scene s = segmentScene(plan, st);
+  EXPECT_EQ(s.file, spec.source.string());  // from the source again, not from the first record's end
+  EXPECT_DOUBLE_EQ(s.runTime, st.nextRecord);
+  segment(dir / "record-1", 0.0, 0.0, 0.0, 0.647);
+  st = pointStatus(plan, spec, t.path);
+  EXPECT_TRUE(st.done());
+  EXPECT_EQ(st.records, 2);
+  EXPECT_DOUBLE_EQ(st.record->fv, 0.647);
+  EXPECT_EQ(st.recordFolder, dir / "record-1");
+}
+
 TEST(StudyFolder, HoldsOnePlansPoints) {
   TempFolder t;
   write(t.path / "study.json", json{{"plan", "full"}}.dump());

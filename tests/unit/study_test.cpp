@@ -64,6 +64,30 @@ TEST(SteadyRule, StopsSteadyRunningAndUndecided) {
   EXPECT_EQ(judge(creeping, rule), FlowState::Undecided);
   creeping.pop_back();
   EXPECT_EQ(judge(creeping, rule), FlowState::Running);
+  // As the study measures them: a window's series starts one sample interval after its start (24.996 of 25). Still
+  // 16 windows to the cap, not 17 (the study ran a 17th before).
+  std::vector<Window> sampled;
+  for (int k = 0; k < 16; ++k) {
+    sampled.push_back(window(1.0 - 0.02 * k, t * 1.02, t));
+    sampled.back().start = 0.004;
+  }
+  EXPECT_EQ(judge(sampled, rule), FlowState::Undecided);
+  sampled.pop_back();
+  EXPECT_EQ(judge(sampled, rule), FlowState::Running);
+  // A 17th window, run under the earlier cap, with which the flow passes: judged as run, it was undecided at the 16th.
+  std::vector<Window> late;
+  for (int k = 0; k < 12; ++k) late.push_back(window(1.0 - 0.02 * k, t * 1.02, t));
+  late.push_back(window(0.75, t * 1.10, t));                  // the 13th still out of balance
+  for (int k = 0; k < 4; ++k) late.push_back(window(0.75, t, t));  // the 14th to the 17th level and balanced
+  for (auto& w : late) w.start = 0.004;
+  ASSERT_EQ(late.size(), 17u);
+  EXPECT_EQ(judge(late, rule), FlowState::Steady);
+  EXPECT_EQ(judgeInOrder(late, rule), FlowState::Undecided);
+  late.pop_back();
+  EXPECT_EQ(judge(late, rule), FlowState::Undecided);
+  // Decided early, judged in order or whole alike.
+  EXPECT_EQ(judgeInOrder(flat, rule), FlowState::Steady);
+  EXPECT_EQ(judgeInOrder(slowing, rule), FlowState::Stopped);
 }
 
 TEST(SteadyRule, UnmeasuredFrictionNeverPassesUnlessNotAsked) {

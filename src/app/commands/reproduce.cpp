@@ -47,7 +47,7 @@ std::vector<std::string> drawFigures(const study::Plan& plan, const study::Surve
     if (p.spec.kind != study::PointKind::Rest || !p.record || !study::detect(*p.record, plan.detection).detected) continue;
     analysis::AnalysisWindow ringing;
     ringing.afterStop = 2.0;
-    const fs::path dir = root / p.spec.name / "record";
+    const fs::path dir = p.recordFolder.empty() ? root / p.spec.name / "record" : p.recordFolder;
     if (!fs::exists(dir / "series.h5")) continue;
     try {
       writeAnalysisPlots(dir, analysis::analyseBed(dir, ringing));
