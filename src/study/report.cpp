@@ -28,6 +28,9 @@ struct Measured {
   bool recorded = false;
   Detection detection;
   const ModeMeasurement* mode() const { return point && point->record ? &*point->record : nullptr; }
+  // Still to come (not in the plan yet, or not finished). A finished point without a record (a flow that stopped)
+  // is not pending: it will never have one.
+  bool pending() const { return !point || !point->done(); }
 };
 
 // A flow's mode counts only as a steady flow's (detectionOf): a record of a flow that was not steady (undecided at the
@@ -76,7 +79,7 @@ analysis::PowerLaw fitDetected(const std::vector<double>& x, const std::vector<d
 
 // Whether any of these points is still to be recorded (a verdict then waits: not run).
 bool anyPending(const std::vector<Measured>& points) {
-  return std::any_of(points.begin(), points.end(), [](const Measured& m) { return !m.recorded; });
+  return std::any_of(points.begin(), points.end(), [](const Measured& m) { return m.pending(); });
 }
 
 // The work and one-thread wall time of the survey's segments so far.
@@ -197,6 +200,9 @@ Statement oscillationStatement(const Plan& plan, FlowsAt& flowsAt) {
                           m.point && m.point->state == FlowState::Steady ? 1.0 : 0.0});
     } else {
       all = false;
+      // A flow that stopped at its distance has no flowing mode there: missed, once it is done.
+      missed = missed || !m.pending();
+      run = run || !m.pending();
     }
     if (m.point) s.points.push_back(m.point->spec.name);
   }
@@ -251,7 +257,13 @@ Statement chainStatement(const Plan& plan, FlowsAt& flowsAt) {
   for (double offset : plan.offsets) {
     const Measured& m = flowsAt[offset].back();
     if (!m.recorded) {
-      pending = true;
+      // Still to come: pending; done without a record (it stopped): no mode to compare there.
+      if (m.pending()) {
+        pending = true;
+      } else {
+        run = true;
+        detected = false;
+      }
       s.measured += (s.measured.empty() ? "" : "; ") + fmt::format("repose {:+g}: {}", offset, pointSummary(m));
       continue;
     }
@@ -292,7 +304,7 @@ Statement depthStatement(const Plan& plan, const Survey& sv, FlowsAt& flowsAt) {
   bool run = false;
   for (const Measured& m : depth) {
     s.measured += (s.measured.empty() ? "" : "; ") + pointSummary(m);
-    run = run || m.recorded;
+    run = run || !m.pending();
     if (m.recorded && m.detection.detected) {
       x.push_back(m.mode()->layers);
       y.push_back(m.mode()->fv);
@@ -323,9 +335,10 @@ Statement restStatement(const Plan& plan, const Survey& sv, FlowsAt& flowsAt) {
     const Measured m = measuredOf(plan, pts.empty() ? nullptr : pts.front());
     s.measured += (s.measured.empty() ? "" : "; ") + pointSummary(m);
     const Measured& flowing = flowsAt[plan.offsets.front()][k];
-    pending = pending || !flowing.recorded;
+    pending = pending || flowing.pending();
     if (!m.recorded) {
-      pending = true;
+      if (m.pending()) pending = true;
+      else detected = false;  // done without a record: no mode
       continue;
     }
     detected = detected && m.detection.detected;
@@ -368,9 +381,10 @@ Statement sigmaStatement(const Plan& plan, const Survey& sv) {
                                                          : std::string("no repose bracket yet");
     s.measured += (s.measured.empty() ? "" : "; ") + fmt::format("sigma = {:g} ({}): {}", bed.sigma, bracket, pointSummary(beds.back()));
   }
-  const bool run = beds.size() == 2 && beds[0].recorded && beds[1].recorded;
+  // Both done; a bed that stopped (no record) leaves no comparison: not detected.
+  const bool run = beds.size() == 2 && !beds[0].pending() && !beds[1].pending();
   s.verdict = !run ? Verdict::NotRun
-              : !beds[0].detection.detected ? Verdict::NotDetected
+              : !beds[0].recorded || !beds[1].recorded || !beds[0].detection.detected ? Verdict::NotDetected
               : !beds[1].detection.detected ? Verdict::Agrees
                                             : Verdict::Disagrees;
   return s;

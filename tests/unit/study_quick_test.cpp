@@ -161,6 +161,15 @@ TEST(QuickReport, SettlesOnlyWhatFlowsAtThePapersStiffnessCanAndSaysWhy) {
     EXPECT_EQ(r.statements[1].verdict, Verdict::NotRun);
     EXPECT_NE(r.markdown.find("so far the flow rings with a detected mode at repose +0.4 deg"), std::string::npos) << r.markdown;
   }
+  // A flow that stopped at one distance (done, no record) is not "still to come": the oscillation is not detected
+  // there, never waiting for a record that will not come.
+  {
+    Survey stopped = sv;
+    stopped.points[1].record.reset();
+    stopped.points[1].state = FlowState::Stopped;
+    const Report r = makeReport(plan, stopped, 200e-6);
+    EXPECT_EQ(r.statements[1].verdict, Verdict::NotDetected) << r.statements[1].measured;
+  }
   // Detected at one distance only: the oscillation is not detected, and the closing words say where it was.
   sv.points[1].record->prominence = 2.0;
   const Report half = makeReport(plan, sv, 200e-6);
