@@ -209,17 +209,23 @@ void segment(const fs::path& dir, double theta, double firstHalf, double secondH
   write(dir / "window.json", w.dump());
 }
 
+// A point of the full plan's main bed from the shipped state, recorded for 100 sqrt(d/g).
+PointSpec mainBedPoint(const Plan& plan, PointKind kind, const std::string& name, double theta) {
+  PointSpec spec;
+  spec.kind = kind;
+  spec.name = name;
+  spec.bed = plan.main;
+  spec.theta = theta;
+  spec.source = shippedState("n8000");
+  spec.record = 100.0;
+  return spec;
+}
+
 TEST(StudyFlow, ARecordThatDriftsIsATransientTheFlowEquilibratesOnAndIsRecordedAgain) {
   TempFolder t;
   const Plan plan = fullPlan();
-  PointSpec spec;
-  spec.kind = PointKind::Flow;
-  spec.name = "flow/drifting";
-  spec.bed = plan.main;
+  PointSpec spec = mainBedPoint(plan, PointKind::Flow, "flow/drifting", 19.15);
   spec.kn = 2e4;
-  spec.theta = 19.15;
-  spec.source = shippedState("n8000");
-  spec.record = 100.0;
   const fs::path dir = t.path / spec.name;
   // Steady by its draft windows, settled, then a record that slows by 26% over its length.
   for (int k = 0; k < plan.steady.minimumWindows; ++k) segment(dir / fmt::format("eq-{:02d}", k), spec.theta, 0.5, 0.5);
@@ -259,14 +265,8 @@ TEST(StudyFlow, ARecordThatDriftsIsATransientTheFlowEquilibratesOnAndIsRecordedA
 TEST(StudyRest, ARecordTooShortForItsFrequencyIsMadeAgainLongEnoughFromTheSource) {
   TempFolder t;
   const Plan plan = fullPlan();
-  PointSpec spec;
-  spec.kind = PointKind::Rest;
-  spec.name = "rest/soft";
-  spec.bed = plan.main;
-  spec.theta = 0.0;
-  spec.source = shippedState("n8000");
+  PointSpec spec = mainBedPoint(plan, PointKind::Rest, "rest/soft", 0.0);
   spec.ramp = false;
-  spec.record = 100.0;
   const fs::path dir = t.path / spec.name;
   // It rang at 0.645, lower than expected: 8 Welch segments of 9.1 periods in its 80 analysed sqrt(d/g).
   segment(dir / "record", 0.0, 0.0, 0.0, 0.645);
