@@ -210,6 +210,19 @@ void account(PointStatus& st, const json& w) {
   st.grainSteps += w.value("grain_steps", 0.0);
 }
 
+// A finished record segment (`folder`, its window.json `w`) as the point's record, the `records`-th made: its work,
+// the state it left, its window, its mode and any analysis problem.
+void takeRecord(PointStatus& st, const fs::path& folder, const json& w, int records) {
+  account(st, w);
+  st.lastState = folder / "state.h5";
+  st.recordFolder = folder;
+  st.records = records;
+  st.record.reset();
+  if (w.contains("mode")) st.record = measurementOf(w.at("mode"));
+  if (w.contains("record")) st.recordWindow = windowOf(w.at("record"));
+  st.analysisProblem = w.value("analysis_problem", "");
+}
+
 // A flow whose record drifted (its halves beyond the tolerance) was not steady while recorded: it equilibrates on in
 // windows at the default accuracy (re1-00, re1-01, ...) until they are steady again, and is recorded again (record-1);
 // up to plan.steady.recordAttempts records. The point's state and record are its last record's.
@@ -246,15 +259,8 @@ void continueAfterDrift(const Plan& plan, PointStatus& st, const fs::path& dir) 
       st.next = Segment{name, false};
       return;
     }
-    account(st, record.window);
     st.recordStart = st.lastState;
-    st.lastState = dir / name / "state.h5";
-    st.recordFolder = dir / name;
-    st.records = attempt + 1;
-    st.recordWindow = windowOf(record.window.at("record"));
-    st.record.reset();
-    if (record.window.contains("mode")) st.record = measurementOf(record.window.at("mode"));
-    st.analysisProblem = record.window.value("analysis_problem", "");
+    takeRecord(st, dir / name, record.window, attempt + 1);
   }
 }
 
@@ -275,14 +281,7 @@ void lengthenUnresolvedRest(const Plan& plan, PointStatus& st, const fs::path& d
     st.nextRecord = length;
     return;
   }
-  account(st, again.window);
-  st.lastState = dir / "record-1" / "state.h5";
-  st.recordFolder = dir / "record-1";
-  st.records = 2;
-  st.record.reset();
-  if (again.window.contains("mode")) st.record = measurementOf(again.window.at("mode"));
-  if (again.window.contains("record")) st.recordWindow = windowOf(again.window.at("record"));
-  st.analysisProblem = again.window.value("analysis_problem", "");
+  takeRecord(st, dir / "record-1", again.window, 2);
 }
 
 PointStatus statusOf(const Plan& plan, const PointSpec& spec, const fs::path& root) {
@@ -293,15 +292,9 @@ PointStatus statusOf(const Plan& plan, const PointSpec& spec, const fs::path& ro
     st.next = Segment{segment, false};
     const SegmentResult r = segmentResult(plan, st, dir / segment);
     if (!r.finished) return;
-    account(st, r.window);
-    st.lastState = dir / segment / "state.h5";
+    takeRecord(st, dir / segment, r.window, 1);
     st.state = FlowState::Steady;
     st.next.reset();
-    if (r.window.contains("mode")) st.record = measurementOf(r.window.at("mode"));
-    if (r.window.contains("record")) st.recordWindow = windowOf(r.window.at("record"));
-    st.analysisProblem = r.window.value("analysis_problem", "");
-    st.recordFolder = dir / segment;
-    st.records = 1;
   };
   if (spec.kind == PointKind::Prepare) {
     single("protocol");
@@ -342,14 +335,8 @@ PointStatus statusOf(const Plan& plan, const PointSpec& spec, const fs::path& ro
     st.next = Segment{"record", false};
     return st;
   }
-  account(st, record.window);
   st.recordStart = st.lastState;
-  st.lastState = dir / "record" / "state.h5";
-  st.recordFolder = dir / "record";
-  st.records = 1;
-  st.recordWindow = windowOf(record.window.at("record"));
-  if (record.window.contains("mode")) st.record = measurementOf(record.window.at("mode"));
-  st.analysisProblem = record.window.value("analysis_problem", "");
+  takeRecord(st, dir / "record", record.window, 1);
   if (st.state == FlowState::Steady) continueAfterDrift(plan, st, dir);
   return st;
 }
