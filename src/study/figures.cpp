@@ -41,6 +41,15 @@ ui::Axis logAxis(const std::vector<double>& v, const std::string& label) {
   return ui::Axis{std::pow(10.0, std::floor(std::log10(lo * 0.8))), std::pow(10.0, std::ceil(std::log10(hi * 1.25))), true, label};
 }
 
+// A curve's label at its end (x, y), kept inside the data area: to the end's left near the right edge (xMax).
+void endLabel(ImDrawList* list, const ui::Plot& plot, double x, double y, double xMax, ImU32 colour, const std::string& label) {
+  const ImVec2 end = plot.toScreen(x, y);
+  const float width = ImGui::CalcTextSize(label.c_str()).x;
+  const float right = plot.toScreen(xMax, 1.0).x;
+  const float at = end.x + 4 + width <= right ? end.x + 4 : end.x - 4 - width;
+  list->AddText(ImVec2(at, end.y - 8), colour, label.c_str());
+}
+
 struct Dot {
   double x, y;
   ImU32 colour;
@@ -84,12 +93,7 @@ void drawRepose(const Plan& plan, const Survey& sv, const fs::path& root, std::v
           if (t.empty()) continue;
           plot.line(t, v, colourOf(p), p.spec.seed > 1 ? 1.0f : 2.5f);
           // The angle at the curve's end, kept inside the data area (to the end's left near the right edge).
-          const ImVec2 end = plot.toScreen(t.back(), v.back());
-          const std::string label = fmt::format("{:.2f}", p.spec.theta);
-          const float width = ImGui::CalcTextSize(label.c_str()).x;
-          const float right = plot.toScreen(plan.steady.cap, 1.0).x;
-          const float x = end.x + 4 + width <= right ? end.x + 4 : end.x - 4 - width;
-          list->AddText(ImVec2(x, end.y - 8), colourOf(p), label.c_str());
+          endLabel(list, plot, t.back(), v.back(), plan.steady.cap, colourOf(p), fmt::format("{:.2f}", p.spec.theta));
         }
         plot.line({0.0, plan.steady.cap}, {plan.steady.stopSpeed, plan.steady.stopSpeed}, ui::palette::kModel, 1.0f);
       }
@@ -137,13 +141,9 @@ void drawFlows(const Plan& plan, const Survey& sv, const fs::path& root, std::ve
           v.push_back(std::max(std::abs(p->windows[w].meanVx), 1e-3));
         }
         plot.line(t, v, colourOf(*p), 2.5f);
-        const ImVec2 end = plot.toScreen(t.back(), v.back());
-        const std::string label = fmt::format("{:.2f} {}{}", p->spec.theta, p->spec.bed.name == plan.main.name ? "" : p->spec.bed.name + " ",
-                                              p->done() ? toString(p->state) : "running");
-        const float width = ImGui::CalcTextSize(label.c_str()).x;
-        const float right = plot.toScreen(longest, 1.0).x;
-        const float x = end.x + 4 + width <= right ? end.x + 4 : end.x - 4 - width;
-        list->AddText(ImVec2(x, end.y - 8), colourOf(*p), label.c_str());
+        endLabel(list, plot, t.back(), v.back(), longest, colourOf(*p),
+                 fmt::format("{:.2f} {}{}", p->spec.theta, p->spec.bed.name == plan.main.name ? "" : p->spec.bed.name + " ",
+                             p->done() ? toString(p->state) : "running"));
       }
       plot.line({0.0, longest}, {plan.steady.stopSpeed, plan.steady.stopSpeed}, ui::palette::kModel, 1.0f);
     }
