@@ -96,6 +96,7 @@ struct Plan {
   std::vector<Bed> softBeds = {{"soft-0.004", 1000, 0.0, "soft-0.004", "soft-layer", {"contact.soft_overlap=4e-3"}},
                                {"soft-0.016", 1000, 0.0, "soft-0.016", "soft-layer", {"contact.soft_overlap=1.6e-2"}}};
   double secondSeedJitter = 1e-4;  // d
+  std::vector<double> secondSeedOffsets = {0.4};  // flows at the stiffest kn run again from a second ensemble member (ours)
   std::vector<std::string> sets;   // overrides of every segment's scene (the smoke plan's small box)
   double prepareTime = 0.0;        // sqrt(d/g) at theta 20 for the beds the study prepares itself
   double recordPeriods = 100.0;    // a record lasts this many periods of the expected mode ...

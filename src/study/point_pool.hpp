@@ -42,6 +42,10 @@ class PointPool : public SegmentRunner {
   Finished waitOne() override;
   // The total cost of the points that the caller will start, for the ETA.
   void expect(double cost) override { m_expected += cost; }
+  void expectAtMost(double cost) override {
+    m_expected = m_done + cost;
+    m_bound = true;
+  }
   void alreadyDone(double cost) override { m_before += cost; }
 
  private:
@@ -59,6 +63,7 @@ class PointPool : public SegmentRunner {
   bool m_force;
   std::string m_label;
   bool m_forwarded = false;
+  bool m_bound = false;  // m_expected is an upper bound (expectAtMost), not an estimate
   std::vector<Running> m_running;
   double m_expected = 0.0, m_done = 0.0;
   double m_before = 0.0;  // done by earlier processes: in the fraction, not in the rate or the ETA's rate

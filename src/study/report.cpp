@@ -175,7 +175,7 @@ for (double offset : plan.offsets) {
   return flowsAt;
 }
 
-Statement oscillationStatement(const Plan& plan, FlowsAt& flowsAt) {
+Statement oscillationStatement(const Plan& plan, const Survey& sv, FlowsAt& flowsAt) {
   Statement s;
   s.id = "oscillation";
   s.paper = fmt::format("Near the angle of repose (theta = 19.5-20 deg, repose 19.1) at kn d/mg = 2e6 and N = 8000 the bed "
@@ -208,6 +208,19 @@ Statement oscillationStatement(const Plan& plan, FlowsAt& flowsAt) {
   }
   // A distance without its record leaves the statement not run, unless a recorded one already missed its mode.
   s.verdict = missed ? Verdict::NotDetected : run && all ? Verdict::Agrees : Verdict::NotRun;
+  // The second ensemble members: shown beside the rule's flows, not in it (the rule is one flow per distance).
+  for (double offset : plan.secondSeedOffsets) {
+    for (const PointStatus* p : pointsOf(sv, fmt::format("flow kn={:g} repose{:+g} seed 2", plan.kn.back(), offset))) {
+      const Measured m = measuredOf(plan, p);
+      s.measured += fmt::format("; repose {:+g}, second seed (beside the rule): {}", offset, pointSummary(m));
+      if (m.recorded) {
+        s.values.push_back({fmt::format("f_v_repose{:+g}_seed2", offset), m.mode()->fv});
+        s.values.push_back({fmt::format("f_v_error_repose{:+g}_seed2", offset), m.mode()->fvError});
+        s.values.push_back({fmt::format("detected_repose{:+g}_seed2", offset), m.detection.detected ? 1.0 : 0.0});
+      }
+      s.points.push_back(p->spec.name);
+    }
+  }
   return s;
 }
 
@@ -853,7 +866,7 @@ Report makeReport(const Plan& plan, const Survey& sv, double diameter, const std
   rep.figures = figures;
   FlowsAt flowsAt = flowsOf(plan, sv);
   rep.statements = {reposeStatement(plan, sv),
-                    oscillationStatement(plan, flowsAt),
+                    oscillationStatement(plan, sv, flowsAt),
                     scalingStatement(plan, flowsAt, false),
                     scalingStatement(plan, flowsAt, true),
                     chainStatement(plan, flowsAt),

@@ -99,6 +99,7 @@ class MpiPool : public SegmentRunner {
     return {name, failure};
   }
   void expect(double cost) override { m_expected += cost; }
+  void expectAtMost(double cost) override { m_expected = m_done + cost; }
   void alreadyDone(double cost) override { m_before += cost; }
 
  private:

@@ -28,6 +28,9 @@ class SegmentRunner {
   virtual Finished waitOne() = 0;
   // The total cost of what the caller will start, for the ETA.
   virtual void expect(double cost) = 0;
+  // Replaces that total as the caller learns: what has finished in this process plus `cost`, an upper bound on what
+  // is still to run (the ETA then reads "at most").
+  virtual void expectAtMost(double cost) = 0;
   // Work done before this process started (a resumed study): counted in the fraction done, not in the rate.
   virtual void alreadyDone(double cost) = 0;
   // Thrown by waitOne once a stop signal has ended every running segment.

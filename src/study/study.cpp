@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -384,6 +385,15 @@ class SurveyBuilder {
              fmt::format("flow kn={:g} repose{:+g}", kn, offset));
       }
     }
+    if (found.count(plan_.kn.back())) {
+      // A second ensemble member of the stiffest flows (after everything else): is their steadiness, and their mode,
+      // the bed's or one trajectory's?
+      const double kn = plan_.kn.back();
+      for (double offset : plan_.secondSeedOffsets) {
+        flow(plan_.main, kn, found[kn].bracket.angle() + offset, found[kn].flowing, kn, 7,
+             fmt::format("flow kn={:g} repose{:+g} seed 2", kn, offset), 2);
+      }
+    }
     if (found.count(plan_.depthKn)) {
       const double theta = found[plan_.depthKn].bracket.angle() + plan_.offsets.front();
       for (const Bed& bed : plan_.depthBeds) {
@@ -464,10 +474,12 @@ class SurveyBuilder {
     return Found{b, states[b.flows]};
   }
 
-  void flow(const Bed& bed, double kn, double theta, const fs::path& from, double fromKn, int priority, const std::string& group) {
+  void flow(const Bed& bed, double kn, double theta, const fs::path& from, double fromKn, int priority, const std::string& group,
+            std::int64_t seed = 1) {
     PointSpec p;
     p.kind = PointKind::Flow;
-    p.name = pointName(p.kind, bed, kn, theta, 1);
+    p.name = pointName(p.kind, bed, kn, theta, seed);
+    p.seed = seed;
     p.bed = bed;
     p.kn = kn;
     p.theta = theta;
@@ -679,17 +691,52 @@ void finishSegment(const Plan& plan, const PointStatus& point, const fs::path& d
 
 // --- running it ---------------------------------------------------------------------------------------------
 
+namespace {
+
+// Grain-steps per sqrt(d/g) of `bed` at `kn` and an accuracy.
+double grainStepsPerTime(const Bed& bed, double kn, const std::string& accuracy) {
+  scene::Scene s;
+  scene::applyOverride(s, "integration.accuracy=" + accuracy);
+  scene::applyOverride(s, fmt::format("contact.kn={:e}", kn));
+  scene::validate(s, "estimate");
+  return static_cast<double>(bed.grains) / s.timeStepAt(kn, 1.0).dt;
+}
+
+// The index of an equilibration window from its name (eq-07, re1-07: 7).
+int windowIndex(const std::string& name) {
+  const std::size_t dash = name.rfind('-');
+  return dash == std::string::npos ? 0 : std::atoi(name.c_str() + dash + 1);
+}
+
+}  // namespace
+
+double remainingAtMost(const Plan& plan, const PointStatus& point) {
+  if (point.done()) return 0.0;
+  const Segment& next = *point.next;
+  const double nextCost = pointCost(segmentScene(plan, point));
+  const double record = grainStepsPerTime(point.spec.bed, point.spec.kn, "default") * point.spec.record;
+  if (!next.equilibration) return nextCost + (next.name == "settle" ? record : 0.0);
+  const int cap = static_cast<int>(std::lround(plan.steady.cap / plan.window));
+  const int after = std::max(cap - windowIndex(next.name) - 1, 0);
+  const double window = grainStepsPerTime(point.spec.bed, point.spec.kn, next.draft ? plan.equilibrationAccuracy : "default") * plan.window;
+  double total = nextCost + after * window;
+  if (point.spec.kind == PointKind::Flow) {
+    total += (next.draft ? grainStepsPerTime(point.spec.bed, point.spec.kn, "default") * plan.settle : 0.0) + record;
+  }
+  return total;
+}
+
+double remainingAtMost(const Plan& plan, const Survey& survey) {
+  double total = 0.0;
+  for (const PointStatus& p : survey.points) total += remainingAtMost(plan, p);
+  return total;
+}
+
 double planEstimate(const Plan& plan) {
   // Stated, not measured: per kn 5 repose trials of 200 sqrt(d/g) at draft (2 of them the second seed), two
   // flows of 200 at draft + settle + record, a rest; the depth beds like flows; per polydisperse bed 3 trials
   // and a flow. Grain-steps from each stiffness's time step.
-  const auto perTime = [&](const Bed& bed, double kn, const std::string& accuracy) {
-    scene::Scene s;
-    scene::applyOverride(s, "integration.accuracy=" + accuracy);
-    scene::applyOverride(s, fmt::format("contact.kn={:e}", kn));
-    scene::validate(s, "estimate");
-    return static_cast<double>(bed.grains) / s.timeStepAt(kn, 1.0).dt;
-  };
+  const auto perTime = grainStepsPerTime;
   double total = 0.0;
   if (!plan.shipped.empty()) {
     for (const ShippedState& s : plan.shipped) total += perTime(s.spec.bed, s.spec.kn, "default") * s.spec.record;
@@ -737,9 +784,12 @@ Survey runStudy(const Plan& plan, const fs::path& root, const StudyOptions& opti
   double done = 0.0;
   for (const auto& p : sv.points) done += p.grainSteps;
   const double estimate = planEstimate(plan);
-  fmt::print("study {}: {} points known so far ({} done), {:.2g} grain-steps done of an estimated {:.2g}\n", plan.name,
-             sv.points.size(), std::count_if(sv.points.begin(), sv.points.end(), [](const PointStatus& p) { return p.done(); }),
-             done, estimate);
+  const double left = remainingAtMost(plan, sv);
+  fmt::print("study {}: {} points known so far ({} done), {:.2g} grain-steps done of an estimated {:.2g}; the points "
+             "pending run at most {:.2g} more (each flow to its cap; a repose search's later trials not yet known)\n",
+             plan.name, sv.points.size(),
+             std::count_if(sv.points.begin(), sv.points.end(), [](const PointStatus& p) { return p.done(); }), done,
+             estimate, left);
   if (options.dryRun) {
     for (const auto& p : sv.points) {
       if (!p.done()) fmt::print("  next: {} {}\n", p.spec.name, p.next->name);
@@ -749,7 +799,7 @@ Survey runStudy(const Plan& plan, const fs::path& root, const StudyOptions& opti
   const std::unique_ptr<SegmentRunner> runner = makeSegmentRunner(options.jobs, false, "study", options.threads);
   SegmentRunner& pool = *runner;
   pool.alreadyDone(done);  // the bar shows the whole study; its rate and ETA only this process's work
-  pool.expect(std::max(estimate - done, 0.0));
+  pool.expectAtMost(left);
   std::map<std::string, PointStatus> running;  // by the pool's name: point/segment
   std::vector<std::string> failures;
   while (true) {
@@ -785,6 +835,7 @@ Survey runStudy(const Plan& plan, const fs::path& root, const StudyOptions& opti
     }
     finishSegment(plan, point, root / point.spec.name / point.next->name);
     sv = survey(plan, root);
+    pool.expectAtMost(remainingAtMost(plan, sv));
   }
   if (!failures.empty()) {
     std::string all;

@@ -66,6 +66,12 @@ struct StudyOptions {
 // Runs every point of the plan to its end (resumable); returns the final survey.
 Survey runStudy(const Plan& plan, const std::filesystem::path& root, const StudyOptions& options);
 
+// At most the grain-steps a point still runs: its next segment, the rest of its windows up to the cap, then (a flow)
+// its settle and record. A bound, since flows near repose often run to the cap; a drifted record's new windows and
+// record, and a repose search's later trials, are not known in advance. The survey's: every pending point's.
+double remainingAtMost(const Plan& plan, const PointStatus& point);
+double remainingAtMost(const Plan& plan, const Survey& survey);
+
 // The estimated grain-steps of the whole plan (for the progress line's ETA): stated, not measured.
 double planEstimate(const Plan& plan);
 

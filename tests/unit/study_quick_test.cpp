@@ -13,6 +13,7 @@
 #include <string>
 
 #include "study/plan.hpp"
+#include "study/point_pool.hpp"
 #include "study/report.hpp"
 #include "study/study.hpp"
 
@@ -260,6 +261,46 @@ TEST(StudyFlow, ARecordThatDriftsIsATransientTheFlowEquilibratesOnAndIsRecordedA
   EXPECT_TRUE(st.done());
   EXPECT_EQ(st.state, FlowState::Drifted);
   EXPECT_EQ(st.records, plan.steady.recordAttempts);
+}
+
+TEST(StudyProgress, APendingFlowRunsAtMostItsWindowsToTheCapThenItsSettleAndRecord) {
+  TempFolder t;
+  const Plan plan = fullPlan();
+  PointSpec spec = mainBedPoint(plan, PointKind::Flow, "flow/accelerating", 19.15);
+  spec.kn = 2e5;
+  const fs::path dir = t.path / spec.name;
+  const int cap = static_cast<int>(std::lround(plan.steady.cap / plan.window));
+  ASSERT_EQ(cap, 16);
+  // Still accelerating after k windows: eq-k runs next, then at most cap - k - 1 windows more of the same cost.
+  const auto atMost = [&](int k) {
+    for (int j = 0; j < k; ++j) segment(dir / fmt::format("eq-{:02d}", j), spec.theta, 0.5 + 0.1 * j, 0.55 + 0.1 * j);
+    const PointStatus st = pointStatus(plan, spec, t.path);
+    EXPECT_EQ(st.next->name, fmt::format("eq-{:02d}", k));
+    return std::pair{remainingAtMost(plan, st), pointCost(segmentScene(plan, st))};
+  };
+  const auto [five, window] = atMost(5);
+  const auto [six, windowAgain] = atMost(6);
+  EXPECT_DOUBLE_EQ(window, windowAgain);
+  EXPECT_NEAR(five - six, window, 1e-9 * five);
+  const auto [last, lastWindow] = atMost(cap - 1);
+  // The last window, then the settle and the record at the default accuracy.
+  fs::remove_all(dir);
+  for (int j = 0; j < plan.steady.minimumWindows; ++j) segment(dir / fmt::format("eq-{:02d}", j), spec.theta, 0.5, 0.5);
+  PointStatus st = pointStatus(plan, spec, t.path);
+  ASSERT_EQ(st.next->name, "settle");
+  const double settle = pointCost(segmentScene(plan, st));
+  const double settleAndRecord = remainingAtMost(plan, st);
+  segment(dir / "settle", spec.theta, 0.5, 0.5);
+  st = pointStatus(plan, spec, t.path);
+  ASSERT_EQ(st.next->name, "record");
+  const double record = remainingAtMost(plan, st);
+  EXPECT_DOUBLE_EQ(record, pointCost(segmentScene(plan, st)));
+  EXPECT_NEAR(settleAndRecord, settle + record, 1e-9 * record);
+  EXPECT_NEAR(last, lastWindow + settle + record, 1e-9 * last);
+  // The record at the default accuracy (t_c / dt = 50, draft 20) and 4 times as long as a window costs 10 of them.
+  EXPECT_NEAR(record / window, 4.0 * 50.0 / 20.0, 0.01);
+  segment(dir / "record", spec.theta, 0.5, 0.5, 0.466);
+  EXPECT_EQ(remainingAtMost(plan, pointStatus(plan, spec, t.path)), 0.0);
 }
 
 TEST(StudyRest, ARecordTooShortForItsFrequencyIsMadeAgainLongEnoughFromTheSource) {
