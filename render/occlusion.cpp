@@ -184,4 +184,14 @@ std::size_t OcclusionCuller::cull(const SphereBatch& spheres, const Eigen::Matri
   return kept;
 }
 
+void OcclusionCuller::keptNearestFirst(const std::vector<std::uint8_t>& visible, std::vector<std::uint32_t>& out) const {
+  out.clear();
+  for (const Projected& s : m_order) {
+    if (visible[s.index]) out.push_back(s.index);
+  }
+  for (std::size_t i = 0; i < visible.size(); ++i) {
+    if (visible[i] && !(m_near[i] > 0.0f)) out.push_back(static_cast<std::uint32_t>(i));
+  }
+}
+
 }  // namespace booming::render

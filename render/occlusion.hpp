@@ -22,6 +22,9 @@ class OcclusionCuller {
   // view and proj (camera looking along -z, perspective). Returns the number of spheres kept.
   std::size_t cull(const SphereBatch& spheres, const Eigen::Matrix4f& view, const Eigen::Matrix4f& proj, int width,
                    int height, std::vector<std::uint8_t>& visible);
+  // The spheres the last cull kept, nearest first (those reaching behind the eye last): the order to draw them in,
+  // so that the rasteriser's early depth test drops what the nearer ones hide.
+  void keptNearestFirst(const std::vector<std::uint8_t>& visible, std::vector<std::uint32_t>& out) const;
 
  private:
   struct Projected {

@@ -36,6 +36,13 @@ void main() {
   vColour = colour.rgb;
   vPoint = p;
   gl_Position = proj * vec4(p, 1.0);
+  // One depth for the whole sphere: its tangent length sqrt(|c|^2 - r^2) from the eye, taken as a distance along the
+  // axis (window depth -proj[2][2] + proj[3][2] / t). Disjoint spheres ordered by it occlude each other as their
+  // surfaces would (the power of the eye orders them: exact for unequal radii too); grains in contact overlap by
+  // ~1e-4 d, far below a pixel. The fragment shader writes no depth, so the rasteriser tests depth before shading
+  // and drops the fragments of the spheres drawn behind (they are drawn nearest first).
+  float t = sqrt(max(l2 - r * r, 1e-12));
+  gl_Position.z = (-proj[2][2] + proj[3][2] / t) * gl_Position.w;
 }
 )";
 
@@ -44,7 +51,6 @@ in vec3 vCentre;
 in float vRadius;
 in vec3 vColour;
 in vec3 vPoint;
-uniform mat4 proj;
 uniform float outline;
 out vec4 fragColour;
 void main() {
@@ -54,8 +60,6 @@ void main() {
   if (disc < 0.0) discard;
   vec3 hit = d * (b - sqrt(disc));
   vec3 n = (hit - vCentre) / vRadius;
-  // Window depth of the hit: for a perspective projection clip.z / clip.w = -proj[2][2] - proj[3][2] / z.
-  gl_FragDepth = 0.5 * (-proj[2][2] - proj[3][2] / hit.z) + 0.5;
   const vec3 light = vec3(0.3498, 0.5997, 0.7197);  // normalize(0.35, 0.6, 0.72)
   float facing = max(dot(n, -d), 0.0);
   float diffuse = max(dot(n, light), 0.0);
@@ -72,14 +76,25 @@ void main() {
 
 const char* kLineVertex = R"(#version 450 core
 layout(location = 0) in vec3 position;
-uniform mat4 viewProj;
-void main() { gl_Position = viewProj * vec4(position, 1.0); }
+uniform mat4 view;
+uniform mat4 proj;
+out vec3 vPoint;
+void main() {
+  vPoint = (view * vec4(position, 1.0)).xyz;
+  gl_Position = proj * vec4(vPoint, 1.0);
+}
 )";
 
+// The lines' depth on the spheres' scale: a point's distance from the eye taken along the axis.
 const char* kLineFragment = R"(#version 450 core
+in vec3 vPoint;
+uniform mat4 proj;
 uniform vec3 colour;
 out vec4 fragColour;
-void main() { fragColour = vec4(colour, 1.0); }
+void main() {
+  gl_FragDepth = 0.5 * (-proj[2][2] + proj[3][2] / length(vPoint)) + 0.5;
+  fragColour = vec4(colour, 1.0);
+}
 )";
 
 GLuint compile(GLenum type, const char* source, const char* name) {
@@ -168,12 +183,12 @@ void SphereRenderer::render(const SphereBatch& spheres, const Camera& camera, in
 
   const SphereBatch* drawn = &spheres;
   if (style.cull && spheres.size() > 0) {
-    // The kept spheres in their original order, so that depth ties resolve as without culling.
+    // The kept spheres nearest first: the early depth test then skips the shading of what they hide.
     m_culler.cull(spheres, view, proj, width, height, m_visible);
+    m_culler.keptNearestFirst(m_visible, m_keptOrder);
     m_kept.xyzr.clear();
     m_kept.rgba.clear();
-    for (std::size_t i = 0; i < spheres.size(); ++i) {
-      if (!m_visible[i]) continue;
+    for (const std::uint32_t i : m_keptOrder) {
       m_kept.xyzr.insert(m_kept.xyzr.end(), spheres.xyzr.begin() + 4 * i, spheres.xyzr.begin() + 4 * i + 4);
       m_kept.rgba.insert(m_kept.rgba.end(), spheres.rgba.begin() + 4 * i, spheres.rgba.begin() + 4 * i + 4);
     }
@@ -199,9 +214,9 @@ void SphereRenderer::render(const SphereBatch& spheres, const Camera& camera, in
                        lx, ly, cellHeight, 0, ly, cellHeight, 0, ly, cellHeight, 0, 0, cellHeight,
                        0, 0, 0, 0, 0, cellHeight, lx, 0, 0, lx, 0, cellHeight,
                        lx, ly, 0, lx, ly, cellHeight, 0, ly, 0, 0, ly, cellHeight};
-    const Eigen::Matrix4f viewProj = proj * view;
     glUseProgram(m_lineProgram);
-    glUniformMatrix4fv(glGetUniformLocation(m_lineProgram, "viewProj"), 1, GL_FALSE, viewProj.data());
+    glUniformMatrix4fv(glGetUniformLocation(m_lineProgram, "view"), 1, GL_FALSE, view.data());
+    glUniformMatrix4fv(glGetUniformLocation(m_lineProgram, "proj"), 1, GL_FALSE, proj.data());
     glUniform3fv(glGetUniformLocation(m_lineProgram, "colour"), 1, style.edgeColour.data());
     glBindVertexArray(m_lineVao);
     glBindBuffer(GL_ARRAY_BUFFER, m_lineBuffer);

@@ -51,6 +51,7 @@ class SphereRenderer {
   unsigned m_lineBuffer = 0;
   OcclusionCuller m_culler;
   std::vector<std::uint8_t> m_visible;
+  std::vector<std::uint32_t> m_keptOrder;
   SphereBatch m_kept;
   std::size_t m_drawn = 0;
 };

@@ -1,5 +1,6 @@
 // The renderer and the encoder, on small frames: a sphere moving up is red at its centre, one moving down
-// blue, one at rest white, a fixed one gray; the nearer of two overlapping spheres wins; the periodic
+// blue, one at rest white, a fixed one gray; the nearer of two overlapping spheres wins, and a small sphere beside a large
+// one shows where its surface is nearer; the periodic
 // cell's edges are drawn; culling hidden grains changes no pixel; a short video decodes back with its frame count, size and colours.
 
 #include <gtest/gtest.h>
@@ -103,6 +104,36 @@ TEST_F(Render, TheNearerOfTwoOverlappingSpheresWins) {
   context.readPixels(pixels);
   const Pixel q = at(pixels, x, y);
   EXPECT_GT(q.b, q.r + 60);
+}
+
+TEST(Depth, ASmallSphereBesideALargeOneIsInFrontWhereItsSurfaceIs) {
+  // Disjoint spheres, a large blue one (radius 1) and a small red one (0.3) nearer the eye and to its side, whose
+  // images overlap between 0.9 and 1.0 d to the side of the large one's centre. There the small one's surface is the
+  // nearer (eye depth 1.23 against 1.69 from the cell's front), although the large one's nearest point (1.0) is nearer
+  // than the small one's (1.1): spheres ordered by their nearest points would show blue there.
+  SphereBatch batch;
+  batch.xyzr = {2.0f, 2.0f, 1.5f, 1.0f, 3.2f, 1.4f, 1.5f, 0.3f};
+  const Rgba red = diverging(1.0, 1.0), blue = diverging(-1.0, 1.0);
+  batch.rgba = {blue[0], blue[1], blue[2], 255, red[0], red[1], red[2], 255};
+  constexpr int w = 480, h = 288;
+  OffscreenContext large(w, h);
+  SphereRenderer drawing;
+  const Camera camera = frameCell(CameraPreset::Side, 6.0f, 4.0f, 3.0f, static_cast<float>(w) / h);
+  RenderStyle style;
+  style.cellEdges = false;
+  for (int order = 0; order < 2; ++order) {
+    drawing.render(batch, camera, w, h, style);
+    std::vector<std::uint8_t> pixels;
+    large.readPixels(pixels);
+    const auto [x, y] = project(camera, {2.95f, 1.4f, 1.5f}, w, h);
+    const Pixel p = at(pixels, x, y, w);
+    EXPECT_GT(p.r, p.b + 40) << "the small red sphere is in front, drawn " << (order == 0 ? "second" : "first");
+    const auto [bx, by] = project(camera, {2.5f, 1.4f, 1.5f}, w, h);
+    const Pixel q = at(pixels, bx, by, w);
+    EXPECT_GT(q.b, q.r + 40) << "beside it, the large blue one";
+    std::swap_ranges(batch.xyzr.begin(), batch.xyzr.begin() + 4, batch.xyzr.begin() + 4);
+    std::swap_ranges(batch.rgba.begin(), batch.rgba.begin() + 4, batch.rgba.begin() + 4);
+  }
 }
 
 TEST_F(Render, CellEdgesAreDrawn) {
