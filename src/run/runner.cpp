@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 
 #include <algorithm>
 #include <chrono>
@@ -59,6 +60,22 @@ std::vector<std::string> outputFiles() {
   return {"summary.json", "state.h5", "state.prev.h5", "series.h5", "trajectory.h5", "trajectory.xdmf"};
 }
 
+namespace {
+
+// The watchdog keeps its last good state in memory for beds up to this many grains (~140 bytes a grain: 7 MB), and
+// beyond in the run's folder as last-good.h5 (written once a sqrt(d/g), a checkpoint's cost; removed when the run ends).
+// BOOMING_LAST_GOOD_IN_MEMORY sets another limit (the tests put small beds' on disk).
+std::size_t lastGoodInMemoryGrains() {
+  static const std::size_t limit = [] {
+    const char* v = std::getenv("BOOMING_LAST_GOOD_IN_MEMORY");
+    return v && *v ? static_cast<std::size_t>(std::strtoull(v, nullptr, 10)) : std::size_t{50000};
+  }();
+  return limit;
+}
+constexpr const char* kLastGoodFile = "last-good.h5";
+
+}  // namespace
+
 struct Runner::Impl {
   scene::Scene scene;
   fs::path out;
@@ -83,7 +100,8 @@ struct Runner::Impl {
   bool resumedRunStage = false;
   std::map<std::string, StageReport> reports;
   std::chrono::steady_clock::time_point lastFlush = std::chrono::steady_clock::now();
-  std::optional<io::SavedState> lastGood;  // the watchdog's last good state
+  std::optional<io::SavedState> lastGood;  // the watchdog's last good state (in memory: a small bed)
+  double lastGoodOnDisk = -1.0;            // the time of the one in last-good.h5 (a large bed), -1: none
   double nextGood = 0.0;
   double stageResidual = std::numeric_limits<double>::quiet_NaN();
   double stageThroughput = std::numeric_limits<double>::quiet_NaN();
@@ -293,18 +311,37 @@ struct Runner::Impl {
       if (series) series->flush();
       if (trajectory) trajectory->finish();
       std::string saved = " No good state was kept (the run failed before its first sqrt(d/g)).";
-      if (lastGood) {
-        io::writeState(out / "state.h5", *lastGood);
-        savedTime = lastGood->time;
-        saved = fmt::format(" The last good state (t = {:.4g} sqrt(d/g)) is in {}.", lastGood->time, (out / "state.h5").string());
+      if (lastGood || lastGoodOnDisk >= 0.0) {
+        if (lastGood) {
+          io::writeState(out / "state.h5", *lastGood);
+        } else {
+          fs::rename(out / kLastGoodFile, out / "state.h5");
+        }
+        savedTime = lastGood ? lastGood->time : lastGoodOnDisk;
+        saved = fmt::format(" The last good state (t = {:.4g} sqrt(d/g)) is in {}.", savedTime, (out / "state.h5").string());
       }
       throw WatchdogError(cause + "." + saved);
     }
     if (engine->time() >= nextGood) {
-      lastGood.reset();  // one copy of the state at a time, not the old beside the new while it is made
-      lastGood = makeState();
+      if (engine->particles().size() > lastGoodInMemoryGrains()) {
+        // A large bed's copy would cost ~140 bytes a grain: it lives on disk, written from the engine's columns.
+        requireFolder();
+        io::writeState(out / kLastGoodFile, makeState(false), engine->particles());
+        lastGoodOnDisk = engine->time();
+      } else {
+        lastGood.reset();  // one copy of the state at a time, not the old beside the new while it is made
+        lastGood = makeState();
+      }
       nextGood = engine->time() + 1.0;
     }
+  }
+
+  // The watchdog's last good state of a finished or stopped run is no longer needed (its checkpoint is newer).
+  void dropLastGood() {
+    lastGood.reset();
+    std::error_code ignored;
+    if (lastGoodOnDisk >= 0.0) fs::remove(out / kLastGoodFile, ignored);
+    lastGoodOnDisk = -1.0;
   }
 
   void maybeCheckpoint(const std::optional<core::EnergyLedger>& known = std::nullopt) {
@@ -336,6 +373,7 @@ struct Runner::Impl {
 
   // The checkpoint for this moment is written: closes the files and says what they hold.
   [[noreturn]] void stopped(int signal) {
+    dropLastGood();
     series.reset();
     trajectory.reset();
     std::string record;
@@ -561,6 +599,7 @@ struct Runner::Impl {
     if (trajectory) trajectory->finish();
     series.reset();
     trajectory.reset();
+    dropLastGood();
     RunResult result;
     for (const Stage st : kStages) {
       if (reports.count(scene::toString(st))) result.stages.push_back(reports.at(scene::toString(st)));

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The watchdog: a run that leaves the model's range stops with exit code 3, a message naming the cause and
-# the fix, and the last good state readable in state.h5 (booming export reads it back).
+# the fix, and the last good state readable in state.h5 (booming export reads it back), the same whether it was kept in
+# memory or (a large bed) on disk.
 set -u
 booming=$1
 work=$(mktemp -d)
@@ -22,6 +23,20 @@ if ! "$booming" export "$work/overlap" --format extxyz -o "$work/overlap/last.ex
 fi
 [ -e "$work/overlap/summary.json" ] && { echo "FAILED: a stopped run wrote summary.json"; fail=1; }
 
+# A large bed keeps its last good state on disk (last-good.h5), not in memory: the same stop, the same state.
+out=$(BOOMING_LAST_GOOD_IN_MEMORY=0 "$booming" run "${small[@]}" --set contact.kn=2e4 --set integration.max_overlap=0.005 \
+  -o "$work/overlap-disk" 2>&1)
+code=$?
+if [ "$code" -ne 3 ] || ! grep -q "The last good state (t = " <<<"$out" || [ -e "$work/overlap-disk/last-good.h5" ]; then
+  echo "FAILED: overlap watchdog with the last good state on disk: exit $code, output: $out"
+  fail=1
+fi
+if ! "$booming" export "$work/overlap-disk" --format extxyz -o "$work/overlap-disk/last.extxyz" > /dev/null 2>&1 ||
+   ! cmp -s "$work/overlap/last.extxyz" "$work/overlap-disk/last.extxyz"; then
+  echo "FAILED: the last good state kept on disk differs from the one kept in memory"
+  fail=1
+fi
+
 # A balance that cannot close at the tolerance asked (1e-9 of the energy that flowed).
 out=$("$booming" run "${small[@]}" --set integration.balance_tolerance=1e-9 -o "$work/balance" 2>&1)
 code=$?
@@ -30,8 +45,11 @@ if [ "$code" -ne 3 ] || ! grep -q "the energy balance no longer closes" <<<"$out
   fail=1
 fi
 
-# The same small run with the defaults closes its balance in every stage (summary.json).
+# The same small run with the defaults closes its balance in every stage (summary.json); one whose last good state
+# lived on disk leaves no last-good.h5 behind.
 "$booming" run "${small[@]}" -o "$work/ok" > /dev/null 2>&1 || { echo "FAILED: the default run stopped"; fail=1; }
+BOOMING_LAST_GOOD_IN_MEMORY=0 "$booming" run "${small[@]}" -o "$work/ok-disk" > /dev/null 2>&1 || { echo "FAILED: the default run stopped"; fail=1; }
+[ -e "$work/ok-disk/last-good.h5" ] && { echo "FAILED: a finished run left last-good.h5"; fail=1; }
 if ! /usr/bin/python3 - "$work/ok/summary.json" <<'PY'
 import json, sys
 stages = json.load(open(sys.argv[1]))["stages"]
