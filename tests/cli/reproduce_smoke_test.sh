@@ -24,6 +24,10 @@ kinds = {k: sum(1 for r in runs if r["kind"] == k) for k in ("prepare", "repose"
 ok = ok and report["points_done"] == report["points_known"] == len(runs)
 ok = ok and kinds["prepare"] == 5 and kinds["rest"] == 4 and kinds["flow"] >= 3 and kinds["repose"] >= 6
 ok = ok and any(r["seed"] == 2 for r in runs)
+# The stiffest flow's second ensemble member runs, and the oscillation statement shows it beside its rule's flows.
+seed2 = [r["point"] for r in runs if r["kind"] == "flow" and r["seed"] == 2]
+oscillation = next(s for s in report["statements"] if s["id"] == "oscillation")
+ok = ok and len(seed2) == 1 and seed2[0] in oscillation["points"] and "second seed (beside the rule)" in oscillation["measured"]
 # Every flow that did not stop has its record analysed.
 ok = ok and all("f_v" in r for r in runs if r["kind"] == "flow" and r["state"] != "stops")
 md = open(os.path.join(root, "report.md")).read()
