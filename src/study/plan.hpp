@@ -97,6 +97,7 @@ struct Plan {
                                {"soft-0.016", 1000, 0.0, "soft-0.016", "soft-layer", {"contact.soft_overlap=1.6e-2"}}};
   double secondSeedJitter = 1e-4;  // d
   std::vector<double> secondSeedOffsets = {0.4};  // flows at the stiffest kn run again from a second ensemble member (ours)
+  std::vector<double> paperAngles = {20.0};       // flows at the stiffest kn at the paper's own angles, degrees (ours)
   std::vector<std::string> sets;   // overrides of every segment's scene (the smoke plan's small box)
   double prepareTime = 0.0;        // sqrt(d/g) at theta 20 for the beds the study prepares itself
   double recordPeriods = 100.0;    // a record lasts this many periods of the expected mode ...

@@ -208,18 +208,27 @@ Statement oscillationStatement(const Plan& plan, const Survey& sv, FlowsAt& flow
   }
   // A distance without its record leaves the statement not run, unless a recorded one already missed its mode.
   s.verdict = missed ? Verdict::NotDetected : run && all ? Verdict::Agrees : Verdict::NotRun;
-  // The second ensemble members: shown beside the rule's flows, not in it (the rule is one flow per distance).
-  for (double offset : plan.secondSeedOffsets) {
-    for (const PointStatus* p : pointsOf(sv, fmt::format("flow kn={:g} repose{:+g} seed 2", plan.kn.back(), offset))) {
+  // The second ensemble members and the flows at the paper's own angles: shown beside the rule's flows, not in it
+  // (the rule is one flow per distance above our repose).
+  const auto beside = [&](const std::string& group, const std::string& label, const std::string& key) {
+    for (const PointStatus* p : pointsOf(sv, group)) {
       const Measured m = measuredOf(plan, p);
-      s.measured += fmt::format("; repose {:+g}, second seed (beside the rule): {}", offset, pointSummary(m));
+      s.measured += fmt::format("; {} (beside the rule): {}", label, pointSummary(m));
       if (m.recorded) {
-        s.values.push_back({fmt::format("f_v_repose{:+g}_seed2", offset), m.mode()->fv});
-        s.values.push_back({fmt::format("f_v_error_repose{:+g}_seed2", offset), m.mode()->fvError});
-        s.values.push_back({fmt::format("detected_repose{:+g}_seed2", offset), m.detection.detected ? 1.0 : 0.0});
+        s.values.push_back({"f_v_" + key, m.mode()->fv});
+        s.values.push_back({"f_v_error_" + key, m.mode()->fvError});
+        s.values.push_back({"detected_" + key, m.detection.detected ? 1.0 : 0.0});
       }
       s.points.push_back(p->spec.name);
     }
+  };
+  for (double offset : plan.secondSeedOffsets) {
+    beside(fmt::format("flow kn={:g} repose{:+g} seed 2", plan.kn.back(), offset), fmt::format("repose {:+g}, second seed", offset),
+           fmt::format("repose{:+g}_seed2", offset));
+  }
+  for (double theta : plan.paperAngles) {
+    beside(fmt::format("flow kn={:g} theta={:g}", plan.kn.back(), theta), fmt::format("the paper's angle {:g}", theta),
+           fmt::format("theta{:g}", theta));
   }
   return s;
 }

@@ -393,6 +393,10 @@ class SurveyBuilder {
         flow(plan_.main, kn, found[kn].bracket.angle() + offset, found[kn].flowing, kn, 7,
              fmt::format("flow kn={:g} repose{:+g} seed 2", kn, offset), 2);
       }
+      // And at the paper's own angle (19.5-20 with its repose 19.1), wherever our repose puts it.
+      for (double theta : plan_.paperAngles) {
+        flow(plan_.main, kn, theta, found[kn].flowing, kn, 7, fmt::format("flow kn={:g} theta={:g}", kn, theta));
+      }
     }
     if (found.count(plan_.depthKn)) {
       const double theta = found[plan_.depthKn].bracket.angle() + plan_.offsets.front();

@@ -28,6 +28,9 @@ ok = ok and any(r["seed"] == 2 for r in runs)
 seed2 = [r["point"] for r in runs if r["kind"] == "flow" and r["seed"] == 2]
 oscillation = next(s for s in report["statements"] if s["id"] == "oscillation")
 ok = ok and len(seed2) == 1 and seed2[0] in oscillation["points"] and "second seed (beside the rule)" in oscillation["measured"]
+# And the flow at the paper's own angle.
+paper = [r["point"] for r in runs if r["kind"] == "flow" and r["point"].endswith("/theta20.00")]
+ok = ok and len(paper) == 1 and paper[0] in oscillation["points"] and "the paper's angle 20 (beside the rule)" in oscillation["measured"]
 # Every flow that did not stop has its record analysed.
 ok = ok and all("f_v" in r for r in runs if r["kind"] == "flow" and r["state"] != "stops")
 md = open(os.path.join(root, "report.md")).read()
