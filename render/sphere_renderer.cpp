@@ -38,8 +38,9 @@ void main() {
   gl_Position = proj * vec4(p, 1.0);
   // One depth for the whole sphere: its tangent length sqrt(|c|^2 - r^2) from the eye, taken as a distance along the
   // axis (window depth -proj[2][2] + proj[3][2] / t). Disjoint spheres ordered by it occlude each other as their
-  // surfaces would (the power of the eye orders them: exact for unequal radii too); grains in contact overlap by
-  // ~1e-4 d, far below a pixel. The fragment shader writes no depth, so the rasteriser tests depth before shading
+  // surfaces would (the power of the eye orders them: exact for unequal radii too). Grains in contact overlap by
+  // 1e-4 to 1e-3 d (1.6e-2 in the soft layers): only a sliver that wide can differ from the surfaces' own order,
+  // below a pixel at a video's scale. The fragment shader writes no depth, so the rasteriser tests depth before shading
   // and drops the fragments of the spheres drawn behind (they are drawn nearest first).
   float t = sqrt(max(l2 - r * r, 1e-12));
   gl_Position.z = (-proj[2][2] + proj[3][2] / t) * gl_Position.w;

@@ -210,6 +210,26 @@ void writeStateFile(const fs::path& temporary, const SavedState& s, const core::
 void writeState(const fs::path& path, const SavedState& s) { writeState(path, s, s.particles); }
 
 void writeState(const fs::path& path, const SavedState& s, const core::Particles& particles) {
+  writeState(path, s, particles, Previous::Keep);
+}
+
+void replaceKeepingPrevious(const fs::path& from, const fs::path& path) {
+  // The file being replaced becomes PATH.prev: a hard link to it renamed over the older one, then `from` renamed
+  // over `path`, so that both names hold a whole state at every moment.
+  std::error_code ec;
+  if (fs::exists(path, ec)) {
+    const fs::path previous = previousCheckpoint(path);
+    const fs::path link = previous.string() + ".tmp";
+    fs::remove(link, ec);
+    fs::create_hard_link(path, link, ec);
+    if (ec) fs::copy_file(path, link, fs::copy_options::overwrite_existing);  // a file system without hard links
+    renameFile(link, previous);
+  }
+  renameFile(from, path);
+  syncFolder(path.parent_path().empty() ? fs::path(".") : path.parent_path());
+}
+
+void writeState(const fs::path& path, const SavedState& s, const core::Particles& particles, Previous previous) {
   const fs::path temporary = path.string() + ".tmp";
   try {
     writeStateFile(temporary, s, particles);
@@ -219,16 +239,9 @@ void writeState(const fs::path& path, const SavedState& s, const core::Particles
     fs::remove(temporary, ignored);  // a half checkpoint would only take room; the last whole one is kept
     throw;
   }
-  // The checkpoint being replaced becomes state.prev.h5: a hard link to it renamed over the older one, then
-  // the new one renamed over state.h5, so that both names hold a whole checkpoint at every moment.
-  std::error_code ec;
-  if (fs::exists(path, ec)) {
-    const fs::path previous = previousCheckpoint(path);
-    const fs::path link = previous.string() + ".tmp";
-    fs::remove(link, ec);
-    fs::create_hard_link(path, link, ec);
-    if (ec) fs::copy_file(path, link, fs::copy_options::overwrite_existing);  // a file system without hard links
-    renameFile(link, previous);
+  if (previous == Previous::Keep) {
+    replaceKeepingPrevious(temporary, path);
+    return;
   }
   renameFile(temporary, path);
   syncFolder(path.parent_path().empty() ? fs::path(".") : path.parent_path());

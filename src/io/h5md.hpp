@@ -48,6 +48,12 @@ void writeState(const std::filesystem::path& path, const SavedState& state);
 // The same with the grains taken from `particles` (state.particles is not read): a running engine's checkpoint
 // written from its own columns, without a copy of them (17 doubles a grain).
 void writeState(const std::filesystem::path& path, const SavedState& state, const core::Particles& particles);
+// Whether the file a write replaces is kept as previousCheckpoint(path) (a checkpoint's) or dropped (a scratch state's,
+// the watchdog's last good one).
+enum class Previous { Keep, Drop };
+void writeState(const std::filesystem::path& path, const SavedState& state, const core::Particles& particles, Previous previous);
+// Renames `from` over `to`, keeping the file it replaces as previousCheckpoint(to), as writeState does; synced.
+void replaceKeepingPrevious(const std::filesystem::path& from, const std::filesystem::path& to);
 std::filesystem::path previousCheckpoint(const std::filesystem::path& path);
 // Throws DamagedFileError (truncated, a failing checksum, a missing or misshapen dataset, non-finite or
 // impossible values) or FormatError (not a booming state, an unknown format) naming the file.

@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstdlib>
 
 #include <algorithm>
 #include <chrono>
@@ -62,16 +61,7 @@ std::vector<std::string> outputFiles() {
 
 namespace {
 
-// The watchdog keeps its last good state in memory for beds up to this many grains (~140 bytes a grain: 7 MB), and
-// beyond in the run's folder as last-good.h5 (written once a sqrt(d/g), a checkpoint's cost; removed when the run ends).
-// BOOMING_LAST_GOOD_IN_MEMORY sets another limit (the tests put small beds' on disk).
-std::size_t lastGoodInMemoryGrains() {
-  static const std::size_t limit = [] {
-    const char* v = std::getenv("BOOMING_LAST_GOOD_IN_MEMORY");
-    return v && *v ? static_cast<std::size_t>(std::strtoull(v, nullptr, 10)) : std::size_t{50000};
-  }();
-  return limit;
-}
+// The watchdog's last good state of a bed beyond integration.last_good_in_memory grains: in the run's folder.
 constexpr const char* kLastGoodFile = "last-good.h5";
 
 }  // namespace
@@ -312,21 +302,26 @@ struct Runner::Impl {
       if (trajectory) trajectory->finish();
       std::string saved = " No good state was kept (the run failed before its first sqrt(d/g)).";
       if (lastGood || lastGoodOnDisk >= 0.0) {
-        if (lastGood) {
-          io::writeState(out / "state.h5", *lastGood);
-        } else {
-          fs::rename(out / kLastGoodFile, out / "state.h5");
+        try {
+          if (lastGood) {
+            io::writeState(out / "state.h5", *lastGood);
+          } else {
+            io::replaceKeepingPrevious(out / kLastGoodFile, out / "state.h5");
+          }
+          savedTime = lastGood ? lastGood->time : lastGoodOnDisk;
+          saved = fmt::format(" The last good state (t = {:.4g} sqrt(d/g)) is in {}.", savedTime, (out / "state.h5").string());
+        } catch (const std::exception& e) {
+          // The cause stays the message (and exit code 3); the state's failure is added to it.
+          saved = fmt::format(" The last good state could not be kept in {}: {}.", (out / "state.h5").string(), e.what());
         }
-        savedTime = lastGood ? lastGood->time : lastGoodOnDisk;
-        saved = fmt::format(" The last good state (t = {:.4g} sqrt(d/g)) is in {}.", savedTime, (out / "state.h5").string());
       }
       throw WatchdogError(cause + "." + saved);
     }
     if (engine->time() >= nextGood) {
-      if (engine->particles().size() > lastGoodInMemoryGrains()) {
+      if (static_cast<std::int64_t>(engine->particles().size()) > scene.lastGoodInMemory) {
         // A large bed's copy would cost ~140 bytes a grain: it lives on disk, written from the engine's columns.
         requireFolder();
-        io::writeState(out / kLastGoodFile, makeState(false), engine->particles());
+        io::writeState(out / kLastGoodFile, makeState(false), engine->particles(), io::Previous::Drop);
         lastGoodOnDisk = engine->time();
       } else {
         lastGood.reset();  // one copy of the state at a time, not the old beside the new while it is made

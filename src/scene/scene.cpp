@@ -161,6 +161,7 @@ const std::vector<Key>& registry() {
       {"integration.threads", &Scene::threads, "", "worker threads (results do not depend on it)", 1, 256},
       {"integration.energy_audit", modeField(&Scene::energyAudit, auditNames()), "", "keep the energy ledger (series energy_*, the watchdog's balance check)", -kInf, kInf, false, choicesOf(auditNames())},
       {"integration.max_overlap", &Scene::maxOverlap, "d", "the watchdog stops the run if an overlap exceeds this", 0, 1, true},
+      {"integration.last_good_in_memory", &Scene::lastGoodInMemory, "grains", "the watchdog keeps its last good state in memory for beds up to this many grains (about 140 bytes a grain), beyond in the run's folder as last-good.h5", 0, 1e9},
       {"integration.balance_tolerance", &Scene::balanceTolerance, "", "the watchdog stops the run if the energy balance is off by more than this fraction of the energy that flowed and is held", 0, 1, true},
       {"start.from", modeField(&Scene::from, startNames()), "", "initial state: pour (the protocol), lammps-data or state (a state.h5)", -kInf, kInf, false, choicesOf(startNames())},
       {"start.file", &Scene::file, "", "the LAMMPS data file or state.h5 (relative to the scene file)"},

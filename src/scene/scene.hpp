@@ -63,6 +63,7 @@ struct Scene {
   EnergyAudit energyAudit = EnergyAudit::On;  // the energy ledger and its series
   double maxOverlap = 0.1;            // d: the watchdog stops a run whose deepest overlap exceeds this
   double balanceTolerance = 0.01;     // the watchdog stops a run whose energy balance is off by more (relative)
+  std::int64_t lastGoodInMemory = 50000;  // grains: the watchdog's last good state in memory up to this, beyond on disk
   // [start]
   StartFrom from = StartFrom::Pour;
   std::string file;                   // the data file or state.h5 (relative to the scene file)

@@ -157,11 +157,18 @@ void drawKnLaws(const Plan& plan, const Survey& sv, const fs::path& root, std::v
   std::vector<double> xs, fs_, as;
   for (const auto& p : sv.points) {
     if (!p.record || p.spec.bed.name != plan.main.name || !(p.spec.kind == PointKind::Flow || p.spec.kind == PointKind::Rest)) continue;
-    const bool detected = detectionOf(plan, p).detected;
+    // The statements' own points: the flows at each distance above repose (not the ones beside them: a second seed,
+    // the paper's angle) and the beds at rest.
     ImU32 colour = ui::palette::kSeries[2];
+    bool rule = p.spec.kind == PointKind::Rest;
     for (std::size_t k = 0; k < plan.offsets.size() && k < 2; ++k) {
-      if (p.spec.group.find(fmt::format("repose{:+g}", plan.offsets[k])) != std::string::npos) colour = ui::palette::kSeries[k];
+      if (p.spec.group == flowGroup(p.spec.kn, plan.offsets[k])) {
+        colour = ui::palette::kSeries[k];
+        rule = true;
+      }
     }
+    if (!rule) continue;
+    const bool detected = detectionOf(plan, p).detected;
     fDots.push_back({p.spec.kn, p.record->fv, colour, detected});
     aDots.push_back({p.spec.kn, p.record->bandRms, colour, detected});
     xs.push_back(p.spec.kn);
@@ -210,8 +217,7 @@ void drawDepth(const Plan& plan, const Survey& sv, const fs::path& root, std::ve
   std::vector<double> nls, dfs;
   for (const auto& p : sv.points) {
     if (!p.record || p.spec.kind != PointKind::Flow || p.spec.kn != plan.depthKn) continue;
-    const bool depth = p.spec.group.rfind("depth", 0) == 0 ||
-                       p.spec.group.find(fmt::format("repose{:+g}", plan.offsets.front())) != std::string::npos;
+    const bool depth = p.spec.group.rfind("depth", 0) == 0 || p.spec.group == flowGroup(p.spec.kn, plan.offsets.front());
     if (!depth || p.spec.bed.sigma > 0.0) continue;
     dDots.push_back({p.record->layers, p.record->fv, ui::palette::kSeries[0], detectionOf(plan, p).detected});
     nls.push_back(p.record->layers);

@@ -142,8 +142,8 @@ void PointPool::showProgress() const {
   const double fraction = whole > 0.0 ? std::clamp((m_before + done) / whole, 0.0, 1.0) : 0.0;
   const int filled = static_cast<int>(std::lround(28.0 * fraction));
   const std::string eta = done > m_expected ? "beyond the estimate"
-                          : done > 0.0 && elapsed > 5.0 ? fmt::format("{}{}", m_bound ? "at most " : "",
-                                                                      run::formatDuration(elapsed * (m_expected - done) / done))
+                          : done > 0.0 && elapsed > 5.0 ? fmt::format("{}{}", run::formatDuration(elapsed * (m_expected - done) / done),
+                                                                      m_bound ? " or less (the points known)" : "")
                                                         : "?";
   fmt::print(stderr, "{} [{}{}] {:5.1f}%  {:.3g} grain-steps/s  ETA {}  running: {}\n", m_label, std::string(filled, '#'),
              std::string(28 - filled, '.'), 100.0 * fraction, elapsed > 0.0 ? done / elapsed : 0.0, eta, names);

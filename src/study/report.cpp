@@ -168,7 +168,7 @@ FlowsAt flowsOf(const Plan& plan, const Survey& sv) {
 FlowsAt flowsAt;
 for (double offset : plan.offsets) {
   for (double kn : plan.kn) {
-    const auto pts = pointsOf(sv, fmt::format("flow kn={:g} repose{:+g}", kn, offset));
+    const auto pts = pointsOf(sv, flowGroup(kn, offset));
     flowsAt[offset].push_back(measuredOf(plan, pts.empty() ? nullptr : pts.front()));
   }
 }
@@ -223,7 +223,7 @@ Statement oscillationStatement(const Plan& plan, const Survey& sv, FlowsAt& flow
     }
   };
   for (double offset : plan.secondSeedOffsets) {
-    beside(fmt::format("flow kn={:g} repose{:+g} seed 2", plan.kn.back(), offset), fmt::format("repose {:+g}, second seed", offset),
+    beside(secondSeedGroup(plan.kn.back(), offset), fmt::format("repose {:+g}, second seed", offset),
            fmt::format("repose{:+g}_seed2", offset));
   }
   for (double theta : plan.paperAngles) {

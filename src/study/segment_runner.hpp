@@ -29,7 +29,7 @@ class SegmentRunner {
   // The total cost of what the caller will start, for the ETA.
   virtual void expect(double cost) = 0;
   // Replaces that total as the caller learns: what has finished in this process plus `cost`, an upper bound on what
-  // is still to run (the ETA then reads "at most").
+  // the points known so far still run (the ETA then says so; points derived later add to it).
   virtual void expectAtMost(double cost) = 0;
   // Work done before this process started (a resumed study): counted in the fraction done, not in the rate.
   virtual void alreadyDone(double cost) = 0;

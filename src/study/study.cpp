@@ -346,6 +346,9 @@ PointStatus statusOf(const Plan& plan, const PointSpec& spec, const fs::path& ro
 
 // --- the plan's points, derived from what was measured -------------------------------------------------------
 
+std::string flowGroup(double kn, double offset) { return fmt::format("flow kn={:g} repose{:+g}", kn, offset); }
+std::string secondSeedGroup(double kn, double offset) { return flowGroup(kn, offset) + " seed 2"; }
+
 namespace {
 
 std::string pointName(PointKind kind, const Bed& bed, double kn, double theta, std::int64_t seed) {
@@ -382,7 +385,7 @@ class SurveyBuilder {
     for (const auto& [kn, f] : found) {
       for (double offset : plan_.offsets) {
         flow(plan_.main, kn, f.bracket.angle() + offset, f.flowing, kn, kn == plan_.kn.back() ? 1 : 3,
-             fmt::format("flow kn={:g} repose{:+g}", kn, offset));
+             flowGroup(kn, offset));
       }
     }
     if (found.count(plan_.kn.back())) {
@@ -391,7 +394,7 @@ class SurveyBuilder {
       const double kn = plan_.kn.back();
       for (double offset : plan_.secondSeedOffsets) {
         flow(plan_.main, kn, found[kn].bracket.angle() + offset, found[kn].flowing, kn, 7,
-             fmt::format("flow kn={:g} repose{:+g} seed 2", kn, offset), 2);
+             secondSeedGroup(kn, offset), 2);
       }
       // And at the paper's own angle (19.5-20 with its repose 19.1), wherever our repose puts it.
       for (double theta : plan_.paperAngles) {
@@ -720,7 +723,8 @@ double remainingAtMost(const Plan& plan, const PointStatus& point) {
   const double nextCost = pointCost(segmentScene(plan, point));
   const double record = grainStepsPerTime(point.spec.bed, point.spec.kn, "default") * point.spec.record;
   if (!next.equilibration) return nextCost + (next.name == "settle" ? record : 0.0);
-  const int cap = static_cast<int>(std::lround(plan.steady.cap / plan.window));
+  // The windows the steady rule runs at most: undecided once their length reaches the cap less half a sqrt(d/g).
+  const int cap = static_cast<int>(std::ceil((plan.steady.cap - 0.5) / plan.window));
   const int after = std::max(cap - windowIndex(next.name) - 1, 0);
   const double window = grainStepsPerTime(point.spec.bed, point.spec.kn, next.draft ? plan.equilibrationAccuracy : "default") * plan.window;
   double total = nextCost + after * window;
@@ -756,6 +760,7 @@ double planEstimate(const Plan& plan) {
     total += static_cast<double>(plan.offsets.size()) * flowCost(plan.main, kn);
     total += perTime(plan.main, kn, "default") * (30.0 + recordLength(plan, 0.5 * chainOf(plan.main, plan, kn)));
   }
+  total += static_cast<double>(plan.secondSeedOffsets.size() + plan.paperAngles.size()) * flowCost(plan.main, plan.kn.back());
   for (const Bed& bed : plan.depthBeds) total += flowCost(bed, plan.depthKn);
   for (const Bed& bed : plan.sigmaBeds) total += 3.0 * perTime(bed, plan.sigmaKn, plan.equilibrationAccuracy) * eq + flowCost(bed, plan.sigmaKn);
   return total;

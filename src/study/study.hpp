@@ -57,6 +57,10 @@ void finishSegment(const Plan& plan, const PointStatus& point, const std::filesy
 
 // The repose group's key for a bed and kn.
 std::string reposeGroup(const Bed& bed, double kn);
+// The group of the main bed's flows at `kn` and `offset` degrees above its repose (the statements' own), and of their
+// second ensemble member.
+std::string flowGroup(double kn, double offset);
+std::string secondSeedGroup(double kn, double offset);
 
 struct StudyOptions {
   int jobs = 2;

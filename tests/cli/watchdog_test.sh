@@ -24,10 +24,10 @@ fi
 [ -e "$work/overlap/summary.json" ] && { echo "FAILED: a stopped run wrote summary.json"; fail=1; }
 
 # A large bed keeps its last good state on disk (last-good.h5), not in memory: the same stop, the same state.
-out=$(BOOMING_LAST_GOOD_IN_MEMORY=0 "$booming" run "${small[@]}" --set contact.kn=2e4 --set integration.max_overlap=0.005 \
+out=$("$booming" run "${small[@]}" --set integration.last_good_in_memory=0 --set contact.kn=2e4 --set integration.max_overlap=0.005 \
   -o "$work/overlap-disk" 2>&1)
 code=$?
-if [ "$code" -ne 3 ] || ! grep -q "The last good state (t = " <<<"$out" || [ -e "$work/overlap-disk/last-good.h5" ]; then
+if [ "$code" -ne 3 ] || ! grep -q "The last good state (t = " <<<"$out" || compgen -G "$work/overlap-disk/last-good*" > /dev/null; then
   echo "FAILED: overlap watchdog with the last good state on disk: exit $code, output: $out"
   fail=1
 fi
@@ -46,10 +46,10 @@ if [ "$code" -ne 3 ] || ! grep -q "the energy balance no longer closes" <<<"$out
 fi
 
 # The same small run with the defaults closes its balance in every stage (summary.json); one whose last good state
-# lived on disk leaves no last-good.h5 behind.
+# lived on disk leaves no last-good file behind.
 "$booming" run "${small[@]}" -o "$work/ok" > /dev/null 2>&1 || { echo "FAILED: the default run stopped"; fail=1; }
-BOOMING_LAST_GOOD_IN_MEMORY=0 "$booming" run "${small[@]}" -o "$work/ok-disk" > /dev/null 2>&1 || { echo "FAILED: the default run stopped"; fail=1; }
-[ -e "$work/ok-disk/last-good.h5" ] && { echo "FAILED: a finished run left last-good.h5"; fail=1; }
+"$booming" run "${small[@]}" --set integration.last_good_in_memory=0 -o "$work/ok-disk" > /dev/null 2>&1 || { echo "FAILED: the default run stopped"; fail=1; }
+compgen -G "$work/ok-disk/last-good*" > /dev/null && { echo "FAILED: a finished run left $(ls "$work"/ok-disk/last-good*)"; fail=1; }
 if ! /usr/bin/python3 - "$work/ok/summary.json" <<'PY'
 import json, sys
 stages = json.load(open(sys.argv[1]))["stages"]

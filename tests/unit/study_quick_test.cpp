@@ -269,8 +269,7 @@ TEST(StudyProgress, APendingFlowRunsAtMostItsWindowsToTheCapThenItsSettleAndReco
   PointSpec spec = mainBedPoint(plan, PointKind::Flow, "flow/accelerating", 19.15);
   spec.kn = 2e5;
   const fs::path dir = t.path / spec.name;
-  const int cap = static_cast<int>(std::lround(plan.steady.cap / plan.window));
-  ASSERT_EQ(cap, 16);
+  const int cap = 16;  // 400 sqrt(d/g) in windows of 25
   // Still accelerating after k windows: eq-k runs next, then at most cap - k - 1 windows more of the same cost.
   const auto atMost = [&](int k) {
     for (int j = 0; j < k; ++j) segment(dir / fmt::format("eq-{:02d}", j), spec.theta, 0.5 + 0.1 * j, 0.55 + 0.1 * j);
@@ -299,6 +298,14 @@ TEST(StudyProgress, APendingFlowRunsAtMostItsWindowsToTheCapThenItsSettleAndReco
   EXPECT_NEAR(last, lastWindow + settle + record, 1e-9 * last);
   // The record at the default accuracy (t_c / dt = 50, draft 20) and 4 times as long as a window costs 10 of them.
   EXPECT_NEAR(record / window, 4.0 * 50.0 / 20.0, 0.01);
+  // A record that drifted: windows at the default accuracy again, up to the cap, then a record.
+  segment(dir / "record", spec.theta, 0.5, 0.37, 0.466);
+  st = pointStatus(plan, spec, t.path);
+  ASSERT_EQ(st.next->name, "re1-00");
+  const double again = pointCost(segmentScene(plan, st));
+  EXPECT_NEAR(again / window, 50.0 / 20.0, 0.01);
+  EXPECT_NEAR(remainingAtMost(plan, st), cap * again + record, 1e-9 * record);
+  // A steady record: nothing more.
   segment(dir / "record", spec.theta, 0.5, 0.5, 0.466);
   EXPECT_EQ(remainingAtMost(plan, pointStatus(plan, spec, t.path)), 0.0);
 }
