@@ -103,7 +103,7 @@ bool PointPool::start(const std::string& name, scene::Scene s, const fs::path& d
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attributes);
   if (error != 0) throw std::runtime_error(fmt::format("cannot start booming for {}: {}", name, std::strerror(error)));
-  m_running.push_back({pid, name, dir, log, cost});
+  m_running.push_back({pid, name, dir, log, cost, resume ? runningFraction(log) : 0.0});
   fmt::print("{}: started (process {}, {}; its log: {})\n", name, pid, m_threads == 1 ? std::string("one thread") : fmt::format("{} threads", m_threads),
              log.string());
   std::fflush(stdout);
@@ -112,8 +112,8 @@ bool PointPool::start(const std::string& name, scene::Scene s, const fs::path& d
 
 // The running point's progress from its log: the last "NN.N%" of its run stage (its progress bar prints a line
 // every 10% when not on a terminal), 0 before the run stage.
-double PointPool::runningFraction(const Running& r) const {
-  std::ifstream in(r.log);
+double PointPool::runningFraction(const fs::path& log) {
+  std::ifstream in(log);
   std::stringstream text;
   text << in.rdbuf();
   const std::string s = text.str();
@@ -129,11 +129,12 @@ double PointPool::runningFraction(const Running& r) const {
 }
 
 void PointPool::showProgress() const {
-  double running = 0.0;
+  double running = 0.0, worked = m_worked;
   std::string names;
   for (const Running& r : m_running) {
-    const double f = runningFraction(r);
+    const double f = runningFraction(r.log);
     running += f * r.cost;
+    worked += std::max(f - r.baseline, 0.0) * r.cost;
     names += fmt::format("{}{} {:.0f}%", names.empty() ? "" : ", ", r.name, 100.0 * f);
   }
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - m_started).count();
@@ -141,12 +142,14 @@ void PointPool::showProgress() const {
   const double whole = m_before + m_expected;
   const double fraction = whole > 0.0 ? std::clamp((m_before + done) / whole, 0.0, 1.0) : 0.0;
   const int filled = static_cast<int>(std::lround(28.0 * fraction));
+  // The rate from what this process ran (not the part of a resumed segment run before it).
+  const double rate = elapsed > 0.0 ? worked / elapsed : 0.0;
   const std::string eta = done > m_expected ? "beyond the estimate"
-                          : done > 0.0 && elapsed > 5.0 ? fmt::format("{}{}", run::formatDuration(elapsed * (m_expected - done) / done),
+                          : rate > 0.0 && elapsed > 5.0 ? fmt::format("{}{}", run::formatDuration((m_expected - done) / rate),
                                                                       m_bound ? " or less (the points known)" : "")
                                                         : "?";
   fmt::print(stderr, "{} [{}{}] {:5.1f}%  {:.3g} grain-steps/s  ETA {}  running: {}\n", m_label, std::string(filled, '#'),
-             std::string(28 - filled, '.'), 100.0 * fraction, elapsed > 0.0 ? done / elapsed : 0.0, eta, names);
+             std::string(28 - filled, '.'), 100.0 * fraction, rate, eta, names);
 }
 
 PointPool::Finished PointPool::waitOne() {
@@ -183,6 +186,7 @@ PointPool::Finished PointPool::waitOne() {
                                                  run::signalName(run::stopSignal())));
   }
   m_done += r.cost;
+  m_worked += (1.0 - r.baseline) * r.cost;
   showProgress();
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     std::ifstream in(r.log);

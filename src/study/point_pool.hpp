@@ -54,9 +54,10 @@ class PointPool : public SegmentRunner {
     std::string name;
     std::filesystem::path dir, log;
     double cost;
+    double baseline = 0.0;  // the fraction a resumed segment had run before this process (its log's last progress)
   };
   void showProgress() const;
-  double runningFraction(const Running& r) const;
+  static double runningFraction(const std::filesystem::path& log);
 
   int m_workers;
   int m_threads;
@@ -66,6 +67,7 @@ class PointPool : public SegmentRunner {
   bool m_bound = false;  // m_expected is an upper bound (expectAtMost), not an estimate
   std::vector<Running> m_running;
   double m_expected = 0.0, m_done = 0.0;
+  double m_worked = 0.0;  // of m_done, what this process ran (a resumed segment's earlier part left out): the rate's
   double m_before = 0.0;  // done by earlier processes: in the fraction, not in the rate or the ETA's rate
   std::chrono::steady_clock::time_point m_started = std::chrono::steady_clock::now();
 };
