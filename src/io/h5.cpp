@@ -163,9 +163,9 @@ std::string shapeText(const std::vector<std::size_t>& shape) {
 // bytes written), so that overwritten bytes are refused rather than read; large ones are also shuffled and
 // deflated.
 template <typename T>
-void writeTyped(hid_t parent, const std::string& name, const std::vector<T>& values, std::size_t cols) {
+void writeTyped(hid_t parent, const std::string& name, const T* values, std::size_t count, std::size_t cols) {
   cols = std::max<std::size_t>(cols, 1);
-  const hsize_t rows = values.size() / cols;
+  const hsize_t rows = count / cols;
   const hsize_t dims[2] = {rows, cols};
   const int rank = cols == 1 ? 1 : 2;
   Handle space(H5Screate_simple(rank, dims, nullptr), H5Sclose, "creating the dataspace of " + name);
@@ -182,7 +182,7 @@ void writeTyped(hid_t parent, const std::string& name, const std::vector<T>& val
   Handle set(H5Dcreate2(parent, name.c_str(), nativeType<T>(), space.id(), H5P_DEFAULT, plist.id(), H5P_DEFAULT),
              H5Dclose, "creating dataset " + name);
   if (rows > 0) {
-    check(H5Dwrite(set.id(), nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), "writing " + name);
+    check(H5Dwrite(set.id(), nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values), "writing " + name);
   }
 }
 
@@ -410,19 +410,22 @@ std::int64_t readIntAttribute(hid_t object, const std::string& name) {
 }
 
 void writeDataset(hid_t parent, const std::string& name, const std::vector<double>& values, std::size_t cols) {
-  writeTyped(parent, name, values, cols);
+  writeTyped(parent, name, values.data(), values.size(), cols);
+}
+void writeDataset(hid_t parent, const std::string& name, const double* values, std::size_t count) {
+  writeTyped(parent, name, values, count, 1);
 }
 void writeDataset(hid_t parent, const std::string& name, const std::vector<float>& values, std::size_t cols) {
-  writeTyped(parent, name, values, cols);
+  writeTyped(parent, name, values.data(), values.size(), cols);
 }
 void writeDataset(hid_t parent, const std::string& name, const std::vector<std::int64_t>& values, std::size_t cols) {
-  writeTyped(parent, name, values, cols);
+  writeTyped(parent, name, values.data(), values.size(), cols);
 }
 void writeDataset(hid_t parent, const std::string& name, const std::vector<std::uint32_t>& values, std::size_t cols) {
-  writeTyped(parent, name, values, cols);
+  writeTyped(parent, name, values.data(), values.size(), cols);
 }
 void writeDataset(hid_t parent, const std::string& name, const std::vector<std::uint8_t>& values, std::size_t cols) {
-  writeTyped(parent, name, values, cols);
+  writeTyped(parent, name, values.data(), values.size(), cols);
 }
 std::vector<double> readDoubles(hid_t parent, const std::string& name, const std::vector<std::size_t>& shape) {
   return readTyped<double>(parent, name, shape);
@@ -481,7 +484,7 @@ void writeRowView(hid_t parent, const std::string& name, hid_t type, const std::
 }
 
 Appendable::Appendable(hid_t parent, const std::string& name, hid_t type, std::vector<std::size_t> rowShape,
-                       std::size_t chunkRows)
+                       std::size_t chunkRows, std::size_t sliceRows)
     : m_type(type), m_shape(std::move(rowShape)), m_name(nameOf(parent) + "/" + name) {
   const int rank = 1 + static_cast<int>(m_shape.size());
   for (std::size_t d : m_shape) m_rowSize *= d;
@@ -491,6 +494,7 @@ Appendable::Appendable(hid_t parent, const std::string& name, hid_t type, std::v
     maxDims.push_back(d);
     chunk.push_back(d);
   }
+  if (sliceRows > 0 && !m_shape.empty()) chunk[1] = std::clamp<hsize_t>(sliceRows, 1, std::max<hsize_t>(m_shape[0], 1));
   Handle space(H5Screate_simple(rank, dims.data(), maxDims.data()), H5Sclose, "creating the dataspace of " + name);
   Handle plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "creating properties for " + name);
   check(H5Pset_chunk(plist.id(), rank, chunk.data()), "chunking " + name);
@@ -517,6 +521,29 @@ void Appendable::append(const void* rows, std::size_t count) {
   Handle memSpace(H5Screate_simple(rank, extent.data(), nullptr), H5Sclose, "creating a memory space for " + m_name);
   check(H5Dwrite(m_dataset.id(), m_type, memSpace.id(), fileSpace.id(), H5P_DEFAULT, rows), "appending to " + m_name);
   m_rows += count;
+}
+
+void Appendable::grow() {
+  std::vector<hsize_t> newDims{m_rows + 1};
+  for (std::size_t d : m_shape) newDims.push_back(d);
+  check(H5Dset_extent(m_dataset.id(), newDims.data()), "growing " + m_name);
+  ++m_rows;
+}
+
+void Appendable::writeSlice(std::size_t begin, std::size_t count, const void* values) {
+  if (count == 0) return;
+  if (m_rows == 0 || m_shape.empty() || begin + count > m_shape[0]) throw H5Error("writing a slice past the end of " + m_name);
+  const int rank = 1 + static_cast<int>(m_shape.size());
+  std::vector<hsize_t> start{m_rows - 1, begin}, extent{1, count};
+  for (std::size_t k = 1; k < m_shape.size(); ++k) {
+    start.push_back(0);
+    extent.push_back(m_shape[k]);
+  }
+  Handle fileSpace(H5Dget_space(m_dataset.id()), H5Sclose, "selecting in " + m_name);
+  check(H5Sselect_hyperslab(fileSpace.id(), H5S_SELECT_SET, start.data(), nullptr, extent.data(), nullptr),
+        "selecting in " + m_name);
+  Handle memSpace(H5Screate_simple(rank, extent.data(), nullptr), H5Sclose, "creating a memory space for " + m_name);
+  check(H5Dwrite(m_dataset.id(), m_type, memSpace.id(), fileSpace.id(), H5P_DEFAULT, values), "writing a slice of " + m_name);
 }
 
 void Appendable::flush() { check(H5Dflush(m_dataset.id()), "flushing " + m_name); }

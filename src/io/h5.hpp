@@ -93,6 +93,8 @@ void writeDataset(hid_t parent, const std::string& name, const std::vector<float
 void writeDataset(hid_t parent, const std::string& name, const std::vector<std::int64_t>& values, std::size_t cols = 1);
 void writeDataset(hid_t parent, const std::string& name, const std::vector<std::uint32_t>& values, std::size_t cols = 1);
 void writeDataset(hid_t parent, const std::string& name, const std::vector<std::uint8_t>& values, std::size_t cols = 1);
+// The same from `count` doubles in place (a column of the engine's, without a copy): shape {count}.
+void writeDataset(hid_t parent, const std::string& name, const double* values, std::size_t count);
 // Reads a whole dataset; throws H5Error naming it when it is missing or unreadable. `shape`, when given, is
 // the shape it must have (0: any length in that dimension).
 std::vector<double> readDoubles(hid_t parent, const std::string& name, const std::vector<std::size_t>& shape = {});
@@ -119,9 +121,16 @@ class Appendable {
  public:
   Appendable() = default;
   // Creates it (chunked, shuffled and deflated, unlimited first dimension).
+  // sliceRows > 0: a chunk spans at most that many of a row's first axis (a large frame in several chunks, written
+  // slice by slice with grow() and writeSlice(), so that neither a copy of the frame nor a chunk-sized buffer of it
+  // is needed).
   Appendable(hid_t parent, const std::string& name, hid_t type, std::vector<std::size_t> rowShape,
-             std::size_t chunkRows);
+             std::size_t chunkRows, std::size_t sliceRows = 0);
   void append(const void* rows, std::size_t count);
+  // Adds one row, its values written by writeSlice: [begin, begin + count) of its first axis (the rest of its shape
+  // whole, `values` in C order).
+  void grow();
+  void writeSlice(std::size_t begin, std::size_t count, const void* values);
   std::size_t rows() const { return m_rows; }
   void flush();
   hid_t id() const { return m_dataset.id(); }

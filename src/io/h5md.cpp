@@ -83,16 +83,6 @@ core::Box readBox(hid_t group, const std::string& file) {
   return box;
 }
 
-std::vector<double> interleave(const core::Column<double>& a, const core::Column<double>& b, const core::Column<double>& c) {
-  std::vector<double> out(3 * a.size());
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    out[3 * i] = a[i];
-    out[3 * i + 1] = b[i];
-    out[3 * i + 2] = c[i];
-  }
-  return out;
-}
-
 void split(const std::vector<double>& in, core::Column<double>& a, core::Column<double>& b, core::Column<double>& c) {
   const std::size_t n = in.size() / 3;
   a.resize(n);
@@ -130,8 +120,8 @@ void writeStateFile(const fs::path& temporary, const SavedState& s, const core::
     h5::writeDataset(all.id(), "id", p.id);
     h5::writeDataset(all.id(), "species", widen(p.type));
     h5::writeDataset(all.id(), "fixed", widen(p.fixed));
-    h5::writeDataset(all.id(), "radius", std::vector<double>(p.radius.begin(), p.radius.end()));
-    h5::writeDataset(all.id(), "mass", std::vector<double>(p.mass.begin(), p.mass.end()));
+    h5::writeDataset(all.id(), "radius", p.radius.data(), p.radius.size());
+    h5::writeDataset(all.id(), "mass", p.mass.data(), p.mass.size());
     unit(all.id(), "radius", "d");
     unit(all.id(), "mass", "m");
     // The moving quantities as time-dependent elements of one sample, sharing position's step and time: H5MD
@@ -141,20 +131,34 @@ void writeStateFile(const fs::path& temporary, const SavedState& s, const core::
     h5::writeDataset(position.id(), "time", std::vector<double>{s.time});
     unit(position.id(), "time", "sqrt(d/g)");
     const std::size_t n = p.size();
-    auto sample = [&](const std::string& name, const std::vector<double>& values, const char* u) {
+    // Each vector interleaved and written a slice of kSlice grains at a time, each slice its own chunk: a large
+    // bed's checkpoint holds neither an interleaved copy of its columns nor chunk buffers of a whole frame.
+    constexpr std::size_t kSlice = 16384;
+    std::vector<double> slice(3 * std::min(std::max<std::size_t>(n, 1), kSlice));
+    auto sample = [&](const std::string& name, const core::Column<double>& a, const core::Column<double>& b,
+                      const core::Column<double>& c, const char* u) {
       h5::Handle g = h5::requireGroup(all.id(), name);
-      h5::Appendable value(g.id(), "value", H5T_NATIVE_DOUBLE, {n, 3}, 1);
-      value.append(values.data(), 1);
+      h5::Appendable value(g.id(), "value", H5T_NATIVE_DOUBLE, {n, 3}, 1, kSlice);
+      value.grow();
+      for (std::size_t begin = 0; begin < n; begin += kSlice) {
+        const std::size_t count = std::min(kSlice, n - begin);
+        for (std::size_t k = 0; k < count; ++k) {
+          slice[3 * k] = a[begin + k];
+          slice[3 * k + 1] = b[begin + k];
+          slice[3 * k + 2] = c[begin + k];
+        }
+        value.writeSlice(begin, count, slice.data());
+      }
       unit(value.id(), u);
       if (name == "position") return;
       h5::hardLink(all.id(), "position/step", name + "/step");
       h5::hardLink(all.id(), "position/time", name + "/time");
     };
-    sample("position", interleave(p.x, p.y, p.z), "d");
-    sample("velocity", interleave(p.vx, p.vy, p.vz), "sqrt(g d)");
-    sample("angular_velocity", interleave(p.wx, p.wy, p.wz), "sqrt(g/d)");
-    sample("force", interleave(p.fx, p.fy, p.fz), "m g");
-    sample("torque", interleave(p.tx, p.ty, p.tz), "m g d");
+    sample("position", p.x, p.y, p.z, "d");
+    sample("velocity", p.vx, p.vy, p.vz, "sqrt(g d)");
+    sample("angular_velocity", p.wx, p.wy, p.wz, "sqrt(g/d)");
+    sample("force", p.fx, p.fy, p.fz, "m g");
+    sample("torque", p.tx, p.ty, p.tz, "m g d");
     double top = 0.0;
     for (std::size_t i = 0; i < n; ++i) top = std::max(top, p.z[i] + p.radius[i]);
     const auto edges = edgesOf(s.box, top);
