@@ -162,8 +162,10 @@ std::string shapeText(const std::vector<std::size_t>& shape) {
 // Every dataset with data is chunked and carries a Fletcher32 checksum of each chunk, computed last (on the
 // bytes written), so that overwritten bytes are refused rather than read; large ones are also shuffled and
 // deflated.
+// `fileType`: the dataset's type when it differs from the values' (HDF5 converts them as it writes).
 template <typename T>
-void writeTyped(hid_t parent, const std::string& name, const T* values, std::size_t count, std::size_t cols) {
+void writeTyped(hid_t parent, const std::string& name, const T* values, std::size_t count, std::size_t cols,
+                hid_t fileType = nativeType<T>()) {
   cols = std::max<std::size_t>(cols, 1);
   const hsize_t rows = count / cols;
   const hsize_t dims[2] = {rows, cols};
@@ -179,7 +181,7 @@ void writeTyped(hid_t parent, const std::string& name, const T* values, std::siz
     }
     check(H5Pset_fletcher32(plist.id()), "checksum filter for " + name);
   }
-  Handle set(H5Dcreate2(parent, name.c_str(), nativeType<T>(), space.id(), H5P_DEFAULT, plist.id(), H5P_DEFAULT),
+  Handle set(H5Dcreate2(parent, name.c_str(), fileType, space.id(), H5P_DEFAULT, plist.id(), H5P_DEFAULT),
              H5Dclose, "creating dataset " + name);
   if (rows > 0) {
     check(H5Dwrite(set.id(), nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values), "writing " + name);
@@ -414,6 +416,9 @@ void writeDataset(hid_t parent, const std::string& name, const std::vector<doubl
 }
 void writeDataset(hid_t parent, const std::string& name, const double* values, std::size_t count) {
   writeTyped(parent, name, values, count, 1);
+}
+void writeWidened(hid_t parent, const std::string& name, const std::uint8_t* values, std::size_t count) {
+  writeTyped(parent, name, values, count, 1, H5T_NATIVE_INT64);
 }
 void writeDataset(hid_t parent, const std::string& name, const std::vector<float>& values, std::size_t cols) {
   writeTyped(parent, name, values.data(), values.size(), cols);

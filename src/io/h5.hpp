@@ -95,6 +95,8 @@ void writeDataset(hid_t parent, const std::string& name, const std::vector<std::
 void writeDataset(hid_t parent, const std::string& name, const std::vector<std::uint8_t>& values, std::size_t cols = 1);
 // The same from `count` doubles in place (a column of the engine's, without a copy): shape {count}.
 void writeDataset(hid_t parent, const std::string& name, const double* values, std::size_t count);
+// `count` bytes as a dataset of 64-bit integers (converted as they are written, without a widened copy).
+void writeWidened(hid_t parent, const std::string& name, const std::uint8_t* values, std::size_t count);
 // Reads a whole dataset; throws H5Error naming it when it is missing or unreadable. `shape`, when given, is
 // the shape it must have (0: any length in that dimension).
 std::vector<double> readDoubles(hid_t parent, const std::string& name, const std::vector<std::size_t>& shape = {});

@@ -95,11 +95,6 @@ void split(const std::vector<double>& in, core::Column<double>& a, core::Column<
   }
 }
 
-template <typename T>
-std::vector<std::int64_t> widen(const std::vector<T>& v) {
-  return {v.begin(), v.end()};
-}
-
 }  // namespace
 
 fs::path previousCheckpoint(const fs::path& path) {
@@ -118,8 +113,8 @@ void writeStateFile(const fs::path& temporary, const SavedState& s, const core::
     writeBox(file.id(), "particles/all/box", s.box);
     h5::Handle all = h5::requireGroup(file.id(), "particles/all");
     h5::writeDataset(all.id(), "id", p.id);
-    h5::writeDataset(all.id(), "species", widen(p.type));
-    h5::writeDataset(all.id(), "fixed", widen(p.fixed));
+    h5::writeWidened(all.id(), "species", p.type.data(), p.type.size());
+    h5::writeWidened(all.id(), "fixed", p.fixed.data(), p.fixed.size());
     h5::writeDataset(all.id(), "radius", p.radius.data(), p.radius.size());
     h5::writeDataset(all.id(), "mass", p.mass.data(), p.mass.size());
     unit(all.id(), "radius", "d");
