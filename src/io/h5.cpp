@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <stdexcept>
 
 #include "io/errors.hpp"
@@ -161,19 +162,17 @@ std::string shapeText(const std::vector<std::size_t>& shape) {
 
 // Every dataset with data is chunked and carries a Fletcher32 checksum of each chunk, computed last (on the
 // bytes written), so that overwritten bytes are refused rather than read; large ones are also shuffled and
-// deflated.
-// `fileType`: the dataset's type when it differs from the values' (HDF5 converts them as it writes).
-template <typename T>
-void writeTyped(hid_t parent, const std::string& name, const T* values, std::size_t count, std::size_t cols,
-                hid_t fileType = nativeType<T>()) {
-  cols = std::max<std::size_t>(cols, 1);
-  const hsize_t rows = count / cols;
+// deflated. Creates a fixed dataset of rows x cols (shape {rows} when cols is 1) of `fileType`; `chunkRows` gets
+// its chunk's rows (0 when it has no data).
+Handle createFixed(hid_t parent, const std::string& name, hid_t fileType, hsize_t rows, std::size_t cols, hsize_t& chunkRows) {
   const hsize_t dims[2] = {rows, cols};
   const int rank = cols == 1 ? 1 : 2;
   Handle space(H5Screate_simple(rank, dims, nullptr), H5Sclose, "creating the dataspace of " + name);
   Handle plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "creating properties for " + name);
+  chunkRows = 0;
   if (rows > 0) {
-    const hsize_t chunk[2] = {rows >= 1024 ? std::min<hsize_t>(rows, 65536 / cols + 1) : rows, cols};
+    chunkRows = rows >= 1024 ? std::min<hsize_t>(rows, 65536 / cols + 1) : rows;
+    const hsize_t chunk[2] = {chunkRows, cols};
     check(H5Pset_chunk(plist.id(), rank, chunk), "chunking " + name);
     if (rows >= 1024) {
       check(H5Pset_shuffle(plist.id()), "shuffle filter for " + name);
@@ -181,10 +180,38 @@ void writeTyped(hid_t parent, const std::string& name, const T* values, std::siz
     }
     check(H5Pset_fletcher32(plist.id()), "checksum filter for " + name);
   }
-  Handle set(H5Dcreate2(parent, name.c_str(), fileType, space.id(), H5P_DEFAULT, plist.id(), H5P_DEFAULT),
-             H5Dclose, "creating dataset " + name);
-  if (rows > 0) {
+  return Handle(H5Dcreate2(parent, name.c_str(), fileType, space.id(), H5P_DEFAULT, plist.id(), H5P_DEFAULT), H5Dclose,
+                "creating dataset " + name);
+}
+
+// `fileType`: the dataset's type when it differs from the values' (HDF5 converts them as it writes).
+template <typename T>
+void writeTyped(hid_t parent, const std::string& name, const T* values, std::size_t count, std::size_t cols,
+                hid_t fileType = nativeType<T>()) {
+  cols = std::max<std::size_t>(cols, 1);
+  hsize_t chunkRows = 0;
+  const Handle set = createFixed(parent, name, fileType, count / cols, cols, chunkRows);
+  if (chunkRows > 0) {
     check(H5Dwrite(set.id(), nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values), "writing " + name);
+  }
+}
+
+// The same dataset written a chunk's rows at a time, each filled by `fill` into a buffer of that many rows.
+template <typename T>
+void writeTypedInSlices(hid_t parent, const std::string& name, std::size_t rows, std::size_t cols,
+                        const std::function<void(std::size_t, std::size_t, T*)>& fill) {
+  cols = std::max<std::size_t>(cols, 1);
+  hsize_t chunkRows = 0;
+  const Handle set = createFixed(parent, name, nativeType<T>(), rows, cols, chunkRows);
+  std::vector<T> buffer(static_cast<std::size_t>(chunkRows) * cols);
+  for (std::size_t begin = 0; begin < rows; begin += chunkRows) {
+    const std::size_t count = std::min<std::size_t>(chunkRows, rows - begin);
+    fill(begin, count, buffer.data());
+    const hsize_t start[2] = {begin, 0}, extent[2] = {count, cols};
+    Handle fileSpace(H5Dget_space(set.id()), H5Sclose, "selecting in " + name);
+    check(H5Sselect_hyperslab(fileSpace.id(), H5S_SELECT_SET, start, nullptr, extent, nullptr), "selecting in " + name);
+    Handle memSpace(H5Screate_simple(cols == 1 ? 1 : 2, extent, nullptr), H5Sclose, "creating a memory space for " + name);
+    check(H5Dwrite(set.id(), nativeType<T>(), memSpace.id(), fileSpace.id(), H5P_DEFAULT, buffer.data()), "writing " + name);
   }
 }
 
@@ -419,6 +446,14 @@ void writeDataset(hid_t parent, const std::string& name, const double* values, s
 }
 void writeWidened(hid_t parent, const std::string& name, const std::uint8_t* values, std::size_t count) {
   writeTyped(parent, name, values, count, 1, H5T_NATIVE_INT64);
+}
+void writeInSlices(hid_t parent, const std::string& name, std::size_t rows, std::size_t cols,
+                   const std::function<void(std::size_t, std::size_t, double*)>& fill) {
+  writeTypedInSlices<double>(parent, name, rows, cols, fill);
+}
+void writeInSlices(hid_t parent, const std::string& name, std::size_t rows,
+                   const std::function<void(std::size_t, std::size_t, std::int64_t*)>& fill) {
+  writeTypedInSlices<std::int64_t>(parent, name, rows, 1, fill);
 }
 void writeDataset(hid_t parent, const std::string& name, const std::vector<float>& values, std::size_t cols) {
   writeTyped(parent, name, values.data(), values.size(), cols);

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -97,6 +98,12 @@ void writeDataset(hid_t parent, const std::string& name, const std::vector<std::
 void writeDataset(hid_t parent, const std::string& name, const double* values, std::size_t count);
 // `count` bytes as a dataset of 64-bit integers (converted as they are written, without a widened copy).
 void writeWidened(hid_t parent, const std::string& name, const std::uint8_t* values, std::size_t count);
+// A fixed dataset (shape {rows, cols}, or {rows}), the same as writeDataset's, written a chunk at a time from what
+// `fill(begin, count, out)` puts in a buffer of `count` rows: no copy of the whole dataset in memory.
+void writeInSlices(hid_t parent, const std::string& name, std::size_t rows, std::size_t cols,
+                   const std::function<void(std::size_t, std::size_t, double*)>& fill);
+void writeInSlices(hid_t parent, const std::string& name, std::size_t rows,
+                   const std::function<void(std::size_t, std::size_t, std::int64_t*)>& fill);
 // Reads a whole dataset; throws H5Error naming it when it is missing or unreadable. `shape`, when given, is
 // the shape it must have (0: any length in that dimension).
 std::vector<double> readDoubles(hid_t parent, const std::string& name, const std::vector<std::size_t>& shape = {});

@@ -164,20 +164,18 @@ void writeStateFile(const fs::path& temporary, const SavedState& s, const core::
     h5::hardLink(all.id(), "position/step", "box/edges/step");
     h5::hardLink(all.id(), "position/time", "box/edges/time");
 
+    // The contact history written a chunk at a time from the state's list (no second copy of it).
     h5::Handle contacts = h5::requireGroup(file.id(), "booming/contacts");
-    std::vector<std::int64_t> a, b;
-    std::vector<double> shear;
-    a.reserve(s.history.size());
-    b.reserve(s.history.size());
-    shear.reserve(3 * s.history.size());
-    for (const auto& h : s.history) {
-      a.push_back(h.idA);
-      b.push_back(h.idB);
-      shear.insert(shear.end(), h.shear.begin(), h.shear.end());
-    }
-    h5::writeDataset(contacts.id(), "id_a", a);
-    h5::writeDataset(contacts.id(), "id_b", b);
-    h5::writeDataset(contacts.id(), "shear", shear, 3);
+    const auto& history = s.history;
+    h5::writeInSlices(contacts.id(), "id_a", history.size(), [&](std::size_t begin, std::size_t count, std::int64_t* out) {
+      for (std::size_t k = 0; k < count; ++k) out[k] = history[begin + k].idA;
+    });
+    h5::writeInSlices(contacts.id(), "id_b", history.size(), [&](std::size_t begin, std::size_t count, std::int64_t* out) {
+      for (std::size_t k = 0; k < count; ++k) out[k] = history[begin + k].idB;
+    });
+    h5::writeInSlices(contacts.id(), "shear", history.size(), 3, [&](std::size_t begin, std::size_t count, double* out) {
+      for (std::size_t k = 0; k < count; ++k) std::copy(history[begin + k].shear.begin(), history[begin + k].shear.end(), out + 3 * k);
+    });
     unit(contacts.id(), "shear", "d");
 
     h5::Handle run = h5::requireGroup(file.id(), "booming");
