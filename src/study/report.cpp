@@ -403,9 +403,12 @@ Statement sigmaStatement(const Plan& plan, const Survey& sv) {
                                                          : std::string("no repose bracket yet");
     s.measured += (s.measured.empty() ? "" : "; ") + fmt::format("sigma = {:g} ({}): {}", bed.sigma, bracket, pointSummary(beds.back()));
   }
-  // Both done; a bed that stopped (no record) leaves no comparison: not detected.
+  // Both done; a bed that stopped (no record) leaves no comparison: not detected. The narrow bed done without a
+  // detected mode decides at once: it has no mode for the wide one to lose, whatever the wide one shows.
   const bool run = beds.size() == 2 && !beds[0].pending() && !beds[1].pending();
-  s.verdict = !run ? Verdict::NotRun
+  const bool narrowMissed = !beds.empty() && !beds[0].pending() && (!beds[0].recorded || !beds[0].detection.detected);
+  s.verdict = narrowMissed ? Verdict::NotDetected
+              : !run ? Verdict::NotRun
               : !beds[0].recorded || !beds[1].recorded || !beds[0].detection.detected ? Verdict::NotDetected
               : !beds[1].detection.detected ? Verdict::Agrees
                                             : Verdict::Disagrees;

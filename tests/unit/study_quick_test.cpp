@@ -340,6 +340,47 @@ TEST(StudyRest, ARecordTooShortForItsFrequencyIsMadeAgainLongEnoughFromTheSource
   EXPECT_EQ(st.recordFolder, dir / "record-1");
 }
 
+TEST(FullReport, PolydispersityIsNotDetectedOnceTheNarrowBedHasNoModeWhateverTheWideOneShows) {
+  const Plan plan = fullPlan();
+  const auto sigmaPoint = [&](const Bed& bed, bool done, bool detected) {
+    PointStatus p;
+    p.spec.kind = PointKind::Flow;
+    p.spec.bed = bed;
+    p.spec.kn = plan.sigmaKn;
+    p.spec.theta = 19.25;
+    p.spec.name = "flow/" + bed.name;
+    p.spec.group = fmt::format("sigma={:g} kn={:g} repose{:+g}", bed.sigma, plan.sigmaKn, plan.sigmaOffset);
+    if (done) {
+      p.state = FlowState::Steady;
+      p.record = detectedMode(0.9, 2.9);
+      if (!detected) p.record->coherence = 0.17;
+    } else {
+      p.next = Segment{"eq-07", true};
+    }
+    return p;
+  };
+  const auto verdict = [&](const PointStatus& narrow, const PointStatus& wide) {
+    Survey sv;
+    sv.points = {narrow, wide};
+    for (const Statement& st : makeReport(plan, sv, 200e-6).statements) {
+      if (st.id == "sigma") return st.verdict;
+    }
+    return Verdict::Agrees;
+  };
+  const Bed& narrow = plan.sigmaBeds.at(0);
+  const Bed& wide = plan.sigmaBeds.at(1);
+  ASSERT_LT(narrow.sigma, wide.sigma);
+  // The narrow bed without a mode decides at once, its control still running or not.
+  EXPECT_EQ(verdict(sigmaPoint(narrow, true, false), sigmaPoint(wide, false, false)), Verdict::NotDetected);
+  EXPECT_EQ(verdict(sigmaPoint(narrow, true, false), sigmaPoint(wide, true, false)), Verdict::NotDetected);
+  // The narrow bed rings: the control decides, once it is done.
+  EXPECT_EQ(verdict(sigmaPoint(narrow, true, true), sigmaPoint(wide, false, false)), Verdict::NotRun);
+  EXPECT_EQ(verdict(sigmaPoint(narrow, true, true), sigmaPoint(wide, true, false)), Verdict::Agrees);
+  EXPECT_EQ(verdict(sigmaPoint(narrow, true, true), sigmaPoint(wide, true, true)), Verdict::Disagrees);
+  // Neither done: not run.
+  EXPECT_EQ(verdict(sigmaPoint(narrow, false, false), sigmaPoint(wide, false, false)), Verdict::NotRun);
+}
+
 TEST(StudyFolder, HoldsOnePlansPoints) {
   TempFolder t;
   write(t.path / "study.json", json{{"plan", "full"}}.dump());
