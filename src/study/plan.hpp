@@ -128,6 +128,7 @@ struct Segment {
   bool equilibration = false;
   bool draft = true;  // an equilibration window at the plan's equilibration accuracy (false: the default accuracy)
   bool fromSource = false;  // starts from the point's source as its first segment did (a bed at rest recorded again)
+  int window = 0;           // an equilibration window's index in its series (eq-07, re1-07: 7)
 };
 
 // The scene a segment of `point` runs (its source: the point's source or the previous segment's state).

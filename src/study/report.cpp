@@ -227,7 +227,7 @@ Statement oscillationStatement(const Plan& plan, const Survey& sv, FlowsAt& flow
            fmt::format("repose{:+g}_seed2", offset));
   }
   for (double theta : plan.paperAngles) {
-    beside(fmt::format("flow kn={:g} theta={:g}", plan.kn.back(), theta), fmt::format("the paper's angle {:g}", theta),
+    beside(paperAngleGroup(plan.kn.back(), theta), fmt::format("the paper's angle {:g}", theta),
            fmt::format("theta{:g}", theta));
   }
   return s;

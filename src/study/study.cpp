@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -247,7 +246,7 @@ void continueAfterDrift(const Plan& plan, PointStatus& st, const fs::path& dir) 
     st.windows.insert(st.windows.end(), more.begin(), more.end());
     st.state = judgeInOrder(more, rule);
     if (st.state == FlowState::Running) {
-      st.next = Segment{windowName(more.size()), true, false};
+      st.next = Segment{windowName(more.size()), true, false, false, static_cast<int>(more.size())};
       return;
     }
     if (st.state != FlowState::Steady) {
@@ -307,7 +306,7 @@ PointStatus statusOf(const Plan& plan, const PointSpec& spec, const fs::path& ro
     return st;
   }
   for (int k = 0;; ++k) {
-    st.next = Segment{segmentName(k), true};
+    st.next = Segment{segmentName(k), true, true, false, k};
     const SegmentResult r = segmentResult(plan, st, dir / segmentName(k));
     if (!r.finished) break;
     account(st, r.window);
@@ -317,7 +316,7 @@ PointStatus statusOf(const Plan& plan, const PointSpec& spec, const fs::path& ro
   }
   st.state = judgeInOrder(st.windows, plan.steady);
   if (st.state == FlowState::Running) {
-    st.next = Segment{segmentName(static_cast<int>(st.windows.size())), true};
+    st.next = Segment{segmentName(static_cast<int>(st.windows.size())), true, true, false, static_cast<int>(st.windows.size())};
     return st;
   }
   st.next.reset();
@@ -348,6 +347,7 @@ PointStatus statusOf(const Plan& plan, const PointSpec& spec, const fs::path& ro
 
 std::string flowGroup(double kn, double offset) { return fmt::format("flow kn={:g} repose{:+g}", kn, offset); }
 std::string secondSeedGroup(double kn, double offset) { return flowGroup(kn, offset) + " seed 2"; }
+std::string paperAngleGroup(double kn, double theta) { return fmt::format("flow kn={:g} theta={:g}", kn, theta); }
 
 namespace {
 
@@ -398,7 +398,7 @@ class SurveyBuilder {
       }
       // And at the paper's own angle (19.5-20 with its repose 19.1), wherever our repose puts it.
       for (double theta : plan_.paperAngles) {
-        flow(plan_.main, kn, theta, found[kn].flowing, kn, 7, fmt::format("flow kn={:g} theta={:g}", kn, theta));
+        flow(plan_.main, kn, theta, found[kn].flowing, kn, 7, paperAngleGroup(kn, theta));
       }
     }
     if (found.count(plan_.depthKn)) {
@@ -709,12 +709,6 @@ double grainStepsPerTime(const Bed& bed, double kn, const std::string& accuracy)
   return static_cast<double>(bed.grains) / s.timeStepAt(kn, 1.0).dt;
 }
 
-// The index of an equilibration window from its name (eq-07, re1-07: 7).
-int windowIndex(const std::string& name) {
-  const std::size_t dash = name.rfind('-');
-  return dash == std::string::npos ? 0 : std::atoi(name.c_str() + dash + 1);
-}
-
 }  // namespace
 
 double remainingAtMost(const Plan& plan, const PointStatus& point) {
@@ -725,7 +719,7 @@ double remainingAtMost(const Plan& plan, const PointStatus& point) {
   if (!next.equilibration) return nextCost + (next.name == "settle" ? record : 0.0);
   // The windows the steady rule runs at most: undecided once their length reaches the cap less half a sqrt(d/g).
   const int cap = static_cast<int>(std::ceil((plan.steady.cap - 0.5) / plan.window));
-  const int after = std::max(cap - windowIndex(next.name) - 1, 0);
+  const int after = std::max(cap - next.window - 1, 0);
   const double window = grainStepsPerTime(point.spec.bed, point.spec.kn, next.draft ? plan.equilibrationAccuracy : "default") * plan.window;
   double total = nextCost + after * window;
   if (point.spec.kind == PointKind::Flow) {

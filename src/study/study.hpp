@@ -61,6 +61,8 @@ std::string reposeGroup(const Bed& bed, double kn);
 // second ensemble member.
 std::string flowGroup(double kn, double offset);
 std::string secondSeedGroup(double kn, double offset);
+// The group of the main bed's flow at `kn` and the paper's own angle `theta`.
+std::string paperAngleGroup(double kn, double theta);
 
 struct StudyOptions {
   int jobs = 2;
