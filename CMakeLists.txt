@@ -18,7 +18,36 @@ option(BOOMING_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(BOOMING_BUILD_BENCH "Build the benchmark drivers in bench/" ON)
 # Instruction set the binaries require. x86-64-v3 = AVX2 + FMA + BMI2 (every x86-64 CPU since ~2015);
 # x86-64-v4 adds AVX-512; "native" tunes for the build machine. See docs/build.md for the measurements.
-set(BOOMING_ARCH "x86-64-v3" CACHE STRING "Value of -march for all targets (x86-64, x86-64-v3, x86-64-v4, native)")
+# "auto" (the default) is x86-64-v4 (AVX-512) when the building machine has it and x86-64-v3 otherwise, as
+# GROMACS picks its SIMD level from the build host: the engine is 6% faster on one core with AVX-512 on this
+# project's machines and its results are the same to the bit (docs/performance.md). Binaries built so need a
+# CPU like the building one's; for a binary to copy elsewhere, or to run under valgrind (which has no AVX-512),
+# configure with -DBOOMING_ARCH=x86-64-v3.
+set(BOOMING_ARCH "auto" CACHE STRING "Value of -march for all targets (auto, x86-64, x86-64-v3, x86-64-v4, native)")
+if(BOOMING_ARCH STREQUAL "auto")
+  set(booming_arch_probe "${CMAKE_BINARY_DIR}/arch_probe.cpp")
+  file(WRITE "${booming_arch_probe}" [=[
+int main() {
+  __builtin_cpu_init();
+  const bool v4 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+                  __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512dq") &&
+                  __builtin_cpu_supports("avx512vl");
+  const bool v3 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2");
+  return v4 ? 4 : (v3 ? 3 : 1);
+}
+]=])
+  try_run(booming_arch_level booming_arch_compiled "${CMAKE_BINARY_DIR}/arch_probe" "${booming_arch_probe}")
+  if(booming_arch_compiled AND booming_arch_level EQUAL 4)
+    set(booming_march "x86-64-v4")
+  elseif(booming_arch_compiled AND booming_arch_level EQUAL 3)
+    set(booming_march "x86-64-v3")
+  else()
+    set(booming_march "x86-64")
+  endif()
+  message(STATUS "booming: -march=${booming_march} (BOOMING_ARCH=auto, from this machine's CPU)")
+else()
+  set(booming_march "${BOOMING_ARCH}")
+endif()
 set(BOOMING_SANITIZE "" CACHE STRING "Sanitizers for a checking build, e.g. address,undefined")
 # CI builds with warnings as errors (scripts/test), so a new warning fails there rather than piling up.
 option(BOOMING_WERROR "Treat compiler warnings as errors" OFF)
@@ -63,7 +92,7 @@ add_library(booming_options INTERFACE)
 # unchanged: they only drop errno and FP-exception side effects); no -ffast-math, so
 # results stay bit-reproducible and comparable with LAMMPS to round-off.
 target_compile_options(booming_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion-null
-                                                 -march=${BOOMING_ARCH} -fno-math-errno -fno-trapping-math)
+                                                 -march=${booming_march} -fno-math-errno -fno-trapping-math)
 if(BOOMING_WERROR)
   target_compile_options(booming_options INTERFACE -Werror)
 endif()

@@ -38,7 +38,7 @@ struct EngineConfig {
   ContactParams contact;
   Eigen::Vector3d gravity{0.0, 0.0, -1.0};  // acceleration, g
   double dt = 1e-4;                         // time step, sqrt(d/g)
-  double skin = 0.1;                        // Verlet skin, d
+  double skin = 0.25;                       // Verlet skin, d (the list is exact at any skin; 0.25 measured the fastest)
   int threads = 1;                          // worker threads; results do not depend on it
   NeighborMethod neighbors = NeighborMethod::VerletList;
   // A flat frictionless floor at this height (the pour's floor), d; the grains meet it with the normal law
@@ -121,6 +121,7 @@ struct NeighbourList {
 
 struct EngineStats {
   std::uint64_t rebuilds = 0;  // neighbour-list builds so far
+  std::uint64_t listScans = 0;  // steps that tested the whole list for contacts (the others tested the near list)
   std::size_t pairs = 0;       // pairs in the current neighbour list
   std::size_t contacts = 0;    // pairs touching at the last force computation
   std::size_t bytes = 0;       // heap bytes held by the force backend (lists, history, buffers)

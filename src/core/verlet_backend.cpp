@@ -1,15 +1,18 @@
-// The fast force backend: cell-binned half Verlet list, a compact list of the pairs that touch, and a
-// contact kernel that runs over contiguous structure-of-arrays buffers so that the compiler vectorises it
-// (gather -> kernel -> scatter, no hardware gathers in the arithmetic).
+// The fast force backend: cell-binned half Verlet list, a near list of the listed pairs within 0.02 d of
+// touching, a compact list of the pairs that touch, and a contact kernel that runs over contiguous
+// structure-of-arrays buffers so that the compiler vectorises it (gather -> kernel -> scatter, no hardware
+// gathers in the arithmetic).
 //
-// Work per step, for each of the ~3.5 listed pairs per grain: one distance test; for each of the ~0.5
-// touching pairs per grain: the LAMMPS gran/hooke/history force (about 110 flops, 2 divisions, 2 square
-// roots). Results do not depend on the thread count: every per-grain sum is accumulated in contact order.
+// Work per step on LAMMPS's chute (skin 0.25): one distance test for each of the ~2.4 near pairs per grain
+// (and, every ~7 steps, for each of the ~4.7 listed pairs); for each of the ~0.5 touching pairs per grain:
+// the LAMMPS gran/hooke/history force (about 110 flops, 2 divisions, 2 square roots). Results do not depend
+// on the thread count: every per-grain sum is accumulated in contact order.
 
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -34,6 +37,12 @@ void resizeWithHeadroom(Vector& v, std::size_t n) {
   v.resize(n);
 }
 
+// The near list's gap (see VerletBackend::scanList): 0.02 d, or a fifth of a smaller skin. On LAMMPS's chute
+// (data.chute, skin 0.25) 2.4 listed pairs a grain lie within 0.02 d of touching (2.1 within 0.01, 2.8 within
+// 0.05; 4.7 in the whole list), and the near list is rescanned every 7 steps (every 4 at 0.01): 0.01-0.02
+// measured the fastest.
+double nearGapFor(double skin) { return std::min(0.02, 0.2 * skin); }
+
 // Splits [0, n) into `parts` contiguous ranges; range t is [bounds[t], bounds[t + 1]).
 std::vector<std::size_t> evenSplit(std::size_t n, int parts) {
   std::vector<std::size_t> bounds(parts + 1);
@@ -45,15 +54,21 @@ std::vector<std::size_t> evenSplit(std::size_t n, int parts) {
 
 class VerletBackend final : public ForceBackend {
  public:
-  VerletBackend(double skin, int threads) : m_skin(skin), m_threads(threads) {}
+  VerletBackend(double skin, int threads) : m_skin(skin), m_threads(threads), m_nearGap(nearGapFor(skin)) {}
   void setThreads(int threads) override { m_threads = std::max(1, threads); }
 
   void compute(Particles& p, const Box& box, const ContactParams& contact, const Eigen::Vector3d& gravity,
                double dt, bool updateHistory, bool audit) override {
-    if (!m_valid || needsRebuild(p)) {
+    const Displacement moved = largestDisplacement(p);
+    if (!m_valid || moved.sinceList > listLimit()) {
       rebuild(p, box);
+      m_nearValid = false;
     }
-    findContacts(p);
+    if (!m_nearValid || moved.sinceNear > nearLimit()) {
+      scanList(p);
+    } else {
+      scanNear(p);
+    }
     m_audited = audit;
     if (m_audited) {
       dispatch<true>(p, contact, dt, updateHistory);
@@ -231,6 +246,7 @@ class VerletBackend final : public ForceBackend {
       m_holdZ[i] = list.hold[3 * i + 2];
     }
     m_holdScale = list.holdScale;
+    m_nearValid = false;
     m_pendingHistory.clear();
     m_carried.clear();
     m_historyById.clear();
@@ -249,6 +265,7 @@ class VerletBackend final : public ForceBackend {
   EngineStats stats() const override {
     EngineStats s;
     s.rebuilds = m_rebuilds;
+    s.listScans = m_listScans;
     s.bytes = heldBytes();
     s.pairs = m_pairJ.size();
     s.contacts = m_contactSlot.size();
@@ -280,29 +297,54 @@ class VerletBackend final : public ForceBackend {
 
   // ---- neighbour list ------------------------------------------------------------------------------
 
-  bool needsRebuild(const Particles& p) const {
+  // The largest squared displacement of any grain since the list's rebuild and since the near list's scan
+  // (infinite when the grain count changed).
+  struct Displacement {
+    double sinceList, sinceNear;
+  };
+
+  // The hold positions are floats (rounding <= 3e-6 d for |x| < 64 d), so each criterion is made stricter by
+  // a margin that covers the rounding of all three coordinates.
+  double holdMargin() const { return 1e-5 + 1e-6 * m_holdScale; }
+  // (skin / 2 - margin)^2: beyond it a pair outside the list may touch.
+  double listLimit() const {
+    const double half = std::max(0.0, 0.5 * m_skin - holdMargin());
+    return half * half;
+  }
+  // (delta / 2 - margin)^2: beyond it a listed pair outside the near list may touch.
+  double nearLimit() const {
+    const double half = std::max(0.0, 0.5 * m_nearGap - holdMargin());
+    return half * half;
+  }
+
+  Displacement largestDisplacement(const Particles& p) const {
     const std::size_t n = p.size();
-    if (n != m_holdX.size()) return true;
-    // (skin / 2 - margin)^2: the hold positions are floats (rounding <= 3e-6 d for |x| < 64 d), so the
-    // criterion is made stricter by a margin that covers the rounding of all three coordinates.
-    const double margin = 1e-5 + 1e-6 * m_holdScale;
-    const double half = std::max(0.0, 0.5 * m_skin - margin);
-    const double limit = half * half;
+    constexpr double kInfinite = std::numeric_limits<double>::infinity();
+    if (n != m_holdX.size()) return {kInfinite, kInfinite};
+    const bool nearHeld = m_nearValid && m_nearHoldX.size() == n;
     const double* __restrict x = p.x.data();
     const double* __restrict y = p.y.data();
     const double* __restrict z = p.z.data();
     const float* __restrict hx = m_holdX.data();
     const float* __restrict hy = m_holdY.data();
     const float* __restrict hz = m_holdZ.data();
-    double largest = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : largest) num_threads(m_threads)
+    const float* __restrict nx = nearHeld ? m_nearHoldX.data() : hx;
+    const float* __restrict ny = nearHeld ? m_nearHoldY.data() : hy;
+    const float* __restrict nz = nearHeld ? m_nearHoldZ.data() : hz;
+    double sinceList = 0.0;
+    double sinceNear = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : sinceList, sinceNear) num_threads(m_threads)
     for (std::size_t i = 0; i < n; ++i) {
       const double dx = x[i] - hx[i];
       const double dy = y[i] - hy[i];
       const double dz = z[i] - hz[i];
-      largest = std::max(largest, dx * dx + dy * dy + dz * dz);
+      sinceList = std::max(sinceList, dx * dx + dy * dy + dz * dz);
+      const double ex = x[i] - nx[i];
+      const double ey = y[i] - ny[i];
+      const double ez = z[i] - nz[i];
+      sinceNear = std::max(sinceNear, ex * ex + ey * ey + ez * ez);
     }
-    return largest > limit;
+    return {sinceList, nearHeld ? sinceNear : kInfinite};
   }
 
   void rebuild(Particles& p, const Box& box) {
@@ -668,12 +710,30 @@ class VerletBackend final : public ForceBackend {
 
   // ---- per step ------------------------------------------------------------------------------------
 
-  // Compacts the slots of the touching pairs (in slot order) and carries the history of the pairs that
-  // were already touching; a pair that separated has lost its history.
-  void findContacts(const Particles& p) {
+  // Whether the listed pair in slot s touches: the one test of both scans (the same arithmetic, so the same
+  // contacts whichever scan runs). d2 is its squared distance, for the near list.
+  [[gnu::always_inline]] inline bool touches(const double* __restrict x, const double* __restrict y,
+                                             const double* __restrict z, const double* __restrict radius,
+                                             std::uint32_t i, std::uint32_t s, double& d2, double& radsum) const {
+    const std::uint32_t j = m_pairJ[s];
+    const std::uint8_t code = m_pairImage[s];
+    const double dx = x[i] - x[j] - m_imageX[code];
+    const double dy = y[i] - y[j] - m_imageY[code];
+    const double dz = z[i] - z[j] - m_imageZ[code];
+    radsum = radius[i] + radius[j];
+    d2 = dx * dx + dy * dy + dz * dz;
+    return d2 < radsum * radsum;
+  }
+
+  // The touching pairs among the whole list (in slot order), and the near list: the listed pairs closer than
+  // r_i + r_j + delta. Until some grain has moved delta / 2 (less the holds' rounding), no listed pair outside
+  // the near list can touch, so the steps between scan the near list alone (scanNear) and find the same
+  // contacts.
+  void scanList(const Particles& p) {
     const std::size_t n = p.size();
     const int threads = std::max(1, std::min<int>(m_threads, static_cast<int>(n / 256) + 1));
     m_threadSlots.resize(threads);
+    m_threadNear.resize(threads);
     // Balance rows by their pair counts.
     std::vector<std::size_t> rowBounds(threads + 1, n);
     rowBounds[0] = 0;
@@ -691,71 +751,140 @@ class VerletBackend final : public ForceBackend {
     const double* __restrict z = p.z.data();
     const double* __restrict radius = p.radius.data();
     const std::uint32_t* __restrict rowStart = m_rowStart.data();
-    const std::uint32_t* __restrict pairJ = m_pairJ.data();
-    const std::uint8_t* __restrict image = m_pairImage.data();
-    const double* imageX = m_imageX.data();
-    const double* imageY = m_imageY.data();
-    const double* imageZ = m_imageZ.data();
+    const double nearGap = m_nearGap;
+    m_nearHoldX.resize(n);
+    m_nearHoldY.resize(n);
+    m_nearHoldZ.resize(n);
+    m_threadCounts.assign(threads, 0);
+    m_threadNearCounts.assign(threads, 0);
+#pragma omp parallel num_threads(threads)
+    {
+      const int t = omp_get_thread_num();
+      std::vector<std::uint32_t>& out = m_threadSlots[t];
+      std::vector<std::uint32_t>& nearOut = m_threadNear[t];
+      std::size_t count = 0;
+      std::size_t nearCount = 0;
+      for (std::size_t i = rowBounds[t]; i < rowBounds[t + 1]; ++i) {
+        const std::uint32_t begin = rowStart[i];
+        const std::uint32_t end = rowStart[i + 1];
+        if (out.size() < count + (end - begin)) resizeWithHeadroom(out, count + (end - begin) + 64);
+        if (nearOut.size() < nearCount + (end - begin)) resizeWithHeadroom(nearOut, nearCount + (end - begin) + 64);
+        std::uint32_t* __restrict slots = out.data();
+        std::uint32_t* __restrict near = nearOut.data();
+        const std::uint32_t row = static_cast<std::uint32_t>(i);
+        for (std::uint32_t s = begin; s < end; ++s) {
+          double d2 = 0.0, radsum = 0.0;
+          const bool touching = touches(x, y, z, radius, row, s, d2, radsum);
+          const double reach = radsum + nearGap;
+          slots[count] = s;
+          count += touching ? 1 : 0;
+          near[nearCount] = s;
+          nearCount += d2 < reach * reach ? 1 : 0;
+        }
+        m_nearHoldX[i] = static_cast<float>(x[i]);
+        m_nearHoldY[i] = static_cast<float>(y[i]);
+        m_nearHoldZ[i] = static_cast<float>(z[i]);
+      }
+      m_threadCounts[t] = count;
+      m_threadNearCounts[t] = nearCount;
+#pragma omp barrier
+#pragma omp single
+      {
+        placeCounts(threads);
+        std::size_t total = 0;
+        std::vector<std::size_t>& nearOffsets = m_threadNearOffsets;
+        nearOffsets.assign(threads + 1, 0);
+        for (int u = 0; u < threads; ++u) {
+          nearOffsets[u] = total;
+          total += m_threadNearCounts[u];
+        }
+        nearOffsets[threads] = total;
+        resizeWithHeadroom(m_nearSlot, total);
+      }
+      std::copy_n(nearOut.data(), nearCount, m_nearSlot.data() + m_threadNearOffsets[t]);
+      carryHistory(t, rowStart[rowBounds[t]]);
+    }
+    swapInContacts();
+    m_nearValid = true;
+    ++m_listScans;
+  }
+
+  // The touching pairs among the near list (see scanList).
+  void scanNear(const Particles& p) {
+    const std::size_t nearTotal = m_nearSlot.size();
+    const int threads = std::max(1, std::min<int>(m_threads, static_cast<int>(nearTotal / 128) + 1));
+    m_threadSlots.resize(threads);
+    const std::vector<std::size_t> bounds = evenSplit(nearTotal, threads);
+    const double* __restrict x = p.x.data();
+    const double* __restrict y = p.y.data();
+    const double* __restrict z = p.z.data();
+    const double* __restrict radius = p.radius.data();
+    const std::uint32_t* __restrict nearSlot = m_nearSlot.data();
+    const std::uint32_t* __restrict pairI = m_pairI.data();
     m_threadCounts.assign(threads, 0);
 #pragma omp parallel num_threads(threads)
     {
       const int t = omp_get_thread_num();
       std::vector<std::uint32_t>& out = m_threadSlots[t];
+      const std::size_t lo = bounds[t];
+      const std::size_t hi = bounds[t + 1];
+      if (out.size() < hi - lo) resizeWithHeadroom(out, hi - lo);
+      std::uint32_t* __restrict slots = out.data();
       std::size_t count = 0;
-      for (std::size_t i = rowBounds[t]; i < rowBounds[t + 1]; ++i) {
-        const std::uint32_t begin = rowStart[i];
-        const std::uint32_t end = rowStart[i + 1];
-        if (out.size() < count + (end - begin)) {
-          resizeWithHeadroom(out, count + (end - begin) + 64);
-        }
-        std::uint32_t* __restrict slots = out.data();
-        const double xi = x[i];
-        const double yi = y[i];
-        const double zi = z[i];
-        const double ri = radius[i];
-        for (std::uint32_t s = begin; s < end; ++s) {
-          const std::uint32_t j = pairJ[s];
-          const double dx = xi - x[j] - imageX[image[s]];
-          const double dy = yi - y[j] - imageY[image[s]];
-          const double dz = zi - z[j] - imageZ[image[s]];
-          const double radsum = ri + radius[j];
-          slots[count] = s;
-          count += (dx * dx + dy * dy + dz * dz < radsum * radsum) ? 1 : 0;
-        }
+      for (std::size_t k = lo; k < hi; ++k) {
+        const std::uint32_t s = nearSlot[k];
+        double d2 = 0.0, radsum = 0.0;
+        const bool touching = touches(x, y, z, radius, pairI[s], s, d2, radsum);
+        slots[count] = s;
+        count += touching ? 1 : 0;
       }
       m_threadCounts[t] = count;
 #pragma omp barrier
 #pragma omp single
-      {
-        std::size_t total = 0;
-        m_threadOffsets.assign(threads + 1, 0);
-        for (int u = 0; u < threads; ++u) {
-          m_threadOffsets[u] = total;
-          total += m_threadCounts[u];
-        }
-        m_threadOffsets[threads] = total;
-        resizeWithHeadroom(m_newSlot, total);
-        resizeWithHeadroom(m_newShearX, total);
-        resizeWithHeadroom(m_newShearY, total);
-        resizeWithHeadroom(m_newShearZ, total);
-      }
-      // Each thread places its slots and carries their history: both slot lists are increasing, and the
-      // old contacts of this thread's rows start where its first slot would be.
-      const std::size_t offset = m_threadOffsets[t];
-      std::copy_n(out.data(), count, m_newSlot.data() + offset);
-      const std::uint32_t firstSlot = rowStart[rowBounds[t]];
-      std::size_t old = static_cast<std::size_t>(
-          std::lower_bound(m_contactSlot.begin(), m_contactSlot.end(), firstSlot) - m_contactSlot.begin());
-      const std::size_t oldCount = m_contactSlot.size();
-      for (std::size_t c = offset; c < offset + count; ++c) {
-        const std::uint32_t s = m_newSlot[c];
-        while (old < oldCount && m_contactSlot[old] < s) ++old;
-        const bool kept = old < oldCount && m_contactSlot[old] == s;
-        m_newShearX[c] = kept ? m_shearX[old] : 0.0;
-        m_newShearY[c] = kept ? m_shearY[old] : 0.0;
-        m_newShearZ[c] = kept ? m_shearZ[old] : 0.0;
-      }
+      placeCounts(threads);
+      carryHistory(t, lo < hi ? nearSlot[lo] : 0u);
     }
+    swapInContacts();
+  }
+
+  // Where each thread's contacts go in the new contact list (m_threadCounts -> m_threadOffsets), and room
+  // for them.
+  void placeCounts(int threads) {
+    std::size_t total = 0;
+    m_threadOffsets.assign(threads + 1, 0);
+    for (int u = 0; u < threads; ++u) {
+      m_threadOffsets[u] = total;
+      total += m_threadCounts[u];
+    }
+    m_threadOffsets[threads] = total;
+    resizeWithHeadroom(m_newSlot, total);
+    resizeWithHeadroom(m_newShearX, total);
+    resizeWithHeadroom(m_newShearY, total);
+    resizeWithHeadroom(m_newShearZ, total);
+  }
+
+  // Thread t places its slots and carries their history: both slot lists are increasing, and the old
+  // contacts of this thread's range start where its first slot (firstSlot) would be. A pair that separated
+  // has lost its history.
+  void carryHistory(int t, std::uint32_t firstSlot) {
+    const std::size_t offset = m_threadOffsets[t];
+    const std::size_t count = m_threadCounts[t];
+    if (count == 0) return;
+    std::copy_n(m_threadSlots[t].data(), count, m_newSlot.data() + offset);
+    std::size_t old = static_cast<std::size_t>(
+        std::lower_bound(m_contactSlot.begin(), m_contactSlot.end(), firstSlot) - m_contactSlot.begin());
+    const std::size_t oldCount = m_contactSlot.size();
+    for (std::size_t c = offset; c < offset + count; ++c) {
+      const std::uint32_t s = m_newSlot[c];
+      while (old < oldCount && m_contactSlot[old] < s) ++old;
+      const bool kept = old < oldCount && m_contactSlot[old] == s;
+      m_newShearX[c] = kept ? m_shearX[old] : 0.0;
+      m_newShearY[c] = kept ? m_shearY[old] : 0.0;
+      m_newShearZ[c] = kept ? m_shearZ[old] : 0.0;
+    }
+  }
+
+  void swapInContacts() {
     m_contactSlot.swap(m_newSlot);
     m_shearX.swap(m_newShearX);
     m_shearY.swap(m_newShearY);
@@ -995,28 +1124,36 @@ class VerletBackend final : public ForceBackend {
       }
       const std::size_t ownFirst = contactBounds[t];
       const std::size_t ownEnd = contactBounds[t + 1];
-      for (std::size_t c = 0; c < ownEnd; ++c) {
-        const std::uint32_t s = slot[c];
-        if (c >= ownFirst) {
-          const std::uint32_t i = pairI[s];
-          const double ri = p.radius[i];
-          p.fx[i] += b.fx[c];
-          p.fy[i] += b.fy[c];
-          p.fz[i] += b.fz[c];
-          p.tx[i] -= ri * b.t1[c];
-          p.ty[i] -= ri * b.t2[c];
-          p.tz[i] -= ri * b.t3[c];
+      // Contacts before this thread's i-range reach its grains through j alone.
+      for (std::size_t c = 0; c < ownFirst; ++c) {
+        const std::uint32_t j = pairJ[slot[c]];
+        if (j >= lo && j < hi) addToPartner(p, b, c, j);
+      }
+      // Contacts are ordered by i, and a grain's contacts as j (whose i is smaller) all come before its
+      // contacts as i: each row's sums are carried in registers from the grain's running total and stored
+      // once, the same additions in the same order as adding to memory contact by contact.
+      std::size_t c = ownFirst;
+      while (c < ownEnd) {
+        const std::uint32_t i = pairI[slot[c]];
+        const double ri = p.radius[i];
+        double fx = p.fx[i], fy = p.fy[i], fz = p.fz[i];
+        double tx = p.tx[i], ty = p.ty[i], tz = p.tz[i];
+        for (; c < ownEnd && pairI[slot[c]] == i; ++c) {
+          fx += b.fx[c];
+          fy += b.fy[c];
+          fz += b.fz[c];
+          tx -= ri * b.t1[c];
+          ty -= ri * b.t2[c];
+          tz -= ri * b.t3[c];
+          const std::uint32_t j = pairJ[slot[c]];
+          if (j >= lo && j < hi) addToPartner(p, b, c, j);
         }
-        const std::uint32_t j = pairJ[s];
-        if (j >= lo && j < hi) {
-          const double rj = p.radius[j];
-          p.fx[j] -= b.fx[c];
-          p.fy[j] -= b.fy[c];
-          p.fz[j] -= b.fz[c];
-          p.tx[j] -= rj * b.t1[c];
-          p.ty[j] -= rj * b.t2[c];
-          p.tz[j] -= rj * b.t3[c];
-        }
+        p.fx[i] = fx;
+        p.fy[i] = fy;
+        p.fz[i] = fz;
+        p.tx[i] = tx;
+        p.ty[i] = ty;
+        p.tz[i] = tz;
       }
       // Fixed grains get no force (LAMMPS fix freeze); their contact forces are not needed for motion.
       for (std::size_t i = lo; i < hi; ++i) {
@@ -1045,6 +1182,8 @@ class VerletBackend final : public ForceBackend {
     for (const auto& v : m_threadPairs) b += bytesOf(v);
     for (const auto& v : m_threadImages) b += bytesOf(v);
     for (const auto& v : m_threadSlots) b += bytesOf(v);
+    for (const auto& v : m_threadNear) b += bytesOf(v);
+    b += bytesOf(m_nearSlot) + bytesOf(m_nearHoldX) + bytesOf(m_nearHoldY) + bytesOf(m_nearHoldZ);
     for (const auto* v : {&m_out.fx, &m_out.fy, &m_out.fz, &m_out.t1, &m_out.t2, &m_out.t3}) b += bytesOf(*v);
     return b;
   }
@@ -1059,10 +1198,23 @@ class VerletBackend final : public ForceBackend {
     }
   };
 
+  // Contact c's force and torque on its second grain j.
+  [[gnu::always_inline]] static inline void addToPartner(Particles& p, const ContactOutput& b, std::size_t c,
+                                                         std::uint32_t j) {
+    const double rj = p.radius[j];
+    p.fx[j] -= b.fx[c];
+    p.fy[j] -= b.fy[c];
+    p.fz[j] -= b.fz[c];
+    p.tx[j] -= rj * b.t1[c];
+    p.ty[j] -= rj * b.t2[c];
+    p.tz[j] -= rj * b.t3[c];
+  }
+
   double m_skin;
   int m_threads;
   bool m_valid = false;
   std::uint64_t m_rebuilds = 0;
+  std::uint64_t m_listScans = 0;
 
   // Cells
   int m_cellsX = 0, m_cellsY = 0, m_cellsZ = 0;
@@ -1086,6 +1238,15 @@ class VerletBackend final : public ForceBackend {
   Column<double> m_shearX, m_shearY, m_shearZ, m_newShearX, m_newShearY, m_newShearZ;
   std::vector<std::vector<std::uint32_t>> m_threadSlots;
   std::vector<std::size_t> m_threadCounts, m_threadOffsets;
+
+  // Near list: the listed pairs closer than r_i + r_j + m_nearGap at its last scan (increasing slots), and
+  // the positions then (see scanList).
+  double m_nearGap;
+  bool m_nearValid = false;
+  Column<std::uint32_t> m_nearSlot;
+  Column<float> m_nearHoldX, m_nearHoldY, m_nearHoldZ;
+  std::vector<std::vector<std::uint32_t>> m_threadNear;
+  std::vector<std::size_t> m_threadNearCounts, m_threadNearOffsets;
   ContactOutput m_out;
   Column<double> m_auditDamping, m_auditFx, m_auditFy, m_auditFz;
   bool m_audited = false;

@@ -58,7 +58,7 @@ struct Scene {
   std::optional<Accuracy> accuracy;   // unset, "" (tc_over_dt as given) | draft | default | reference: a measured preset
   double tcOverDt = 50.0;             // steps per collision time (>= 5; < 20 warns)
   std::optional<double> dt;           // sqrt(d/g), overrides tc_over_dt
-  double skin = 0.1;                  // d
+  double skin = 0.25;                 // d (core::EngineConfig{}.skin)
   std::int64_t threads = 2;
   EnergyAudit energyAudit = EnergyAudit::On;  // the energy ledger and its series
   double maxOverlap = 0.1;            // d: the watchdog stops a run whose deepest overlap exceeds this

@@ -111,12 +111,16 @@ EngineConfig frictionalConfig(NeighborMethod method, double skin) {
 
 }  // namespace
 
+// Skin 0.05 (near gap 0.01) and 0.25 (the default: near gap 0.02, the near list scanned alone between its
+// rescans): the same contacts as the O(N^2) search at every step.
 TEST(NeighborList, VerletForcesEqualBruteForceAcrossImagesAndRebuildsWithHistory) {
+  for (const double skin : {0.05, 0.25})
   for (std::uint64_t seed : {1u, 2u, 3u}) {
+    SCOPED_TRACE("skin " + std::to_string(skin));
     Box box;
     const Particles start = randomPacking(seed, box, 0.1);
-    Engine fast(start, box, frictionalConfig(NeighborMethod::VerletList, 0.05));
-    Engine reference(start, box, frictionalConfig(NeighborMethod::BruteForce, 0.05));
+    Engine fast(start, box, frictionalConfig(NeighborMethod::VerletList, skin));
+    Engine reference(start, box, frictionalConfig(NeighborMethod::BruteForce, skin));
     fast.setup();
     reference.setup();
     double worstForce = compare(fast, reference).force;
@@ -137,7 +141,10 @@ TEST(NeighborList, VerletForcesEqualBruteForceAcrossImagesAndRebuildsWithHistory
     }
     // The test is meaningful only if the list was rebuilt (history carried) and grains touched across
     // the periodic faces.
-    EXPECT_GE(fast.stats().rebuilds, 3u) << "seed " << seed;
+    EXPECT_GE(fast.stats().rebuilds, skin < 0.1 ? 3u : 1u) << "seed " << seed;
+    // ... and that the near list was both rescanned without a rebuild and scanned alone.
+    EXPECT_GT(fast.stats().listScans, fast.stats().rebuilds) << "seed " << seed;
+    EXPECT_LT(fast.stats().listScans, 250u) << "seed " << seed;
     EXPECT_GT(touching, start.size()) << "seed " << seed;
     // History agrees pair by pair.
     std::map<std::pair<std::int64_t, std::int64_t>, std::array<double, 3>> refHistory;

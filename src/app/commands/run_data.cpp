@@ -30,7 +30,7 @@ struct DataRunOptions {
   double mu = 0.5;
   double theta = 26.0;
   double dt = 1e-4;
-  double skin = 0.1;
+  double skin = core::EngineConfig{}.skin;
   std::vector<int> fixedTypes{2};
   std::string law = "hooke";
   fs::path output;
