@@ -55,7 +55,10 @@ std::vector<std::size_t> evenSplit(std::size_t n, int parts) {
 class VerletBackend final : public ForceBackend {
  public:
   VerletBackend(double skin, int threads) : m_skin(skin), m_threads(threads), m_nearGap(nearGapFor(skin)) {}
-  void setThreads(int threads) override { m_threads = std::max(1, threads); }
+  void setThreads(int threads) override {
+    m_threads = std::max(1, threads);
+    m_nearValid = false;  // the near list is split by the list scan's threads
+  }
 
   void compute(Particles& p, const Box& box, const ContactParams& contact, const Eigen::Vector3d& gravity,
                double dt, bool updateHistory, bool audit) override {
@@ -512,9 +515,17 @@ class VerletBackend final : public ForceBackend {
     {
       const int t = omp_get_thread_num();
       // Thread-local buffers (vectors owned by one thread, so no false sharing of their end pointers),
-      // sized from the last build and grown cell by cell; appends are branch-free.
-      std::vector<std::uint32_t> pairJ(m_lastPairCount / threads + m_lastPairCount / (8 * threads) + 1024);
-      std::vector<std::uint8_t> pairImage(pairJ.size());
+      // sized from the last build and grown cell by cell; appends are branch-free. The first thread's are the
+      // list's own arrays (the old list is no longer needed: its history was captured by grain index), so
+      // that one thread builds the list in place and more threads copy only the later rows.
+      Column<std::uint32_t> pairJ;
+      Column<std::uint8_t> pairImage;
+      if (t == 0) {
+        pairJ.swap(m_pairJ);
+        pairImage.swap(m_pairImage);
+      }
+      resizeWithHeadroom(pairJ, m_lastPairCount / threads + m_lastPairCount / (8 * threads) + 1024);
+      pairImage.resize(pairJ.size());
       std::size_t count = 0;
       std::uint32_t stencilCell = ~0u;
       std::array<std::uint32_t, 27> stencilOther{};
@@ -617,17 +628,21 @@ class VerletBackend final : public ForceBackend {
       throw ParameterError("too many neighbour pairs for 32-bit slots: reduce the skin or the grain count");
     }
     m_pairI.resize(total);
-    m_pairJ.resize(total);
-    m_pairImage.resize(total);
+    m_pairJ.swap(m_threadPairs[0]);  // the first thread's rows, in place
+    m_pairImage.swap(m_threadImages[0]);
+    resizeWithHeadroom(m_pairJ, total);
+    resizeWithHeadroom(m_pairImage, total);
 #pragma omp parallel num_threads(threads)
     {
       const int t = omp_get_thread_num();
       const std::size_t offset = offsets[t];
-      std::copy(m_threadPairs[t].begin(), m_threadPairs[t].end(), m_pairJ.begin() + offset);
-      std::copy(m_threadImages[t].begin(), m_threadImages[t].end(), m_pairImage.begin() + offset);
+      if (t > 0) {
+        std::copy(m_threadPairs[t].begin(), m_threadPairs[t].end(), m_pairJ.begin() + offset);
+        std::copy(m_threadImages[t].begin(), m_threadImages[t].end(), m_pairImage.begin() + offset);
+      }
       // Release the per-thread copies: they would otherwise double the list's memory between rebuilds.
-      std::vector<std::uint32_t>().swap(m_threadPairs[t]);
-      std::vector<std::uint8_t>().swap(m_threadImages[t]);
+      Column<std::uint32_t>().swap(m_threadPairs[t]);
+      Column<std::uint8_t>().swap(m_threadImages[t]);
       for (std::size_t i = bounds[t]; i < bounds[t + 1]; ++i) {
         m_rowStart[i] += static_cast<std::uint32_t>(offset);
       }
@@ -789,19 +804,7 @@ class VerletBackend final : public ForceBackend {
       m_threadNearCounts[t] = nearCount;
 #pragma omp barrier
 #pragma omp single
-      {
-        placeCounts(threads);
-        std::size_t total = 0;
-        std::vector<std::size_t>& nearOffsets = m_threadNearOffsets;
-        nearOffsets.assign(threads + 1, 0);
-        for (int u = 0; u < threads; ++u) {
-          nearOffsets[u] = total;
-          total += m_threadNearCounts[u];
-        }
-        nearOffsets[threads] = total;
-        resizeWithHeadroom(m_nearSlot, total);
-      }
-      std::copy_n(nearOut.data(), nearCount, m_nearSlot.data() + m_threadNearOffsets[t]);
+      placeCounts(threads);
       carryHistory(t, rowStart[rowBounds[t]]);
     }
     swapInContacts();
@@ -809,30 +812,28 @@ class VerletBackend final : public ForceBackend {
     ++m_listScans;
   }
 
-  // The touching pairs among the near list (see scanList).
+  // The touching pairs among the near list (see scanList): each thread scans the near pairs its list scan
+  // found, so the split of the work is the list scan's.
   void scanNear(const Particles& p) {
-    const std::size_t nearTotal = m_nearSlot.size();
-    const int threads = std::max(1, std::min<int>(m_threads, static_cast<int>(nearTotal / 128) + 1));
+    const int threads = static_cast<int>(m_threadNear.size());
     m_threadSlots.resize(threads);
-    const std::vector<std::size_t> bounds = evenSplit(nearTotal, threads);
     const double* __restrict x = p.x.data();
     const double* __restrict y = p.y.data();
     const double* __restrict z = p.z.data();
     const double* __restrict radius = p.radius.data();
-    const std::uint32_t* __restrict nearSlot = m_nearSlot.data();
     const std::uint32_t* __restrict pairI = m_pairI.data();
     m_threadCounts.assign(threads, 0);
 #pragma omp parallel num_threads(threads)
     {
       const int t = omp_get_thread_num();
+      const std::uint32_t* __restrict near = m_threadNear[t].data();
+      const std::size_t nearCount = m_threadNearCounts[t];
       std::vector<std::uint32_t>& out = m_threadSlots[t];
-      const std::size_t lo = bounds[t];
-      const std::size_t hi = bounds[t + 1];
-      if (out.size() < hi - lo) resizeWithHeadroom(out, hi - lo);
+      if (out.size() < nearCount) resizeWithHeadroom(out, nearCount);
       std::uint32_t* __restrict slots = out.data();
       std::size_t count = 0;
-      for (std::size_t k = lo; k < hi; ++k) {
-        const std::uint32_t s = nearSlot[k];
+      for (std::size_t k = 0; k < nearCount; ++k) {
+        const std::uint32_t s = near[k];
         double d2 = 0.0, radsum = 0.0;
         const bool touching = touches(x, y, z, radius, pairI[s], s, d2, radsum);
         slots[count] = s;
@@ -842,7 +843,7 @@ class VerletBackend final : public ForceBackend {
 #pragma omp barrier
 #pragma omp single
       placeCounts(threads);
-      carryHistory(t, lo < hi ? nearSlot[lo] : 0u);
+      carryHistory(t, nearCount > 0 ? near[0] : 0u);
     }
     swapInContacts();
   }
@@ -1183,7 +1184,7 @@ class VerletBackend final : public ForceBackend {
     for (const auto& v : m_threadImages) b += bytesOf(v);
     for (const auto& v : m_threadSlots) b += bytesOf(v);
     for (const auto& v : m_threadNear) b += bytesOf(v);
-    b += bytesOf(m_nearSlot) + bytesOf(m_nearHoldX) + bytesOf(m_nearHoldY) + bytesOf(m_nearHoldZ);
+    b += bytesOf(m_nearHoldX) + bytesOf(m_nearHoldY) + bytesOf(m_nearHoldZ);
     for (const auto* v : {&m_out.fx, &m_out.fy, &m_out.fz, &m_out.t1, &m_out.t2, &m_out.t3}) b += bytesOf(*v);
     return b;
   }
@@ -1226,9 +1227,9 @@ class VerletBackend final : public ForceBackend {
   // Half list (CSR by i), with the periodic image of j
   Column<std::uint32_t> m_rowStart, m_pairI, m_pairJ;
   Column<std::uint8_t> m_pairImage;
-  std::vector<std::vector<std::uint32_t>> m_threadPairs;
+  std::vector<Column<std::uint32_t>> m_threadPairs;
   std::size_t m_lastPairCount = 0;
-  std::vector<std::vector<std::uint8_t>> m_threadImages;
+  std::vector<Column<std::uint8_t>> m_threadImages;
   std::array<double, 27> m_imageX{}, m_imageY{}, m_imageZ{};
   Column<float> m_holdX, m_holdY, m_holdZ;  // positions at the last rebuild (floats: 12 B per grain)
   double m_holdScale = 0.0;                      // largest |coordinate| then, for the rounding margin
@@ -1239,14 +1240,13 @@ class VerletBackend final : public ForceBackend {
   std::vector<std::vector<std::uint32_t>> m_threadSlots;
   std::vector<std::size_t> m_threadCounts, m_threadOffsets;
 
-  // Near list: the listed pairs closer than r_i + r_j + m_nearGap at its last scan (increasing slots), and
-  // the positions then (see scanList).
+  // Near list: the listed pairs closer than r_i + r_j + m_nearGap at its last scan (increasing slots, as
+  // many of each thread's buffer as its count), and the positions then (see scanList).
   double m_nearGap;
   bool m_nearValid = false;
-  Column<std::uint32_t> m_nearSlot;
-  Column<float> m_nearHoldX, m_nearHoldY, m_nearHoldZ;
   std::vector<std::vector<std::uint32_t>> m_threadNear;
-  std::vector<std::size_t> m_threadNearCounts, m_threadNearOffsets;
+  std::vector<std::size_t> m_threadNearCounts;
+  Column<float> m_nearHoldX, m_nearHoldY, m_nearHoldZ;
   ContactOutput m_out;
   Column<double> m_auditDamping, m_auditFx, m_auditFy, m_auditFz;
   bool m_audited = false;
