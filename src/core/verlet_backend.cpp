@@ -155,7 +155,7 @@ class VerletBackend final : public ForceBackend {
     out.reserve(m_contactSlot.size());
     for (std::size_t c = 0; c < m_contactSlot.size(); ++c) {
       const std::uint32_t slot = m_contactSlot[c];
-      out.push_back({p.id[m_pairI[slot]], p.id[m_pairJ[slot]], {m_shearX[c], m_shearY[c], m_shearZ[c]}});
+      out.push_back({p.id[m_contactI[c]], p.id[m_pairJ[slot]], {m_shearX[c], m_shearY[c], m_shearZ[c]}});
     }
     return out;
   }
@@ -234,10 +234,6 @@ class VerletBackend final : public ForceBackend {
     m_rowStart.assign(list.rowStart.begin(), list.rowStart.end());
     m_pairJ.assign(list.partner.begin(), list.partner.end());
     m_pairImage.assign(list.image.begin(), list.image.end());
-    m_pairI.resize(total);
-    for (std::size_t i = 0; i < n; ++i) {
-      for (std::uint32_t s = m_rowStart[i]; s < m_rowStart[i + 1]; ++s) m_pairI[s] = static_cast<std::uint32_t>(i);
-    }
     m_lastPairCount = total;
     setImages(box);
     m_holdX.resize(n);
@@ -256,6 +252,7 @@ class VerletBackend final : public ForceBackend {
     for (const auto& h : history) m_historyById.push_back({h.idA, h.idB, h.shear});
     if (m_historyById.empty()) {
       m_contactSlot.clear();
+      m_contactI.clear();
       m_shearX.clear();
       m_shearY.clear();
       m_shearZ.clear();
@@ -280,7 +277,7 @@ class VerletBackend final : public ForceBackend {
   void contactVector(const Particles& p, std::size_t c, std::uint32_t& i, std::uint32_t& j, double& dx, double& dy,
                      double& dz) const {
     const std::uint32_t s = m_contactSlot[c];
-    i = m_pairI[s];
+    i = m_contactI[c];
     j = m_pairJ[s];
     dx = p.x[i] - p.x[j] - m_imageX[m_pairImage[s]];
     dy = p.y[i] - p.y[j] - m_imageY[m_pairImage[s]];
@@ -383,7 +380,7 @@ class VerletBackend final : public ForceBackend {
     m_carried.reserve(m_contactSlot.size());
     for (std::size_t c = 0; c < m_contactSlot.size(); ++c) {
       const std::uint32_t slot = m_contactSlot[c];
-      m_carried.push_back({m_pairI[slot], m_pairJ[slot], {m_shearX[c], m_shearY[c], m_shearZ[c]}});
+      m_carried.push_back({m_contactI[c], m_pairJ[slot], {m_shearX[c], m_shearY[c], m_shearZ[c]}});
     }
   }
 
@@ -499,7 +496,6 @@ class VerletBackend final : public ForceBackend {
   // Half list: every pair (i, j), i < j, closer than r_i + r_j + skin, except pairs of two fixed grains.
   void buildPairs(const Particles& p, const Box& box) {
     const std::size_t n = p.size();
-    m_pairI.clear();
     m_pairJ.clear();
     m_pairImage.clear();
     m_rowStart.assign(n + 1, 0);
@@ -554,7 +550,8 @@ class VerletBackend final : public ForceBackend {
           const double oy = m_imageY[code];
           const double oz = m_imageZ[code];
           if (pairJ.size() < count + (end - j)) {
-            const std::size_t grown = std::max<std::size_t>(2 * pairJ.size(), count + (end - j) + 1024);
+            // By a quarter (a first build starts from nothing): doubling would leave up to twice the list.
+            const std::size_t grown = std::max<std::size_t>(pairJ.size() + pairJ.size() / 4, count + (end - j) + 1024);
             pairJ.resize(grown);
             pairImage.resize(grown);
           }
@@ -572,6 +569,10 @@ class VerletBackend final : public ForceBackend {
       }
       pairJ.resize(count);
       pairImage.resize(count);
+      if (pairJ.capacity() > count + count / 8 + 4096) {  // grown past its need (the first build)
+        pairJ.shrink_to_fit();
+        pairImage.shrink_to_fit();
+      }
       m_threadPairs[t] = std::move(pairJ);
       m_threadImages[t] = std::move(pairImage);
     }
@@ -615,7 +616,7 @@ class VerletBackend final : public ForceBackend {
   }
 
   // The threads' row buffers (m_threadPairs, m_threadImages: rows [bounds[t], bounds[t + 1]) with offsets
-  // local to each thread) joined in row order into the list, and each slot's i.
+  // local to each thread) joined in row order into the list.
   void concatenateRows(const std::vector<std::size_t>& bounds, int threads) {
     const std::size_t n = m_rowStart.size() - 1;
     std::size_t total = 0;
@@ -627,7 +628,6 @@ class VerletBackend final : public ForceBackend {
     if (total > 0xFFFFFFF0u) {
       throw ParameterError("too many neighbour pairs for 32-bit slots: reduce the skin or the grain count");
     }
-    m_pairI.resize(total);
     m_pairJ.swap(m_threadPairs[0]);  // the first thread's rows, in place
     m_pairImage.swap(m_threadImages[0]);
     resizeWithHeadroom(m_pairJ, total);
@@ -649,10 +649,6 @@ class VerletBackend final : public ForceBackend {
     }
     m_rowStart[n] = static_cast<std::uint32_t>(total);
     m_lastPairCount = total;
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (std::size_t i = 0; i < n; ++i) {
-      for (std::uint32_t s = m_rowStart[i]; s < m_rowStart[i + 1]; ++s) m_pairI[s] = static_cast<std::uint32_t>(i);
-    }
   }
 
   // Finds the list slot of each remembered contact; a pair stored in the other order gets the opposite
@@ -660,6 +656,7 @@ class VerletBackend final : public ForceBackend {
   void attachHistory(const Particles& p) {
     const std::size_t n = p.size();
     m_contactSlot.clear();
+    m_contactI.clear();
     m_shearX.clear();
     m_shearY.clear();
     m_shearZ.clear();
@@ -710,6 +707,7 @@ class VerletBackend final : public ForceBackend {
     }
     std::sort(keys.begin(), keys.end());
     m_contactSlot.resize(keys.size());
+    m_contactI.resize(keys.size());
     m_shearX.resize(keys.size());
     m_shearY.resize(keys.size());
     m_shearZ.resize(keys.size());
@@ -717,6 +715,7 @@ class VerletBackend final : public ForceBackend {
       const IndexHistory& h = remembered[keys[c] & 0xFFFFFFFFu];
       const double sign = h.a < h.b ? 1.0 : -1.0;
       m_contactSlot[c] = static_cast<std::uint32_t>(keys[c] >> 32);
+      m_contactI[c] = std::min(h.a, h.b);
       m_shearX[c] = sign * h.shear[0];
       m_shearY[c] = sign * h.shear[1];
       m_shearZ[c] = sign * h.shear[2];
@@ -748,7 +747,9 @@ class VerletBackend final : public ForceBackend {
     const std::size_t n = p.size();
     const int threads = std::max(1, std::min<int>(m_threads, static_cast<int>(n / 256) + 1));
     m_threadSlots.resize(threads);
+    m_threadContactI.resize(threads);
     m_threadNear.resize(threads);
+    m_threadNearI.resize(threads);
     // Balance rows by their pair counts.
     std::vector<std::size_t> rowBounds(threads + 1, n);
     rowBounds[0] = 0;
@@ -776,24 +777,36 @@ class VerletBackend final : public ForceBackend {
     {
       const int t = omp_get_thread_num();
       std::vector<std::uint32_t>& out = m_threadSlots[t];
+      std::vector<std::uint32_t>& outI = m_threadContactI[t];
       std::vector<std::uint32_t>& nearOut = m_threadNear[t];
+      std::vector<std::uint32_t>& nearOutI = m_threadNearI[t];
       std::size_t count = 0;
       std::size_t nearCount = 0;
       for (std::size_t i = rowBounds[t]; i < rowBounds[t + 1]; ++i) {
         const std::uint32_t begin = rowStart[i];
         const std::uint32_t end = rowStart[i + 1];
-        if (out.size() < count + (end - begin)) resizeWithHeadroom(out, count + (end - begin) + 64);
-        if (nearOut.size() < nearCount + (end - begin)) resizeWithHeadroom(nearOut, nearCount + (end - begin) + 64);
+        if (out.size() < count + (end - begin)) {
+          resizeWithHeadroom(out, count + (end - begin) + 64);
+          outI.resize(out.size());
+        }
+        if (nearOut.size() < nearCount + (end - begin)) {
+          resizeWithHeadroom(nearOut, nearCount + (end - begin) + 64);
+          nearOutI.resize(nearOut.size());
+        }
         std::uint32_t* __restrict slots = out.data();
+        std::uint32_t* __restrict slotI = outI.data();
         std::uint32_t* __restrict near = nearOut.data();
+        std::uint32_t* __restrict nearI = nearOutI.data();
         const std::uint32_t row = static_cast<std::uint32_t>(i);
         for (std::uint32_t s = begin; s < end; ++s) {
           double d2 = 0.0, radsum = 0.0;
           const bool touching = touches(x, y, z, radius, row, s, d2, radsum);
           const double reach = radsum + nearGap;
           slots[count] = s;
+          slotI[count] = row;
           count += touching ? 1 : 0;
           near[nearCount] = s;
+          nearI[nearCount] = row;
           nearCount += d2 < reach * reach ? 1 : 0;
         }
         m_nearHoldX[i] = static_cast<float>(x[i]);
@@ -817,27 +830,40 @@ class VerletBackend final : public ForceBackend {
   void scanNear(const Particles& p) {
     const int threads = static_cast<int>(m_threadNear.size());
     m_threadSlots.resize(threads);
+    m_threadContactI.resize(threads);
     const double* __restrict x = p.x.data();
     const double* __restrict y = p.y.data();
     const double* __restrict z = p.z.data();
     const double* __restrict radius = p.radius.data();
-    const std::uint32_t* __restrict pairI = m_pairI.data();
     m_threadCounts.assign(threads, 0);
 #pragma omp parallel num_threads(threads)
     {
       const int t = omp_get_thread_num();
       const std::uint32_t* __restrict near = m_threadNear[t].data();
+      const std::uint32_t* __restrict nearI = m_threadNearI[t].data();
       const std::size_t nearCount = m_threadNearCounts[t];
       std::vector<std::uint32_t>& out = m_threadSlots[t];
-      if (out.size() < nearCount) resizeWithHeadroom(out, nearCount);
-      std::uint32_t* __restrict slots = out.data();
+      std::vector<std::uint32_t>& outI = m_threadContactI[t];
       std::size_t count = 0;
-      for (std::size_t k = 0; k < nearCount; ++k) {
-        const std::uint32_t s = near[k];
-        double d2 = 0.0, radsum = 0.0;
-        const bool touching = touches(x, y, z, radius, pairI[s], s, d2, radsum);
-        slots[count] = s;
-        count += touching ? 1 : 0;
+      // In blocks, so that the output holds about the contacts, not the near pairs.
+      constexpr std::size_t kBlock = 256;
+      for (std::size_t k0 = 0; k0 < nearCount; k0 += kBlock) {
+        const std::size_t k1 = std::min(nearCount, k0 + kBlock);
+        if (out.size() < count + (k1 - k0)) {
+          resizeWithHeadroom(out, count + (k1 - k0));
+          outI.resize(out.size());
+        }
+        std::uint32_t* __restrict slots = out.data();
+        std::uint32_t* __restrict slotI = outI.data();
+        for (std::size_t k = k0; k < k1; ++k) {
+          const std::uint32_t s = near[k];
+          const std::uint32_t i = nearI[k];
+          double d2 = 0.0, radsum = 0.0;
+          const bool touching = touches(x, y, z, radius, i, s, d2, radsum);
+          slots[count] = s;
+          slotI[count] = i;
+          count += touching ? 1 : 0;
+        }
       }
       m_threadCounts[t] = count;
 #pragma omp barrier
@@ -859,6 +885,7 @@ class VerletBackend final : public ForceBackend {
     }
     m_threadOffsets[threads] = total;
     resizeWithHeadroom(m_newSlot, total);
+    resizeWithHeadroom(m_newContactI, total);
     resizeWithHeadroom(m_newShearX, total);
     resizeWithHeadroom(m_newShearY, total);
     resizeWithHeadroom(m_newShearZ, total);
@@ -872,6 +899,7 @@ class VerletBackend final : public ForceBackend {
     const std::size_t count = m_threadCounts[t];
     if (count == 0) return;
     std::copy_n(m_threadSlots[t].data(), count, m_newSlot.data() + offset);
+    std::copy_n(m_threadContactI[t].data(), count, m_newContactI.data() + offset);
     std::size_t old = static_cast<std::size_t>(
         std::lower_bound(m_contactSlot.begin(), m_contactSlot.end(), firstSlot) - m_contactSlot.begin());
     const std::size_t oldCount = m_contactSlot.size();
@@ -887,6 +915,7 @@ class VerletBackend final : public ForceBackend {
 
   void swapInContacts() {
     m_contactSlot.swap(m_newSlot);
+    m_contactI.swap(m_newContactI);
     m_shearX.swap(m_newShearX);
     m_shearY.swap(m_newShearY);
     m_shearZ.swap(m_newShearZ);
@@ -901,15 +930,15 @@ class VerletBackend final : public ForceBackend {
   };
 
   // The separation (with its periodic image), relative velocity, radius-weighted spins, effective mass and
-  // radii of the m contacts in `slot`.
+  // radii of the m contacts in `slot` (whose first grains are `first`).
   [[gnu::always_inline]] inline void gatherChunk(const Particles& p, const std::uint32_t* __restrict slot,
-                                                 std::size_t m, ChunkInputs& in) const {
-    const std::uint32_t* __restrict pairI = m_pairI.data();
+                                                 const std::uint32_t* __restrict first, std::size_t m,
+                                                 ChunkInputs& in) const {
     const std::uint32_t* __restrict pairJ = m_pairJ.data();
     const std::uint8_t* __restrict image = m_pairImage.data();
     for (std::size_t k = 0; k < m; ++k) {
       const std::uint32_t s = slot[k];
-      const std::uint32_t i = pairI[s];
+      const std::uint32_t i = first[k];
       const std::uint32_t j = pairJ[s];
       in.dx[k] = p.x[i] - p.x[j] - m_imageX[image[s]];
       in.dy[k] = p.y[i] - p.y[j] - m_imageY[image[s]];
@@ -994,6 +1023,7 @@ class VerletBackend final : public ForceBackend {
     const ShearConstants shear{contact.kt, contact.gammaT, contact.kt > 0.0 ? contact.gammaT / contact.kt : 0.0,
                                updateHistory ? dt : 0.0, updateHistory ? 1.0 : 0.0};
     const std::uint32_t* __restrict slot = m_contactSlot.data();
+    const std::uint32_t* __restrict contactI = m_contactI.data();
     double* __restrict sxa = m_shearX.data();
     double* __restrict sya = m_shearY.data();
     double* __restrict sza = m_shearZ.data();
@@ -1009,7 +1039,7 @@ class VerletBackend final : public ForceBackend {
       const std::size_t c0 = static_cast<std::size_t>(chunk) * kChunk;
       const std::size_t m = std::min(kChunk, nc - c0);
       ChunkInputs in;
-      gatherChunk(p, slot + c0, m, in);
+      gatherChunk(p, slot + c0, contactI + c0, m, in);
 #pragma omp simd
       for (std::size_t k = 0; k < m; ++k) {
         const double delx = in.dx[k];
@@ -1084,13 +1114,13 @@ class VerletBackend final : public ForceBackend {
     const std::size_t nc = m_contactSlot.size();
     const int threads = std::max(1, std::min<int>(m_threads, static_cast<int>(n / 256) + 1));
     const std::uint32_t* __restrict slot = m_contactSlot.data();
-    const std::uint32_t* __restrict pairI = m_pairI.data();
+    const std::uint32_t* __restrict contactI = m_contactI.data();
     const std::uint32_t* __restrict pairJ = m_pairJ.data();
     auto firstContactWithIAtLeast = [&](std::size_t grain) {
       std::size_t lo = 0, hi = nc;
       while (lo < hi) {
         const std::size_t mid = (lo + hi) / 2;
-        if (pairI[slot[mid]] < grain) lo = mid + 1; else hi = mid;
+        if (contactI[mid] < grain) lo = mid + 1; else hi = mid;
       }
       return lo;
     };
@@ -1099,7 +1129,7 @@ class VerletBackend final : public ForceBackend {
       for (int t = 1; t < threads; ++t) {
         const double fraction = 1.0 - std::pow(1.0 - static_cast<double>(t) / threads, 1.25);
         const std::size_t c = std::min(nc - 1, static_cast<std::size_t>(fraction * static_cast<double>(nc)));
-        grainBounds[t] = std::max<std::size_t>(grainBounds[t - 1], pairI[slot[c]]);
+        grainBounds[t] = std::max<std::size_t>(grainBounds[t - 1], contactI[c]);
       }
     }
     std::vector<std::size_t> contactBounds(threads + 1);
@@ -1135,11 +1165,11 @@ class VerletBackend final : public ForceBackend {
       // once, the same additions in the same order as adding to memory contact by contact.
       std::size_t c = ownFirst;
       while (c < ownEnd) {
-        const std::uint32_t i = pairI[slot[c]];
+        const std::uint32_t i = contactI[c];
         const double ri = p.radius[i];
         double fx = p.fx[i], fy = p.fy[i], fz = p.fz[i];
         double tx = p.tx[i], ty = p.ty[i], tz = p.tz[i];
-        for (; c < ownEnd && pairI[slot[c]] == i; ++c) {
+        for (; c < ownEnd && contactI[c] == i; ++c) {
           fx += b.fx[c];
           fy += b.fy[c];
           fz += b.fz[c];
@@ -1174,7 +1204,7 @@ class VerletBackend final : public ForceBackend {
   // Heap bytes held by the backend's arrays (capacities).
   std::size_t heldBytes() const {
     std::size_t b = bytesOf(m_cellOf) + bytesOf(m_permuteScratch) + bytesOf(m_cellStart) + bytesOf(m_rowStart) +
-                    bytesOf(m_pairI) + bytesOf(m_pairJ) + bytesOf(m_pairImage) + bytesOf(m_holdX) +
+                    bytesOf(m_pairJ) + bytesOf(m_pairImage) + bytesOf(m_holdX) +
                     bytesOf(m_holdY) + bytesOf(m_holdZ) + bytesOf(m_contactSlot) + bytesOf(m_newSlot) +
                     bytesOf(m_shearX) + bytesOf(m_shearY) + bytesOf(m_shearZ) + bytesOf(m_newShearX) + bytesOf(m_auditDamping) +
                     bytesOf(m_auditFx) + bytesOf(m_auditFy) + bytesOf(m_auditFz) +
@@ -1184,6 +1214,9 @@ class VerletBackend final : public ForceBackend {
     for (const auto& v : m_threadImages) b += bytesOf(v);
     for (const auto& v : m_threadSlots) b += bytesOf(v);
     for (const auto& v : m_threadNear) b += bytesOf(v);
+    for (const auto& v : m_threadNearI) b += bytesOf(v);
+    for (const auto& v : m_threadContactI) b += bytesOf(v);
+    b += bytesOf(m_contactI) + bytesOf(m_newContactI);
     b += bytesOf(m_nearHoldX) + bytesOf(m_nearHoldY) + bytesOf(m_nearHoldZ);
     for (const auto* v : {&m_out.fx, &m_out.fy, &m_out.fz, &m_out.t1, &m_out.t2, &m_out.t3}) b += bytesOf(*v);
     return b;
@@ -1225,7 +1258,7 @@ class VerletBackend final : public ForceBackend {
   Column<std::uint32_t> m_cellStart;
 
   // Half list (CSR by i), with the periodic image of j
-  Column<std::uint32_t> m_rowStart, m_pairI, m_pairJ;
+  Column<std::uint32_t> m_rowStart, m_pairJ;
   Column<std::uint8_t> m_pairImage;
   std::vector<Column<std::uint32_t>> m_threadPairs;
   std::size_t m_lastPairCount = 0;
@@ -1236,6 +1269,8 @@ class VerletBackend final : public ForceBackend {
 
   // Touching pairs (increasing slots) with their tangential history
   Column<std::uint32_t> m_contactSlot, m_newSlot;
+  Column<std::uint32_t> m_contactI, m_newContactI;  // each contact's first grain i (the list is by row)
+  std::vector<std::vector<std::uint32_t>> m_threadContactI;
   Column<double> m_shearX, m_shearY, m_shearZ, m_newShearX, m_newShearY, m_newShearZ;
   std::vector<std::vector<std::uint32_t>> m_threadSlots;
   std::vector<std::size_t> m_threadCounts, m_threadOffsets;
@@ -1244,7 +1279,7 @@ class VerletBackend final : public ForceBackend {
   // many of each thread's buffer as its count), and the positions then (see scanList).
   double m_nearGap;
   bool m_nearValid = false;
-  std::vector<std::vector<std::uint32_t>> m_threadNear;
+  std::vector<std::vector<std::uint32_t>> m_threadNear, m_threadNearI;
   std::vector<std::size_t> m_threadNearCounts;
   Column<float> m_nearHoldX, m_nearHoldY, m_nearHoldZ;
   ContactOutput m_out;
