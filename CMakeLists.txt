@@ -37,9 +37,14 @@ int main() {
 }
 ]=])
   try_run(booming_arch_level booming_arch_compiled "${CMAKE_BINARY_DIR}/arch_probe" "${booming_arch_probe}")
-  if(booming_arch_compiled AND booming_arch_level EQUAL 4)
+  if(NOT booming_arch_compiled OR NOT booming_arch_level MATCHES "^[134]$")
+    # The probe could not be built or run (cross-compiling, flags that need a runtime it lacks): the
+    # portable default of before.
+    set(booming_march "x86-64-v3")
+    message(WARNING "booming: could not probe this machine's CPU; -march=x86-64-v3 (set BOOMING_ARCH to choose)")
+  elseif(booming_arch_level EQUAL 4)
     set(booming_march "x86-64-v4")
-  elseif(booming_arch_compiled AND booming_arch_level EQUAL 3)
+  elseif(booming_arch_level EQUAL 3)
     set(booming_march "x86-64-v3")
   else()
     set(booming_march "x86-64")

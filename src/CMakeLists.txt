@@ -12,10 +12,12 @@ add_library(booming_core
 )
 target_include_directories(booming_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(booming_core PUBLIC Eigen3::Eigen PRIVATE OpenMP::OpenMP_CXX booming_options)
-# GCC 12 warns, with AVX-512 (-march=x86-64-v4), that Eigen's matrix-vector product (the protocol's eigenvalue
-# solve) reads a vector uninitialised inside _mm512_extractf64x4_pd: a false positive in the intrinsics' own
-# header. Off for that one file (which so compiles outside the unity batch).
-set_source_files_properties(core/protocol.cpp PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+# GCC 12 warns, with AVX-512 (-march=x86-64-v4), that Eigen's matrix kernels (the protocol's eigenvalue solve)
+# read a vector uninitialised inside _mm512_extractf64x4_pd and _mm512_unpacklo_pd (maybe-uninitialized at -O3,
+# uninitialized at -O2): a false positive in the intrinsics' own header, whose `__m512d __Y = __Y;` is deliberate.
+# Off for that one file (which so compiles outside the unity batch).
+set_source_files_properties(core/protocol.cpp PROPERTIES COMPILE_OPTIONS
+                            "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>;$<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized>")
 
 # File formats: LAMMPS data and dump files, extxyz, and the H5MD files of a run (HDF5).
 add_library(booming_io

@@ -117,6 +117,7 @@ struct NeighbourList {
   std::vector<std::uint8_t> image;      // each slot's periodic image of j, code (ix + 1) 9 + (iy + 1) 3 + (iz + 1)
   std::vector<float> hold;              // 3 per grain: the positions at the rebuild (the skin criterion's reference), d
   double holdScale = 0.0;               // the largest |coordinate| then, d
+  double skin = 0.0;                    // the skin it was built with, d (0: unknown, a file from before 2026-12-22)
 };
 
 struct EngineStats {

@@ -215,15 +215,23 @@ class VerletBackend final : public ForceBackend {
       list.hold[3 * i + 2] = m_holdZ[i];
     }
     list.holdScale = m_holdScale;
+    list.skin = m_skin;
     return list;
   }
 
   void restoreNeighbourList(const Particles& p, const Box& box, const NeighbourList& list,
                             const std::vector<ContactHistory>& history) override {
+    if (list.skin != m_skin) {
+      // Built at another skin (or an unknown one): it need not hold every pair this skin's criterion assumes
+      // it holds. The next step rebuilds instead (the same physics; not the same bits as the run it continues).
+      setHistory(p, history);
+      return;
+    }
     const std::size_t n = p.size();
     const std::size_t total = list.partner.size();
     bool fits = list.rowStart.size() == n + 1 && list.image.size() == total && list.hold.size() == 3 * n &&
-                list.rowStart.front() == 0 && list.rowStart.back() == total && std::isfinite(list.holdScale);
+                list.rowStart.front() == 0 && list.rowStart.back() == total && std::isfinite(list.holdScale) &&
+                list.holdScale >= 0.0;
     for (std::size_t i = 0; fits && i < n; ++i) {
       fits = list.rowStart[i] <= list.rowStart[i + 1];
       for (std::uint32_t s = list.rowStart[i]; fits && s < list.rowStart[i + 1]; ++s) {
@@ -569,7 +577,9 @@ class VerletBackend final : public ForceBackend {
       }
       pairJ.resize(count);
       pairImage.resize(count);
-      if (pairJ.capacity() > count + count / 8 + 4096) {  // grown past its need (the first build)
+      // Grown past its need (a first build) and kept as the list (one thread; with more, concatenateRows
+      // sizes the list).
+      if (threads == 1 && pairJ.capacity() > count + count / 8 + 4096) {
         pairJ.shrink_to_fit();
         pairImage.shrink_to_fit();
       }

@@ -194,9 +194,11 @@ void writeStateFile(const fs::path& temporary, const SavedState& s, const core::
       h5::writeDataset(list.id(), "image", s.neighbours->image);
       h5::writeDataset(list.id(), "hold", s.neighbours->hold, 3);
       h5::writeAttribute(list.id(), "hold_scale", s.neighbours->holdScale);
+      h5::writeAttribute(list.id(), "skin", s.neighbours->skin);
       h5::writeAttribute(list.id(), "meaning", std::string("the Verlet list at its last rebuild, grains in the saved order: "
                                                            "slots [row_start[i], row_start[i+1]) pair grain i with partner, "
-                                                           "across periodic image code image; hold: positions then (d)"));
+                                                           "across periodic image code image; hold: positions then (d); "
+                                                           "skin: the skin it was built with (d)"));
     }
   }
   file.close();
@@ -371,6 +373,8 @@ SavedState readStateFile(const fs::path& path) {
     l.image = h5::readBytes(list.id(), "image", {l.partner.size()});
     l.hold = n == 0 ? std::vector<float>{} : h5::readFloats(list.id(), "hold", {n, 3});
     l.holdScale = h5::readDoubleAttribute(list.id(), "hold_scale");
+    // Files before 2026-12-22 have no skin: 0, unknown, and such a list is rebuilt rather than restored.
+    l.skin = H5Aexists(list.id(), "skin") > 0 ? h5::readDoubleAttribute(list.id(), "skin") : 0.0;
     s.neighbours = std::move(l);
   }
   return s;

@@ -414,3 +414,33 @@ TEST(NeighborList, StateRestoredWithItsListContinuesBitForBit) {
   Engine e(saved, box, config);
   EXPECT_THROW(e.restoreState(saved, history, step, time, &bad), ParameterError);
 }
+
+// A list built at another skin (or a file's list of unknown skin, 0) need not hold every pair the engine's
+// skin criterion assumes it holds: it is not restored, the next step rebuilds, exactly as without a list.
+TEST(NeighborList, AListOfAnotherSkinIsRebuiltNotRestored) {
+  Box box;
+  const Particles start = randomPacking(12, box, 0.05);
+  Engine through(start, box, frictionalConfig(NeighborMethod::VerletList, 0.1));
+  through.run(150);
+  std::optional<NeighbourList> list = through.neighbourList();
+  ASSERT_TRUE(list.has_value());
+  EXPECT_EQ(list->skin, 0.1);
+  const EngineConfig wider = frictionalConfig(NeighborMethod::VerletList, 0.25);
+  auto resumed = [&](const NeighbourList* restoredList) {
+    Engine e(through.particles(), box, wider);
+    e.restoreState(through.particles(), through.history(), through.stepCount(), through.time(), restoredList);
+    e.run(200);
+    return e.particles();
+  };
+  const Particles rebuilt = resumed(nullptr);
+  for (const double skin : {0.1, 0.0}) {
+    list->skin = skin;
+    const Particles offered = resumed(&*list);
+    ASSERT_EQ(offered.size(), rebuilt.size());
+    for (std::size_t i = 0; i < rebuilt.size(); ++i) {
+      ASSERT_EQ(offered.id[i], rebuilt.id[i]) << "skin " << skin;
+      ASSERT_EQ(offered.x[i], rebuilt.x[i]) << "skin " << skin;
+      ASSERT_EQ(offered.vz[i], rebuilt.vz[i]) << "skin " << skin;
+    }
+  }
+}
