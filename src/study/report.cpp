@@ -681,9 +681,18 @@ std::string closingAnswer(const Report& rep) {
                                          "distances are still running; the question stays open until they are done.",
                                          seen);
   } else if (osc->verdict == Verdict::NotDetected) {
-    std::string seen, unseen, unsteady;
+    std::string seen, unseen, unsteady, beside;
     for (const auto& [k, v] : osc->values) {
       if (k.rfind("detected_repose", 0) != 0) continue;
+      const std::size_t seedMark = k.find("_seed2");
+      if (seedMark != std::string::npos) {
+        // A second ensemble member, beside the rule: said after the answer, not counted in it.
+        const std::string offset = k.substr(15, seedMark - 15);
+        beside += fmt::format(" Beside the rule, a second ensemble member at repose {} deg {} (its record's peak f_v = {:.3f} "
+                              "+- {:.3f}).", offset, v > 0.5 ? "rings with a detected mode" : "did not become a steady flow, so its peak is no steady flow's mode",
+                              value(osc, "f_v_repose" + offset + "_seed2"), value(osc, "f_v_error_repose" + offset + "_seed2"));
+        continue;
+      }
       const std::string offset = k.substr(15);
       const bool steady = value(osc, "steady_repose" + offset) > 0.5;
       std::string& list = v > 0.5 ? seen : steady ? unseen : unsteady;
@@ -709,6 +718,12 @@ std::string closingAnswer(const Report& rep) {
       answer = fmt::format("A steady flow at the paper's stiffness rings with a detected mode at {} but not at {} (`oscillation` "
                            "above): the oscillation is not a robust property of flows near repose, as the paper's claim needs.{}",
                            seen, missed, atRest);
+    }
+    answer += beside;
+    if (std::any_of(osc->values.begin(), osc->values.end(), [](const auto& kv) { return kv.first == "detected_theta20"; })) {
+      answer += value(osc, "detected_theta20") > 0.5
+                    ? " At the paper's own 20 degrees the stiffest flow rings with a detected mode."
+                    : " At the paper's own 20 degrees the stiffest flow shows no detected mode.";
     }
   } else {
     const double hz = value(dunes, "f_hz"), hzErr = value(dunes, "f_hz_error"), softer = value(dunes, "softening_for_90hz");
