@@ -644,6 +644,33 @@ std::string shippedTable(const Plan& plan, const Survey& sv) {
   return rows;
 }
 
+// The oscillation statement's flows beside its rule (a second ensemble member, the paper's own angle), said
+// after the closing answer and counted in none of it.
+std::string besideTheRule(const Statement& osc) {
+  const auto value = [&](const std::string& key) {
+    for (const auto& [k, v] : osc.values) {
+      if (k == key) return v;
+    }
+    return kNaN;
+  };
+  std::string out;
+  for (const auto& [k, v] : osc.values) {
+    const std::size_t seedMark = k.find("_seed2");
+    if (k.rfind("detected_repose", 0) != 0 || seedMark == std::string::npos) continue;
+    const std::string offset = k.substr(15, seedMark - 15);
+    out += fmt::format(" Beside the rule, a second ensemble member at repose {} deg {} (its record's peak f_v = {:.3f} +- "
+                       "{:.3f}).", offset,
+                       v > 0.5 ? "rings with a detected mode" : "did not become a steady flow, so its peak is no steady flow's mode",
+                       value("f_v_repose" + offset + "_seed2"), value("f_v_error_repose" + offset + "_seed2"));
+  }
+  const double atPaperAngle = value("detected_theta20");
+  if (!std::isnan(atPaperAngle)) {
+    out += atPaperAngle > 0.5 ? " At the paper's own 20 degrees the stiffest flow rings with a detected mode."
+                              : " At the paper's own 20 degrees the stiffest flow shows no detected mode.";
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string closingAnswer(const Report& rep) {
@@ -681,18 +708,10 @@ std::string closingAnswer(const Report& rep) {
                                          "distances are still running; the question stays open until they are done.",
                                          seen);
   } else if (osc->verdict == Verdict::NotDetected) {
-    std::string seen, unseen, unsteady, beside;
+    std::string seen, unseen, unsteady;
     for (const auto& [k, v] : osc->values) {
       if (k.rfind("detected_repose", 0) != 0) continue;
-      const std::size_t seedMark = k.find("_seed2");
-      if (seedMark != std::string::npos) {
-        // A second ensemble member, beside the rule: said after the answer, not counted in it.
-        const std::string offset = k.substr(15, seedMark - 15);
-        beside += fmt::format(" Beside the rule, a second ensemble member at repose {} deg {} (its record's peak f_v = {:.3f} "
-                              "+- {:.3f}).", offset, v > 0.5 ? "rings with a detected mode" : "did not become a steady flow, so its peak is no steady flow's mode",
-                              value(osc, "f_v_repose" + offset + "_seed2"), value(osc, "f_v_error_repose" + offset + "_seed2"));
-        continue;
-      }
+      if (k.find("_seed2") != std::string::npos) continue;  // beside the rule (besideTheRule)
       const std::string offset = k.substr(15);
       const bool steady = value(osc, "steady_repose" + offset) > 0.5;
       std::string& list = v > 0.5 ? seen : steady ? unseen : unsteady;
@@ -719,12 +738,7 @@ std::string closingAnswer(const Report& rep) {
                            "above): the oscillation is not a robust property of flows near repose, as the paper's claim needs.{}",
                            seen, missed, atRest);
     }
-    answer += beside;
-    if (std::any_of(osc->values.begin(), osc->values.end(), [](const auto& kv) { return kv.first == "detected_theta20"; })) {
-      answer += value(osc, "detected_theta20") > 0.5
-                    ? " At the paper's own 20 degrees the stiffest flow rings with a detected mode."
-                    : " At the paper's own 20 degrees the stiffest flow shows no detected mode.";
-    }
+    answer += besideTheRule(*osc);
   } else {
     const double hz = value(dunes, "f_hz"), hzErr = value(dunes, "f_hz_error"), softer = value(dunes, "softening_for_90hz");
     answer = fmt::format("Steady flows at the paper's stiffness near their own angle of repose ring in their lowest vertical mode "
